@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.22)
+project(dissipation_element_geometry VERSION 0.1.0 LANGUAGES CXX)
+
+# Build settings: C++20, Release unless told otherwise, warnings on.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(DE_WERROR "Treat warnings as errors" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wfloat-conversion)
+if(DE_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(DE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+enable_testing()
+
+# Each part is optional so that the build never needs a folder whose issue has not landed yet.
+foreach(part core approx protocol server tests)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
