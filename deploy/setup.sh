@@ -11,6 +11,7 @@ build_dir=${1:-${BUILD_DIR:-build}}
 debian_packages=(
   build-essential cmake ninja-build pkg-config git   # the build
   zlib1g-dev                                         # CRC-32 of the .dee file
+  nlohmann-json3-dev                                 # JSON (protocol, benchmark reports)
   libgtest-dev googletest                            # unit tests (ctest)
   python3 python3-venv                               # API / tool tests (pytest)
 )

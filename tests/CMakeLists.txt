@@ -1,0 +1,17 @@
+# tests: unit tests (GoogleTest, run by ctest), the stability harness they share with the
+# benchmarks, and the benchmarks themselves (which report, never pass or fail on time).
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(de_stability STATIC
+  stability/reference_intersect.cpp
+  stability/ray_families.cpp
+  stability/stability_eval.cpp
+)
+target_link_libraries(de_stability PUBLIC de_core Threads::Threads)
+
+add_executable(de-bench-stability bench/stability_bench.cpp)
+target_link_libraries(de-bench-stability PRIVATE de_stability nlohmann_json::nlohmann_json)
+
+add_subdirectory(unit)
