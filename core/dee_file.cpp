@@ -72,17 +72,51 @@ void complete_frames(Element& e) {
   }
 }
 
-void encode_sample(const Sample& s, const Vec3d& origin, unsigned char* p) {
-  const Vec3d rel = s.c - origin;
-  put(p, sample::c + 0, float(rel.x));
-  put(p, sample::c + 4, float(rel.y));
-  put(p, sample::c + 8, float(rel.z));
-  const Oct2 q = oct_encode(s.q1);
-  put(p, sample::q1_oct + 0, q.u);
-  put(p, sample::q1_oct + 4, q.v);
-  put(p, sample::r1, float(s.r1));
-  put(p, sample::r2, float(s.r2));
-  put(p, sample::sigma, float(s.sigma));
+// The sample block of an element, centres relative to `origin`. q1 is stored projected onto the
+// plane ⊥ the tangent of the *stored* (float-rounded) centres, which is what a reader checks.
+std::vector<unsigned char> encode_block(const Element& e, const Vec3d& origin) {
+  const std::size_t n = e.samples.size();
+  Element rounded;  // just the centres as the reader will see them, for the tangents
+  rounded.samples.resize(n);
+  std::vector<Vec3f> rel(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    rel[k] = Vec3f(e.samples[k].c - origin);
+    rounded.samples[k].c = origin + Vec3d(rel[k]);
+  }
+  bool centres_distinct = n >= 2;
+  for (std::size_t k = 0; k + 1 < n; ++k) centres_distinct = centres_distinct && !(rounded.samples[k].c == rounded.samples[k + 1].c);
+  std::vector<unsigned char> block(n * kSampleBytes);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Sample& s = e.samples[k];
+    Vec3d q1 = s.q1;
+    if (centres_distinct) {
+      const Vec3d t = sample_tangent(rounded, k);
+      const Vec3d q = q1 - dot(q1, t) * t;
+      if (length(q) > 0) q1 = normalize(q);
+    }
+    unsigned char* p = block.data() + k * kSampleBytes;
+    put(p, sample::c + 0, rel[k].x);
+    put(p, sample::c + 4, rel[k].y);
+    put(p, sample::c + 8, rel[k].z);
+    const Oct2 q = oct_encode(q1);
+    put(p, sample::q1_oct + 0, q.u);
+    put(p, sample::q1_oct + 4, q.v);
+    put(p, sample::r1, float(s.r1));
+    put(p, sample::r2, float(s.r2));
+    put(p, sample::sigma, float(s.sigma));
+  }
+  return block;
+}
+
+DeeElementInfo info_of(const Element& e) {
+  DeeElementInfo info;
+  info.id = e.id;
+  info.sample_count = std::uint32_t(e.samples.size());
+  info.phi_min = e.phi_min;
+  info.phi_max = e.phi_max;
+  info.origin = e.samples.empty() ? Vec3d{} : e.samples.front().c;
+  info.grid_points = e.grid_points;
+  return info;
 }
 
 // Decodes a block without completing frames; returns "" or what is wrong.
@@ -329,21 +363,12 @@ void DeeWriter::add(const Element& e) {
   if (std::string bad = check_element(e, AxisCheck::q1_and_q2); !bad.empty())
     throw DeeError(path_ + ": " + elem + bad);
   // What a reader will see must pass the reader's checks too (float rounding can merge centres).
-  const Element stored = dee_round_trip(e);
-  if (std::string bad = check_element(stored, AxisCheck::q1_only); !bad.empty())
-    throw DeeError(path_ + ": " + elem + "after rounding to the file's precision, " + bad);
-
-  DeeElementInfo info;
-  info.id = e.id;
+  DeeElementInfo info = info_of(e);
   info.block_offset = offset_;
-  info.sample_count = std::uint32_t(e.samples.size());
-  info.phi_min = e.phi_min;
-  info.phi_max = e.phi_max;
-  info.origin = e.samples.front().c;
-  info.grid_points = e.grid_points;
-  std::vector<unsigned char> block(e.samples.size() * kSampleBytes);
-  for (std::size_t k = 0; k < stored.samples.size(); ++k)
-    encode_sample(stored.samples[k], info.origin, block.data() + k * kSampleBytes);
+  const std::vector<unsigned char> block = encode_block(e, info.origin);
+  Element stored;
+  if (std::string bad = decode_block(block.data(), info, stored); !bad.empty())
+    throw DeeError(path_ + ": " + elem + "after rounding to the file's precision, " + bad);
   info.block_crc = crc(block.data(), block.size());
   write_all(block.data(), block.size());
   ids_.insert(e.id);
@@ -403,30 +428,9 @@ void DeeWriter::finish() {
 // ---------------------------------------------------------------------------------------------
 
 Element dee_round_trip(const Element& e) {
-  Element r = e;
-  if (e.samples.empty()) return r;
-  const Vec3d origin = e.samples.front().c;
-  for (Sample& s : r.samples) {
-    const Vec3d rel = s.c - origin;
-    s.c = origin + Vec3d(Vec3f(rel));
-    s.r1 = float(s.r1);
-    s.r2 = float(s.r2);
-    s.sigma = float(s.sigma);
-  }
-  bool centres_distinct = true;
-  for (std::size_t k = 0; k + 1 < r.samples.size(); ++k)
-    centres_distinct = centres_distinct && !(r.samples[k].c == r.samples[k + 1].c);
-  for (std::size_t k = 0; k < r.samples.size(); ++k) {
-    Sample& s = r.samples[k];
-    // The writer stores q1 projected on the plane ⊥ the stored tangent.
-    if (centres_distinct && r.samples.size() >= 2) {
-      const Vec3d t = sample_tangent(r, k);
-      const Vec3d q = s.q1 - dot(s.q1, t) * t;
-      if (length(q) > 0) s.q1 = normalize(q);
-    }
-    s.q1 = oct_decode(oct_encode(s.q1));
-  }
-  if (check_element(r, AxisCheck::q1_only).empty()) complete_frames(r);
+  const DeeElementInfo info = info_of(e);
+  Element r;
+  if (decode_block(encode_block(e, info.origin).data(), info, r).empty()) complete_frames(r);
   return r;
 }
 

@@ -74,6 +74,16 @@ Section least_turning(const Section& from, Section to) {
 
 double ratio(double a, double b) { return a > b ? a / b : b / a; }
 
+// Rounds a positive definite form to float, keeping it positive definite: for very eccentric
+// ellipses rounding alone can make the determinant vanish; shrinking the off-diagonal entry
+// towards zero by ulps restores it while moving the ellipse by no more than rounding does.
+Sym2<float> positive_definite_float(const Sym2<double>& m) {
+  Sym2<float> f = sym2_cast<float>(m);
+  for (int i = 0; i < 64 && double(f.a) * f.c - double(f.b) * f.b <= 1e-12 * double(f.a) * f.c; ++i)
+    f.b = std::nextafter(f.b, 0.0f) * (1 - 1e-6f);
+  return f;
+}
+
 }  // namespace
 
 Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1_in, double length, double r1,
@@ -90,8 +100,8 @@ Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1_in, dou
   tb.vmin = float(vmin);
   tb.vmax = float(vmax);
   const Sym2<double> m0{1 / (r1 * r1), 0, 1 / (r2 * r2)};
-  tb.m0 = {float(m0.a), float(m0.b), float(m0.c)};
-  tb.dm = {float((m_end.a - m0.a) / length), float((m_end.b - m0.b) / length), float((m_end.c - m0.c) / length)};
+  tb.m0 = positive_definite_float(m0);
+  tb.m1 = positive_definite_float(m_end);
   tb.caps = caps;
   // The largest semi-axis over [vmin, vmax] is at an end (the section is inside their union).
   const double bound = std::max(largest_semi_axis(tb, tb.vmin), largest_semi_axis(tb, tb.vmax));

@@ -6,11 +6,13 @@
 // and are the start ellipse's axes. A point p has local coordinates
 //   w = ((p − c0)·u1, (p − c0)·u2)  (in the section plane),   v = (p − c0)·t  (along the axis),
 // and lies inside the tubelet iff vmin ≤ v ≤ vmax and wᵀ M(v) w ≤ 1 with
-//   M(v) = m0 + v·dm,   m0 = diag(r1⁻², r2⁻²),   dm = (M_τ − m0)/L,
-// where M_τ is the end section (the next sample's ellipse projected onto the plane ⊥ t). This is
+//   M(v) = m0 + v·dm,   m0 = diag(r1⁻², r2⁻²),   dm = (m1 − m0)/L,
+// where m1 = M_τ is the end section (the next sample's ellipse projected onto the plane ⊥ t). This is
 // the paper's A(v) = A_σ + v·D restricted to the section plane: the t·tᵀ part of A never
 // contributes, since the offset from the axis is ⊥ t. Working in the local frame is what keeps
-// the intersection well conditioned far from the origin.
+// the intersection well conditioned far from the origin. Both end forms are stored (not the
+// slope dm), each rounded to a positive definite float form, so that every section in between is
+// a convex combination of positive definite forms even at radius ratios of 10⁴.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +34,8 @@ struct Sym2 {
   T bilinear(T ux, T uy, T wx, T wy) const { return a * ux * wx + b * (ux * wy + uy * wx) + c * uy * wy; }
 };
 template <class T> Sym2<T> operator+(const Sym2<T>& m, const Sym2<T>& n) { return {m.a + n.a, m.b + n.b, m.c + n.c}; }
+template <class T> Sym2<T> operator-(const Sym2<T>& m, const Sym2<T>& n) { return {m.a - n.a, m.b - n.b, m.c - n.c}; }
+template <class T, class U> Sym2<T> sym2_cast(const Sym2<U>& m) { return {T(m.a), T(m.b), T(m.c)}; }
 template <class T> Sym2<T> operator*(T s, const Sym2<T>& m) { return {s * m.a, s * m.b, s * m.c}; }
 
 // The form whose unit ellipse has semi-axes r1 along angle θ and r2 along θ + π/2.
@@ -42,7 +46,7 @@ struct Tubelet {
   Vec3f u1, u2, t;               // orthonormal, right-handed frame: t = u1 × u2
   float length = 0;              // L: the axis runs over v ∈ [0, L]
   float vmin = 0, vmax = 0;      // the part that is rendered: 0 ≤ vmin < vmax ≤ L
-  Sym2<float> m0, dm;            // section form M(v) = m0 + v·dm (in u1, u2 coordinates)
+  Sym2<float> m0, m1;            // section forms at v = 0 and v = L (in u1, u2 coordinates)
   float radius_bound = 0;        // ≥ every semi-axis of every section in [vmin, vmax]
   std::uint32_t element = 0;     // position of the element in its data set
   std::uint32_t segment = 0;     // which sample pair (k, k+1) of the element it comes from
@@ -50,9 +54,9 @@ struct Tubelet {
 
   static constexpr std::uint8_t kCapAtMin = 1, kCapAtMax = 2;
 
-  Sym2<double> section(double v) const {
-    return Sym2<double>{m0.a, m0.b, m0.c} + v * Sym2<double>{dm.a, dm.b, dm.c};
-  }
+  // dm = (m1 − m0)/L, and the section M(v) = m0 + v·dm.
+  template <class T> Sym2<T> slope() const { return (T(1) / T(length)) * (sym2_cast<T>(m1) - sym2_cast<T>(m0)); }
+  Sym2<double> section(double v) const { return sym2_cast<double>(m0) + v * slope<double>(); }
 };
 
 struct Box3f {

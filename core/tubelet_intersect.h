@@ -9,7 +9,7 @@
 // i.e. a3 t³ + a2 t² + a1 t + a0 = 0 with
 //   a3 = gᵀBg,   a2 = 2 gᵀBh + gᵀCg,   a1 = hᵀBh + 2 gᵀCh,   a0 = hᵀCh − 1.
 // (The appendix defines 2D := (A1 − A0)/L but then uses A0 + f·D + t·e·D: the factor 2 is a
-// slip; here dm = (M_τ − m0)/L enters once.) Degrees drop by themselves: a constant section
+// slip; here dm = (m1 − m0)/L enters once.) Degrees drop by themselves: a constant section
 // (dm = 0) or a ray ⊥ the axis (e = 0) gives B = 0, a quadratic; a ray along the axis (g = 0)
 // leaves only a1 t + a0, a linear equation.
 //
@@ -80,8 +80,9 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
   // Step 2: re-centre at t0, solve for s = t − t0 in [lo − t0, hi − t0].
   const Real t0 = Real(0.5) * (lo + hi);
   const Real Hx = hx + t0 * gx, Hy = hy + t0 * gy, F0 = f + t0 * e;
-  const Sym2<Real> dm{tb.dm.a, tb.dm.b, tb.dm.c};
-  const Sym2<Real> Cm = Sym2<Real>{tb.m0.a, tb.m0.b, tb.m0.c} + F0 * dm;
+  const Sym2<Real> m0 = sym2_cast<Real>(tb.m0);
+  const Sym2<Real> dm = tb.template slope<Real>();
+  const Sym2<Real> Cm = m0 + F0 * dm;
   const Sym2<Real> Bm = e * dm;
   const Real a3 = Bm.quad(gx, gy);
   const Real a2 = Real(2) * Bm.bilinear(gx, gy, Hx, Hy) + Cm.quad(gx, gy);
@@ -115,7 +116,7 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
       const Real s = tcap - t0;
       if (!(tcap > Real(tnear) && tcap < Real(tfar) && s < best)) continue;
       const Real wx = hx + tcap * gx, wy = hy + tcap * gy;
-      const Sym2<Real> Mc = Sym2<Real>{tb.m0.a, tb.m0.b, tb.m0.c} + vc * dm;
+      const Sym2<Real> Mc = m0 + vc * dm;
       if (Mc.quad(wx, wy) <= Real(1)) {
         best = s;
         v_hit = vc;
@@ -133,7 +134,7 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
     n_world = (v_hit <= Real(0.5) * (vmin + vmax)) ? -ax : ax;
   } else {
     const Real wx = Hx + best * gx, wy = Hy + best * gy;
-    const Sym2<Real> M = Sym2<Real>{tb.m0.a, tb.m0.b, tb.m0.c} + v_hit * dm;
+    const Sym2<Real> M = m0 + v_hit * dm;
     const Real nx = Real(2) * (M.a * wx + M.b * wy);
     const Real ny = Real(2) * (M.b * wx + M.c * wy);
     const Real nz = dm.quad(wx, wy);

@@ -84,7 +84,7 @@ void surface_point(Gen& g, const Tubelet& tb, Vec3d& p, Vec3d& n) {
   const double s = 1 / std::sqrt(M.quad(cx, cy));
   const double wx = s * cx, wy = s * cy;
   p = to_world(tb, wx, wy, v);
-  const Sym2<double> dm{tb.dm.a, tb.dm.b, tb.dm.c};
+  const Sym2<double> dm = tb.slope<double>();
   n = normalize(2 * (M.a * wx + M.b * wy) * Vec3d(tb.u1) + 2 * (M.b * wx + M.c * wy) * Vec3d(tb.u2) +
                 dm.quad(wx, wy) * Vec3d(tb.t));
 }

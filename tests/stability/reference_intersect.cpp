@@ -54,7 +54,9 @@ ReferenceHit reference_intersect(const RayCase& ray, LD eta) {
   const Tubelet& tb = ray.tubelet;
   const V ro = V(ray.org) - V(tb.c0), rd(ray.dir), u1(tb.u1), u2(tb.u2), ax(tb.t);
   Local L{dot(ro, u1), dot(ro, u2), dot(ro, ax), dot(rd, u1), dot(rd, u2), dot(rd, ax),
-          {tb.m0.a, tb.m0.b, tb.m0.c}, {tb.dm.a, tb.dm.b, tb.dm.c}, tb.vmin, tb.vmax};
+          {tb.m0.a, tb.m0.b, tb.m0.c},
+          {(LD(tb.m1.a) - tb.m0.a) / tb.length, (LD(tb.m1.b) - tb.m0.b) / tb.length, (LD(tb.m1.c) - tb.m0.c) / tb.length},
+          tb.vmin, tb.vmax};
   const LD level = 1 + eta;
   const LD span = LD(tb.vmax) - LD(tb.vmin);
   const LD eta_axis = eta / 100;

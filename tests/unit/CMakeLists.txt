@@ -7,5 +7,6 @@ add_executable(de_unit_tests
   tubelet_intersect_test.cpp
   stability_test.cpp
 )
-target_link_libraries(de_unit_tests PRIVATE de_stability GTest::gtest_main)
+find_package(ZLIB REQUIRED)
+target_link_libraries(de_unit_tests PRIVATE de_stability ZLIB::ZLIB GTest::gtest_main)
 gtest_discover_tests(de_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
