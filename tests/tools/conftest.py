@@ -1,0 +1,28 @@
+"""Shared fixtures for the command-line tool tests: where the built programs are."""
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="session")
+def build_dir() -> pathlib.Path:
+    path = pathlib.Path(os.environ.get("DE_BUILD_DIR", REPO / "build"))
+    if not (path / "core" / "de-scene").exists():
+        pytest.fail(f"no build in {path}: run deploy/test.sh (or set DE_BUILD_DIR)")
+    return path
+
+
+@pytest.fixture(scope="session")
+def run(build_dir):
+    """Runs a built program; returns the CompletedProcess (never raises on a non-zero exit)."""
+
+    def _run(program: str, *args, timeout: float = 300):
+        exe = {"de-scene": build_dir / "core" / "de-scene",
+               "de-bench-stability": build_dir / "tests" / "de-bench-stability"}[program]
+        return subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True, timeout=timeout)
+
+    return _run

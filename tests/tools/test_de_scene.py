@@ -1,0 +1,73 @@
+"""de-scene: writes the built-in scenes, inspects .dee files, rejects bad files and arguments."""
+import pytest
+
+SCENES = ["straight", "helix", "torus", "population"]
+
+
+@pytest.mark.parametrize("scene", SCENES)
+def test_make_then_inspect_with_preview(run, tmp_path, scene):
+    dee = tmp_path / f"{scene}.dee"
+    made = run("de-scene", "make", scene, "-o", dee)
+    assert made.returncode == 0, made.stderr
+    assert dee.stat().st_size > 64
+    pgm = tmp_path / f"{scene}.pgm"
+    seen = run("de-scene", "inspect", dee, "--preview", pgm, "--size", "64x48")
+    assert seen.returncode == 0, seen.stderr
+    assert "valid" in seen.stdout and "tubelets" in seen.stdout
+    data = pgm.read_bytes()
+    assert data.startswith(b"P5\n64 48\n255\n")
+    pixels = data[len(b"P5\n64 48\n255\n"):]
+    assert len(pixels) == 64 * 48
+    assert len(set(pixels)) > 4, "the preview shows nothing but background"
+
+
+def test_population_is_deterministic_for_a_seed(run, tmp_path):
+    a, b, c = tmp_path / "a.dee", tmp_path / "b.dee", tmp_path / "c.dee"
+    assert run("de-scene", "make", "population", "--seed", 5, "-o", a).returncode == 0
+    assert run("de-scene", "make", "population", "--seed", 5, "-o", b).returncode == 0
+    assert run("de-scene", "make", "population", "--seed", 6, "-o", c).returncode == 0
+    assert a.read_bytes() == b.read_bytes()
+    assert a.read_bytes() != c.read_bytes()
+
+
+def test_truncated_file_is_rejected_with_its_name(run, tmp_path):
+    dee = tmp_path / "helix.dee"
+    assert run("de-scene", "make", "helix", "-o", dee).returncode == 0
+    cut = tmp_path / "cut.dee"
+    cut.write_bytes(dee.read_bytes()[:-10])
+    res = run("de-scene", "inspect", cut)
+    assert res.returncode == 1
+    assert str(cut) in res.stderr and "truncated" in res.stderr
+
+
+def test_garbage_file_is_rejected(run, tmp_path):
+    bad = tmp_path / "bad.dee"
+    bad.write_bytes(b"not a dee file at all" * 10)
+    res = run("de-scene", "inspect", bad)
+    assert res.returncode == 1
+    assert "wrong magic" in res.stderr
+
+
+def test_failed_make_leaves_existing_file(run, tmp_path):
+    dee = tmp_path / "keep.dee"
+    assert run("de-scene", "make", "torus", "-o", dee).returncode == 0
+    before = dee.read_bytes()
+    res = run("de-scene", "make", "nonsense", "-o", dee)
+    assert res.returncode == 2 and "unknown scene" in res.stderr
+    assert dee.read_bytes() == before
+
+
+@pytest.mark.parametrize("args, message", [
+    ([], "usage"),
+    (["frobnicate"], "unknown command"),
+    (["make", "helix"], "needs a scene NAME and -o"),
+    (["make", "helix", "-o", "x.dee", "--seed", "abc"], "--seed"),
+    (["inspect"], "needs a .dee FILE"),
+    (["inspect", "x.dee", "--size", "0x10"], "--size"),
+    (["inspect", "x.dee", "--size", "99999x99999"], "--size"),
+    (["inspect", "x.dee", "--bogus"], "unexpected argument"),
+])
+def test_bad_arguments_get_usage_errors(run, tmp_path, args, message):
+    res = run("de-scene", *args)
+    assert res.returncode == 2
+    assert message in res.stderr and "usage:" in res.stderr
