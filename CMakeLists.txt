@@ -12,8 +12,14 @@ endif()
 
 option(DE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(DE_WERROR "Treat warnings as errors" OFF)
+# The kernels run where they are built (deploy/ builds on the machine that runs them); native
+# code gives them hardware FMA, which the robust solvers use in every step.
+option(DE_NATIVE_ARCH "Optimise for the build machine's CPU (-march=native)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wfloat-conversion)
+if(DE_NATIVE_ARCH)
+  add_compile_options(-march=native)
+endif()
 if(DE_WERROR)
   add_compile_options(-Werror)
 endif()

@@ -86,7 +86,7 @@ template <class T> int solve_cubic_blinn(T a3, T a2, T a1, T a0, T r[3]) {
     const T sqrt3 = T(1.7320508075688772935);
     const T CbA = d1, DbA = T(-2) * B * d1 + A * d2;
     const T thA = std::fabs(std::atan2(A * sq, -DbA)) / T(3);
-    const T sCA = T(2) * std::sqrt(std::fmax(-CbA, T(0)));
+    const T sCA = T(2) * std::sqrt(std::max(-CbA, T(0)));
     const T x1A = sCA * std::cos(thA);
     const T x3A = sCA * (-std::cos(thA) / T(2) - sqrt3 / T(2) * std::sin(thA));
     const T xL = (x1A + x3A > T(2) * B) ? x1A : x3A;
@@ -94,7 +94,7 @@ template <class T> int solve_cubic_blinn(T a3, T a2, T a1, T a0, T r[3]) {
 
     const T CbD = d3, DbD = -D * d2 + T(2) * C * d3;
     const T thD = std::fabs(std::atan2(D * sq, -DbD)) / T(3);
-    const T sCD = T(2) * std::sqrt(std::fmax(-CbD, T(0)));
+    const T sCD = T(2) * std::sqrt(std::max(-CbD, T(0)));
     const T x1D = sCD * std::cos(thD);
     const T x3D = sCD * (-std::cos(thD) / T(2) - sqrt3 / T(2) * std::sin(thD));
     const T xS = (x1D + x3D < T(2) * C) ? x1D : x3D;
@@ -127,10 +127,17 @@ template <class T> T polish_cubic_root(T a3, T a2, T a1, T a0, T x) {
   return std::fabs(cubic_value(a3, a2, a1, a0, y)) < std::fabs(fx) ? y : x;
 }
 
-// The smallest root of the cubic in [lo, hi], if any (returns false otherwise). Roots of even
-// multiplicity without a sign change (exact tangency) are not reported.
-template <class T> bool first_root_bracketed(T a3, T a2, T a1, T a0, T lo, T hi, T& root) {
+// The smallest root of the cubic in [lo, hi], if any (returns false otherwise), to within tol.
+// Roots of even multiplicity without a sign change (exact tangency) are not reported.
+template <class T> bool first_root_bracketed(T a3, T a2, T a1, T a0, T lo, T hi, T tol, T& root) {
   if (!(lo <= hi)) return false;
+  if (a3 == 0) {  // a quadratic (or less): closed form, no iteration
+    T q[2];
+    const int m = solve_quadratic(a2, a1, a0, q);
+    for (int k = 0; k < m; ++k)
+      if (q[k] >= lo && q[k] <= hi) { root = q[k]; return true; }
+    return false;
+  }
   // Split [lo, hi] at the critical points (roots of the derivative) into monotonic pieces.
   T cuts[4];
   int n = 0;
@@ -142,33 +149,33 @@ template <class T> bool first_root_bracketed(T a3, T a2, T a1, T a0, T lo, T hi,
   cuts[n++] = hi;
   T x0 = cuts[0];
   T f0 = cubic_value(a3, a2, a1, a0, x0);
-  if (f0 == 0) {
-    root = x0;
-    return true;
-  }
   for (int i = 1; i < n; ++i) {
     const T x1 = cuts[i];
     const T f1 = cubic_value(a3, a2, a1, a0, x1);
-    if (f1 == 0) {
-      root = x1;
-      return true;
-    }
-    if ((f0 < 0) != (f1 < 0)) {
-      // Safeguarded Newton: a Newton step when it stays inside the bracket, else bisection.
+    if (f0 == 0 || (f0 < 0) != (f1 < 0) || f1 == 0) {
+      if (f0 == 0) { root = x0; return true; }
+      if (f1 == 0 && (f0 < 0) == (f1 < 0)) { root = x1; return true; }
+      // Monotonic on [a, b] with a sign change: Newton kept inside the bracket (bisection when
+      // a step would leave it) until a step is below tol. It starts from the root of the
+      // quadratic part when that lies in the bracket (the cubic term is small on tubelets that
+      // subdivision left alone, so one or two steps finish it), else from the secant point.
       T a = x0, b = x1, fa = f0;
-      T x = T(0.5) * (a + b);
-      for (int it = 0; it < 100; ++it) {
+      T x = a;
+      T q[2];
+      for (int k = 0, m = solve_quadratic(a2, a1, a0, q); k < m; ++k)
+        if (q[k] > a && q[k] < b) { x = q[k]; break; }
+      if (x == a) x = a - f0 * (b - a) / (f1 - f0);
+      if (!(x > a && x < b)) x = T(0.5) * (a + b);
+      for (int it = 0; it < 64; ++it) {
         const T fx = cubic_value(a3, a2, a1, a0, x);
         if (fx == 0) break;
         if ((fx < 0) == (fa < 0)) { a = x; fa = fx; } else { b = x; }
         const T dfx = cubic_slope(a3, a2, a1, x);
-        T next = (dfx != 0) ? x - fx / dfx : a;
-        if (!(next > a && next < b)) next = T(0.5) * (a + b);
-        if (next == x || b - a <= std::numeric_limits<T>::epsilon() * std::fmax(std::fabs(a), std::fabs(b))) {
-          x = next;
-          break;
-        }
+        T next = x - fx / dfx;
+        if (!(next > a && next < b)) next = T(0.5) * (a + b);  // also catches dfx == 0
+        const T step = next - x;
         x = next;
+        if (std::fabs(step) <= tol || b - a <= tol) break;
       }
       root = x;
       return true;

@@ -9,8 +9,8 @@ namespace de::stability {
 
 const std::vector<Variant>& variants() {
   static const std::vector<Variant> v = {
-      {"double/blinn", &intersect_tubelet<double, CubicMethod::blinn>},
       {"double/bracketed", &intersect_tubelet<double, CubicMethod::bracketed>},
+      {"double/blinn", &intersect_tubelet<double, CubicMethod::blinn>},
       {"float/blinn", &intersect_tubelet<float, CubicMethod::blinn>},
       {"float/bracketed", &intersect_tubelet<float, CubicMethod::bracketed>},
   };

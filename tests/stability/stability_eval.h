@@ -21,7 +21,7 @@ struct Variant {
   Intersector fn;
 };
 
-// The variants compared; the first is the one the renderer uses.
+// The variants compared; the first is the one the renderer uses (kDefaultCubicMethod, double).
 const std::vector<Variant>& variants();
 
 struct FamilyStats {

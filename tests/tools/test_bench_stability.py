@@ -14,14 +14,14 @@ def bench(run, *args):
 
 def test_json_has_every_family_and_variant(run):
     out = bench(run, "--rays", 20000, "--family-rays", 3000, "--seed", 11)
-    assert out["seed"] == 11 and out["default_variant"] == "double/blinn"
+    assert out["seed"] == 11 and out["default_variant"] == "double/bracketed"
     rows = out["results"]
     assert {(r["family"], r["variant"]) for r in rows} == {(f, v) for f in FAMILIES for v in VARIANTS}
     for r in rows:
         assert r["rays"] == (20000 if r["family"] == "random" else 3000)
         assert r["robust_hits"] + r["robust_misses"] + r["ambiguous"] == r["rays"]
         assert r["ns_per_intersection"] > 0
-        if r["variant"] == "double/blinn":
+        if r["variant"].startswith("double/"):
             assert r["false_hits"] + r["false_misses"] <= 1, r
             assert r["rel_t_err_max"] < 1e-6, r
 

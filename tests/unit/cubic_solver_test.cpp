@@ -114,14 +114,14 @@ TEST(CubicBlinn, TinyLeadingCoefficientKeepsFiniteRoots) {
 TEST(CubicBracketed, FindsTheSmallestRootInTheInterval) {
   const Cubic c = from_roots(1.0L, -1.0L, 2.0L, 5.0L);
   double root = 0;
-  ASSERT_TRUE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, -3.0, 10.0, root));
+  ASSERT_TRUE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, -3.0, 10.0, 1e-14, root));
   EXPECT_NEAR(root, -1.0, 1e-12);
-  ASSERT_TRUE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, 0.0, 10.0, root));
+  ASSERT_TRUE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, 0.0, 10.0, 1e-14, root));
   EXPECT_NEAR(root, 2.0, 1e-12);
-  ASSERT_TRUE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, 2.5, 10.0, root));
+  ASSERT_TRUE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, 2.5, 10.0, 1e-14, root));
   EXPECT_NEAR(root, 5.0, 1e-12);
-  EXPECT_FALSE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, 2.5, 4.5, root));
-  EXPECT_FALSE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, 4.0, 3.0, root));
+  EXPECT_FALSE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, 2.5, 4.5, 1e-14, root));
+  EXPECT_FALSE(first_root_bracketed(c.a3, c.a2, c.a1, c.a0, 4.0, 3.0, 1e-14, root));
 }
 
 TEST(CubicBracketed, AgreesWithBlinnOnFreshRandomCubics) {
@@ -137,7 +137,7 @@ TEST(CubicBracketed, AgreesWithBlinnOnFreshRandomCubics) {
       const double x = polish_cubic_root(c.a3, c.a2, c.a1, c.a0, roots[k]);
       if (x >= lo && x <= hi) want = std::min(want, x);
     }
-    const bool found = first_root_bracketed(c.a3, c.a2, c.a1, c.a0, lo, hi, first);
+    const bool found = first_root_bracketed(c.a3, c.a2, c.a1, c.a0, lo, hi, 1e-13, first);
     // Near-double roots may be seen by one method and not the other; skip those.
     double crit[2];
     bool near_double = false;

@@ -1,7 +1,7 @@
 // Numerical stability of the ray–tubelet intersection against the long-double reference, on
 // fresh random rays: a million over random tubelets, and each extreme family of issue 2. The
-// bounds asserted here are what the renderer's variant (double/blinn) meets; the bracketed
-// solver is held to the same. de-bench-stability prints the full table, float variants included.
+// bounds asserted here are what the renderer's variant (double/bracketed) meets; Blinn's
+// solver, the paper's, is held to the same. de-bench-stability prints the full table, float variants included.
 #include <gtest/gtest.h>
 
 #include "tests/stability/stability_eval.h"
@@ -57,7 +57,7 @@ TEST(IntersectStability, ConstantSectionQuadratic) { check_family(Family::consta
 // or missing every tenth hit) has to break the bounds.
 bool sloppy(const Tubelet& tb, const Vec3f& o, const Vec3f& d, float tn, float tf, TubeletHit& h) {
   static int calls = 0;
-  if (!intersect_tubelet<double>(tb, o, d, tn, tf, h)) return false;
+  if (!intersect_tubelet(tb, o, d, tn, tf, h)) return false;
   h.t *= 1.0001f;
   return ++calls % 10 != 0;
 }
