@@ -6,6 +6,7 @@ add_executable(de_unit_tests
   tubelet_test.cpp
   tubelet_intersect_test.cpp
   stability_test.cpp
+  test_scenes_test.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(de_unit_tests PRIVATE de_stability ZLIB::ZLIB GTest::gtest_main)
