@@ -12,6 +12,9 @@ debian_packages=(
   build-essential cmake ninja-build pkg-config git   # the build
   zlib1g-dev                                         # CRC-32 of the .dee file
   nlohmann-json3-dev                                 # JSON (protocol, benchmark reports)
+  libembree-dev libtbb-dev                           # ray tracing kernels, parallel tiles
+  libturbojpeg0-dev libopenimageio-dev               # JPEG frames; PNG, EXR, TIFF images
+  libcli11-dev                                       # command-line parsing
   libgtest-dev googletest                            # unit tests (ctest)
   python3 python3-venv                               # API / tool tests (pytest)
 )

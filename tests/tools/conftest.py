@@ -22,6 +22,7 @@ def run(build_dir):
 
     def _run(program: str, *args, timeout: float = 300):
         exe = {"de-scene": build_dir / "core" / "de-scene",
+               "de-render": build_dir / "core" / "de-render",
                "de-bench-stability": build_dir / "tests" / "de-bench-stability"}[program]
         return subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True, timeout=timeout)
 

@@ -7,7 +7,13 @@ add_executable(de_unit_tests
   tubelet_intersect_test.cpp
   stability_test.cpp
   test_scenes_test.cpp
+  camera_test.cpp
+  image_io_test.cpp
+  renderer_test.cpp
+  tubelet_geometry_test.cpp
 )
 find_package(ZLIB REQUIRED)
-target_link_libraries(de_unit_tests PRIVATE de_stability ZLIB::ZLIB GTest::gtest_main)
+target_link_libraries(de_unit_tests PRIVATE de_stability de_render ZLIB::ZLIB PkgConfig::OIIO GTest::gtest_main)
+# Reference images live in the source tree (tests/unit/reference).
+target_compile_definitions(de_unit_tests PRIVATE DE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(de_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,33 @@
+// The Embree device: one per process, shared by every scene. Owns the handle, and turns
+// Embree's error callback into exceptions at the call sites that check.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <stdexcept>
+#include <string>
+
+namespace de {
+
+class EmbreeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class EmbreeDevice {
+ public:
+  // config: Embree's device configuration string (e.g. "threads=2"); empty for defaults.
+  explicit EmbreeDevice(const std::string& config = {});
+  ~EmbreeDevice();
+  EmbreeDevice(const EmbreeDevice&) = delete;
+  EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+
+  RTCDevice get() const { return device_; }
+  // Throws EmbreeError naming `what` if Embree reported an error since the last check.
+  void check(const char* what) const;
+
+ private:
+  RTCDevice device_ = nullptr;
+};
+
+}  // namespace de

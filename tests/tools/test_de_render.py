@@ -1,0 +1,89 @@
+"""de-render: renders files and built-in scenes to every image format, writes the analysis
+buffers, benchmarks against Embree's curves, and answers bad arguments with usage errors."""
+import json
+import struct
+
+import pytest
+
+
+def png_size(path):
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    return struct.unpack(">II", data[16:24])
+
+
+@pytest.mark.parametrize("ext, magic", [("png", b"\x89PNG"), ("jpg", b"\xff\xd8\xff"), ("tif", b"II*\x00"),
+                                        ("exr", b"\x76\x2f\x31\x01")])
+def test_demo_renders_each_format(run, tmp_path, ext, magic):
+    out = tmp_path / f"helix.{ext}"
+    res = run("de-render", "--demo", "helix", "-o", out, "--size", "80x60", "--shadows", "--ao", 2)
+    assert res.returncode == 0, res.stderr
+    assert out.read_bytes()[:len(magic)] == magic
+    assert "80x60" in res.stdout and "shadow" in res.stdout
+
+
+def test_file_with_element_selection_depth_and_ids(run, tmp_path):
+    dee = tmp_path / "pop.dee"
+    assert run("de-scene", "make", "population", "-o", dee).returncode == 0
+    out, depth, ids = tmp_path / "sel.png", tmp_path / "depth.exr", tmp_path / "ids.exr"
+    res = run("de-render", dee, "-o", out, "--elements", "1003,1007", "--size", "64x48", "--depth", depth,
+              "--ids", ids, "--caps", "--no-shorten", "--color-by", "length")
+    assert res.returncode == 0, res.stderr
+    assert "2 elements" in res.stdout
+    assert png_size(out) == (64, 48)
+    assert depth.stat().st_size > 0 and ids.stat().st_size > 0
+
+
+def test_explicit_camera_and_accumulation(run, tmp_path):
+    out = tmp_path / "t.jpg"
+    res = run("de-render", "--demo", "torus", "-o", out, "--size", "40x30", "--ao", 1, "--accumulate", 3,
+              "--camera", "0,-60,30,0,0,0,0,0,1,40", "--quality", 70, "--subsampling", "444")
+    assert res.returncode == 0, res.stderr
+    assert "3 frame(s)" in res.stdout
+
+
+def test_bench_json_compares_with_round_curves(run):
+    res = run("de-render", "--bench", "--demo", "helix", "--size", "64x48", "--warmup", 1, "--frames", 4,
+              "--repeats", 2, "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["frames"] == 4 and out["repeats"] == 2 and out["shadows"] and out["ao_samples"] == 1
+    for kind in ("tubelets", "round_curves"):
+        assert out[kind]["ms_per_frame_median"] > 0
+        assert len(out[kind]["ms_per_frame_repeats"]) == 2
+        assert out[kind]["rays_per_frame"]["primary"] == 64 * 48
+    assert out["ratio_tubelets_to_curves"] == pytest.approx(
+        out["tubelets"]["ms_per_frame_median"] / out["round_curves"]["ms_per_frame_median"])
+
+
+@pytest.mark.parametrize("args, message", [
+    ([], "either a .dee FILE or --demo"),
+    (["--demo", "nope", "-o", "x.png"], "nope"),
+    (["--demo", "helix"], "-o OUT is required"),
+    (["--demo", "helix", "-o", "x.bmp"], "extension"),
+    (["--demo", "helix", "-o", "x.png", "--size", "0x10"], "--size"),
+    (["--demo", "helix", "-o", "x.png", "--size", "100000x100000"], "--size"),
+    (["--demo", "helix", "-o", "x.png", "--size", "axb"], "--size"),
+    (["--demo", "helix", "-o", "x.png", "--ao", "-1"], "ao samples"),
+    (["--demo", "helix", "-o", "x.png", "--ao", "9999"], "ao samples"),
+    (["--demo", "helix", "-o", "x.png", "--camera", "1,2,3"], "--camera"),
+    (["--demo", "helix", "-o", "x.png", "--camera", "0,0,0,0,0,0,0,0,1,45"], "--camera"),
+    (["--demo", "helix", "-o", "x.png", "--color-by", "mood"], "--color-by"),
+    (["--demo", "helix", "-o", "x.png", "--elements", "42"], "no element with id 42"),
+    (["--demo", "helix", "-o", "x.png", "--quality", "0"], "quality"),
+    (["--demo", "helix", "-o", "x.png", "--bogus"], "bogus"),
+])
+def test_bad_arguments_are_usage_errors(run, tmp_path, args, message):
+    res = run("de-render", *args)
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    assert message in res.stderr
+    assert "usage" in res.stderr
+
+
+def test_damaged_file_is_an_error_naming_it(run, tmp_path):
+    bad = tmp_path / "bad.dee"
+    bad.write_bytes(b"\0" * 100)
+    res = run("de-render", bad, "-o", tmp_path / "x.png")
+    assert res.returncode == 1
+    assert str(bad) in res.stderr and "magic" in res.stderr
+    assert not (tmp_path / "x.png").exists()
