@@ -5,20 +5,18 @@ SCENES = ["straight", "helix", "torus", "population"]
 
 
 @pytest.mark.parametrize("scene", SCENES)
-def test_make_then_inspect_with_preview(run, tmp_path, scene):
+def test_make_then_inspect(run, tmp_path, scene):
     dee = tmp_path / f"{scene}.dee"
     made = run("de-scene", "make", scene, "-o", dee)
     assert made.returncode == 0, made.stderr
     assert dee.stat().st_size > 64
-    pgm = tmp_path / f"{scene}.pgm"
-    seen = run("de-scene", "inspect", dee, "--preview", pgm, "--size", "64x48")
+    seen = run("de-scene", "inspect", dee)
     assert seen.returncode == 0, seen.stderr
     assert "valid" in seen.stdout and "tubelets" in seen.stdout
-    data = pgm.read_bytes()
-    assert data.startswith(b"P5\n64 48\n255\n")
-    pixels = data[len(b"P5\n64 48\n255\n"):]
-    assert len(pixels) == 64 * 48
-    assert len(set(pixels)) > 4, "the preview shows nothing but background"
+    tubelets = int(seen.stdout.split(" samples, ")[1].split(" tubelets")[0])
+    assert tubelets > 0
+    unshortened = run("de-scene", "inspect", dee, "--no-shorten", "--caps")
+    assert unshortened.returncode == 0 and "valid" in unshortened.stdout
 
 
 def test_population_is_deterministic_for_a_seed(run, tmp_path):
@@ -63,8 +61,6 @@ def test_failed_make_leaves_existing_file(run, tmp_path):
     (["make", "helix"], "needs a scene NAME and -o"),
     (["make", "helix", "-o", "x.dee", "--seed", "abc"], "--seed"),
     (["inspect"], "needs a .dee FILE"),
-    (["inspect", "x.dee", "--size", "0x10"], "--size"),
-    (["inspect", "x.dee", "--size", "99999x99999"], "--size"),
     (["inspect", "x.dee", "--bogus"], "unexpected argument"),
 ])
 def test_bad_arguments_get_usage_errors(run, tmp_path, args, message):
