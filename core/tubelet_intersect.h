@@ -14,8 +14,9 @@
 // leaves only a1 t + a0, a linear equation.
 //
 // Robustness, step by step:
-// 1. Clip t to where v ∈ [vmin, vmax] and to the bounding cylinder |w| ≤ radius_bound. Roots
-//    are accepted only there, and the interval is finite, which step 2 needs.
+// 1. Clip t to where v ∈ [vmin, vmax], to the bounding cylinder |w| ≤ radius_bound and to the
+//    elliptic cylinders of the two end sections. Roots are accepted only there, and the interval
+//    is finite, which step 2 needs.
 // 2. Re-centre the ray at the middle of that interval before forming the coefficients, so that
 //    |h| ≤ radius_bound: a camera 10³ cells away no longer costs hᵀCh − 1 its digits.
 // 3. Solve in Real (double by default; float is kept for comparison in the benchmark). Two
@@ -67,9 +68,11 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
   } else if (!(f >= vmin && f <= vmax)) {
     return false;
   }
-  // Step 1b: the bounding cylinder |h + t·g| ≤ R.
+  // Step 1b: the bounding cylinder |h + t·g| ≤ R, and where the ray comes closest to the axis.
   const Real R = tb.radius_bound;
   const Real gg = gx * gx + gy * gy;
+  const Sym2<Real> m0 = sym2_cast<Real>(tb.m0);
+  const Sym2<Real> dm = tb.template slope<Real>();
   if (gg > 0) {
     const Real inv_gg = Real(1) / gg;
     const Real tc = -(hx * gx + hy * gy) * inv_gg;
@@ -79,6 +82,26 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
     const Real half = std::sqrt(miss2 * inv_gg);
     lo = std::max(lo, tc - half);
     hi = std::min(hi, tc + half);
+    if (!(lo <= hi)) return false;
+    // Step 1c: the elliptic cylinders of the two end sections, whose union holds every section
+    // (tubelet.h): tighter than the circle for eccentric sections. Solved about tc, where the
+    // offset from the axis is at most R, so the quadratics are well conditioned.
+    Real elo = std::numeric_limits<Real>::infinity(), ehi = -elo;
+    for (const Real v : {vmin, vmax}) {
+      const Sym2<Real> M = m0 + v * dm;
+      const Real A = M.quad(gx, gy), B = M.bilinear(gx, gy, px, py), C = M.quad(px, py) - Real(1);
+      const Real disc = difference_of_products(B, B, A, C);
+      if (disc < 0) continue;
+      const Real q = -(B + std::copysign(std::sqrt(disc), B));
+      Real r0 = q / A, r1 = (q != 0) ? C / q : r0;
+      if (r0 > r1) std::swap(r0, r1);
+      elo = std::min(elo, r0);
+      ehi = std::max(ehi, r1);
+    }
+    if (!(elo <= ehi)) return false;
+    const Real pad = Real(1e-9) * (ehi - elo) + Real(4) * std::numeric_limits<Real>::epsilon() * std::fabs(tc);
+    lo = std::max(lo, tc + elo - pad);
+    hi = std::min(hi, tc + ehi + pad);
   } else if (hx * hx + hy * hy > R * R) {
     return false;
   }
@@ -87,8 +110,6 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
   // Step 2: re-centre at t0, solve for s = t − t0 in [lo − t0, hi − t0].
   const Real t0 = Real(0.5) * (lo + hi);
   const Real Hx = hx + t0 * gx, Hy = hy + t0 * gy, F0 = f + t0 * e;
-  const Sym2<Real> m0 = sym2_cast<Real>(tb.m0);
-  const Sym2<Real> dm = tb.template slope<Real>();
   const Sym2<Real> Cm = m0 + F0 * dm;
   const Sym2<Real> Bm = e * dm;
   const Real a3 = Bm.quad(gx, gy);
