@@ -17,6 +17,10 @@ option(DE_WERROR "Treat warnings as errors" OFF)
 option(DE_NATIVE_ARCH "Optimise for the build machine's CPU (-march=native)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wfloat-conversion)
+# Nothing reads errno after a math call; without this every sqrt carries a branch for it.
+add_compile_options(-fno-math-errno)
+# GCC 12 reports a false -Wrestrict inside std::string concatenation (GCC bug 105329).
+add_compile_options(-Wno-restrict)
 if(DE_NATIVE_ARCH)
   add_compile_options(-march=native)
 endif()

@@ -24,10 +24,13 @@ std::string check_camera(const Camera& c);
 class CameraRays {
  public:
   CameraRays(const Camera& c, int width, int height);
-  // Unit direction of the ray through image position (x, y).
-  Vec3f direction(float x, float y) const {
-    return normalize(forward_ + (x * inv_w_ * 2 - 1) * right_ + (1 - y * inv_h_ * 2) * up_);
+  // Direction of the ray through image position (x, y): to the image plane at distance 1, so
+  // not of unit length (normalise it, or scale distances by its length).
+  Vec3f plane_direction(float x, float y) const {
+    return forward_ + (x * inv_w_ * 2 - 1) * right_ + (1 - y * inv_h_ * 2) * up_;
   }
+  // Unit direction of the ray through image position (x, y).
+  Vec3f direction(float x, float y) const { return normalize(plane_direction(x, y)); }
   const Vec3f& origin() const { return origin_; }
 
  private:

@@ -233,6 +233,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
                         s.ao_distance > 0 ? s.ao_distance : 0.1f * length(b.hi - b.lo),
                         fb.frames()};
   const bool first = fb.frames() == 0;
+  const bool needs_random = !first || s.ao_samples > 0;  // jitter, AO directions
   const int tiles_x = (s.width + kTile - 1) / kTile, tiles_y = (s.height + kTile - 1) / kTile;
   std::atomic<std::uint64_t> primary{0}, shadow{0}, ao{0};
 
@@ -249,10 +250,10 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
           Vec3f dirs[kPacket];
           for (int i = 0; i < lanes; ++i) {
             const std::size_t pixel = std::size_t(y) * s.width + xs + i;
-            rng[i] = PixelRandom(s.seed, fc.frame, pixel);
+            if (needs_random) rng[i] = PixelRandom(s.seed, fc.frame, pixel);
             float px, py;
             pixel_position(fc.frame, xs + i, y, rng[i], px, py);
-            dirs[i] = fc.rays.direction(px, py);
+            dirs[i] = fc.rays.plane_direction(px, py);  // t is then in units of |dir|
           }
           // Primary rays: one packet of up to 8 (invalid lanes masked off), or one by one.
           float t[kPacket];
@@ -305,7 +306,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             fb.accum_[3 * pixel + 1] = (first ? 0 : fb.accum_[3 * pixel + 1]) + c.y;
             fb.accum_[3 * pixel + 2] = (first ? 0 : fb.accum_[3 * pixel + 2]) + c.z;
             if (first) {
-              fb.depth_[pixel] = src.element == kNoElement ? kInf : t[i];
+              fb.depth_[pixel] = src.element == kNoElement ? kInf : t[i] * length(dirs[i]);
               fb.element_[pixel] = src.element;
               fb.segment_[pixel] = src.segment;
             }

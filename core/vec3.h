@@ -41,7 +41,7 @@ template <class T> constexpr Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 template <class T> T length(const Vec3<T>& a) { return std::sqrt(dot(a, a)); }
-template <class T> Vec3<T> normalize(const Vec3<T>& a) { return a / length(a); }
+template <class T> Vec3<T> normalize(const Vec3<T>& a) { return (T(1) / length(a)) * a; }
 template <class T> bool isfinite(const Vec3<T>& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
 }

@@ -172,6 +172,22 @@ TEST_P(ReferenceImage, MatchesWithinOneLevelMeanAbsoluteError) {
 
 INSTANTIATE_TEST_SUITE_P(BuiltInScenes, ReferenceImage, ::testing::Values("straight", "helix", "torus", "population"));
 
+TEST(Renderer, ElementColoursAreStableAcrossSelections) {
+  const DataSet d = demo_scene("population");
+  const RenderScene all(test_device(), pointers(d.elements), {});
+  const RenderScene some(test_device(), {&d.elements[42], &d.elements[7]}, {});
+  const auto a = element_colors(all, ColorBy::id), b = element_colors(some, ColorBy::id);
+  EXPECT_EQ(b[0], a[42]);
+  EXPECT_EQ(b[1], a[7]);
+  EXPECT_FALSE(a[42] == a[7]);
+  // By value: the colour map spans the scene's range, so the longest element gets the top colour.
+  const auto by_length = element_colors(all, ColorBy::length);
+  std::size_t longest = 0;
+  for (std::size_t i = 0; i < all.elements().size(); ++i)
+    if (all.elements()[i].linear_length > all.elements()[longest].linear_length) longest = i;
+  for (std::size_t i = 0; i < by_length.size(); ++i) EXPECT_LE(by_length[i].z + by_length[i].y, by_length[longest].z + by_length[longest].y + 1e-6f);
+}
+
 TEST(Renderer, RejectsBadSettings) {
   const DataSet d = demo_scene("straight");
   const RenderScene scene(test_device(), pointers(d.elements), {});
