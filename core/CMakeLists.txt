@@ -13,6 +13,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_library(de_core
+  atomic_file.cpp
   element.cpp
   dee_file.cpp
   tubelet.cpp

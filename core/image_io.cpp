@@ -1,15 +1,14 @@
 #include "core/image_io.h"
 
+#include "core/atomic_file.h"
+
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 #include <turbojpeg.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 namespace de {
@@ -22,25 +21,6 @@ std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   return ext;
-}
-
-// A unique temporary name beside `path` that keeps its extension (OpenImageIO picks the format
-// from it).
-std::string temporary_beside(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  const fs::path p(path);
-  const std::string name = "." + p.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                           std::to_string(counter++) + p.extension().string();
-  return (p.has_parent_path() ? p.parent_path() / name : fs::path(name)).string();
-}
-
-void rename_into_place(const std::string& tmp, const std::string& path) {
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw ImageError(path + ": cannot move the finished file into place");
-  }
 }
 
 struct TjHandle {
@@ -61,18 +41,21 @@ int tj_subsampling(ChromaSubsampling s) {
 }
 
 void write_with_oiio(const std::string& path, const OIIO::ImageSpec& spec, const void* pixels, OIIO::TypeDesc type) {
-  const std::string tmp = temporary_beside(path);
+  const std::string tmp = temporary_path_beside(path);
   auto out = OIIO::ImageOutput::create(tmp);
   if (!out) throw ImageError(path + ": no image writer for this format: " + OIIO::geterror());
   if (!out->open(tmp, spec) || !out->write_image(type, pixels)) {
     const std::string why = out->geterror();
     out->close();
-    std::error_code ec;
-    fs::remove(tmp, ec);
+    discard_temporary(tmp);
     throw ImageError(path + ": cannot write: " + why);
   }
   out->close();
-  rename_into_place(tmp, path);
+  try {
+    move_into_place(tmp, path);
+  } catch (const FileError& e) {
+    throw ImageError(e.what());
+  }
 }
 
 void check_size(const std::string& what, int width, int height, std::size_t have, std::size_t per_pixel) {
@@ -116,28 +99,17 @@ std::string check_image_path(const std::string& path) {
   return "'" + path + "': the image format is chosen by the extension: .jpg, .png, .tif or .exr";
 }
 
-void write_file_atomically(const std::string& path, const void* data, std::size_t bytes) {
-  const std::string tmp = temporary_beside(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(static_cast<const char*>(data), std::streamsize(bytes));
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw ImageError(path + ": cannot write");
-    }
-  }
-  rename_into_place(tmp, path);
-}
-
 void write_image(const std::string& path, const Rgb8Image& image, const JpegOptions& jpeg) {
   if (const std::string bad = check_image_path(path); !bad.empty()) throw ImageError(bad);
   check_size(path, image.width, image.height, image.rgb.size(), 3);
   const std::string ext = lower_extension(path);
   if (ext == ".jpg" || ext == ".jpeg") {
     const auto bytes = encode_jpeg(image.rgb.data(), image.width, image.height, jpeg);
-    write_file_atomically(path, bytes.data(), bytes.size());
+    try {
+      write_file_atomically(path, bytes.data(), bytes.size());
+    } catch (const FileError& e) {
+      throw ImageError(e.what());
+    }
     return;
   }
   OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);

@@ -48,7 +48,4 @@ void write_id_exr(const std::string& path, int width, int height, const std::vec
 // Reads any of the formats above into 8-bit RGB (tests and reference images).
 Rgb8Image read_image_rgb8(const std::string& path);
 
-// Writes bytes to a file atomically (temporary file in the same folder, then rename).
-void write_file_atomically(const std::string& path, const void* data, std::size_t bytes);
-
 }  // namespace de

@@ -15,6 +15,7 @@ debian_packages=(
   libembree-dev libtbb-dev                           # ray tracing kernels, parallel tiles
   libturbojpeg0-dev libopenimageio-dev               # JPEG frames; PNG, EXR, TIFF images
   libcli11-dev                                       # command-line parsing
+  libhdf5-dev libfftw3-dev                           # scalar fields and trajectory files; synthetic turbulence
   libgtest-dev googletest                            # unit tests (ctest)
   python3 python3-venv                               # API / tool tests (pytest)
 )
