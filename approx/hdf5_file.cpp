@@ -50,7 +50,7 @@ std::vector<hsize_t> h5_dims(hid_t loc, const std::string& name) {
   H5Handle space(H5Dget_space(set.get()), H5Sclose);
   const int rank = H5Sget_simple_extent_ndims(space.get());
   if (rank < 0 || rank > 8) fail("dataset '" + name + "' has an unreadable shape");
-  std::vector<hsize_t> dims(std::size_t(rank));
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
   H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
   return dims;
 }
@@ -63,6 +63,23 @@ void h5_read(hid_t loc, const std::string& name, hid_t type, void* out, std::siz
   H5Handle set(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
   if (H5Dread(set.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
     fail("cannot read dataset '" + name + "' (truncated file or unconvertible type)");
+}
+
+void h5_read_rows(hid_t loc, const std::string& name, hid_t type, hsize_t first, hsize_t count, void* out) {
+  const auto dims = h5_dims(loc, name);
+  if (dims.empty() || dims.size() > 2) fail("dataset '" + name + "' is not 1-D or 2-D");
+  if (first > dims[0] || count > dims[0] - first)
+    fail("rows " + std::to_string(first) + ".." + std::to_string(first + count) + " are outside dataset '" + name + "' (" +
+         std::to_string(dims[0]) + " rows)");
+  if (count == 0) return;
+  H5Handle set(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
+  H5Handle file_space(H5Dget_space(set.get()), H5Sclose);
+  const hsize_t columns = dims.size() == 2 ? dims[1] : 1;
+  const hsize_t start[2] = {first, 0}, size[2] = {count, columns};
+  H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr);
+  H5Handle mem_space(H5Screate_simple(int(dims.size()), size, nullptr), H5Sclose);
+  if (H5Dread(set.get(), type, mem_space.get(), file_space.get(), H5P_DEFAULT, out) < 0)
+    fail("cannot read rows of dataset '" + name + "' (truncated file?)");
 }
 
 H5Appender::H5Appender(hid_t loc, const std::string& name, hid_t type, hsize_t columns, hsize_t chunk_rows)
@@ -114,7 +131,7 @@ std::vector<double> h5_attr_read_doubles(hid_t loc, const std::string& name) {
   H5Handle space(H5Aget_space(attr.get()), H5Sclose);
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0 || n > 1024) fail("attribute '" + name + "' has an unreadable size");
-  std::vector<double> v(std::size_t(n));
+  std::vector<double> v(static_cast<std::size_t>(n));
   if (H5Aread(attr.get(), H5T_NATIVE_DOUBLE, v.data()) < 0) fail("attribute '" + name + "' is not numeric");
   return v;
 }

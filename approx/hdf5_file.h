@@ -61,6 +61,9 @@ std::vector<hsize_t> h5_dims(hid_t loc, const std::string& name);
 // Reads a whole dataset, converting to `type`; `elements` must equal the dataset's element count.
 void h5_read(hid_t loc, const std::string& name, hid_t type, void* out, std::size_t elements);
 
+// Reads rows [first, first + count) of a 1-D or 2-D dataset (all columns), converting to `type`.
+void h5_read_rows(hid_t loc, const std::string& name, hid_t type, hsize_t first, hsize_t count, void* out);
+
 // A chunked, extendible 1-D or 2-D (rows × columns) dataset that rows are appended to.
 class H5Appender {
  public:

@@ -1,0 +1,213 @@
+#include "approx/de_extraction.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+
+namespace de {
+
+namespace {
+
+// The extrema found so far: end points within merge_radius (cells, minimal image on a periodic
+// grid) of a known extremum are that extremum. Shared by all threads under one lock; a lookup
+// is a handful of distance tests, far cheaper than the trajectory that led there.
+class ExtremumRegistry {
+ public:
+  ExtremumRegistry(const GradientField& g, double radius) : g_(g), radius_(radius) {}
+
+  // The extremum's id, and its folded position (copied under the lock: the list may grow).
+  std::int32_t find_or_add(const Vec3d& end, bool is_max, Vec3d& canonical) {
+    const Vec3d w = g_.fold(end);
+    const int cx = int(std::floor(w.x)), cy = int(std::floor(w.y)), cz = int(std::floor(w.z));
+    std::lock_guard<std::mutex> lock(m_);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
+          if (it == cells_.end()) continue;
+          for (std::int32_t id : it->second)
+            if (list_[id].is_max == is_max && distance(list_[id].position, w) < radius_) {
+              canonical = list_[id].position;
+              return id;
+            }
+        }
+    const auto id = std::int32_t(list_.size());
+    list_.push_back({w, g_.value(w), is_max});
+    cells_[key(cx, cy, cz)].push_back(id);
+    canonical = w;
+    return id;
+  }
+
+  std::vector<Extremum> take() { return std::move(list_); }
+
+ private:
+  std::int64_t key(int x, int y, int z) const {
+    const auto& d = g_.field().dims;
+    if (g_.field().periodic) {
+      x = ((x % d[0]) + d[0]) % d[0];
+      y = ((y % d[1]) + d[1]) % d[1];
+      z = ((z % d[2]) + d[2]) % d[2];
+    }
+    return (std::int64_t(z + 1) * (d[1] + 2) + (y + 1)) * (d[0] + 2) + (x + 1);
+  }
+  double distance(const Vec3d& a, const Vec3d& b) const {
+    Vec3d d = a - b;
+    if (g_.field().periodic) {
+      const auto& n = g_.field().dims;
+      d.x -= n[0] * std::round(d.x / n[0]);
+      d.y -= n[1] * std::round(d.y / n[1]);
+      d.z -= n[2] * std::round(d.z / n[2]);
+    }
+    return length(d);
+  }
+
+  const GradientField& g_;
+  double radius_;
+  std::mutex m_;
+  std::unordered_map<std::int64_t, std::vector<std::int32_t>> cells_;
+  std::vector<Extremum> list_;
+};
+
+// Whole periods between an unwrapped end point and the extremum's folded position.
+std::array<int, 3> periods_of(const ScalarField& f, const Vec3d& end, const Vec3d& canonical) {
+  if (!f.periodic) return {0, 0, 0};
+  const Vec3d d = end - canonical;
+  return {int(std::lround(d.x / f.dims[0])), int(std::lround(d.y / f.dims[1])), int(std::lround(d.z / f.dims[2]))};
+}
+
+struct SeedResult {
+  std::int32_t min = -1, max = -1;
+  std::int16_t periods[3] = {0, 0, 0};  // max's image − min's image
+};
+
+struct Key {
+  std::int32_t min, max;
+  std::int16_t p0, p1, p2;
+  bool operator<(const Key& o) const {
+    if (min != o.min) return min < o.min;
+    if (max != o.max) return max < o.max;
+    if (p0 != o.p0) return p0 < o.p0;
+    if (p1 != o.p1) return p1 < o.p1;
+    return p2 < o.p2;
+  }
+};
+
+Vec3d physical(const ScalarField& f, const Vec3d& p) { return {p.x * f.spacing.x, p.y * f.spacing.y, p.z * f.spacing.z}; }
+
+}  // namespace
+
+std::uint64_t seed_key(const ScalarField& f, int i, int j, int k) { return f.index(i, j, k) * 0x9E3779B97F4A7C15ull + 1; }
+
+ExtractionResult extract_dissipation_elements(const ScalarField& f, const ExtractionSettings& s) {
+  const GradientField g(f);
+  ExtremumRegistry registry(g, s.merge_radius);
+  std::vector<SeedResult> seeds(f.size());
+  std::atomic<std::uint64_t> done{0};
+  std::mutex progress_lock;
+  const std::uint64_t total = f.size();
+  const int nx = f.dims[0], ny = f.dims[1];
+
+  tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, f.size(), 512), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t n = r.begin(); n != r.end(); ++n) {
+        const int i = int(n % nx), j = int((n / nx) % ny), k = int(n / (std::size_t(nx) * ny));
+        const Vec3d start{double(i), double(j), double(k)};
+        const std::uint64_t key = seed_key(f, i, j, k);
+        const TrajectoryEnd down = follow_gradient(g, start, -1, s.trajectory, key);
+        const TrajectoryEnd up = follow_gradient(g, start, +1, s.trajectory, key ^ 0xA5A5A5A5ull);
+        if (!down.reached || !up.reached) continue;
+        Vec3d cmin, cmax;
+        const std::int32_t lo = registry.find_or_add(down.position, false, cmin);
+        const std::int32_t hi = registry.find_or_add(up.position, true, cmax);
+        const auto kmin = periods_of(f, down.position, cmin), kmax = periods_of(f, up.position, cmax);
+        SeedResult& out = seeds[n];
+        out.min = lo;
+        out.max = hi;
+        for (int a = 0; a < 3; ++a) out.periods[a] = std::int16_t(kmax[a] - kmin[a]);
+      }
+      const std::uint64_t now = done += r.size();
+      if (s.progress && progress_lock.try_lock()) {
+        s.progress(double(now) / double(total));
+        progress_lock.unlock();
+      }
+    });
+  });
+
+  ExtractionResult result;
+  result.extrema = registry.take();
+  result.trajectories = 2 * total;
+
+  // DEs: one per (min, max, periods) key, numbered in key order (independent of scheduling).
+  std::map<Key, std::uint64_t> counts;
+  for (const SeedResult& r : seeds)
+    if (r.min >= 0) ++counts[{r.min, r.max, r.periods[0], r.periods[1], r.periods[2]}];
+  std::map<Key, std::int32_t> position;
+  std::vector<DissipationElement> all;
+  all.reserve(counts.size());
+  for (const auto& [key, count] : counts) {
+    DissipationElement e;
+    e.id = all.size();
+    e.min_extremum = key.min;
+    e.max_extremum = key.max;
+    e.periods = {key.p0, key.p1, key.p2};
+    const Extremum& lo = result.extrema[key.min];
+    const Extremum& hi = result.extrema[key.max];
+    const Vec3d hi_unwrapped = hi.position + Vec3d{double(key.p0) * f.dims[0], double(key.p1) * f.dims[1], double(key.p2) * f.dims[2]};
+    e.min_position = physical(f, lo.position);
+    e.max_position = physical(f, hi_unwrapped);
+    e.phi_min = lo.value;
+    e.phi_max = hi.value;
+    e.linear_length = length(e.max_position - e.min_position);
+    e.grid_points = count;
+    position[key] = std::int32_t(all.size());
+    all.push_back(e);
+  }
+  // The crossing filter, then labels pointing at the kept elements.
+  std::vector<std::int32_t> kept_at(all.size(), -1);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const DissipationElement& e = all[i];
+    if (s.crossing && !(e.phi_min < *s.crossing && *s.crossing < e.phi_max)) continue;
+    kept_at[i] = std::int32_t(result.elements.size());
+    result.elements.push_back(e);
+  }
+  result.labels.assign(f.size(), -1);
+  for (std::size_t n = 0; n < seeds.size(); ++n) {
+    const SeedResult& r = seeds[n];
+    if (r.min < 0) {
+      ++result.unassigned;
+      continue;
+    }
+    result.labels[n] = kept_at[position[{r.min, r.max, r.periods[0], r.periods[1], r.periods[2]}]];
+  }
+  return result;
+}
+
+std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed,
+                                              const ExtractionResult& r, std::int32_t element,
+                                              const TrajectorySettings& s, double spacing) {
+  const ScalarField& f = g.field();
+  const Vec3d start{double(seed[0]), double(seed[1]), double(seed[2])};
+  const std::uint64_t key = seed_key(f, seed[0], seed[1], seed[2]);
+  std::vector<Vec3d> down, up;
+  const TrajectoryEnd a = follow_gradient(g, start, -1, s, key, &down, spacing);
+  const TrajectoryEnd b = follow_gradient(g, start, +1, s, key ^ 0xA5A5A5A5ull, &up, spacing);
+  if (!a.reached || !b.reached) return {};
+  // Shift by whole periods so that the minimum lands on the element's (folded) minimum.
+  const DissipationElement& e = r.elements[std::size_t(element)];
+  const auto k = periods_of(f, a.position, r.extrema[std::size_t(e.min_extremum)].position);
+  const Vec3d shift{-double(k[0]) * f.dims[0], -double(k[1]) * f.dims[1], -double(k[2]) * f.dims[2]};
+  std::vector<TrajectoryPoint> out;
+  out.reserve(down.size() + up.size());
+  for (auto it = down.rbegin(); it != down.rend(); ++it) out.push_back({physical(f, *it + shift), g.value(*it)});
+  for (std::size_t i = 1; i < up.size(); ++i) out.push_back({physical(f, up[i] + shift), g.value(up[i])});
+  return out;
+}
+
+}  // namespace de
