@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <map>
@@ -22,7 +23,9 @@ class ExtremumRegistry {
   ExtremumRegistry(const GradientField& g, double radius) : g_(g), radius_(radius) {}
 
   // The extremum's id, and its folded position (copied under the lock: the list may grow).
-  std::int32_t find_or_add(const Vec3d& end, bool is_max, Vec3d& canonical) {
+  // An extremum keeps the end point of the lowest seed that reached it, so its position does
+  // not depend on the order in which threads got there.
+  std::int32_t find_or_add(const Vec3d& end, bool is_max, std::uint64_t seed, Vec3d& canonical) {
     const Vec3d w = g_.fold(end);
     const int cx = int(std::floor(w.x)), cy = int(std::floor(w.y)), cz = int(std::floor(w.z));
     std::lock_guard<std::mutex> lock(m_);
@@ -31,20 +34,45 @@ class ExtremumRegistry {
         for (int dx = -1; dx <= 1; ++dx) {
           const auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
           if (it == cells_.end()) continue;
-          for (std::int32_t id : it->second)
-            if (list_[id].is_max == is_max && distance(list_[id].position, w) < radius_) {
-              canonical = list_[id].position;
-              return id;
+          for (std::int32_t id : it->second) {
+            Entry& x = list_[std::size_t(id)];
+            if (x.is_max != is_max || distance(x.position, w) >= radius_) continue;
+            if (seed < x.seed) {
+              x.position = w;
+              x.seed = seed;
             }
+            canonical = x.position;
+            return id;
+          }
         }
     const auto id = std::int32_t(list_.size());
-    list_.push_back({w, g_.value(w), is_max});
+    list_.push_back({w, is_max, seed});
     cells_[key(cx, cy, cz)].push_back(id);
     canonical = w;
     return id;
   }
 
-  std::vector<Extremum> take() { return std::move(list_); }
+  // The extrema in a canonical order (minima, then maxima, each by position), and for every id
+  // handed out its place in that order.
+  std::vector<Extremum> take(std::vector<std::int32_t>& renumber) const {
+    std::vector<std::int32_t> order(list_.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::int32_t(i);
+    std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
+      const Entry &x = list_[std::size_t(a)], &y = list_[std::size_t(b)];
+      if (x.is_max != y.is_max) return y.is_max;
+      if (x.position.z != y.position.z) return x.position.z < y.position.z;
+      if (x.position.y != y.position.y) return x.position.y < y.position.y;
+      return x.position.x < y.position.x;
+    });
+    renumber.assign(list_.size(), -1);
+    std::vector<Extremum> out;
+    for (std::int32_t id : order) {
+      renumber[std::size_t(id)] = std::int32_t(out.size());
+      const Entry& x = list_[std::size_t(id)];
+      out.push_back({x.position, g_.value(x.position), x.is_max});
+    }
+    return out;
+  }
 
  private:
   std::int64_t key(int x, int y, int z) const {
@@ -70,8 +98,13 @@ class ExtremumRegistry {
   const GradientField& g_;
   double radius_;
   std::mutex m_;
+  struct Entry {
+    Vec3d position;
+    bool is_max;
+    std::uint64_t seed;
+  };
   std::unordered_map<std::int64_t, std::vector<std::int32_t>> cells_;
-  std::vector<Extremum> list_;
+  std::vector<Entry> list_;
 };
 
 // Whole periods between an unwrapped end point and the extremum's folded position.
@@ -124,8 +157,8 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
         const TrajectoryEnd up = follow_gradient(g, start, +1, s.trajectory, key ^ 0xA5A5A5A5ull);
         if (!down.reached || !up.reached) continue;
         Vec3d cmin, cmax;
-        const std::int32_t lo = registry.find_or_add(down.position, false, cmin);
-        const std::int32_t hi = registry.find_or_add(up.position, true, cmax);
+        const std::int32_t lo = registry.find_or_add(down.position, false, n, cmin);
+        const std::int32_t hi = registry.find_or_add(up.position, true, n, cmax);
         const auto kmin = periods_of(f, down.position, cmin), kmax = periods_of(f, up.position, cmax);
         SeedResult& out = seeds[n];
         out.min = lo;
@@ -141,8 +174,14 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
   });
 
   ExtractionResult result;
-  result.extrema = registry.take();
+  std::vector<std::int32_t> renumber;
+  result.extrema = registry.take(renumber);
   result.trajectories = 2 * total;
+  for (SeedResult& r : seeds) {
+    if (r.min < 0) continue;
+    r.min = renumber[std::size_t(r.min)];
+    r.max = renumber[std::size_t(r.max)];
+  }
 
   // DEs: one per (min, max, periods) key, numbered in key order (independent of scheduling).
   std::map<Key, std::uint64_t> counts;

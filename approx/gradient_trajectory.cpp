@@ -14,6 +14,43 @@ std::uint64_t mix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// Newton's method on ∇φ(p) = 0 (the Jacobian by central differences of the interpolated
+// gradient): end points of one extremum then agree to ~1e-9 cells instead of the stepping's
+// 1e-2, so which trajectory reached an extremum first no longer matters anywhere.
+Vec3d refine_critical_point(const GradientField& g, const Vec3d& start) {
+  const double delta = 1e-3;  // cells
+  Vec3d p = start;
+  for (int it = 0; it < 20; ++it) {
+    const Vec3d r = g.gradient(p);
+    double J[3][3];  // ∂(∇φ)_a / ∂(index coordinate b)
+    for (int b = 0; b < 3; ++b) {
+      Vec3d e{0, 0, 0};
+      (b == 0 ? e.x : b == 1 ? e.y : e.z) = delta;
+      const Vec3d d = (g.gradient(p + e) - g.gradient(p - e)) / (2 * delta);
+      J[0][b] = d.x;
+      J[1][b] = d.y;
+      J[2][b] = d.z;
+    }
+    const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                       J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+    if (!(std::fabs(det) > 0)) break;
+    // Cramer's rule for J·Δ = −r.
+    const double b0 = -r.x, b1 = -r.y, b2 = -r.z;
+    const Vec3d step{(b0 * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (b1 * J[2][2] - J[1][2] * b2) +
+                      J[0][2] * (b1 * J[2][1] - J[1][1] * b2)) / det,
+                     (J[0][0] * (b1 * J[2][2] - J[1][2] * b2) - b0 * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                      J[0][2] * (J[1][0] * b2 - b1 * J[2][0])) / det,
+                     (J[0][0] * (J[1][1] * b2 - b1 * J[2][1]) - J[0][1] * (J[1][0] * b2 - b1 * J[2][0]) +
+                      b0 * (J[1][0] * J[2][1] - J[1][1] * J[2][0])) / det};
+    if (!isfinite(step) || length(step) > 0.5) break;
+    p += step;
+    if (length(step) < 1e-10) break;
+  }
+  // Keep the refinement only if it stayed by the stepping's end point and made ∇φ smaller.
+  if (length(p - start) > 0.1 || !(length(g.gradient(p)) <= length(g.gradient(start)))) return start;
+  return p;
+}
+
 }  // namespace
 
 bool is_sink(const GradientField& g, const Vec3d& p, int direction) {
@@ -106,6 +143,7 @@ TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int di
                                          p.y >= f.dims[1] - 1.5 || p.z >= f.dims[2] - 1.5);
     if (at_edge || is_sink(g, p, direction)) {
       end.reached = true;
+      if (!at_edge) p = refine_critical_point(g, p);
       break;
     }
     if (end.kicks >= s.max_kicks) break;
