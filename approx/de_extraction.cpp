@@ -238,14 +238,34 @@ std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std:
   const TrajectoryEnd a = follow_gradient(g, start, -1, s, key, &down, spacing);
   const TrajectoryEnd b = follow_gradient(g, start, +1, s, key ^ 0xA5A5A5A5ull, &up, spacing);
   if (!a.reached || !b.reached) return {};
-  // Shift by whole periods so that the minimum lands on the element's (folded) minimum.
+  // Shift by whole periods so that the minimum lands on the element's (folded) minimum; the
+  // maximum must then be the element's maximum in the element's frame.
   const DissipationElement& e = r.elements[std::size_t(element)];
-  const auto k = periods_of(f, a.position, r.extrema[std::size_t(e.min_extremum)].position);
+  const Vec3d lo = r.extrema[std::size_t(e.min_extremum)].position;
+  const auto k = periods_of(f, a.position, lo);
   const Vec3d shift{-double(k[0]) * f.dims[0], -double(k[1]) * f.dims[1], -double(k[2]) * f.dims[2]};
+  const Vec3d hi = r.extrema[std::size_t(e.max_extremum)].position +
+                   Vec3d{double(e.periods[0]) * f.dims[0], double(e.periods[1]) * f.dims[1], double(e.periods[2]) * f.dims[2]};
+  if (length(a.position + shift - lo) > 0.2 || length(b.position + shift - hi) > 0.2) return {};
+  // The polyline min → max, resampled every `spacing` cells of arc length (the steps are longer).
+  std::vector<Vec3d> line(down.rbegin(), down.rend());
+  line.insert(line.end(), up.begin() + 1, up.end());
   std::vector<TrajectoryPoint> out;
-  out.reserve(down.size() + up.size());
-  for (auto it = down.rbegin(); it != down.rend(); ++it) out.push_back({physical(f, *it + shift), g.value(*it)});
-  for (std::size_t i = 1; i < up.size(); ++i) out.push_back({physical(f, up[i] + shift), g.value(up[i])});
+  Vec3d last;
+  auto emit = [&](const Vec3d& p) {
+    out.push_back({physical(f, p + shift), g.value(p)});
+    last = p;
+  };
+  emit(line.front());
+  double carried = 0;  // arc length since the last emitted point
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    const Vec3d a0 = line[i - 1], seg = line[i] - a0;
+    const double len = length(seg);
+    double at = spacing - carried;
+    for (; at < len; at += spacing) emit(a0 + (at / len) * seg);
+    carried = len - (at - spacing);
+  }
+  if (!(last == line.back())) emit(line.back());
   return out;
 }
 

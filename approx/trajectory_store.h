@@ -1,6 +1,7 @@
 // Which trajectories de-extract keeps, and writing them: every stride-th grid point of each DE
 // (in grid order), at most max_per_element of them spread evenly, each traced again from its
-// minimum to its maximum with points thinned to point_spacing. Elements are traced in parallel
+// minimum to its maximum and resampled every point_spacing cells of arc length. The defaults
+// land near the paper's ~150 trajectories per element and ~130 points per trajectory. Elements are traced in parallel
 // a batch at a time and streamed to the file, so memory holds one batch of trajectories.
 #pragma once
 
@@ -14,9 +15,9 @@
 namespace de {
 
 struct StorageSettings {
-  int stride = 8;
+  int stride = 4;
   int max_per_element = 150;
-  double point_spacing = 0.2;  // cells (about 130 points for a DE of 2 Taylor scales)
+  double point_spacing = 0.25;  // cells, along the trajectory
   TrajectorySettings trajectory;
   int threads = 0;
   std::function<void(double)> progress;
