@@ -15,9 +15,9 @@
 namespace de {
 
 struct StorageSettings {
-  int stride = 4;
+  int stride = 2;
   int max_per_element = 150;
-  double point_spacing = 0.25;  // cells, along the trajectory
+  double point_spacing = 0.3;  // cells, along the trajectory
   TrajectorySettings trajectory;
   int threads = 0;
   std::function<void(double)> progress;

@@ -21,9 +21,15 @@ def run(build_dir):
     """Runs a built program; returns the CompletedProcess (never raises on a non-zero exit)."""
 
     def _run(program: str, *args, timeout: float = 300):
+        return subprocess.run([str(path_of(program)), *map(str, args)], capture_output=True, text=True, timeout=timeout)
+
+    def path_of(program: str):
         exe = {"de-scene": build_dir / "core" / "de-scene",
                "de-render": build_dir / "core" / "de-render",
+               "de-synth": build_dir / "approx" / "de-synth",
+               "de-extract": build_dir / "approx" / "de-extract",
                "de-bench-stability": build_dir / "tests" / "de-bench-stability"}[program]
-        return subprocess.run([str(exe), *map(str, args)], capture_output=True, text=True, timeout=timeout)
+        return exe
 
+    _run.path_of = path_of
     return _run
