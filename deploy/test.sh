@@ -14,12 +14,13 @@ cmake --build "$build_dir"
 
 ctest --test-dir "$build_dir" --output-on-failure -j 2
 
-# The .dee reader must survive any byte sequence: run its corruption tests under ASan and UBSan.
+# The file readers must survive any byte sequence: run their tests (and the geometry kernels')
+# under ASan and UBSan.
 if [ "${DE_SANITIZE:-1}" != 0 ]; then
   san_dir="$build_dir/sanitize"
   cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_SANITIZE=ON > /dev/null
   cmake --build "$san_dir" --target de_unit_tests
-  "$san_dir/tests/unit/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Cubic*' \
+  "$san_dir/tests/unit/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Cubic*:FieldIo.*:TrajectoryFile.*' \
     --gtest_brief=1
 fi
 
