@@ -308,8 +308,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "de-render: " << e.what() << "\n" << "usage: " << app.help("", CLI::AppFormatMode::Normal).substr(0, 0)
-              << "de-render FILE.dee|--demo NAME -o OUT [options]; de-render --help lists them\n";
+    std::cerr << "de-render: " << e.what() << "\n"
+              << "usage: de-render FILE.dee|--demo NAME -o OUT [options]; de-render --help lists them\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "de-render: " << e.what() << "\n";

@@ -4,26 +4,17 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <limits>
 
+#include "tests/unit/temp_dir.h"
+
 namespace de {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "de-image-test-XXXXXX").string();
-    path = ::mkdtemp(t.data());
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& n) const { return (path / n).string(); }
-};
 
 Rgb8Image gradient(int w, int h) {
   Rgb8Image img{w, h, std::vector<unsigned char>(std::size_t(w) * h * 3)};
@@ -109,7 +100,7 @@ TEST(ImageIo, BadPathsAreClearErrorsAndLeaveNoTemporaryFiles) {
   EXPECT_THROW(write_image(dir.file("no/such/dir/x.png"), img), ImageError);
   EXPECT_THROW(write_image(dir.file("no/such/dir/x.jpg"), img), ImageError);
   EXPECT_THROW(read_image_rgb8(dir.file("missing.png")), ImageError);
-  EXPECT_TRUE(fs::is_empty(dir.path));
+  EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
 }  // namespace
