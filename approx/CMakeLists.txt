@@ -14,6 +14,7 @@ add_library(de_approx
   gradient_field.cpp
   gradient_trajectory.cpp
   de_extraction.cpp
+  de_approximation.cpp
   trajectory_file.cpp
   trajectory_store.cpp
 )
@@ -24,3 +25,5 @@ add_executable(de-synth de_synth_main.cpp)
 target_link_libraries(de-synth PRIVATE de_approx CLI11::CLI11)
 add_executable(de-extract de_extract_main.cpp)
 target_link_libraries(de-extract PRIVATE de_approx CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(de-approx de_approx_main.cpp)
+target_link_libraries(de-approx PRIVATE de_approx CLI11::CLI11 nlohmann_json::nlohmann_json)

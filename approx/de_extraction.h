@@ -60,6 +60,7 @@ struct TrajectoryPoint {
   Vec3d position;
   double phi;
 };
+using Trajectory = std::vector<TrajectoryPoint>;
 std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed,
                                               const ExtractionResult& r, std::int32_t element,
                                               const TrajectorySettings& s, double spacing);

@@ -18,8 +18,6 @@ namespace de {
 inline constexpr const char* kTrajectoryFormat = "de-trajectories";
 inline constexpr int kTrajectoryFormatVersion = 1;
 
-using Trajectory = std::vector<TrajectoryPoint>;
-
 class TrajectoryFileWriter {
  public:
   TrajectoryFileWriter(std::string path, const ScalarField& field, const std::string& source);

@@ -1,0 +1,139 @@
+// de-approx: the paper's approximation (approx/de_approximation.h) of every element of a
+// trajectory file, written as .dee files, one per δ_e.
+//
+//   de-approx des.h5 --delta 5 -o des-d5.dee
+//   de-approx des.h5 --delta 5,10,20 -o 'des-d{delta}.dee'      (several files in one pass)
+//             [--threads N] [--orientation-continuity] [--radius-scale K] [--min-radius R] [--json]
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "approx/de_approximation.h"
+#include "approx/field_io.h"
+#include "approx/trajectory_file.h"
+#include "core/dee_file.h"
+
+using namespace de;
+
+namespace {
+
+std::string output_for(const std::string& pattern, double delta) {
+  std::ostringstream d;
+  d << delta;
+  const auto at = pattern.find("{delta}");
+  return at == std::string::npos ? pattern : pattern.substr(0, at) + d.str() + pattern.substr(at + 7);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Approximate dissipation elements by centre lines with elliptical sections", "de-approx"};
+  std::string in, out;
+  std::vector<double> deltas = {5};
+  ApproximationSettings base;
+  int threads = 0;
+  bool json = false;
+  app.add_option("trajectories", in, "trajectory file from de-extract")->required();
+  app.add_option("--delta", deltas, "centre-line error bound(s) in cell edge lengths, comma separated")
+      ->delimiter(',')
+      ->check(CLI::Range(1e-3, 1e6));
+  app.add_option("-o,--output", out, "output .dee ({delta} is replaced by each δ_e)")->required();
+  app.add_option("--threads", threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  app.add_flag("--orientation-continuity", base.orientation_continuity, "keep ellipse axes turning least");
+  app.add_option("--radius-scale", base.radius_scale, "r = k·sqrt(λ)")->check(CLI::Range(1e-3, 1e3));
+  app.add_option("--min-radius", base.min_radius, "floor on radii, cells")->check(CLI::Range(0.0, 1e3));
+  app.add_flag("--json", json, "print the summary as one JSON object");
+  try {
+    app.parse(argc, argv);
+    if (deltas.size() > 1 && out.find("{delta}") == std::string::npos)
+      throw CLI::ValidationError("-o must contain {delta} when several --delta values are given");
+    const auto t0 = std::chrono::steady_clock::now();
+    const TrajectoryFile file(in);
+    base.cell = std::min({file.spacing().x, file.spacing().y, file.spacing().z});
+    std::vector<std::unique_ptr<DeeWriter>> writers;
+    for (double d : deltas) {
+      std::ostringstream meta;
+      meta << R"({"source": )" << nlohmann::json(in).dump() << R"(, "delta_e": )" << d
+           << R"(, "orientation_continuity": )" << (base.orientation_continuity ? "true" : "false")
+           << R"(, "radius_scale": )" << base.radius_scale << R"(, "min_radius": )" << base.min_radius << "}";
+      writers.push_back(std::make_unique<DeeWriter>(output_for(out, d), base.cell, meta.str()));
+    }
+    const std::size_t E = file.elements().size();
+    std::vector<std::uint64_t> samples(deltas.size(), 0);
+    std::uint64_t skipped = 0, trajectory_points = 0;
+    std::vector<std::string> problems;
+    tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+    constexpr std::size_t kBatch = 64;  // elements in memory at once
+    for (std::size_t first = 0; first < E; first += kBatch) {
+      const std::size_t last = std::min(E, first + kBatch);
+      std::vector<std::vector<std::optional<Element>>> made(last - first, std::vector<std::optional<Element>>(deltas.size()));
+      std::vector<std::string> errors(last - first);
+      std::vector<std::uint64_t> points(last - first, 0);
+      arena.execute([&] {
+        tbb::parallel_for(first, last, [&](std::size_t e) {
+          const StoredElement& se = file.elements()[e];
+          const std::vector<Trajectory> t = file.load(e);
+          for (const Trajectory& tr : t) points[e - first] += tr.size();
+          for (std::size_t d = 0; d < deltas.size(); ++d) {
+            ApproximationSettings s = base;
+            s.delta_e = deltas[d];
+            try {
+              made[e - first][d] = approximate_element(t, se.id, se.phi_min, se.phi_max, s).element;
+              made[e - first][d]->grid_points = se.grid_points;
+            } catch (const ApproximationError& err) {
+              errors[e - first] = err.what();
+            }
+          }
+        });
+      });
+      for (std::size_t e = first; e < last; ++e) {
+        trajectory_points += points[e - first];
+        if (!errors[e - first].empty()) {
+          ++skipped;
+          if (problems.size() < 5) problems.push_back(errors[e - first]);
+          continue;
+        }
+        for (std::size_t d = 0; d < deltas.size(); ++d) {
+          samples[d] += made[e - first][d]->samples.size();
+          writers[d]->add(*made[e - first][d]);
+        }
+      }
+      if (::isatty(2)) std::fprintf(stderr, "\rapproximating %3d%%%s", int(100 * last / E), last == E ? "\n" : "");
+    }
+    for (auto& w : writers) w->finish();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json summary{{"trajectories", in},         {"elements", E - skipped}, {"skipped", skipped},
+                           {"problems", problems},       {"seconds", sec},          {"trajectory_points", trajectory_points},
+                           {"outputs", nlohmann::json::array()}};
+    for (std::size_t d = 0; d < deltas.size(); ++d)
+      summary["outputs"].push_back({{"delta_e", deltas[d]}, {"file", output_for(out, deltas[d])}, {"ellipses", samples[d]},
+                                    {"bytes_full_geometry", 16 * trajectory_points}});
+    if (json) {
+      std::cout << summary.dump(2) << "\n";
+    } else {
+      for (std::size_t d = 0; d < deltas.size(); ++d)
+        std::printf("%s: δ_e = %g, %zu elements, %llu ellipses\n", output_for(out, deltas[d]).c_str(), deltas[d],
+                    std::size_t(E - skipped), (unsigned long long)samples[d]);
+      if (skipped) std::printf("%llu elements skipped, e.g. %s\n", (unsigned long long)skipped, problems.front().c_str());
+      std::printf("%.1f s\n", sec);
+    }
+    return 0;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "de-approx: " << e.what() << "\nusage: de-approx TRAJECTORIES.h5 --delta D -o OUT.dee (de-approx --help)\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "de-approx: " << e.what() << "\n";
+    return 1;
+  }
+}
