@@ -14,6 +14,7 @@ add_executable(de_unit_tests
   field_io_test.cpp
   synthetic_fields_test.cpp
   extraction_test.cpp
+  approximation_test.cpp
 )
 find_package(ZLIB REQUIRED)
 target_link_libraries(de_unit_tests PRIVATE de_stability de_render de_approx ZLIB::ZLIB PkgConfig::OIIO GTest::gtest_main)
