@@ -15,6 +15,7 @@ add_library(de_approx
   gradient_trajectory.cpp
   de_extraction.cpp
   de_approximation.cpp
+  approximation_metrics.cpp
   trajectory_file.cpp
   trajectory_store.cpp
 )

@@ -3,7 +3,10 @@
 //
 //   de-approx des.h5 --delta 5 -o des-d5.dee
 //   de-approx des.h5 --delta 5,10,20 -o 'des-d{delta}.dee'      (several files in one pass)
-//             [--threads N] [--orientation-continuity] [--radius-scale K] [--min-radius R] [--json]
+//             [--threads N] [--strict] [--orientation-continuity] [--radius-scale K] [--min-radius R]
+//             [--metrics] [--json]
+// --metrics measures every element (approx/approximation_metrics.h) and adds the data set's
+// figures to the summary: centre-line error, coverage, surface distance, size and ratio.
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
@@ -11,12 +14,14 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
+#include "approx/approximation_metrics.h"
 #include "approx/de_approximation.h"
 #include "approx/field_io.h"
 #include "approx/trajectory_file.h"
@@ -41,7 +46,7 @@ int main(int argc, char** argv) {
   std::vector<double> deltas = {5};
   ApproximationSettings base;
   int threads = 0;
-  bool json = false;
+  bool json = false, metrics = false;
   app.add_option("trajectories", in, "trajectory file from de-extract")->required();
   app.add_option("--delta", deltas, "centre-line error bound(s) in cell edge lengths, comma separated")
       ->delimiter(',')
@@ -51,6 +56,8 @@ int main(int argc, char** argv) {
   app.add_flag("--orientation-continuity", base.orientation_continuity, "keep ellipse axes turning least");
   app.add_option("--radius-scale", base.radius_scale, "r = k·sqrt(λ)")->check(CLI::Range(1e-3, 1e3));
   app.add_option("--min-radius", base.min_radius, "floor on radii, cells")->check(CLI::Range(0.0, 1e3));
+  app.add_flag("--strict", base.strict, "hold the centre-line error to δ_e at 256 dense levels, not only at midpoints");
+  app.add_flag("--metrics", metrics, "measure every element's error, coverage and surface distance");
   app.add_flag("--json", json, "print the summary as one JSON object");
   try {
     app.parse(argc, argv);
@@ -69,6 +76,10 @@ int main(int argc, char** argv) {
     }
     const std::size_t E = file.elements().size();
     std::vector<std::uint64_t> samples(deltas.size(), 0);
+    struct Totals {
+      double centre_max = 0, centre_mean = 0, p50 = 0, p95 = 0, inside = 0, points = 0, seconds = 0;
+    };
+    std::vector<Totals> totals(deltas.size());
     std::uint64_t skipped = 0, trajectory_points = 0;
     std::vector<std::string> problems;
     tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
@@ -76,6 +87,8 @@ int main(int argc, char** argv) {
     for (std::size_t first = 0; first < E; first += kBatch) {
       const std::size_t last = std::min(E, first + kBatch);
       std::vector<std::vector<std::optional<Element>>> made(last - first, std::vector<std::optional<Element>>(deltas.size()));
+      std::vector<std::vector<ElementMetrics>> measured(last - first, std::vector<ElementMetrics>(deltas.size()));
+      std::vector<std::vector<double>> took(last - first, std::vector<double>(deltas.size(), 0.0));
       std::vector<std::string> errors(last - first);
       std::vector<std::uint64_t> points(last - first, 0);
       arena.execute([&] {
@@ -87,8 +100,11 @@ int main(int argc, char** argv) {
             ApproximationSettings s = base;
             s.delta_e = deltas[d];
             try {
+              const auto a0 = std::chrono::steady_clock::now();
               made[e - first][d] = approximate_element(t, se.id, se.phi_min, se.phi_max, s).element;
+              took[e - first][d] = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
               made[e - first][d]->grid_points = se.grid_points;
+              if (metrics) measured[e - first][d] = measure_element(t, *made[e - first][d]);
             } catch (const ApproximationError& err) {
               errors[e - first] = err.what();
             }
@@ -105,6 +121,15 @@ int main(int argc, char** argv) {
         for (std::size_t d = 0; d < deltas.size(); ++d) {
           samples[d] += made[e - first][d]->samples.size();
           writers[d]->add(*made[e - first][d]);
+          Totals& tt = totals[d];
+          const ElementMetrics& m = measured[e - first][d];
+          tt.seconds += took[e - first][d];
+          tt.centre_max = std::max(tt.centre_max, m.centre_error_max);
+          tt.centre_mean += m.centre_error_mean;
+          tt.p50 += m.surface_distance_p50;
+          tt.p95 += m.surface_distance_p95;
+          tt.inside += m.coverage * double(m.points);
+          tt.points += double(m.points);
         }
       }
       if (::isatty(2)) std::fprintf(stderr, "\rapproximating %3d%%%s", int(100 * last / E), last == E ? "\n" : "");
@@ -114,9 +139,27 @@ int main(int argc, char** argv) {
     nlohmann::json summary{{"trajectories", in},         {"elements", E - skipped}, {"skipped", skipped},
                            {"problems", problems},       {"seconds", sec},          {"trajectory_points", trajectory_points},
                            {"outputs", nlohmann::json::array()}};
-    for (std::size_t d = 0; d < deltas.size(); ++d)
-      summary["outputs"].push_back({{"delta_e", deltas[d]}, {"file", output_for(out, deltas[d])}, {"ellipses", samples[d]},
-                                    {"bytes_full_geometry", 16 * trajectory_points}});
+    const double kept = double(std::max<std::uint64_t>(1, E - skipped));
+    for (std::size_t d = 0; d < deltas.size(); ++d) {
+      const std::string file_name = output_for(out, deltas[d]);
+      const auto bytes = std::filesystem::file_size(file_name);
+      nlohmann::json o{{"delta_e", deltas[d]},
+                       {"file", file_name},
+                       {"ellipses", samples[d]},
+                       {"bytes", bytes},
+                       {"bytes_full_geometry", 16 * trajectory_points},
+                       {"ratio_to_full", double(16 * trajectory_points) / double(bytes)},
+                       {"approximation_seconds_cpu", totals[d].seconds}};
+      if (metrics) {
+        const Totals& tt = totals[d];
+        o["centre_error_max_cells"] = tt.centre_max / base.cell;
+        o["centre_error_mean_cells"] = tt.centre_mean / kept / base.cell;
+        o["coverage"] = tt.points > 0 ? tt.inside / tt.points : 0.0;
+        o["surface_distance_p50_cells"] = tt.p50 / kept / base.cell;
+        o["surface_distance_p95_cells"] = tt.p95 / kept / base.cell;
+      }
+      summary["outputs"].push_back(o);
+    }
     if (json) {
       std::cout << summary.dump(2) << "\n";
     } else {

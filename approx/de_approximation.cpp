@@ -1,5 +1,7 @@
 #include "approx/de_approximation.h"
 
+#include "approx/approximation_metrics.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -27,9 +29,16 @@ Vec3d isopoint(const Trajectory& t, double phi_min, double range, double sigma) 
 // The trajectory's crossing of the plane through c with normal n closest to c, if any.
 bool closest_crossing(const Trajectory& t, const Vec3d& c, const Vec3d& n, Vec3d& out) {
   double best = std::numeric_limits<double>::infinity();
+  // Points within rounding of the plane are on it (trajectories start and end exactly on the
+  // planes at σ = 0 and 1, which a 1e-17 tilt would otherwise make them miss).
+  const double tol = 1e-9 * (1 + length(c));
+  auto side = [&](const Vec3d& p) {
+    const double d = dot(p - c, n);
+    return std::fabs(d) <= tol ? 0.0 : d;
+  };
   for (std::size_t i = 0; i + 1 < t.size(); ++i) {
     const Vec3d a = t[i].position, b = t[i + 1].position;
-    const double da = dot(a - c, n), db = dot(b - c, n);
+    const double da = side(a), db = side(b);
     if (da * db > 0) continue;
     const Vec3d x = da == db ? a : a + (da / (da - db)) * (b - a);
     const double d = length(x - c);
@@ -83,7 +92,16 @@ ApproximationResult approximate_element(const std::vector<Trajectory>& trajector
   auto refine = [&](auto&& self, double sigma, double tau) -> void {
     const double mu = 0.5 * (sigma + tau);
     const double err = length(c(mu) - 0.5 * (c(sigma) + c(tau)));
-    const bool split = err > bound && 0.5 * (tau - sigma) >= s.min_level_interval;
+    bool split = err > bound && 0.5 * (tau - sigma) >= s.min_level_interval;
+    if (s.strict && !split && 0.5 * (tau - sigma) >= s.min_level_interval) {
+      // The paper's rule tests only the midpoint; strict mode tests every dense level inside.
+      for (int l = int(std::ceil(sigma * (kDenseLevels - 1))); l <= int(std::floor(tau * (kDenseLevels - 1))) && !split; ++l) {
+        const double x = double(l) / (kDenseLevels - 1);
+        if (x <= sigma || x >= tau) continue;
+        const double w = (x - sigma) / (tau - sigma);
+        split = length(c(x) - ((1 - w) * c(sigma) + w * c(tau))) > bound;
+      }
+    }
     result.checks.push_back({sigma, tau, mu, err, split});
     if (split) {
       self(self, sigma, mu);

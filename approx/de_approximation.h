@@ -22,6 +22,7 @@ struct ApproximationSettings {
   double min_level_interval = 1.0 / 1024;  // floor on τ − σ: refinement stops there
   double cell = 1;                  // physical length of a cell edge (δ_e is multiplied by it)
   // Beyond the paper, each off by default (off reproduces the paper exactly):
+  bool strict = false;                  // also hold the centre-line error to δ_e at 256 dense levels
   bool orientation_continuity = false;  // choose the axes' sign/swap that turns least
   double radius_scale = 1;              // r = k·√λ
   double min_radius = 0;                // floor on radii, cells

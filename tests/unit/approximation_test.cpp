@@ -9,6 +9,7 @@
 #include <functional>
 #include <numbers>
 
+#include "approx/approximation_metrics.h"
 #include "core/dee_file.h"
 #include "tests/unit/temp_dir.h"
 
@@ -207,6 +208,47 @@ TEST(Approximation, DegenerateInputEndsWithAResultOrAClearError) {
   Trajectory nan = straight;
   nan[3].position.x = NAN;
   EXPECT_NO_THROW(approximate_element({straight, nan}, 8, 0, 100, s)) << "a NaN trajectory is left out";
+}
+
+TEST(Approximation, StrictModeHoldsTheDenseCentreErrorToTheBound) {
+  // The paper's rule tests only midpoints; a wiggle between them escapes it.
+  Curve wiggle;
+  wiggle.c = [](double s) { return Vec3d{40 * s, 3 * std::sin(8 * kPi * s), 0}; };
+  wiggle.n = [](double) { return Vec3d{0, 0, 1}; };
+  const auto traj = bundle(wiggle, 1, 0.5, 0, 24, 1601);
+  ApproximationSettings s;
+  s.delta_e = 0.5;
+  const auto paper = approximate_element(traj, 1, -3, 7, s).element;
+  s.strict = true;
+  const auto strict = approximate_element(traj, 1, -3, 7, s).element;
+  const ElementMetrics mp = measure_element(traj, paper), ms = measure_element(traj, strict);
+  EXPECT_GT(mp.centre_error_max, 0.5) << "the paper's rule leaves dense levels above δ_e here";
+  EXPECT_LE(ms.centre_error_max, 0.5);
+  EXPECT_GT(strict.samples.size(), paper.samples.size());
+}
+
+TEST(Approximation, MetricsOfAStraightRingBundle) {
+  // A straight bundle on a circle of radius a: the fitted radius is a/√2, so every point lies
+  // a·(1 − 1/√2) outside the tube; scaled by 1.5 the tube covers them all.
+  Curve line;
+  line.c = [](double s) { return Vec3d{30 * s, 0, 0}; };
+  line.n = [](double) { return Vec3d{0, 1, 0}; };
+  const double a = 2;
+  const auto traj = bundle(line, a, a, 0, 36);
+  ApproximationSettings s;
+  const Element plain = approximate_element(traj, 1, -3, 7, s).element;
+  const ElementMetrics m = measure_element(traj, plain);
+  EXPECT_LT(m.centre_error_max, 1e-9);
+  EXPECT_LT(m.coverage, 0.05);
+  EXPECT_NEAR(m.surface_distance_p50, a * (1 - 1 / std::sqrt(2.0)), 0.01);
+  EXPECT_EQ(m.ellipses, plain.samples.size());
+  s.radius_scale = 1.5;
+  const Element wide_element = approximate_element(traj, 1, -3, 7, s).element;
+  const ElementMetrics wide = measure_element(traj, wide_element);
+  EXPECT_GT(wide.coverage, 0.95);
+  for (const Sample& smp : wide_element.samples) EXPECT_NEAR(smp.r2, 1.5 * a / std::sqrt(2.0), 1e-6) << "σ = " << smp.sigma;
+  EXPECT_NEAR(wide.surface_distance_p50, a * (1.5 / std::sqrt(2.0) - 1), 0.01);
+  EXPECT_EQ(approximated_centre(plain, 0.5), plain.samples[2].c);
 }
 
 TEST(Approximation, ResultsWriteAsDeeFiles) {

@@ -1,0 +1,33 @@
+// How good an approximation is, per element (issue 5): the centre-line error against the
+// dense isopoint centre curve, how much of the trajectories the tube covers (core's
+// point-in-tubelet test), and how far the trajectory points lie from the tube's surface.
+#pragma once
+
+#include <vector>
+
+#include "approx/de_extraction.h"
+#include "core/element.h"
+#include "core/tubelet.h"
+
+namespace de {
+
+inline constexpr int kDenseLevels = 256;
+
+struct ElementMetrics {
+  double centre_error_max = 0;   // physical
+  double centre_error_mean = 0;
+  double coverage = 0;           // fraction of trajectory points inside the tube
+  double surface_distance_p50 = 0, surface_distance_p95 = 0;  // physical, unsigned
+  std::size_t points = 0;        // trajectory points measured
+  std::size_t ellipses = 0;
+};
+
+// The approximation's centre at level σ: linear between the samples that bracket σ.
+Vec3d approximated_centre(const Element& e, double sigma);
+
+// The tube is built with `tubes` (shortening off by default here: coverage and distances are
+// about the shape, not the rendering gaps).
+ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, const Element& approximation,
+                               const TubeletSettings& tubes = TubeletSettings{0.0});
+
+}  // namespace de
