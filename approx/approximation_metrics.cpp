@@ -44,6 +44,14 @@ double surface_distance(const Tubelet& tb, const Vec3d& p) {
   return std::sqrt((wx - bx) * (wx - bx) + (wy - by) * (wy - by) + axial * axial);
 }
 
+// The radius scale at which the tubelet would contain p: F = wᵀM(v)w scales by 1/k².
+double scale_to_contain(const Tubelet& tb, const Vec3d& p) {
+  const Vec3d r = p - Vec3d(tb.c0);
+  const double v = dot(r, Vec3d(tb.t));
+  if (!(v >= tb.vmin && v <= tb.vmax)) return std::numeric_limits<double>::infinity();
+  return std::sqrt(std::max(0.0, tb.section(v).quad(dot(r, Vec3d(tb.u1)), dot(r, Vec3d(tb.u2)))));
+}
+
 double percentile(std::vector<double>& v, double q) {
   if (v.empty()) return 0;
   const std::size_t k = std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5));
@@ -52,6 +60,13 @@ double percentile(std::vector<double>& v, double q) {
 }
 
 }  // namespace
+
+double quantile(std::vector<float>& values, double q) {
+  if (values.empty()) return 0;
+  const std::size_t k = std::min(values.size() - 1, std::size_t(q * double(values.size() - 1) + 0.5));
+  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(k), values.end());
+  return values[k];
+}
 
 ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, const Element& e, const TubeletSettings& tubes) {
   ElementMetrics m;
@@ -69,13 +84,15 @@ ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, cons
   for (const Trajectory& t : trajectories) {
     for (const TrajectoryPoint& p : t) {
       bool in = false;
-      double d = std::numeric_limits<double>::infinity();
+      double d = std::numeric_limits<double>::infinity(), k = d;
       for (const Tubelet& tb : tube) {
         in = in || tubelet_contains(tb, p.position);
         d = std::min(d, surface_distance(tb, p.position));
+        k = std::min(k, scale_to_contain(tb, p.position));
       }
       inside += in;
       distances.push_back(d);
+      m.scale_to_cover.push_back(float(k));
     }
   }
   m.points = distances.size();

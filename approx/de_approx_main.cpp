@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
       double centre_max = 0, centre_mean = 0, p50 = 0, p95 = 0, inside = 0, points = 0, seconds = 0;
     };
     std::vector<Totals> totals(deltas.size());
+    std::vector<std::vector<float>> scales(deltas.size());  // per point: radius scale to contain it
     std::uint64_t skipped = 0, trajectory_points = 0;
     std::vector<std::string> problems;
     tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
@@ -130,6 +132,7 @@ int main(int argc, char** argv) {
           tt.p95 += m.surface_distance_p95;
           tt.inside += m.coverage * double(m.points);
           tt.points += double(m.points);
+          scales[d].insert(scales[d].end(), m.scale_to_cover.begin(), m.scale_to_cover.end());
         }
       }
       if (::isatty(2)) std::fprintf(stderr, "\rapproximating %3d%%%s", int(100 * last / E), last == E ? "\n" : "");
@@ -157,6 +160,17 @@ int main(int argc, char** argv) {
         o["coverage"] = tt.points > 0 ? tt.inside / tt.points : 0.0;
         o["surface_distance_p50_cells"] = tt.p50 / kept / base.cell;
         o["surface_distance_p95_cells"] = tt.p95 / kept / base.cell;
+        // The radius scale k that would make the tubes cover a given fraction of the points;
+        // points beyond every tubelet's ends (outside bends, past the extrema) no k can cover.
+        std::vector<float>& k = scales[d];
+        std::size_t reachable = 0;
+        for (float x : k) reachable += std::isfinite(x);
+        const double coverable = k.empty() ? 0.0 : double(reachable) / double(k.size());
+        o["coverable_fraction"] = coverable;
+        nlohmann::json for_coverage = nlohmann::json::object();
+        for (double q : {0.25, 0.5, 0.75, 0.9})
+          if (q < coverable) for_coverage[std::to_string(q).substr(0, 4)] = quantile(k, q) * base.radius_scale;
+        o["radius_scale_for_coverage"] = for_coverage;
       }
       summary["outputs"].push_back(o);
     }

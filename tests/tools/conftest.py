@@ -28,6 +28,7 @@ def run(build_dir):
                "de-render": build_dir / "core" / "de-render",
                "de-synth": build_dir / "approx" / "de-synth",
                "de-extract": build_dir / "approx" / "de-extract",
+               "de-approx": build_dir / "approx" / "de-approx",
                "de-bench-stability": build_dir / "tests" / "de-bench-stability"}[program]
         return exe
 

@@ -246,6 +246,9 @@ TEST(Approximation, MetricsOfAStraightRingBundle) {
   const Element wide_element = approximate_element(traj, 1, -3, 7, s).element;
   const ElementMetrics wide = measure_element(traj, wide_element);
   EXPECT_GT(wide.coverage, 0.95);
+  // Every ring point needs k = √2 to be inside the plain tube.
+  std::vector<float> k = m.scale_to_cover;
+  EXPECT_NEAR(quantile(k, 0.5), std::sqrt(2.0), 1e-3);
   for (const Sample& smp : wide_element.samples) EXPECT_NEAR(smp.r2, 1.5 * a / std::sqrt(2.0), 1e-6) << "σ = " << smp.sigma;
   EXPECT_NEAR(wide.surface_distance_p50, a * (1.5 / std::sqrt(2.0) - 1), 0.01);
   EXPECT_EQ(approximated_centre(plain, 0.5), plain.samples[2].c);

@@ -1,0 +1,63 @@
+"""de-approx: trajectory files to .dee files, one per δ_e, with metrics; usage errors."""
+import json
+
+import pytest
+
+
+@pytest.fixture(scope="module")
+def trajectories(run, tmp_path_factory):
+    d = tmp_path_factory.mktemp("approx")
+    field = d / "grf.h5"
+    assert run("de-synth", "grf", "--n", 32, "--k0", 0.25, "--eta", 1.2, "--seed", 5, "-o", field).returncode == 0
+    des = d / "des.h5"
+    assert run("de-extract", field, "-o", des).returncode == 0
+    return des
+
+
+def test_several_deltas_in_one_pass_with_metrics(run, trajectories, tmp_path):
+    pattern = tmp_path / "d{delta}.dee"
+    res = run("de-approx", trajectories, "--delta", "0.5,2,8", "-o", pattern, "--metrics", "--json")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["skipped"] == 0 and out["elements"] > 10
+    rows = {o["delta_e"]: o for o in out["outputs"]}
+    assert set(rows) == {0.5, 2.0, 8.0}
+    assert rows[0.5]["ellipses"] >= rows[2.0]["ellipses"] >= rows[8.0]["ellipses"] >= 5 * out["elements"]
+    for o in rows.values():
+        assert o["ratio_to_full"] > 10
+        assert 0 <= o["coverage"] <= 1 and o["surface_distance_p95_cells"] >= o["surface_distance_p50_cells"]
+        inspect = run("de-scene", "inspect", o["file"])
+        assert inspect.returncode == 0 and "valid" in inspect.stdout
+        assert f"{out['elements']} elements" in inspect.stdout
+    assert rows[0.5]["centre_error_mean_cells"] <= rows[8.0]["centre_error_mean_cells"]
+
+
+def test_strict_and_options_change_the_result(run, trajectories, tmp_path):
+    plain = json.loads(run("de-approx", trajectories, "--delta", 1, "-o", tmp_path / "p.dee", "--json",
+                           "--metrics").stdout)["outputs"][0]
+    strict = json.loads(run("de-approx", trajectories, "--delta", 1, "-o", tmp_path / "s.dee", "--json", "--metrics",
+                            "--strict", "--orientation-continuity", "--radius-scale", 1.5,
+                            "--min-radius", 0.2).stdout)["outputs"][0]
+    assert strict["ellipses"] >= plain["ellipses"]
+    assert strict["centre_error_max_cells"] <= 1.0 + 1e-9
+    assert strict["coverage"] > plain["coverage"]
+
+
+def test_bad_input_is_a_clear_error(run, tmp_path):
+    (tmp_path / "x.h5").write_text("not hdf5")
+    res = run("de-approx", tmp_path / "x.h5", "-o", tmp_path / "o.dee")
+    assert res.returncode == 1 and "x.h5" in res.stderr
+    assert not (tmp_path / "o.dee").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    ([], "trajectories"),
+    (["t.h5"], "--output"),
+    (["t.h5", "-o", "o.dee", "--delta", "5,10"], "{delta}"),
+    (["t.h5", "-o", "o.dee", "--delta", "-1"], "--delta"),
+    (["t.h5", "-o", "o.dee", "--radius-scale", "0"], "--radius-scale"),
+])
+def test_bad_arguments_are_usage_errors(run, args, message):
+    res = run("de-approx", *args)
+    assert res.returncode == 2, res.stderr
+    assert message in res.stderr and "usage" in res.stderr
