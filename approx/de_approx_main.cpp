@@ -4,7 +4,7 @@
 //   de-approx des.h5 --delta 5 -o des-d5.dee
 //   de-approx des.h5 --delta 5,10,20 -o 'des-d{delta}.dee'      (several files in one pass)
 //             [--threads N] [--strict] [--orientation-continuity] [--radius-scale K] [--min-radius R]
-//             [--metrics] [--json]
+//             [--metrics [--metrics-csv FILE]] [--json]
 // --metrics measures every element (approx/approximation_metrics.h) and adds the data set's
 // figures to the summary: centre-line error, coverage, surface distance, size and ratio.
 #include <tbb/parallel_for.h>
@@ -26,6 +26,7 @@
 #include "approx/de_approximation.h"
 #include "approx/field_io.h"
 #include "approx/trajectory_file.h"
+#include "core/atomic_file.h"
 #include "core/dee_file.h"
 
 using namespace de;
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   ApproximationSettings base;
   int threads = 0;
   bool json = false, metrics = false;
+  std::string metrics_csv;
   app.add_option("trajectories", in, "trajectory file from de-extract")->required();
   app.add_option("--delta", deltas, "centre-line error bound(s) in cell edge lengths, comma separated")
       ->delimiter(',')
@@ -59,9 +61,11 @@ int main(int argc, char** argv) {
   app.add_option("--min-radius", base.min_radius, "floor on radii, cells")->check(CLI::Range(0.0, 1e3));
   app.add_flag("--strict", base.strict, "hold the centre-line error to δ_e at 256 dense levels, not only at midpoints");
   app.add_flag("--metrics", metrics, "measure every element's error, coverage and surface distance");
+  app.add_option("--metrics-csv", metrics_csv, "with --metrics: one row per element and delta to this CSV file");
   app.add_flag("--json", json, "print the summary as one JSON object");
   try {
     app.parse(argc, argv);
+    if (!metrics_csv.empty() && !metrics) throw CLI::ValidationError("--metrics-csv needs --metrics");
     if (deltas.size() > 1 && out.find("{delta}") == std::string::npos)
       throw CLI::ValidationError("-o must contain {delta} when several --delta values are given");
     const auto t0 = std::chrono::steady_clock::now();
@@ -82,6 +86,9 @@ int main(int argc, char** argv) {
     };
     std::vector<Totals> totals(deltas.size());
     std::vector<std::vector<float>> scales(deltas.size());  // per point: radius scale to contain it
+    std::ostringstream csv;
+    csv << "element_id,delta_e,ellipses,centre_error_max_cells,centre_error_mean_cells,coverage,"
+           "surface_distance_p50_cells,surface_distance_p95_cells,trajectory_points,seconds\n";
     std::uint64_t skipped = 0, trajectory_points = 0;
     std::vector<std::string> problems;
     tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
@@ -133,11 +140,19 @@ int main(int argc, char** argv) {
           tt.inside += m.coverage * double(m.points);
           tt.points += double(m.points);
           scales[d].insert(scales[d].end(), m.scale_to_cover.begin(), m.scale_to_cover.end());
+          if (metrics)
+            csv << made[e - first][d]->id << "," << deltas[d] << "," << m.ellipses << "," << m.centre_error_max / base.cell << ","
+                << m.centre_error_mean / base.cell << "," << m.coverage << "," << m.surface_distance_p50 / base.cell << ","
+                << m.surface_distance_p95 / base.cell << "," << m.points << "," << took[e - first][d] << "\n";
         }
       }
       if (::isatty(2)) std::fprintf(stderr, "\rapproximating %3d%%%s", int(100 * last / E), last == E ? "\n" : "");
     }
     for (auto& w : writers) w->finish();
+    if (!metrics_csv.empty()) {
+      const std::string text = csv.str();
+      write_file_atomically(metrics_csv, text.data(), text.size());
+    }
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json summary{{"trajectories", in},         {"elements", E - skipped}, {"skipped", skipped},
                            {"problems", problems},       {"seconds", sec},          {"trajectory_points", trajectory_points},

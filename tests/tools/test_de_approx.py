@@ -32,6 +32,19 @@ def test_several_deltas_in_one_pass_with_metrics(run, trajectories, tmp_path):
     assert rows[0.5]["centre_error_mean_cells"] <= rows[8.0]["centre_error_mean_cells"]
 
 
+def test_per_element_metrics_csv(run, trajectories, tmp_path):
+    csv = tmp_path / "m.csv"
+    res = run("de-approx", trajectories, "--delta", "1,4", "-o", tmp_path / "d{delta}.dee", "--metrics",
+              "--metrics-csv", csv, "--json")
+    assert res.returncode == 0, res.stderr
+    elements = json.loads(res.stdout)["elements"]
+    lines = csv.read_text().splitlines()
+    assert lines[0].startswith("element_id,delta_e,ellipses,centre_error_max_cells")
+    assert len(lines) == 1 + 2 * elements
+    assert all(float(row.split(",")[5]) <= 1 for row in lines[1:])  # coverage
+    assert run("de-approx", trajectories, "-o", tmp_path / "x.dee", "--metrics-csv", csv).returncode == 2
+
+
 def test_strict_and_options_change_the_result(run, trajectories, tmp_path):
     plain = json.loads(run("de-approx", trajectories, "--delta", 1, "-o", tmp_path / "p.dee", "--json",
                            "--metrics").stdout)["outputs"][0]

@@ -1,0 +1,141 @@
+#!/usr/bin/env python3
+"""Approximation error against run time (issue 5): extracts the DEs of the demo Gaussian random
+field (128³, default spectrum) once, approximates them at δ_e ∈ {1, 2, 5, 10, 20}, measures every
+approximation (de-approx --metrics), times rendering with de-render --bench on the whole
+population and on its three largest elements, and writes BUILD_DIR/report/report.md (a table
+shaped like the paper's Table 1 plus the metrics) and report.png (error against approximation
+and render time, one point per δ_e). Reports, never fails on time.
+
+    tests/bench/approx_report.py [--n 128] [--seed 7] [--full] [--json]    (BUILD_DIR=build)
+
+--full renders with the paper's protocol (100 warm-up frames, 100-frame orbit x 10); the default
+is a shorter one (5 warm-up, 30 frames x 3) so the report takes minutes, not an hour.
+"""
+import argparse
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import time
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+DELTAS = [1, 2, 5, 10, 20]
+
+
+def run(cmd):
+    res = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
+    if res.returncode != 0:
+        sys.exit(f"{' '.join(map(str, cmd))} failed:\n{res.stderr}")
+    return res.stdout
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=128)
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--full", action="store_true")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    build = pathlib.Path(os.environ.get("BUILD_DIR", REPO / "build"))
+    out = build / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    tool = lambda part, name: build / part / name
+    protocol = [] if args.full else ["--warmup", 5, "--frames", 30, "--repeats", 3]
+
+    field, des = out / f"grf{args.n}.h5", out / f"grf{args.n}-des.h5"
+    run([tool("approx", "de-synth"), "grf", "--n", args.n, "--seed", args.seed, "-o", field])
+    t0 = time.monotonic()
+    extraction = json.loads(run([tool("approx", "de-extract"), field, "-o", des, "--json"]))
+    extraction["wall_seconds"] = time.monotonic() - t0
+    approx = json.loads(run([tool("approx", "de-approx"), des, "--delta", ",".join(map(str, DELTAS)),
+                             "-o", out / "grf-d{delta}.dee", "--metrics", "--json"]))
+    rows = []
+    for o in approx["outputs"]:
+        dee = o["file"]
+        population = json.loads(run([tool("core", "de-render"), "--bench", dee, "--json", *protocol]))
+        rows.append({**o, "render_population": population})
+    # The three largest elements (most grid points), rendered together.
+    largest = largest_elements(des, 3)
+    for r in rows:
+        few = json.loads(run([tool("core", "de-render"), "--bench", r["file"], "--elements", ",".join(map(str, largest)),
+                              "--json", *protocol]))
+        r["render_few"] = few
+    report = {"n": args.n, "seed": args.seed, "full_protocol": args.full, "extraction": extraction,
+              "approximation": {k: v for k, v in approx.items() if k != "outputs"}, "largest_elements": largest,
+              "deltas": rows}
+    (out / "report.json").write_text(json.dumps(report, indent=2))
+    write_markdown(out / "report.md", report)
+    plot(out / "report.png", report)
+    print(json.dumps(report, indent=2) if args.json else (out / "report.md").read_text())
+
+
+def largest_elements(des, count):
+    """Ids of the elements with the most grid points (the trajectory file's elements/ table)."""
+    import h5py
+    with h5py.File(des, "r") as f:
+        ids, points = f["elements/id"][:], f["elements/grid_points"][:]
+    return [int(i) for _, i in sorted(zip(points.tolist(), ids.tolist()), reverse=True)[:count]]
+
+
+def write_markdown(path, r):
+    e = r["extraction"]
+    full_mb = r["deltas"][0]["bytes_full_geometry"] / 1e6
+    lines = [
+        f"# Approximation report: GRF {r['n']}³, seed {r['seed']}",
+        "",
+        f"Extraction: {e['elements']} DEs from {e['maxima']} maxima and {e['minima']} minima, "
+        f"{e['seconds_extract']:.1f} s (+ {e['seconds_store']:.1f} s storing), Taylor scale {e['taylor_scale_cells']:.2f} cells, "
+        f"linear length {e['linear_length_mean_taylor']:.2f} ± {e['linear_length_std_taylor']:.2f} Taylor scales.",
+        f"Rendering: de-render --bench, {'the paper protocol' if r['full_protocol'] else 'short protocol (5 warm-up, 30-frame orbit x 3)'}, "
+        "1024x768, shadows, 1 AO sample; medians.",
+        "",
+        "| | " + " | ".join(f"δ_e = {d['delta_e']:g}" for d in r["deltas"]) + " |",
+        "|---|" + "---|" * len(r["deltas"]),
+        f"| full geometry: points / trajectories / MB | {e['stored_points']:,} / {e['stored_trajectories']:,} / {full_mb:.0f} |"
+        + " |" * (len(r["deltas"]) - 1),
+    ]
+
+    def row(name, fn):
+        lines.append(f"| {name} | " + " | ".join(fn(d) for d in r["deltas"]) + " |")
+
+    row("#ellipses", lambda d: f"{d['ellipses']:,}")
+    row("avg. line length (ellipses per DE)", lambda d: f"{d['ellipses'] / e['elements']:.2f}")
+    row("size [MB]", lambda d: f"{d['bytes'] / 1e6:.3f}")
+    row("ratio to full", lambda d: f"{d['ratio_to_full']:.0f}x")
+    row("dense centre-line error max / mean [cells] (the paper's rule bounds midpoints only)", lambda d: f"{d['centre_error_max_cells']:.2f} / {d['centre_error_mean_cells']:.2f}")
+    row("coverage of trajectory points", lambda d: f"{100 * d['coverage']:.1f}%")
+    row("distance to surface p50 / p95 [cells]", lambda d: f"{d['surface_distance_p50_cells']:.2f} / {d['surface_distance_p95_cells']:.2f}")
+    row("radius scale k for 50% coverage", lambda d: f"{d['radius_scale_for_coverage'].get('0.50', float('nan')):.2f}")
+    row("approximation time [s, CPU]", lambda d: f"{d['approximation_seconds_cpu']:.2f}")
+    row("render, population [ms/frame]", lambda d: f"{d['render_population']['tubelets']['ms_per_frame_median']:.1f}")
+    row("render, 3 largest DEs [ms/frame]", lambda d: f"{d['render_few']['tubelets']['ms_per_frame_median']:.1f}")
+    row("tubelets / Embree round curves, population", lambda d: f"{d['render_population']['ratio_tubelets_to_curves']:.2f}")
+    lines += ["", "![error against run time](report.png)", ""]
+    path.write_text("\n".join(lines))
+
+
+def plot(path, r):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    err = [d["centre_error_mean_cells"] for d in r["deltas"]]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(err, [d["approximation_seconds_cpu"] for d in r["deltas"]], "o-", label="approximation time [s, CPU]")
+    ax.set_xlabel("mean centre-line error [cells]")
+    ax.set_ylabel("approximation time [s]")
+    ax2 = ax.twinx()
+    ax2.plot(err, [d["render_population"]["tubelets"]["ms_per_frame_median"] for d in r["deltas"]], "s--", color="C1",
+             label="render time, population [ms/frame]")
+    ax2.set_ylabel("render time [ms/frame]")
+    for d, x in zip(r["deltas"], err):
+        ax.annotate(f"δ_e={d['delta_e']:g}", (x, d["approximation_seconds_cpu"]), textcoords="offset points", xytext=(4, 4), fontsize=8)
+    fig.legend(loc="upper center", fontsize=8)
+    fig.tight_layout()
+    tmp = path.with_suffix(".tmp.png")
+    fig.savefig(tmp, dpi=120)
+    tmp.replace(path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
