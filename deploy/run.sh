@@ -1,22 +1,31 @@
 #!/usr/bin/env bash
-# The main job. Until the server lands: installs what is missing, builds, writes the built-in
-# scenes as .dee files (if not there yet), validates them, and renders each with the paper's
-# lighting (shadows, ambient occlusion) to a PNG.
+# The main job. Until the server lands: installs what is missing, builds, and makes the demo data
+# under BUILD_DIR/demo if it is not there yet: the built-in scenes as .dee files, and the whole
+# pipeline on a synthetic field (a 64³ Gaussian random field, its dissipation elements, their
+# approximation at δ_e = 5). Each data set is validated and rendered with the paper's lighting
+# (shadows, ambient occlusion) to a PNG beside it.
 #
-# Usage: deploy/run.sh   (BUILD_DIR=build by default; output under BUILD_DIR/demo)
+# Usage: deploy/run.sh   (BUILD_DIR=build by default)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
 
 deploy/setup.sh "$build_dir" > /dev/null
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$build_dir" --target de-scene de-render > /dev/null
+cmake --build "$build_dir" --target de-scene de-render de-synth de-extract de-approx > /dev/null
 
 demo="$build_dir/demo"
 mkdir -p "$demo"
 for scene in straight helix torus population; do
   [ -f "$demo/$scene.dee" ] || "$build_dir/core/de-scene" make "$scene" -o "$demo/$scene.dee"
-  "$build_dir/core/de-scene" inspect "$demo/$scene.dee"
-  "$build_dir/core/de-render" "$demo/$scene.dee" -o "$demo/$scene.png" --shadows --ao 4 --accumulate 8
+done
+if [ ! -f "$demo/grf64-d5.dee" ]; then
+  "$build_dir/approx/de-synth" grf --n 64 --seed 7 -o "$demo/grf64.h5"
+  "$build_dir/approx/de-extract" "$demo/grf64.h5" -o "$demo/grf64-des.h5"
+  "$build_dir/approx/de-approx" "$demo/grf64-des.h5" --delta 5 -o "$demo/grf64-d5.dee"
+fi
+for data in straight helix torus population grf64-d5; do
+  "$build_dir/core/de-scene" inspect "$demo/$data.dee"
+  "$build_dir/core/de-render" "$demo/$data.dee" -o "$demo/$data.png" --shadows --ao 4 --accumulate 8
 done
 echo "demo data and images: $demo"
