@@ -11,7 +11,6 @@
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +21,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/cli_main.h"
 #include "approx/approximation_metrics.h"
 #include "approx/de_approximation.h"
 #include "approx/field_io.h"
@@ -63,8 +63,7 @@ int main(int argc, char** argv) {
   app.add_flag("--metrics", metrics, "measure every element's error, coverage and surface distance");
   app.add_option("--metrics-csv", metrics_csv, "with --metrics: one row per element and delta to this CSV file");
   app.add_flag("--json", json, "print the summary as one JSON object");
-  try {
-    app.parse(argc, argv);
+  return run_cli(app, argc, argv, "de-approx TRAJECTORIES.h5 --delta D -o OUT.dee [options]", [&] {
     if (!metrics_csv.empty() && !metrics) throw CLI::ValidationError("--metrics-csv needs --metrics");
     if (deltas.size() > 1 && out.find("{delta}") == std::string::npos)
       throw CLI::ValidationError("-o must contain {delta} when several --delta values are given");
@@ -199,13 +198,5 @@ int main(int argc, char** argv) {
       std::printf("%.1f s\n", sec);
     }
     return 0;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "de-approx: " << e.what() << "\nusage: de-approx TRAJECTORIES.h5 --delta D -o OUT.dee (de-approx --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "de-approx: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

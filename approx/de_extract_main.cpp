@@ -5,13 +5,13 @@
 //              [--store-stride S] [--max-traj-per-de M] [--point-spacing D] [--json]
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "core/cli_main.h"
 #include "approx/field_io.h"
 #include "approx/synthetic_fields.h"
 #include "approx/trajectory_store.h"
@@ -51,8 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-traj-per-de", ss.max_per_element, "at most M stored trajectories per DE")->check(CLI::Range(0, 1 << 20));
   app.add_option("--point-spacing", ss.point_spacing, "stored points at least this far apart, cells")->check(CLI::Range(0.01, 100.0));
   app.add_flag("--json", json, "print the summary as one JSON object");
-  try {
-    app.parse(argc, argv);
+  return run_cli(app, argc, argv, "de-extract FIELD -o OUT.h5 [options]", [&] {
     if (*cross) es.crossing = crossing;
     ss.threads = es.threads;
     es.progress = progress_bar("extracting");
@@ -102,13 +101,5 @@ int main(int argc, char** argv) {
       std::printf("Taylor scale %.2f cells; linear length %.2f ± %.2f Taylor scales\n", lambda, mean, spread);
     }
     return 0;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "de-extract: " << e.what() << "\nusage: de-extract FIELD -o OUT.h5 [options] (de-extract --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "de-extract: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

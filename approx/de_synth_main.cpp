@@ -4,9 +4,9 @@
 //   de-synth cosine --n 64 [--a 1 --b 1 --c 1] [--scale sx,sy,sz] -o field.h5
 // The output format follows the extension: .h5/.hdf5 is HDF5 (dataset "phi"); anything else is
 // raw binary with a JSON sidecar (--dtype float32|float64).
-#include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "core/cli_main.h"
 #include "approx/field_io.h"
 #include "approx/synthetic_fields.h"
 
@@ -35,22 +35,11 @@ int main(int argc, char** argv) {
   cs->add_option("--scale", scale, "stretch of the box per axis: sx,sy,sz")->delimiter(',')->expected(3)->check(CLI::PositiveNumber);
   cs->add_option("-o,--output", out, "output field (.h5, or raw with a .json sidecar)")->required();
   cs->add_option("--dtype", dtype, "raw output: float32 or float64")->check(CLI::IsMember({"float32", "float64"}));
-  try {
-    app.parse(argc, argv);
+  return run_cli(app, argc, argv, "de-synth grf|cosine [options] -o OUT", [&] {
     const ScalarField f = g->parsed() ? gaussian_random_field(grf) : cosine_field(cos_n, a, b, c, {scale[0], scale[1], scale[2]});
-    const std::string ext = out.size() >= 3 ? out.substr(out.find_last_of('.') == std::string::npos ? out.size() : out.find_last_of('.')) : "";
-    if (ext == ".h5" || ext == ".hdf5") write_field_h5(out, f);
-    else write_field_raw(out, f, dtype == "float32" ? RawType::float32 : RawType::float64);
+    write_field(out, f, dtype == "float32" ? RawType::float32 : RawType::float64);
     std::cout << out << ": " << f.dims[0] << "x" << f.dims[1] << "x" << f.dims[2] << ", Taylor scale "
               << taylor_scale_cells(f) << " cells\n";
     return 0;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "de-synth: " << e.what() << "\nusage: de-synth grf|cosine [options] -o OUT (de-synth --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "de-synth: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }

@@ -19,12 +19,6 @@ using json = nlohmann::json;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw FieldError(path + ": " + what); }
 
-bool is_hdf5_path(const std::string& path) {
-  std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext == ".h5" || ext == ".hdf5";
-}
-
 void check_or_fail(const std::string& path, const ScalarField& f) {
   if (std::string bad = check_field(f); !bad.empty()) fail(path, bad);
 }
@@ -160,6 +154,17 @@ ScalarField read_h5(const std::string& path, std::string dataset) {
 }
 
 }  // namespace
+
+bool is_hdf5_path(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".h5" || ext == ".hdf5";
+}
+
+void write_field(const std::string& path, const ScalarField& f, RawType type) {
+  if (is_hdf5_path(path)) write_field_h5(path, f);
+  else write_field_raw(path, f, type);
+}
 
 ScalarField read_field(const std::string& path, const std::string& dataset) {
   if (!fs::exists(path)) fail(path, "no such file");

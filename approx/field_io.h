@@ -22,6 +22,11 @@ enum class RawOrder { c, fortran };  // C: the last of (x, y, z) varies fastest;
 // empty), anything else is raw with a sidecar PATH.json.
 ScalarField read_field(const std::string& path, const std::string& dataset = "");
 
+// .h5 and .hdf5 (any case) are HDF5; everything else is raw with a sidecar.
+bool is_hdf5_path(const std::string& path);
+// By extension, as read_field reads it (raw: of `type`, Fortran order).
+void write_field(const std::string& path, const ScalarField& f, RawType type = RawType::float64);
+
 void write_field_h5(const std::string& path, const ScalarField& f, const std::string& dataset = "phi");
 void write_field_raw(const std::string& path, const ScalarField& f, RawType type = RawType::float64,
                      RawOrder order = RawOrder::fortran);

@@ -8,7 +8,6 @@
 //   de-render --bench [FILE.dee | --demo NAME] [--warmup N] [--frames N] [--repeats N] [--json]
 #include <tbb/info.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cli_main.h"
 #include "core/dee_file.h"
 #include "core/image_io.h"
 #include "core/renderer.h"
@@ -301,18 +301,8 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "bench: frames per orbit");
   app.add_option("--repeats", o.repeats, "bench: orbits");
   app.add_flag("--json", o.json, "bench: one JSON object");
-  try {
-    app.parse(argc, argv);
+  return run_cli(app, argc, argv, "de-render FILE.dee|--demo NAME -o OUT [options]", [&] {
     if (o.file.empty() == o.demo.empty()) usage_error("give either a .dee FILE or --demo NAME");
     return o.bench ? bench(o) : render(o);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "de-render: " << e.what() << "\n"
-              << "usage: de-render FILE.dee|--demo NAME -o OUT [options]; de-render --help lists them\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "de-render: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
