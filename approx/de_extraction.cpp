@@ -172,6 +172,8 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
       }
     });
   });
+  // try_lock may skip the last chunk's report; the bar must still end at 100%.
+  if (s.progress) s.progress(1.0);
 
   ExtractionResult result;
   std::vector<std::int32_t> renumber;
