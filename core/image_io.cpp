@@ -2,6 +2,7 @@
 
 #include "core/atomic_file.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 #include <turbojpeg.h>
@@ -58,6 +59,22 @@ void write_with_oiio(const std::string& path, const OIIO::ImageSpec& spec, const
   }
 }
 
+// OpenImageIO writes to memory through an IOProxy; `name` only picks the format.
+std::vector<unsigned char> encode_with_oiio(const std::string& name, const OIIO::ImageSpec& spec, const void* pixels,
+                                            OIIO::TypeDesc type) {
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  auto out = OIIO::ImageOutput::create(name);
+  if (!out || !out->supports("ioproxy")) throw ImageError(name + ": no in-memory image writer for this format");
+  if (!out->set_ioproxy(&proxy) || !out->open(name, spec) || !out->write_image(type, pixels)) {
+    const std::string why = out->geterror();
+    out->close();
+    throw ImageError(name + ": cannot encode: " + why);
+  }
+  out->close();
+  return bytes;
+}
+
 void check_size(const std::string& what, int width, int height, std::size_t have, std::size_t per_pixel) {
   if (width < 1 || height < 1 || have != std::size_t(width) * std::size_t(height) * per_pixel)
     throw ImageError(what + ": buffer size does not match " + std::to_string(width) + "x" + std::to_string(height));
@@ -91,6 +108,18 @@ Rgb8Image decode_jpeg(const std::vector<unsigned char>& jpeg) {
   if (tjDecompress2(tj.h, jpeg.data(), (unsigned long)jpeg.size(), img.rgb.data(), w, 0, h, TJPF_RGB, 0) != 0)
     throw ImageError(std::string("JPEG decoding failed: ") + tjGetErrorStr2(tj.h));
   return img;
+}
+
+std::vector<unsigned char> encode_png(const Rgb8Image& image) {
+  check_size("PNG", image.width, image.height, image.rgb.size(), 3);
+  const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+  return encode_with_oiio("image.png", spec, image.rgb.data(), OIIO::TypeDesc::UINT8);
+}
+
+std::vector<unsigned char> encode_linear_exr(int width, int height, const std::vector<float>& rgb) {
+  check_size("EXR", width, height, rgb.size(), 3);
+  const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::HALF);
+  return encode_with_oiio("image.exr", spec, rgb.data(), OIIO::TypeDesc::FLOAT);
 }
 
 std::string check_image_path(const std::string& path) {

@@ -31,6 +31,11 @@ struct Rgb8Image {
 };
 Rgb8Image decode_jpeg(const std::vector<unsigned char>& jpeg);
 
+// The same file formats in memory (the server's responses): PNG of 8-bit sRGB, EXR of linear
+// float RGB (half floats).
+std::vector<unsigned char> encode_png(const Rgb8Image& image);
+std::vector<unsigned char> encode_linear_exr(int width, int height, const std::vector<float>& rgb);
+
 // The image file formats by extension: .jpg/.jpeg, .png, .tif/.tiff, .exr. Returns "" or what is
 // wrong with the extension.
 std::string check_image_path(const std::string& path);

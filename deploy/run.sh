@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
-# The main job. Until the server lands: installs what is missing, builds, and makes the demo data
-# under BUILD_DIR/demo if it is not there yet: the built-in scenes as .dee files, and the whole
-# pipeline on a synthetic field (a 64³ Gaussian random field, its dissipation elements, their
-# approximation at δ_e = 5). Each data set is validated and rendered with the paper's lighting
-# (shadows, ambient occlusion) to a PNG beside it.
+# The main job: installs what is missing, builds, makes the demo data under BUILD_DIR/demo if it
+# is not there yet (the built-in scenes as .dee files, and the whole pipeline on a synthetic
+# field: a 64³ Gaussian random field, its dissipation elements, their approximation at
+# δ_e = 5), validates it, and starts de-server on it. The server prints the page's URL with its
+# access token; stop it with Ctrl-C (or SIGTERM).
 #
-# Usage: deploy/run.sh   (BUILD_DIR=build by default)
+# Usage: deploy/run.sh [de-server options, e.g. --listen 127.0.0.1:9000 --ws-port 9001]
+#        (BUILD_DIR=build by default)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
 
 deploy/setup.sh "$build_dir" > /dev/null
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$build_dir" --target de-scene de-render de-synth de-extract de-approx > /dev/null
+cmake --build "$build_dir" --target de-scene de-render de-synth de-extract de-approx de-server > /dev/null
 
 demo="$build_dir/demo"
 mkdir -p "$demo"
@@ -26,6 +27,5 @@ if [ ! -f "$demo/grf64-d5.dee" ]; then
 fi
 for data in straight helix torus population grf64-d5; do
   "$build_dir/core/de-scene" inspect "$demo/$data.dee"
-  "$build_dir/core/de-render" "$demo/$data.dee" -o "$demo/$data.png" --shadows --ao 4 --accumulate 8
 done
-echo "demo data and images: $demo"
+exec "$build_dir/server/de-server" --data "$demo" --web web --jobs-dir "$build_dir/jobs" "$@"

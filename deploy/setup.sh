@@ -16,6 +16,9 @@ debian_packages=(
   libturbojpeg0-dev libopenimageio-dev               # JPEG frames; PNG, EXR, TIFF images
   libcli11-dev                                       # command-line parsing
   libhdf5-dev libfftw3-dev                           # scalar fields and trajectory files; synthetic turbulence
+  libcpp-httplib-dev                                 # the server's REST API, static files, MJPEG
+  libboost-dev                                       # Boost.Beast: the server's WebSocket endpoint
+  libarchive-dev                                     # batch-job frame archives (tar)
   libgtest-dev googletest                            # unit tests (ctest)
   python3 python3-venv                               # API / tool tests (pytest)
 )

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test: installs what is missing, builds, runs ctest (unit tests), then pytest
-# (command-line tools now; API and browser tests as the server and client land).
+# (the command-line tools, and the REST/WebSocket API against a started de-server).
 #
 # Usage: deploy/test.sh            (BUILD_DIR=build by default)
 # Set DE_SANITIZE=0 to skip the address/undefined-sanitizer pass over the file reader.
@@ -14,14 +14,14 @@ cmake --build "$build_dir"
 
 ctest --test-dir "$build_dir" --output-on-failure -j 2
 
-# The file readers must survive any byte sequence: run their tests (and the geometry kernels')
-# under ASan and UBSan.
+# The file readers and request parsers must survive any byte sequence: run their tests (and the
+# geometry kernels') under ASan and UBSan.
 if [ "${DE_SANITIZE:-1}" != 0 ]; then
   san_dir="$build_dir/sanitize"
   cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_SANITIZE=ON > /dev/null
   cmake --build "$san_dir" --target de_unit_tests
-  "$san_dir/tests/unit/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Cubic*:FieldIo.*:TrajectoryFile.*' \
+  "$san_dir/tests/unit/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Cubic*:FieldIo.*:TrajectoryFile.*:RenderRequest.*:JobRequest.*:ClientMessage.*:RequestParsing.*:AccessPolicy.*' \
     --gtest_brief=1
 fi
 
-DE_BUILD_DIR="$(cd "$build_dir" && pwd)" "$build_dir/venv/bin/python" -m pytest -q tests/tools
+DE_BUILD_DIR="$(cd "$build_dir" && pwd)" "$build_dir/venv/bin/python" -m pytest -q tests/tools tests/api

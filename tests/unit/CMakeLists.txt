@@ -15,9 +15,13 @@ add_executable(de_unit_tests
   synthetic_fields_test.cpp
   extraction_test.cpp
   approximation_test.cpp
+  request_parsing_test.cpp
+  render_scheduler_test.cpp
+  scene_cache_test.cpp
+  access_token_test.cpp
 )
 find_package(ZLIB REQUIRED)
-target_link_libraries(de_unit_tests PRIVATE de_stability de_render de_approx ZLIB::ZLIB PkgConfig::OIIO GTest::gtest_main)
+target_link_libraries(de_unit_tests PRIVATE de_stability de_render de_approx de_server ZLIB::ZLIB PkgConfig::OIIO GTest::gtest_main)
 # Reference images live in the source tree (tests/unit/reference).
 target_compile_definitions(de_unit_tests PRIVATE DE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(de_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -2,6 +2,8 @@
 // analysis buffers, and clear errors for bad paths.
 #include "core/image_io.h"
 
+#include "core/atomic_file.h"
+
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
@@ -57,6 +59,27 @@ TEST(ImageIo, PngAndTiffAreLossless) {
   }
   write_image(dir.file("a.jpg"), img, {90, ChromaSubsampling::s420});
   EXPECT_LT(mae(img, read_image_rgb8(dir.file("a.jpg"))), 3.0);
+}
+
+TEST(ImageIo, InMemoryPngAndExrMatchTheirFiles) {
+  TempDir dir;
+  const Rgb8Image img = gradient(33, 17);
+  const auto png = encode_png(img);
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png[1], 'P');  // \x89PNG
+  write_file_atomically(dir.file("m.png"), png.data(), png.size());
+  EXPECT_EQ(read_image_rgb8(dir.file("m.png")).rgb, img.rgb);
+
+  std::vector<float> rgb(33 * 17 * 3);
+  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = float(i % 97) / 96.0f;
+  const auto exr = encode_linear_exr(33, 17, rgb);
+  write_file_atomically(dir.file("m.exr"), exr.data(), exr.size());
+  auto in = OIIO::ImageInput::open(dir.file("m.exr"));
+  ASSERT_TRUE(in);
+  std::vector<float> back(rgb.size());
+  ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, back.data()));
+  for (std::size_t i = 0; i < rgb.size(); ++i) EXPECT_NEAR(back[i], rgb[i], 1e-3) << i;  // half floats
+  EXPECT_THROW(encode_png({4, 4, std::vector<unsigned char>(10)}), ImageError);
 }
 
 TEST(ImageIo, DepthAndIdBuffersAsExr) {

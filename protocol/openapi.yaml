@@ -1,0 +1,417 @@
+openapi: 3.0.3
+info:
+  title: de-server
+  version: 0.1.0
+  description: |
+    Render server for dissipation-element approximations (.dee files, protocol/dee-format.md).
+    Every route but /api/v1/health needs the access token the server prints at start, as
+    `Authorization: Bearer TOKEN` or `?token=TOKEN` (which also sets a `de_token` cookie for the page).
+    Errors are JSON: `{"error": {"field": "width", "message": "width: 9000 is outside [1, 8192]"}}`,
+    where `field` names the request field at fault ("" for the request as a whole).
+    Interactive sessions stream over a WebSocket described in protocol/session.md.
+servers:
+  - url: http://127.0.0.1:8080
+security:
+  - bearer: []
+  - token: []
+paths:
+  /api/v1/health:
+    get:
+      summary: Liveness (no token needed)
+      security: []
+      responses:
+        "200": {description: ok, content: {application/json: {schema: {type: object, properties: {status: {type: string, enum: [ok]}}}}}}
+  /api/v1/version:
+    get:
+      summary: Server name, version and API version
+      responses:
+        "200": {description: ok, content: {application/json: {schema: {type: object, properties: {name: {type: string}, version: {type: string}, api: {type: string}}}}}}
+        "401": {$ref: "#/components/responses/Error"}
+  /api/v1/config:
+    get:
+      summary: Where the WebSocket is, and the server's limits
+      responses:
+        "200":
+          description: ok
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  websocket_port: {type: integer}
+                  websocket_path: {type: string, example: "/api/v1/sessions/{id}/ws"}
+                  auth: {type: boolean}
+                  limits: {type: object, additionalProperties: {type: integer}}
+        "401": {$ref: "#/components/responses/Error"}
+  /api/v1/openapi.yaml:
+    get:
+      summary: This document
+      responses:
+        "200": {description: ok, content: {application/yaml: {schema: {type: string}}}}
+        "401": {$ref: "#/components/responses/Error"}
+  /api/v1/metrics:
+    get:
+      summary: Counters in Prometheus text format
+      description: de_frames_total{kind}, de_rays_total{kind}, de_render_milliseconds (histogram), de_camera_messages_coalesced_total, de_http_requests_total{status}, and gauges de_sessions, de_websocket_connections, de_scene_cache_bytes, de_scene_cache_scenes, de_scene_builds, de_scene_evictions, de_render_queue_interactive, de_render_queue_batch.
+      responses:
+        "200": {description: ok, content: {text/plain: {schema: {type: string}}}}
+        "401": {$ref: "#/components/responses/Error"}
+  /api/v1/datasets:
+    get:
+      summary: The data sets (every .dee file in the data folder)
+      responses:
+        "200": {description: ok, content: {application/json: {schema: {type: object, properties: {datasets: {type: array, items: {$ref: "#/components/schemas/Dataset"}}}}}}}
+        "401": {$ref: "#/components/responses/Error"}
+  /api/v1/datasets/{name}:
+    parameters: [{$ref: "#/components/parameters/DatasetName"}]
+    get:
+      summary: One data set, with its metadata
+      responses:
+        "200": {description: ok, content: {application/json: {schema: {$ref: "#/components/schemas/Dataset"}}}}
+        "404": {$ref: "#/components/responses/Error"}
+        "422": {$ref: "#/components/responses/Error"}
+  /api/v1/datasets/{name}/elements:
+    parameters: [{$ref: "#/components/parameters/DatasetName"}]
+    get:
+      summary: Element statistics, filtered, sorted and paged
+      parameters:
+        - {name: offset, in: query, schema: {type: integer, minimum: 0, default: 0}}
+        - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 10000, default: 100}}
+        - {name: sort, in: query, schema: {type: string, enum: [id, linear_length, scalar_difference, samples, centre_line_length], default: id}}
+        - {name: order, in: query, schema: {type: string, enum: [asc, desc], default: asc}}
+        - {name: min_length, in: query, schema: {type: number}, description: least linear length (cells)}
+        - {name: max_length, in: query, schema: {type: number}}
+        - {name: min_scalar_difference, in: query, schema: {type: number}}
+        - {name: max_scalar_difference, in: query, schema: {type: number}}
+      responses:
+        "200":
+          description: ok
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  dataset: {type: string}
+                  total: {type: integer, description: elements that pass the filters}
+                  offset: {type: integer}
+                  limit: {type: integer}
+                  elements: {type: array, items: {$ref: "#/components/schemas/ElementStats"}}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/datasets/{name}/elements/{id}:
+    parameters:
+      - {$ref: "#/components/parameters/DatasetName"}
+      - {name: id, in: path, required: true, schema: {type: integer, minimum: 0}}
+    get:
+      summary: One element's statistics and samples
+      responses:
+        "200":
+          description: ok
+          content:
+            application/json:
+              schema:
+                allOf:
+                  - {$ref: "#/components/schemas/ElementStats"}
+                  - type: object
+                    properties:
+                      samples_data:
+                        type: array
+                        items:
+                          type: object
+                          properties:
+                            c: {$ref: "#/components/schemas/Vec3"}
+                            q1: {$ref: "#/components/schemas/Vec3"}
+                            q2: {$ref: "#/components/schemas/Vec3"}
+                            r1: {type: number}
+                            r2: {type: number}
+                            sigma: {type: number}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/render:
+    post:
+      summary: Render an image
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: "#/components/schemas/RenderRequest"}}}
+      responses:
+        "200":
+          description: the image
+          headers:
+            X-Render-Ms: {schema: {type: number}}
+            X-Encode-Ms: {schema: {type: number}}
+            X-Accumulated: {schema: {type: integer}}
+            X-Rays: {schema: {type: string}, description: 'JSON {"primary", "shadow", "ao"}'}
+            X-Camera: {schema: {type: string}, description: JSON of the camera used (the fitted one for "fit")}
+          content:
+            image/jpeg: {schema: {type: string, format: binary}}
+            image/png: {schema: {type: string, format: binary}}
+            image/x-exr: {schema: {type: string, format: binary}}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+        "413": {$ref: "#/components/responses/Error"}
+  /api/v1/pick:
+    post:
+      summary: The element under one pixel
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [dataset, x, y]
+              additionalProperties: false
+              properties:
+                dataset: {type: string}
+                elements: {$ref: "#/components/schemas/ElementSelection"}
+                camera: {$ref: "#/components/schemas/CameraChoice"}
+                width: {type: integer, default: 1024}
+                height: {type: integer, default: 768}
+                x: {type: number, description: "image x in pixels; pixel i's centre is i + 0.5"}
+                y: {type: number}
+      responses:
+        "200":
+          description: hit or miss
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  hit: {type: boolean}
+                  element: {type: integer}
+                  sample: {type: integer, description: the sample pair (k, k+1) hit}
+                  point: {$ref: "#/components/schemas/Vec3"}
+                  depth: {type: number, description: distance from the camera position}
+                  camera: {$ref: "#/components/schemas/Camera"}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/sessions:
+    get:
+      summary: Open sessions
+      responses:
+        "200": {description: ok, content: {application/json: {schema: {type: object, properties: {sessions: {type: array, items: {type: object}}}}}}}
+    post:
+      summary: Open an interactive session
+      requestBody:
+        content: {application/json: {schema: {$ref: "#/components/schemas/SessionFields"}}}
+      responses:
+        "201": {description: created, content: {application/json: {schema: {$ref: "#/components/schemas/SessionLinks"}}}}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+        "429": {$ref: "#/components/responses/Error"}
+  /api/v1/sessions/{id}:
+    parameters: [{$ref: "#/components/parameters/Id"}]
+    get:
+      summary: A session's state and links
+      responses:
+        "200": {description: ok, content: {application/json: {schema: {$ref: "#/components/schemas/SessionLinks"}}}}
+        "404": {$ref: "#/components/responses/Error"}
+    delete:
+      summary: Close a session (its WebSocket closes with a reason)
+      responses:
+        "204": {description: closed}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/sessions/{id}/camera:
+    parameters: [{$ref: "#/components/parameters/Id"}]
+    post:
+      summary: A camera message, for clients on the MJPEG fallback
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {type: object, required: [seq, camera], properties: {seq: {type: integer}, camera: {$ref: "#/components/schemas/CameraChoice"}}}
+      responses:
+        "202": {description: accepted}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/sessions/{id}/messages:
+    parameters: [{$ref: "#/components/parameters/Id"}]
+    post:
+      summary: Any client message of protocol/session.md (camera, scene, settings, close)
+      requestBody:
+        required: true
+        content: {application/json: {schema: {type: object, required: [type], properties: {type: {type: string, enum: [camera, scene, settings, close]}}}}}
+      responses:
+        "202": {description: accepted}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/sessions/{id}/mjpeg:
+    parameters: [{$ref: "#/components/parameters/Id"}]
+    get:
+      summary: The session's frames as an MJPEG stream (multipart/x-mixed-replace; boundary=deframe)
+      description: Each part has Content-Type image/jpeg, Content-Length, and X-Frame, the frame header JSON of protocol/session.md.
+      responses:
+        "200": {description: the stream, content: {multipart/x-mixed-replace: {schema: {type: string, format: binary}}}}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/jobs:
+    get:
+      summary: Jobs
+      responses:
+        "200": {description: ok, content: {application/json: {schema: {type: object, properties: {jobs: {type: array, items: {$ref: "#/components/schemas/Job"}}}}}}}
+    post:
+      summary: Queue a batch job (a render request per camera of an orbit or a list)
+      requestBody:
+        required: true
+        content: {application/json: {schema: {$ref: "#/components/schemas/JobRequest"}}}
+      responses:
+        "202": {description: queued, content: {application/json: {schema: {$ref: "#/components/schemas/Job"}}}}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+        "413": {$ref: "#/components/responses/Error"}
+        "429": {$ref: "#/components/responses/Error"}
+  /api/v1/jobs/{id}:
+    parameters: [{$ref: "#/components/parameters/Id"}]
+    get:
+      summary: A job's state and progress
+      responses:
+        "200": {description: ok, content: {application/json: {schema: {$ref: "#/components/schemas/Job"}}}}
+        "404": {$ref: "#/components/responses/Error"}
+    delete:
+      summary: Cancel a queued or running job (finished frames stay), or delete a finished one
+      responses:
+        "200": {description: cancelled, content: {application/json: {schema: {$ref: "#/components/schemas/Job"}}}}
+        "204": {description: deleted}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/jobs/{id}/frames/{n}:
+    parameters:
+      - {$ref: "#/components/parameters/Id"}
+      - {name: n, in: path, required: true, schema: {type: integer, minimum: 0}}
+    get:
+      summary: One finished frame
+      responses:
+        "200": {description: the image, content: {image/jpeg: {}, image/png: {}, image/x-exr: {}}}
+        "404": {$ref: "#/components/responses/Error"}
+  /api/v1/jobs/{id}/archive:
+    parameters: [{$ref: "#/components/parameters/Id"}]
+    get:
+      summary: All frames as one tar archive, once the job is done
+      responses:
+        "200": {description: the archive, content: {application/x-tar: {}}}
+        "404": {$ref: "#/components/responses/Error"}
+        "409": {$ref: "#/components/responses/Error"}
+components:
+  securitySchemes:
+    bearer: {type: http, scheme: bearer}
+    token: {type: apiKey, in: query, name: token}
+  parameters:
+    DatasetName: {name: name, in: path, required: true, schema: {type: string, pattern: "^[A-Za-z0-9_-][A-Za-z0-9._-]*$"}}
+    Id: {name: id, in: path, required: true, schema: {type: string, pattern: "^[0-9a-f]{32}$"}}
+  responses:
+    Error:
+      description: an error naming the field at fault
+      content:
+        application/json:
+          schema:
+            type: object
+            properties:
+              error: {type: object, properties: {field: {type: string}, message: {type: string}}}
+  schemas:
+    Vec3: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+    Camera:
+      type: object
+      required: [position, target]
+      additionalProperties: false
+      properties:
+        position: {$ref: "#/components/schemas/Vec3"}
+        target: {$ref: "#/components/schemas/Vec3"}
+        up: {$ref: "#/components/schemas/Vec3"}
+        fovy: {type: number, description: vertical field of view in degrees (protocol/camera.md), default: 45}
+    CameraChoice:
+      description: '"fit" (fitted to the scene''s bounds, protocol/camera.md) or a camera'
+      oneOf:
+        - {type: string, enum: [fit]}
+        - {$ref: "#/components/schemas/Camera"}
+    ElementSelection:
+      description: '"all" or a non-empty array of element ids'
+      oneOf:
+        - {type: string, enum: [all]}
+        - {type: array, items: {type: integer, minimum: 0}, minItems: 1}
+    Shading:
+      type: object
+      properties:
+        width: {type: integer, minimum: 1, maximum: 8192, default: 1024}
+        height: {type: integer, minimum: 1, maximum: 8192, default: 768}
+        shadows: {type: boolean, default: false}
+        ao_samples: {type: integer, minimum: 0, maximum: 256, default: 0}
+        ao_distance: {type: number, minimum: 0, default: 0, description: "0: a tenth of the scene's diagonal"}
+        color_by: {type: string, enum: [id, length, scalar], default: id}
+        seed: {type: integer, minimum: 0, default: 0}
+    RenderRequest:
+      allOf:
+        - {$ref: "#/components/schemas/Shading"}
+        - type: object
+          required: [dataset]
+          properties:
+            dataset: {type: string}
+            elements: {$ref: "#/components/schemas/ElementSelection"}
+            camera: {$ref: "#/components/schemas/CameraChoice"}
+            accumulate: {type: integer, minimum: 1, maximum: 1024, default: 1}
+            format: {type: string, enum: [jpeg, png, exr], default: jpeg}
+            quality: {type: integer, minimum: 1, maximum: 100, default: 90}
+    JobRequest:
+      description: A render request without a camera, plus exactly one of orbit or cameras.
+      allOf:
+        - {$ref: "#/components/schemas/Shading"}
+        - type: object
+          required: [dataset]
+          properties:
+            dataset: {type: string}
+            elements: {$ref: "#/components/schemas/ElementSelection"}
+            accumulate: {type: integer, minimum: 1, maximum: 1024, default: 1}
+            format: {type: string, enum: [jpeg, png, exr], default: jpeg}
+            quality: {type: integer, minimum: 1, maximum: 100, default: 90}
+            orbit: {type: object, required: [frames], properties: {frames: {type: integer, minimum: 1}, camera: {$ref: "#/components/schemas/CameraChoice"}}}
+            cameras: {type: array, items: {$ref: "#/components/schemas/CameraChoice"}, minItems: 1}
+    Job:
+      type: object
+      properties:
+        id: {type: string}
+        state: {type: string, enum: [queued, running, done, cancelled, failed, interrupted]}
+        dataset: {type: string}
+        frames_total: {type: integer}
+        frames_done: {type: integer}
+        progress: {type: number}
+        render_ms: {type: number}
+        error: {type: string, nullable: true}
+        frames: {type: array, items: {type: string}, description: URLs of the finished frames}
+        archive: {type: string, nullable: true}
+    SessionFields:
+      allOf:
+        - {$ref: "#/components/schemas/Shading"}
+        - type: object
+          properties:
+            dataset: {type: string}
+            elements: {$ref: "#/components/schemas/ElementSelection"}
+            camera: {$ref: "#/components/schemas/CameraChoice"}
+            quality: {type: integer, minimum: 1, maximum: 100, default: 85}
+            moving_quality: {type: integer, minimum: 1, maximum: 100, default: 60}
+            max_accumulation: {type: integer, minimum: 1, maximum: 1024, default: 16}
+    SessionLinks:
+      type: object
+      properties:
+        id: {type: string}
+        websocket_url: {type: string}
+        websocket_path: {type: string}
+        mjpeg_url: {type: string}
+        camera_url: {type: string}
+        messages_url: {type: string}
+    Dataset:
+      type: object
+      properties:
+        name: {type: string}
+        file_bytes: {type: integer}
+        elements: {type: integer}
+        samples: {type: integer}
+        cell_size: {type: number}
+        error: {type: string, nullable: true}
+        metadata: {description: the file's metadata (JSON when it parses)}
+    ElementStats:
+      type: object
+      properties:
+        id: {type: integer}
+        samples: {type: integer}
+        phi_min: {type: number}
+        phi_max: {type: number}
+        scalar_difference: {type: number}
+        linear_length: {type: number}
+        centre_line_length: {type: number}
+        grid_points: {type: integer}

@@ -1,0 +1,69 @@
+#include "server/frame_renderer.h"
+
+#include <chrono>
+#include <limits>
+
+#include "core/image_io.h"
+
+namespace de {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+Camera resolve_camera(const CameraChoice& c, const RenderScene& scene, int width, int height) {
+  return c.fit ? fit_to_bounds(scene.bounds(), float(width) / float(height)) : c.camera;
+}
+
+std::vector<unsigned char> encode_framebuffer(const Framebuffer& fb, ImageFormat format, int quality) {
+  switch (format) {
+    case ImageFormat::jpeg: {
+      const auto rgb = fb.rgb8();
+      return encode_jpeg(rgb.data(), fb.width(), fb.height(), {quality, ChromaSubsampling::s420});
+    }
+    case ImageFormat::png: return encode_png({fb.width(), fb.height(), fb.rgb8()});
+    case ImageFormat::exr: return encode_linear_exr(fb.width(), fb.height(), fb.rgb());
+  }
+  return {};
+}
+
+EncodedImage render_and_encode(const RenderScene& scene, const Camera& camera, const RenderSettings& settings,
+                               int accumulate, bool reset, Framebuffer& fb, ImageFormat format, int quality) {
+  EncodedImage out;
+  if (reset) fb.reset();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int f = 0; f < accumulate; ++f) {
+    const RayCounts c = render_frame(scene, camera, settings, fb);
+    out.rays.primary += c.primary;
+    out.rays.shadow += c.shadow;
+    out.rays.ao += c.ao;
+  }
+  out.render_ms = ms_since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  out.bytes = encode_framebuffer(fb, format, quality);
+  out.encode_ms = ms_since(t1);
+  out.accumulated = fb.frames();
+  return out;
+}
+
+std::optional<PickResult> pick(const RenderScene& scene, const Camera& camera, int width, int height, double x, double y) {
+  const CameraRays rays(camera, width, height);
+  const Vec3f d = rays.direction(float(x), float(y));
+  const Vec3f& o = rays.origin();
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  rh.ray = {o.x, o.y, o.z, 0, d.x, d.y, d.z, 0, std::numeric_limits<float>::infinity(), 0xFFFFFFFFu, 0, 0};
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene.handle(), &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  const HitSource src = scene.source(rh.hit.primID);
+  return PickResult{scene.elements()[src.element].id, src.segment, o + rh.ray.tfar * d, rh.ray.tfar};
+}
+
+}  // namespace de

@@ -1,0 +1,72 @@
+// One scheduler shares the cores among all render work: interactive session frames, REST
+// renders, session refinement (accumulation while the camera is still) and batch-job frames, in
+// that order of priority. Within a class, owners (sessions, jobs, REST clients) take turns, so
+// one owner with many queued tasks cannot starve the others. Tasks run one at a time on the
+// render thread, each using all cores through TBB (the renderer's tiles), so a frame finishes as
+// soon as it can and the next choice is made with the newest queue.
+#pragma once
+
+#include <tbb/task_arena.h>
+
+#include <array>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <future>
+#include <list>
+#include <mutex>
+#include <thread>
+
+namespace de {
+
+enum class Priority { interactive = 0, request = 1, refine = 2, batch = 3 };
+inline constexpr int kPriorityCount = 4;
+
+class RenderScheduler {
+ public:
+  // threads: cores for the renderer (0: all).
+  explicit RenderScheduler(int threads);
+  ~RenderScheduler();  // stop()s
+  RenderScheduler(const RenderScheduler&) = delete;
+  RenderScheduler& operator=(const RenderScheduler&) = delete;
+
+  // Queues a task; returns false (and drops it) once stopped.
+  bool post(Priority p, std::uint64_t owner, std::function<void()> task);
+
+  // Queues `f` and waits for its result (rethrowing what it throws). Throws std::runtime_error
+  // if the scheduler stops first.
+  template <class F>
+  auto run(Priority p, std::uint64_t owner, F f) -> decltype(f()) {
+    auto task = std::make_shared<std::packaged_task<decltype(f())()>>(std::move(f));
+    auto result = task->get_future();
+    if (!post(p, owner, [task] { (*task)(); })) throw std::runtime_error("the server is shutting down");
+    return result.get();
+  }
+
+  // Drains nothing more: queued tasks are dropped (their futures see broken promises), the
+  // running one finishes.
+  void stop();
+  std::size_t queued(Priority p) const;
+  int threads() const { return threads_; }
+
+ private:
+  struct OwnerQueue {
+    std::uint64_t owner;
+    std::deque<std::function<void()>> tasks;
+  };
+  void loop();
+  bool take(std::function<void()>& task);  // with lock_ held
+
+  int threads_;
+  tbb::task_arena arena_;
+  mutable std::mutex lock_;
+  std::condition_variable wake_;
+  // Per class: owners in turn order; the front owner runs its next task, then goes to the back.
+  std::array<std::list<OwnerQueue>, kPriorityCount> queues_;
+  std::array<std::size_t, kPriorityCount> counts_{};
+  bool stopping_ = false;
+  std::thread worker_;
+};
+
+}  // namespace de

@@ -1,0 +1,79 @@
+"""Batch jobs: an orbit with progress, frames and archive; a camera list; cancel; delete; limits."""
+import io
+import tarfile
+import time
+
+import pytest
+
+from de_client import DeError
+from frames import jpeg_size, png_size
+
+
+def test_orbit_job_frames_and_archive(client):
+    job = client.submit_job("helix", orbit={"frames": 6}, width=80, height=60, format="png", shadows=True)
+    assert job["state"] in ("queued", "running", "done") and job["frames_total"] == 6
+    seen = []
+    final = client.wait_job(job["id"], progress=lambda j: seen.append(j["frames_done"]))
+    assert final["state"] == "done" and final["frames_done"] == 6 and final["progress"] == 1.0
+    assert seen == sorted(seen)
+    frames = [client.job_frame(job["id"], n) for n in range(6)]
+    assert all(png_size(f) == (80, 60) for f in frames)
+    assert len({f for f in frames}) > 1  # the camera moved
+    with tarfile.open(fileobj=io.BytesIO(client.job_archive(job["id"]))) as tar:
+        names = tar.getnames()
+        assert names == [f"frame_{n:05d}.png" for n in range(6)]
+        assert tar.extractfile(names[3]).read() == frames[3]
+    assert any(j["id"] == job["id"] for j in client.session.get(client.base + "/api/v1/jobs").json()["jobs"])
+
+
+def test_camera_list_job(client):
+    cams = ["fit", {"position": [0, -80, 0], "target": [20, 0, 0], "up": [0, 0, 1]}]
+    job = client.submit_job("straight", cameras=cams, width=50, height=40)
+    final = client.wait_job(job["id"])
+    assert final["state"] == "done"
+    assert jpeg_size(client.job_frame(job["id"], 1)) == (50, 40)
+
+
+def test_cancel_a_running_job_keeps_whole_frames(client):
+    job = client.submit_job("population", orbit={"frames": 40}, width=640, height=480, shadows=True, ao_samples=4,
+                            accumulate=4)
+    while client.job(job["id"])["frames_done"] < 1:
+        time.sleep(0.05)
+    cancelled = client.cancel_job(job["id"])
+    assert cancelled["state"] == "cancelled"
+    time.sleep(1.0)
+    final = client.job(job["id"])
+    assert final["state"] == "cancelled" and 1 <= final["frames_done"] < 40
+    assert jpeg_size(client.job_frame(job["id"], 0)) == (640, 480)
+    with pytest.raises(DeError) as e:
+        client.job_archive(job["id"])
+    assert e.value.status == 409
+    assert client.cancel_job(job["id"]) is None  # a finished job is deleted
+    with pytest.raises(DeError) as e:
+        client.job(job["id"])
+    assert e.value.status == 404
+
+
+@pytest.mark.parametrize("body,status,field", [
+    ({"dataset": "helix"}, 400, ""),
+    ({"dataset": "helix", "orbit": {"frames": 2}, "cameras": ["fit"]}, 400, ""),
+    ({"dataset": "helix", "orbit": {"frames": 0}}, 400, "orbit.frames"),
+    ({"dataset": "helix", "orbit": {"frames": 41}}, 413, "orbit.frames"),
+    ({"dataset": "helix", "cameras": []}, 400, "cameras"),
+    ({"dataset": "helix", "cameras": ["fit", 3]}, 400, "cameras[1]"),
+    ({"dataset": "nope", "orbit": {"frames": 2}}, 404, "dataset"),
+    ({"dataset": "helix", "orbit": {"frames": 2}, "width": 1500, "height": 1500}, 413, "width"),
+])
+def test_bad_jobs(client, body, status, field):
+    r = client.session.post(client.base + "/api/v1/jobs", json=body)
+    assert r.status_code == status, r.text
+    assert r.json()["error"]["field"] == field
+
+
+def test_unknown_job_and_frame(client):
+    r = client.session.get(client.base + "/api/v1/jobs/" + "f" * 32)
+    assert r.status_code == 404
+    job = client.submit_job("straight", orbit={"frames": 1}, width=16, height=16)
+    client.wait_job(job["id"])
+    r = client.session.get(client.base + f"/api/v1/jobs/{job['id']}/frames/5")
+    assert r.status_code == 404 and r.json()["error"]["field"] == "n"
