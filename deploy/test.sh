@@ -19,9 +19,15 @@ ctest --test-dir "$build_dir" --output-on-failure -j 2
 if [ "${DE_SANITIZE:-1}" != 0 ]; then
   san_dir="$build_dir/sanitize"
   cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_SANITIZE=ON > /dev/null
-  cmake --build "$san_dir" --target de_unit_tests
-  "$san_dir/tests/unit/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Cubic*:FieldIo.*:TrajectoryFile.*:RenderRequest.*:JobRequest.*:ClientMessage.*:RequestParsing.*:AccessPolicy.*' \
+  cmake --build "$san_dir" --target de_unit_tests de-server de-scene
+  "$san_dir/tests/unit/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Cubic*:FieldIo.*:TrajectoryFile.*:RenderRequest.*:JobRequest.*:ClientMessage.*:RequestParsing.*:AccessPolicy.*:RenderScheduler.*:SceneCache.*:DatasetCatalog.*' \
     --gtest_brief=1
 fi
 
 DE_BUILD_DIR="$(cd "$build_dir" && pwd)" "$build_dir/venv/bin/python" -m pytest -q tests/tools tests/api
+
+# The server again, built with the sanitizers: the API tests drive its sockets, sessions and
+# jobs from many threads, where a race or a use after free would show.
+if [ "${DE_SANITIZE:-1}" != 0 ]; then
+  DE_BUILD_DIR="$(cd "$san_dir" && pwd)" "$build_dir/venv/bin/python" -m pytest -q tests/api
+fi

@@ -385,6 +385,7 @@ components:
             quality: {type: integer, minimum: 1, maximum: 100, default: 85}
             moving_quality: {type: integer, minimum: 1, maximum: 100, default: 60}
             max_accumulation: {type: integer, minimum: 1, maximum: 1024, default: 16}
+            moving_scale: {type: number, minimum: 0.05, maximum: 1, default: 1, description: moving frames are rendered at this fraction of width and height}
     SessionLinks:
       type: object
       properties:

@@ -9,6 +9,7 @@ void parse_session_settings(JsonFields& f, SessionSettings& s) {
   s.quality = int(f.integer("quality", 1, 100, s.quality));
   s.moving_quality = int(f.integer("moving_quality", 1, 100, s.moving_quality));
   s.max_accumulation = int(f.integer("max_accumulation", 1, kMaxAccumulation, s.max_accumulation));
+  s.moving_scale = f.number("moving_scale", 0.05, 1.0, s.moving_scale);
 }
 
 }  // namespace

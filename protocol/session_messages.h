@@ -19,6 +19,7 @@ struct SessionSettings {
   int quality = 85;            // JPEG quality of a still (sharpened) frame
   int moving_quality = 60;     // JPEG quality while the camera moves
   int max_accumulation = 16;   // frames accumulated once the camera is still, then none are sent
+  double moving_scale = 1.0;   // moving frames are rendered at this fraction of width and height
 };
 
 struct ClientMessage {

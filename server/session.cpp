@@ -1,5 +1,8 @@
 #include "server/session.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace de {
 
 Session::Session(std::string id, std::uint64_t number, ServerContext& ctx, std::optional<SceneRequest> scene,
@@ -143,23 +146,34 @@ void Session::render_once() {
   try {
     scene_cache_ = scene_for(ctx_, scene_request);
     const RenderScene& scene = *scene_cache_->scene;
-    if (!fb_ || fb_->width() != settings.render.width || fb_->height() != settings.render.height) {
-      fb_ = std::make_unique<Framebuffer>(settings.render.width, settings.render.height);
+    // A moving frame may be rendered smaller (moving_scale); the full-size image then starts
+    // afresh with the first still frame.
+    const bool small = moving && settings.moving_scale < 1;
+    RenderSettings rs = settings.render;
+    if (small) {
+      rs.width = std::max(1, int(std::lround(rs.width * settings.moving_scale)));
+      rs.height = std::max(1, int(std::lround(rs.height * settings.moving_scale)));
+    }
+    std::unique_ptr<Framebuffer>& fb = small ? small_fb_ : fb_;
+    if (!fb || fb->width() != rs.width || fb->height() != rs.height) {
+      fb = std::make_unique<Framebuffer>(rs.width, rs.height);
       reset = true;
     }
+    if (!small && full_image_stale_) reset = true;
+    full_image_stale_ = small;
+    // The camera is fitted to the full image's aspect, so both sizes show the same view.
     const Camera camera = resolve_camera(camera_choice, scene, settings.render.width, settings.render.height);
     const int quality = moving ? settings.moving_quality : settings.quality;
-    image = render_and_encode(scene, camera, settings.render, 1, reset, *fb_, ImageFormat::jpeg, quality);
+    image = render_and_encode(scene, camera, rs, 1, reset, *fb, ImageFormat::jpeg, quality);
     ctx_.metrics.frame_rendered(FrameKind::interactive, image.render_ms, image.rays);
     SessionFrame frame;
-    frame.header = {seq, 0, image.render_ms, image.encode_ms, quality, settings.render.width, settings.render.height,
-                    image.accumulated, false};
+    frame.header = {seq, 0, image.render_ms, image.encode_ms, quality, rs.width, rs.height, image.accumulated, false};
     frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
 
     std::shared_ptr<FrameSink> sink;
     l.lock();
     scheduled_ = false;
-    accumulated_ = image.accumulated;
+    accumulated_ = small ? 0 : image.accumulated;  // a small frame leaves the full image to do
     frame.header.still = !dirty_;
     if (sink_ && !closed_) {
       sink = sink_;

@@ -82,7 +82,8 @@ class Session : public std::enable_shared_from_this<Session> {
   std::shared_ptr<FrameSink> sink_;
   std::chrono::steady_clock::time_point last_active_;
   // Touched only by the render task (scheduled_ keeps it to one at a time).
-  std::unique_ptr<Framebuffer> fb_;
+  std::unique_ptr<Framebuffer> fb_, small_fb_;  // full size; moving frames at moving_scale
+  bool full_image_stale_ = false;                 // fb_ does not show the newest camera
   std::shared_ptr<const CachedScene> scene_cache_;
 };
 

@@ -120,13 +120,18 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
     session_ = server_.sessions.find(m[1].str());
     if (!session_) return refuse(http::status::not_found, "session", "no session with id " + m[1].str());
 
+    // Frames must leave at once: with Nagle's algorithm the tail of each frame would wait for the
+    // client's (delayed) ACK, which arrives with its next camera message.
+    beast::error_code ignored;
+    ws_.next_layer().socket().set_option(tcp::no_delay(true), ignored);
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.read_message_max(kMaxClientMessage);
     ws_.async_accept(request_, [self = shared_from_this()](beast::error_code ec) {
       if (ec) return;
       self->open_ = true;
-      self->session_->attach(self);
+      // hello first: it is queued before the session can produce a frame.
       self->send_text(nlohmann::json{{"type", "hello"}, {"session", self->session_->id()}}.dump());
+      self->session_->attach(self);
       self->read();
     });
   }
@@ -145,6 +150,8 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
           if (msg.kind == ClientMessage::Kind::close) return self->close("closed by the client");
         } catch (const RequestError& e) {
           self->send_text(nlohmann::json{{"type", "error"}, {"field", e.field()}, {"message", e.what()}}.dump());
+        } catch (const std::exception& e) {  // nothing may escape into the I/O thread
+          self->send_text(nlohmann::json{{"type", "error"}, {"field", ""}, {"message", e.what()}}.dump());
         }
       }
       self->read();
@@ -154,10 +161,12 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
   void on_closed() {
     open_ = false;
     if (session_) session_->detach(this);
-    // Frames still queued will never be written; let their sessions go on.
-    for (Outgoing& o : queue_)
-      if (o.done) o.done();
-    queue_.clear();
+    // Frames still queued will never be written; let their sessions go on. The one being
+    // written (the front, while writing_) is released by its own completion handler.
+    const auto first = writing_ && !queue_.empty() ? std::next(queue_.begin()) : queue_.begin();
+    for (auto it = first; it != queue_.end(); ++it)
+      if (it->done) it->done();
+    queue_.erase(first, queue_.end());
   }
 
   void enqueue(Outgoing o) {
@@ -170,7 +179,12 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
   }
 
   void write_next() {
-    if (queue_.empty() || !open_) {
+    if (!open_) {
+      for (Outgoing& o : queue_)
+        if (o.done) o.done();
+      queue_.clear();
+    }
+    if (queue_.empty()) {
       writing_ = false;
       return;
     }
@@ -178,15 +192,22 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
     Outgoing& o = queue_.front();
     if (o.close) {
       ws_.async_close(websocket::close_reason(websocket::close_code::going_away, close_reason_),
-                      [self = shared_from_this()](beast::error_code) { self->on_closed(); });
+                      [self = shared_from_this()](beast::error_code) {
+                        self->writing_ = false;
+                        self->on_closed();
+                        self->queue_.clear();
+                      });
       return;
     }
     ws_.binary(o.binary);
     ws_.async_write(net::buffer(*o.bytes), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      Outgoing done = std::move(self->queue_.front());
+      Outgoing sent = std::move(self->queue_.front());
       self->queue_.pop_front();
-      if (done.done) done.done();
-      if (ec) return self->on_closed();
+      if (sent.done) sent.done();
+      if (ec) {
+        self->writing_ = false;
+        return self->on_closed();
+      }
       self->write_next();
     });
   }

@@ -1,8 +1,17 @@
 """Reading the server's binary session frames (protocol/session.md) and image headers."""
 import json
+import pathlib
 import struct
 
+import jsonschema
 import websocket
+
+SCHEMA = json.loads((pathlib.Path(__file__).resolve().parents[2] / "protocol" / "session.schema.json").read_text())
+
+
+def check(kind: str, message) -> None:
+    """Validates a message against its definition in protocol/session.schema.json."""
+    jsonschema.validate(message, {"$ref": f"#/$defs/{kind}", **SCHEMA})
 
 
 def parse_frame(data: bytes):
@@ -37,9 +46,12 @@ def next_message(ws, timeout=30):
         opcode, data = ws.recv_data(control_frame=True)
         if opcode == websocket.ABNF.OPCODE_BINARY:
             header, jpeg = parse_frame(data)
+            check("frame_header", header)
             return "frame", header, jpeg
         if opcode == websocket.ABNF.OPCODE_TEXT:
-            return "text", json.loads(data.decode()), None
+            text = json.loads(data.decode())
+            check("server_text", text)
+            return "text", text, None
         if opcode == websocket.ABNF.OPCODE_CLOSE:
             code = struct.unpack(">H", data[:2])[0] if len(data) >= 2 else None
             return "close", code, data[2:].decode(errors="replace")

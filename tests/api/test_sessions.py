@@ -4,11 +4,12 @@ import json
 import threading
 import time
 
+import jsonschema
 import pytest
 import requests
 import websocket
 
-from frames import jpeg_size, next_frame, next_message, orbit_camera
+from frames import check, jpeg_size, next_frame, next_message, orbit_camera
 
 
 def open_ws(server, client, **fields):
@@ -186,4 +187,49 @@ def test_mjpeg_fallback_with_camera_posts(server, client):
     bad = client.session.post(server.url + links["camera_url"], json={"seq": 1, "camera": "sideways"})
     assert bad.status_code == 400 and bad.json()["error"]["field"] == "camera"
     r.close()
+    client.close_session(links["id"])
+
+
+def test_the_schema_accepts_what_the_server_accepts_and_rejects_the_rest():
+    good = [{"type": "camera", "seq": 3, "camera": orbit_camera(1)}, {"type": "camera", "seq": 0, "camera": "fit"},
+            {"type": "scene", "dataset": "helix", "elements": [1, 2]}, {"type": "settings", "width": 10, "color_by": "length"},
+            {"type": "close"}]
+    for m in good:
+        check("client_message", m)
+    bad = [{"type": "camera", "seq": -1, "camera": "fit"}, {"type": "camera", "seq": 1}, {"type": "scene", "dataset": ""},
+           {"type": "settings", "width": 0}, {"type": "settings", "colour": "id"}, {"type": "dance"}]
+    for m in bad:
+        with pytest.raises(jsonschema.ValidationError):
+            check("client_message", m)
+
+
+def test_schema_rejected_messages_are_rejected_by_the_server_too(server, client):
+    links, ws = open_ws(server, client, width=32, height=24)
+    for m in ({"type": "camera", "seq": -1, "camera": "fit"}, {"type": "camera", "seq": 1}, {"type": "scene", "dataset": ""},
+              {"type": "settings", "width": 0}, {"type": "settings", "colour": "id"}, {"type": "dance"}):
+        ws.send(json.dumps(m))
+        kind, msg, _ = next_message(ws)
+        assert kind == "text" and msg["type"] == "error", m
+    ws.close()
+    client.close_session(links["id"])
+
+
+def test_moving_frames_at_a_smaller_scale_then_full_size_when_still(server, client):
+    links, ws = open_ws(server, client, dataset="straight", width=100, height=60, moving_scale=0.5, max_accumulation=3)
+    ws.send(json.dumps({"type": "camera", "seq": 1, "camera": orbit_camera(7)}))
+    headers = []
+    while True:
+        header, jpeg = next_frame(ws)
+        assert jpeg_size(jpeg) == (header["width"], header["height"])
+        if header["seq"] == 1:
+            headers.append(header)
+            if header["width"] == 100 and header["accumulated"] == 3:
+                break
+    assert (headers[0]["width"], headers[0]["height"]) == (50, 30)  # the moving answer
+    assert [h["accumulated"] for h in headers[1:]] == [1, 2, 3]     # then the full image, afresh
+    assert all((h["width"], h["height"]) == (100, 60) for h in headers[1:])
+    ws.send(json.dumps({"type": "settings", "moving_scale": 0}))
+    kind, msg, _ = next_message(ws)
+    assert kind == "text" and msg["field"] == "moving_scale"
+    ws.close()
     client.close_session(links["id"])

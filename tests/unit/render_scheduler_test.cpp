@@ -14,9 +14,13 @@ namespace {
 
 TEST(RenderScheduler, InteractiveBeforeBatchAndOwnersTakeTurns) {
   RenderScheduler s(1);
-  std::promise<void> gate;
+  std::promise<void> gate, started;
   std::shared_future<void> open = gate.get_future().share();
-  s.post(Priority::batch, 99, [open] { open.wait(); });  // holds the render thread while we queue
+  s.post(Priority::batch, 99, [open, &started] {  // holds the render thread while we queue
+    started.set_value();
+    open.wait();
+  });
+  started.get_future().wait();
   std::mutex lock;
   std::vector<std::string> order;
   auto note = [&](std::string what) {
@@ -33,7 +37,8 @@ TEST(RenderScheduler, InteractiveBeforeBatchAndOwnersTakeTurns) {
   s.post(Priority::interactive, 8, note("i8"));
   s.post(Priority::request, 3, note("q3"));
   gate.set_value();
-  s.run(Priority::batch, 1000, [] { return 0; });  // queued last: everything above ran before it
+  // Behind owner 1's own tasks, so everything above has run when it returns.
+  s.run(Priority::batch, 1, [] { return 0; });
   const std::vector<std::string> want = {"i7", "i8", "i7", "q3", "r5", "b1", "b2", "b1", "b1"};
   EXPECT_EQ(order, want);
 }

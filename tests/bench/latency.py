@@ -1,0 +1,235 @@
+#!/usr/bin/env python3
+"""Interactive latency and REST throughput of de-server (issue 6). Reports, never fails on time.
+
+For N concurrent WebSocket clients (default 1, 4, 16), each orbits the helix-sized element at
+1024x768 with the paper's lighting (shadows, one AO sample), sending 60 camera events a second
+for a fixed time; per N it reports the camera-to-frame latency (p50/p95/p99: from sending a
+camera to receiving the frame that answers it), the frames each client receives a second, the
+share of cameras coalesced away (never rendered), and the server's render time (frame headers).
+Each N runs once per --moving-scales value (default 1 and 0.5: moving frames at full size, and
+at half width and height). Then POST /render throughput with 1 and 4 concurrent Python clients.
+
+    tests/bench/latency.py [--clients 1,4,16] [--seconds 10] [--rate 60] [--size 1024x768] [--json]
+    tests/bench/latency.py --url http://127.0.0.1:8080 --token T --dataset helix ...   (a running server)
+
+Without --url it starts BUILD_DIR/server/de-server (BUILD_DIR=build) on a folder holding the
+built-in helix scene, on free ports.
+"""
+import argparse
+import json
+import math
+import os
+import pathlib
+import re
+import signal
+import statistics
+import struct
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "protocol" / "python"))
+import requests  # noqa: E402
+import websocket  # noqa: E402
+
+
+def quantile(values, q):
+    if not values:
+        return float("nan")
+    v = sorted(values)
+    pos = q * (len(v) - 1)
+    lo, hi = math.floor(pos), math.ceil(pos)
+    return v[lo] + (v[hi] - v[lo]) * (pos - lo)
+
+
+def start_server(build: pathlib.Path, data: pathlib.Path):
+    subprocess.run([str(build / "core" / "de-scene"), "make", "helix", "-o", str(data / "helix.dee")], check=True,
+                   capture_output=True)
+    token = "b" * 32
+    proc = subprocess.Popen([str(build / "server" / "de-server"), "--data", str(data), "--listen", "127.0.0.1:0",
+                             "--ws-port", "0", "--token", token, "--jobs-dir", str(data / "jobs")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for line in proc.stdout:
+        m = re.search(r"http://127\.0\.0\.1:(\d+)/", line)
+        if m:
+            return proc, f"http://127.0.0.1:{m.group(1)}", token
+    sys.exit("de-server did not start: " + proc.stderr.read())
+
+
+class Client:
+    """One orbiting WebSocket client: a sender at `rate` cameras a second, a receiver of frames."""
+
+    def __init__(self, url, token, dataset, width, height, rate, seconds, index, moving_scale):
+        h = {"Authorization": f"Bearer {token}"}
+        body = {"dataset": dataset, "width": width, "height": height, "shadows": True, "ao_samples": 1,
+                "max_accumulation": 1, "moving_scale": moving_scale}
+        links = requests.post(url + "/api/v1/sessions", json=body, headers=h, timeout=30).json()
+        self.session = links["id"]
+        self.ws = websocket.create_connection(links["websocket_url"] + f"?token={token}", timeout=30)
+        self.ws.recv()  # hello
+        self.url, self.headers = url, h
+        self.rate, self.seconds, self.index = rate, seconds, index
+        self.sent = {}  # seq → send time
+        self.latencies, self.render_ms = [], []
+        self.frames = 0
+        self.done = threading.Event()
+
+    def camera(self, seq):
+        a = 2 * math.pi * (seq / (self.rate * 4.0)) + self.index  # a turn every 4 s
+        return {"position": [90 * math.cos(a), 90 * math.sin(a), 30], "target": [0, 0, 15], "up": [0, 0, 1], "fovy": 45}
+
+    def send_loop(self):
+        start = time.perf_counter()
+        seq = 0
+        while True:
+            now = time.perf_counter()
+            if now - start >= self.seconds:
+                break
+            seq += 1
+            self.sent[seq] = time.perf_counter()
+            self.ws.send(json.dumps({"type": "camera", "seq": seq, "camera": self.camera(seq)}))
+            next_at = start + seq / self.rate
+            time.sleep(max(0.0, next_at - time.perf_counter()))
+        self.last_seq = seq
+        self.done.set()
+
+    def receive_loop(self):
+        self.ws.settimeout(2.0)
+        while True:
+            try:
+                opcode, data = self.ws.recv_data()
+            except websocket.WebSocketTimeoutException:
+                if self.done.is_set():
+                    return
+                continue
+            t = time.perf_counter()
+            if opcode != websocket.ABNF.OPCODE_BINARY:
+                continue
+            (n,) = struct.unpack_from("<I", data, 0)
+            header = json.loads(data[4:4 + n])
+            seq = header["seq"]
+            if seq in self.sent:
+                self.latencies.append((t - self.sent[seq]) * 1000)
+                self.render_ms.append(header["render_ms"])
+                self.frames += 1
+            if self.done.is_set() and seq == getattr(self, "last_seq", -1):
+                return
+
+    def close(self):
+        self.ws.close()
+        requests.delete(self.url + f"/api/v1/sessions/{self.session}", headers=self.headers, timeout=30)
+
+
+def interactive(url, token, dataset, n, width, height, rate, seconds, moving_scale):
+    clients = [Client(url, token, dataset, width, height, rate, seconds, i, moving_scale) for i in range(n)]
+    threads = []
+    for c in clients:
+        threads += [threading.Thread(target=c.receive_loop), threading.Thread(target=c.send_loop)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for c in clients:
+        c.close()
+    lat = [v for c in clients for v in c.latencies]
+    sent = sum(len(c.sent) for c in clients)
+    answered = sum(c.frames for c in clients)
+    render = [v for c in clients for v in c.render_ms]
+    return {"clients": n, "moving_scale": moving_scale, "cameras_sent": sent, "frames_received": answered,
+            "latency_ms": {"p50": quantile(lat, 0.5), "p95": quantile(lat, 0.95), "p99": quantile(lat, 0.99)},
+            "frames_per_second_per_client": answered / n / seconds,
+            "coalesced_ratio": 1 - answered / sent if sent else float("nan"),
+            "render_ms_median": statistics.median(render) if render else float("nan")}
+
+
+def rest_throughput(url, token, dataset, concurrency, width, height, seconds):
+    h = {"Authorization": f"Bearer {token}"}
+    body = {"dataset": dataset, "width": width, "height": height, "shadows": True, "ao_samples": 1}
+    lat = []
+    lock = threading.Lock()
+    stop = time.perf_counter() + seconds
+
+    def loop():
+        s = requests.Session()
+        while time.perf_counter() < stop:
+            t0 = time.perf_counter()
+            r = s.post(url + "/api/v1/render", json=body, headers=h, timeout=60)
+            r.raise_for_status()
+            with lock:
+                lat.append((time.perf_counter() - t0) * 1000)
+
+    t_start = time.perf_counter()
+    threads = [threading.Thread(target=loop) for _ in range(concurrency)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    elapsed = time.perf_counter() - t_start
+    return {"concurrency": concurrency, "requests": len(lat), "requests_per_second": len(lat) / elapsed,
+            "latency_ms": {"p50": quantile(lat, 0.5), "p95": quantile(lat, 0.95)}}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--url")
+    ap.add_argument("--token", default=os.environ.get("DE_TOKEN", ""))
+    ap.add_argument("--dataset", default="helix")
+    ap.add_argument("--clients", default="1,4,16")
+    ap.add_argument("--seconds", type=float, default=10)
+    ap.add_argument("--rate", type=float, default=60)
+    ap.add_argument("--size", default="1024x768")
+    ap.add_argument("--moving-scales", default="1,0.5", help="moving_scale of the sessions, one run each")
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args()
+    width, height = (int(v) for v in a.size.split("x"))
+    proc = None
+    tmp = None
+    url, token = a.url, a.token
+    if not url:
+        tmp = tempfile.TemporaryDirectory()
+        build = pathlib.Path(os.environ.get("BUILD_DIR", REPO / "build"))
+        proc, url, token = start_server(build, pathlib.Path(tmp.name))
+    try:
+        report = {"size": [width, height], "rate": a.rate, "seconds": a.seconds, "dataset": a.dataset,
+                  "cores": os.cpu_count(), "interactive": [], "rest": []}
+        for scale in (float(v) for v in a.moving_scales.split(",")):
+            for n in (int(v) for v in a.clients.split(",")):
+                r = interactive(url, token, a.dataset, n, width, height, a.rate, a.seconds, scale)
+                report["interactive"].append(r)
+                if not a.json:
+                    print(f"moving_scale {scale:4.2f}, {n:3d} client(s): latency p50 {r['latency_ms']['p50']:7.1f} "
+                          f"p95 {r['latency_ms']['p95']:7.1f} p99 {r['latency_ms']['p99']:7.1f} ms; "
+                          f"{r['frames_per_second_per_client']:5.1f} frames/s/client; coalesced {100 * r['coalesced_ratio']:5.1f}%; "
+                          f"render median {r['render_ms_median']:.1f} ms", flush=True)
+        for c in (1, 4):
+            r = rest_throughput(url, token, a.dataset, c, width, height, a.seconds)
+            report["rest"].append(r)
+            if not a.json:
+                print(f"POST /render x{c}: {r['requests_per_second']:6.1f} req/s, latency p50 {r['latency_ms']['p50']:.1f} "
+                      f"p95 {r['latency_ms']['p95']:.1f} ms", flush=True)
+        # The target: one client's p50 within one full-size render time (moving_scale 1) + 10 ms.
+        full = next((r for r in report["interactive"] if r["clients"] == 1 and r["moving_scale"] == 1), None)
+        if full:
+            bound = full["render_ms_median"] + 10
+            report["target_one_client"] = {"render_ms": full["render_ms_median"], "bound_ms": bound, "runs": [
+                {"moving_scale": r["moving_scale"], "p50_ms": r["latency_ms"]["p50"], "met": r["latency_ms"]["p50"] <= bound}
+                for r in report["interactive"] if r["clients"] == 1]}
+            if not a.json:
+                for run in report["target_one_client"]["runs"]:
+                    print(f"target (1 client, moving_scale {run['moving_scale']}): p50 {run['p50_ms']:.1f} ms <= "
+                          f"full render {full['render_ms_median']:.1f} + 10 ms: {'met' if run['met'] else 'not met'}")
+        if a.json:
+            print(json.dumps(report, indent=2))
+    finally:
+        if proc:
+            proc.send_signal(signal.SIGTERM)
+            proc.wait(timeout=30)
+        if tmp:
+            tmp.cleanup()
+
+
+if __name__ == "__main__":
+    main()
