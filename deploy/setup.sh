@@ -20,6 +20,7 @@ debian_packages=(
   libboost-dev                                       # Boost.Beast: the server's WebSocket endpoint
   libarchive-dev                                     # batch-job frame archives (tar)
   libgtest-dev googletest                            # unit tests (ctest)
+  chromium                                           # browser tests (Playwright drives it)
   python3 python3-venv                               # API / tool tests (pytest)
 )
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: installs what is missing, builds, runs ctest (unit tests), then pytest
-# (the command-line tools, and the REST/WebSocket API against a started de-server).
+# (the command-line tools, the REST/WebSocket API against a started de-server, and the web
+# client in Debian's chromium through Playwright).
 #
 # Usage: deploy/test.sh            (BUILD_DIR=build by default)
 # Set DE_SANITIZE=0 to skip the address/undefined-sanitizer pass over the file reader.
@@ -24,7 +25,7 @@ if [ "${DE_SANITIZE:-1}" != 0 ]; then
     --gtest_brief=1
 fi
 
-DE_BUILD_DIR="$(cd "$build_dir" && pwd)" "$build_dir/venv/bin/python" -m pytest -q tests/tools tests/api
+DE_BUILD_DIR="$(cd "$build_dir" && pwd)" "$build_dir/venv/bin/python" -m pytest -q tests/tools tests/api tests/e2e
 
 # The server again, built with the sanitizers: the API tests drive its sockets, sessions and
 # jobs from many threads, where a race or a use after free would show.

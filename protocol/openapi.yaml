@@ -4,7 +4,7 @@ info:
   version: 0.1.0
   description: |
     Render server for dissipation-element approximations (.dee files, protocol/dee-format.md).
-    Every route but /api/v1/health needs the access token the server prints at start, as
+    The web page's files (outside /api/) are served to anyone; every API route but /api/v1/health needs the access token the server prints at start, as
     `Authorization: Bearer TOKEN` or `?token=TOKEN` (which also sets a `de_token` cookie for the page).
     Errors are JSON: `{"error": {"field": "width", "message": "width: 9000 is outside [1, 8192]"}}`,
     where `field` names the request field at fault ("" for the request as a whole).
@@ -163,6 +163,8 @@ paths:
               properties:
                 dataset: {type: string}
                 elements: {$ref: "#/components/schemas/ElementSelection"}
+                shorten: {type: boolean, default: true}
+                caps: {type: boolean, default: false}
                 camera: {$ref: "#/components/schemas/CameraChoice"}
                 width: {type: integer, default: 1024}
                 height: {type: integer, default: 768}
@@ -178,7 +180,7 @@ paths:
                 properties:
                   hit: {type: boolean}
                   element: {type: integer}
-                  sample: {type: integer, description: the sample pair (k, k+1) hit}
+                  sample: {type: integer, description: "the sample pair (k, k+1) hit"}
                   point: {$ref: "#/components/schemas/Vec3"}
                   depth: {type: number, description: distance from the camera position}
                   camera: {$ref: "#/components/schemas/Camera"}
@@ -343,6 +345,8 @@ components:
           properties:
             dataset: {type: string}
             elements: {$ref: "#/components/schemas/ElementSelection"}
+            shorten: {type: boolean, default: true, description: "tubelets shortened by ε = 0.1 at both ends (false: ε = 0)"}
+            caps: {type: boolean, default: false, description: close tubelet ends with flat discs}
             camera: {$ref: "#/components/schemas/CameraChoice"}
             accumulate: {type: integer, minimum: 1, maximum: 1024, default: 1}
             format: {type: string, enum: [jpeg, png, exr], default: jpeg}
@@ -356,6 +360,8 @@ components:
           properties:
             dataset: {type: string}
             elements: {$ref: "#/components/schemas/ElementSelection"}
+            shorten: {type: boolean, default: true, description: "tubelets shortened by ε = 0.1 at both ends (false: ε = 0)"}
+            caps: {type: boolean, default: false, description: close tubelet ends with flat discs}
             accumulate: {type: integer, minimum: 1, maximum: 1024, default: 1}
             format: {type: string, enum: [jpeg, png, exr], default: jpeg}
             quality: {type: integer, minimum: 1, maximum: 100, default: 90}
@@ -381,6 +387,8 @@ components:
           properties:
             dataset: {type: string}
             elements: {$ref: "#/components/schemas/ElementSelection"}
+            shorten: {type: boolean, default: true, description: "tubelets shortened by ε = 0.1 at both ends (false: ε = 0)"}
+            caps: {type: boolean, default: false, description: close tubelet ends with flat discs}
             camera: {$ref: "#/components/schemas/CameraChoice"}
             quality: {type: integer, minimum: 1, maximum: 100, default: 85}
             moving_quality: {type: integer, minimum: 1, maximum: 100, default: 60}

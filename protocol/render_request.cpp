@@ -99,6 +99,8 @@ SceneRequest parse_scene_fields(JsonFields& f) {
   s.dataset = f.string("dataset");
   if (s.dataset.empty()) throw RequestError(f.path_of("dataset"), "is empty");
   if (f.has("elements")) s.elements = parse_element_selection(f.raw("elements"), f.path_of("elements"));
+  s.tubelets.shorten = f.boolean("shorten", true);
+  s.tubelets.caps = f.boolean("caps", false);
   return s;
 }
 

@@ -39,10 +39,18 @@ enum class ImageFormat { jpeg, png, exr };
 std::string mime_type(ImageFormat f);
 std::string extension(ImageFormat f);
 
+// How elements become tubelets (DESIGN.md: shortening ε = 0.1 and open ends by default).
+struct TubeletOptions {
+  bool shorten = true;  // false: ε = 0, tubelets meet at the samples
+  bool caps = false;    // close each tubelet's ends with flat discs
+  bool operator==(const TubeletOptions&) const = default;
+};
+
 // What every image request shares: the scene and how to shade it.
 struct SceneRequest {
   std::string dataset;
   ElementSelection elements;
+  TubeletOptions tubelets;
 };
 
 // POST /render.

@@ -50,7 +50,7 @@ nlohmann::json header_json(const FrameHeader& h) {
   return {{"type", "frame"},       {"seq", h.seq},       {"frame", h.frame},
           {"render_ms", h.render_ms}, {"encode_ms", h.encode_ms}, {"quality", h.quality},
           {"width", h.width},      {"height", h.height}, {"accumulated", h.accumulated},
-          {"still", h.still}};
+          {"still", h.still},      {"camera", camera_json(h.camera)}};
 }
 
 std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg) {

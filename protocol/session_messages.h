@@ -44,6 +44,7 @@ struct FrameHeader {
   int quality = 0, width = 0, height = 0;
   int accumulated = 1;           // frames averaged into this image
   bool still = false;            // no newer camera arrived while it was rendered
+  Camera camera;                 // the camera used (the fitted one for "fit")
 };
 nlohmann::json header_json(const FrameHeader& h);
 

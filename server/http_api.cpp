@@ -435,6 +435,9 @@ void HttpApi::Impl::install() {
   // Authorisation before routing: the header, ?token= or the page's cookie.
   server.set_pre_routing_handler([this](const Request& req, Response& res) {
     if (!options.access.required) return httplib::Server::HandlerResponse::Unhandled;
+    // The page's files are the same for everyone and hold no data; the page asks for the token
+    // (from its URL) when it calls the API.
+    if (req.path.rfind("/api/", 0) != 0) return httplib::Server::HandlerResponse::Unhandled;
     for (const Route& r : table())
       if (r.info.public_route && req.path == r.info.path) return httplib::Server::HandlerResponse::Unhandled;
     const std::string query = req.has_param("token") ? req.get_param_value("token") : "";

@@ -5,13 +5,14 @@
 
 namespace de {
 
-std::string selection_key(const std::string& dataset, const ElementSelection& s) {
-  if (s.all) return dataset + "|all";
+std::string selection_key(const std::string& dataset, const ElementSelection& s, const TubeletOptions& o) {
+  const std::string geometry = std::string(o.shorten ? "|s" : "|-") + (o.caps ? "c" : "-");
+  if (s.all) return dataset + geometry + "|all";
   // Long lists are keyed by a hash of the ids plus their count (a collision would need the same
   // count too; the key also holds the first and last id).
   std::uint64_t h = 1469598103934665603ull;
   for (std::uint64_t id : s.ids) h = (h ^ id) * 1099511628211ull;
-  return dataset + "|" + std::to_string(s.ids.size()) + ":" + std::to_string(s.ids.front()) + "-" +
+  return dataset + geometry + "|" + std::to_string(s.ids.size()) + ":" + std::to_string(s.ids.front()) + "-" +
          std::to_string(s.ids.back()) + ":" + std::to_string(h);
 }
 
@@ -19,7 +20,7 @@ SceneCache::SceneCache(const EmbreeDevice& device, TubeletSettings tubelets, std
     : device_(device), tubelets_(tubelets), max_bytes_(max_bytes) {}
 
 std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const Dataset>& dataset,
-                                                      const ElementSelection& selection) const {
+                                                      const ElementSelection& selection, const TubeletOptions& options) const {
   const auto t0 = std::chrono::steady_clock::now();
   const DeeReader& reader = dataset->reader();
   std::vector<Element> elements;
@@ -39,7 +40,10 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
   for (const Element& e : elements) ptrs.push_back(&e);
   auto out = std::make_shared<CachedScene>();
   out->dataset = dataset;
-  out->scene = std::make_unique<RenderScene>(device_, ptrs, tubelets_);
+  TubeletSettings settings = tubelets_;
+  if (!options.shorten) settings.shorten = 0;
+  settings.caps = options.caps;
+  out->scene = std::make_unique<RenderScene>(device_, ptrs, settings);
   // Tubelets are stored once in our array and once as a BVH leaf; Embree's BVH costs about
   // one node (≈ 64 bytes) per primitive.
   out->bytes = out->scene->primitive_count() * (sizeof(Tubelet) + 64) + sizeof(SceneElement) * elements.size();
@@ -48,8 +52,8 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
 }
 
 std::shared_ptr<const CachedScene> SceneCache::get(const std::shared_ptr<const Dataset>& dataset,
-                                                    const ElementSelection& selection) {
-  const std::string key = selection_key(dataset->name(), selection);
+                                                    const ElementSelection& selection, const TubeletOptions& options) {
+  const std::string key = selection_key(dataset->name(), selection, options);
   std::promise<std::shared_ptr<const CachedScene>> promise;
   Future future;
   std::uint64_t generation = 0;
@@ -74,7 +78,7 @@ std::shared_ptr<const CachedScene> SceneCache::get(const std::shared_ptr<const D
   }
   if (ours) {
     try {
-      const std::shared_ptr<const CachedScene> built = build(dataset, selection);
+      const std::shared_ptr<const CachedScene> built = build(dataset, selection, options);
       promise.set_value(built);
       std::lock_guard<std::mutex> g(lock_);
       ++builds_;

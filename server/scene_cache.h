@@ -36,7 +36,8 @@ class SceneCache {
   SceneCache(const EmbreeDevice& device, TubeletSettings tubelets, std::uint64_t max_bytes);
 
   // The scene of `selection` in `dataset`, built on first use. Throws UnknownElement or DeeError.
-  std::shared_ptr<const CachedScene> get(const std::shared_ptr<const Dataset>& dataset, const ElementSelection& selection);
+  std::shared_ptr<const CachedScene> get(const std::shared_ptr<const Dataset>& dataset, const ElementSelection& selection,
+                                         const TubeletOptions& options = {});
 
   std::uint64_t bytes() const;
   std::size_t size() const;
@@ -51,7 +52,8 @@ class SceneCache {
     std::uint64_t generation = 0;
     std::list<std::string>::iterator lru;
   };
-  std::shared_ptr<const CachedScene> build(const std::shared_ptr<const Dataset>& dataset, const ElementSelection& selection) const;
+  std::shared_ptr<const CachedScene> build(const std::shared_ptr<const Dataset>& dataset, const ElementSelection& selection,
+                                           const TubeletOptions& options) const;
   // With lock_ held:
   void evict_over_bound();
   void drop(std::map<std::string, Entry>::iterator it);
@@ -65,7 +67,7 @@ class SceneCache {
   std::uint64_t bytes_ = 0, builds_ = 0, evictions_ = 0, generations_ = 0;
 };
 
-// The cache key of a selection.
-std::string selection_key(const std::string& dataset, const ElementSelection& s);
+// The cache key of a selection and its tubelet options.
+std::string selection_key(const std::string& dataset, const ElementSelection& s, const TubeletOptions& o);
 
 }  // namespace de

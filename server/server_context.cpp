@@ -16,7 +16,7 @@ std::shared_ptr<const Dataset> find_dataset(const ServerContext& ctx, const std:
 std::shared_ptr<const CachedScene> scene_for(ServerContext& ctx, const SceneRequest& r) {
   const auto d = find_dataset(ctx, r.dataset);
   try {
-    return ctx.scenes.get(d, r.elements);
+    return ctx.scenes.get(d, r.elements, r.tubelets);
   } catch (const UnknownElement& e) {
     throw ApiError(404, "elements", e.what());
   } catch (const DeeError& e) {

@@ -167,7 +167,7 @@ void Session::render_once() {
     image = render_and_encode(scene, camera, rs, 1, reset, *fb, ImageFormat::jpeg, quality);
     ctx_.metrics.frame_rendered(FrameKind::interactive, image.render_ms, image.rays);
     SessionFrame frame;
-    frame.header = {seq, 0, image.render_ms, image.encode_ms, quality, rs.width, rs.height, image.accumulated, false};
+    frame.header = {seq, 0, image.render_ms, image.encode_ms, quality, rs.width, rs.height, image.accumulated, false, camera};
     frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
 
     std::shared_ptr<FrameSink> sink;

@@ -82,13 +82,11 @@ std::size_t SessionManager::expire_idle() {
 std::vector<std::shared_ptr<Session>> SessionManager::list() const {
   std::lock_guard<std::mutex> g(lock_);
   std::vector<std::shared_ptr<Session>> out;
-  for (const auto& [id, s] : sessions_) out.push_back(s);
+  for (const auto& [id, s] : sessions_)
+    if (!s->closed()) out.push_back(s);  // closed by their client, not yet swept
   return out;
 }
 
-std::size_t SessionManager::count() const {
-  std::lock_guard<std::mutex> g(lock_);
-  return sessions_.size();
-}
+std::size_t SessionManager::count() const { return list().size(); }
 
 }  // namespace de

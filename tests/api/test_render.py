@@ -90,3 +90,15 @@ def test_pick_hits_the_element_under_the_centre_and_misses_the_corner(client):
 def test_pick_rejects_pixels_outside_the_image(server, client):
     r = client.session.post(server.url + "/api/v1/pick", json={"dataset": "straight", "x": 65, "y": 1, "width": 64, "height": 48})
     assert r.status_code == 400 and r.json()["error"]["field"] == "x"
+
+
+def test_shortening_and_caps_change_the_geometry(client):
+    # Seen along its axis, the straight tube shows its sections: open, shortened tubelets let the
+    # view through the gaps between them; caps close them.
+    cam = {"position": [-30, 0, 0], "target": [20, 0, 0], "up": [0, 0, 1], "fovy": 20}
+    plain = client.render("straight", camera=cam, width=64, height=64, format="png").image
+    capped = client.render("straight", camera=cam, width=64, height=64, format="png", caps=True).image
+    unshortened = client.render("straight", camera=cam, width=64, height=64, format="png", shorten=False).image
+    assert plain != capped and plain != unshortened
+    r = client.session.post(client.base + "/api/v1/render", json={"dataset": "straight", "caps": "yes"})
+    assert r.status_code == 400 and r.json()["error"]["field"] == "caps"

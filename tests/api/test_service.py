@@ -28,6 +28,11 @@ def test_served_spec_is_the_protocol_file(client, server):
     assert r.text == (REPO / "protocol" / "openapi.yaml").read_text()
 
 
+def test_the_spec_is_valid_openapi():
+    from openapi_spec_validator import validate
+    validate(yaml.safe_load((REPO / "protocol" / "openapi.yaml").read_text()))
+
+
 def test_every_route_is_in_the_spec_and_every_spec_route_is_served(build_dir):
     spec = yaml.safe_load((REPO / "protocol" / "openapi.yaml").read_text())
     documented = {(m.upper(), p) for p, item in spec["paths"].items() for m in item if m in ("get", "post", "delete", "put", "patch")}

@@ -233,3 +233,33 @@ def test_moving_frames_at_a_smaller_scale_then_full_size_when_still(server, clie
     assert kind == "text" and msg["field"] == "moving_scale"
     ws.close()
     client.close_session(links["id"])
+
+
+def test_messages_route_takes_every_client_message(server, client):
+    links = client.create_session(width=48, height=32, max_accumulation=1)
+    post = lambda body: client.session.post(server.url + links["messages_url"], json=body)
+    assert post({"type": "scene", "dataset": "straight"}).status_code == 202
+    assert post({"type": "settings", "width": 40}).status_code == 202
+    assert post({"type": "camera", "seq": 3, "camera": "fit"}).status_code == 202
+    state = client.session.get(server.url + f"/api/v1/sessions/{links['id']}").json()
+    assert state["dataset"] == "straight" and state["width"] == 40 and state["seq"] == 3
+    r = post({"type": "scene", "dataset": "nope"})
+    assert r.status_code == 404 and r.json()["error"]["field"] == "dataset"
+    r = post({"type": "wave"})
+    assert r.status_code == 400 and r.json()["error"]["field"] == "type"
+    assert post({"type": "close"}).status_code == 202
+    assert client.session.get(server.url + f"/api/v1/sessions/{links['id']}").status_code == 404
+
+
+def test_fit_frames_report_the_fitted_camera(server, client):
+    links, ws = open_ws(server, client, dataset="straight", width=64, height=48, max_accumulation=1)
+    ws.send(json.dumps({"type": "camera", "seq": 1, "camera": "fit"}))
+    while True:
+        header, _ = next_frame(ws)
+        if header["seq"] == 1:
+            break
+    fitted = client.render("straight", width=64, height=48).camera
+    assert header["camera"]["position"] == pytest.approx(fitted["position"], rel=1e-5)
+    assert header["camera"]["target"] == pytest.approx(fitted["target"], rel=1e-5)
+    ws.close()
+    client.close_session(links["id"])

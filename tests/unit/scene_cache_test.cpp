@@ -60,6 +60,22 @@ TEST(SceneCache, BuildsOnlyTheSelectedElementsOnce) {
   EXPECT_EQ(cache.size(), 2u);  // the failed build is not kept
 }
 
+TEST(SceneCache, TubeletOptionsMakeTheirOwnScenes) {
+  Fixture f;
+  DatasetCatalog c(f.dir.path());
+  SceneCache cache(test_device(), {}, 1ull << 30);
+  const auto helix = c.find("helix");
+  const auto plain = cache.get(helix, {});
+  const auto capped = cache.get(helix, {}, {true, true});
+  const auto unshortened = cache.get(helix, {}, {false, false});
+  EXPECT_EQ(cache.builds(), 3u);
+  EXPECT_NE(plain.get(), capped.get());
+  EXPECT_EQ(plain->scene->tubelets().front().caps, 0);
+  EXPECT_NE(capped->scene->tubelets().front().caps, 0);
+  EXPECT_EQ(unshortened->scene->tubelets().front().vmin, 0.0f);  // ε = 0: each tubelet starts at its sample
+  EXPECT_GT(plain->scene->tubelets().front().vmin, 0.0f);
+}
+
 TEST(SceneCache, EvictsLeastRecentlyUsedOverTheBound) {
   Fixture f;
   DatasetCatalog c(f.dir.path());

@@ -1,0 +1,154 @@
+"""The web client end to end: frames, orbiting, selection, picking, restarts, a wrong token, and
+the MJPEG fallback."""
+import re
+
+from conftest import TOKEN
+
+
+def frames(page) -> int:
+    return int(page.eval_on_selector("#view", "c => Number(c.dataset.frames || 0)"))
+
+
+def wait_frames(page, more_than: int, timeout=15000):
+    page.wait_for_function(f"Number(document.querySelector('#view').dataset.frames || 0) > {more_than}", timeout=timeout)
+
+
+def canvas_stats(page):
+    """Mean and spread of the canvas' pixels (a blank canvas has no spread)."""
+    return page.evaluate("""() => {
+      const c = document.querySelector('#view');
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let s = 0, s2 = 0, n = 0;
+      for (let i = 0; i < d.length; i += 4 * 7) { const v = d[i] + d[i + 1] + d[i + 2]; s += v; s2 += v * v; n++; }
+      const m = s / n; return {mean: m, spread: Math.sqrt(s2 / n - m * m)};
+    }""")
+
+
+def canvas_digest(page) -> str:
+    return page.evaluate("() => document.querySelector('#view').toDataURL('image/png').slice(-200)")
+
+
+def open_view(page, server, hash_=""):
+    page.goto(f"{server.url}/?token={TOKEN}{hash_}")
+    wait_frames(page, 0)
+    page.wait_for_function("location.hash.includes('cam=')")
+
+
+def test_page_loads_and_shows_a_frame(page, server, shots):
+    open_view(page, server, "#ds=population")
+    assert canvas_stats(page)["spread"] > 5
+    assert re.search(r"fps", page.inner_text("#status"))
+    page.wait_for_timeout(1500)  # let it sharpen
+    page.screenshot(path=str(shots / "population.png"))
+
+
+def test_dragging_changes_the_image_and_the_url(page, server, shots):
+    open_view(page, server, "#ds=helix")
+    page.wait_for_timeout(800)
+    before_hash, before_img, n = page.evaluate("location.hash"), canvas_digest(page), frames(page)
+    box = page.locator("#view").bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.down()
+    for i in range(10):
+        page.mouse.move(box["x"] + box["width"] / 2 + 20 * i, box["y"] + box["height"] / 2 + 5 * i)
+        page.wait_for_timeout(30)
+    page.mouse.up()
+    wait_frames(page, n)
+    page.wait_for_function(f"location.hash !== {before_hash!r}")
+    page.wait_for_timeout(500)
+    assert canvas_digest(page) != before_img
+    cam = re.search(r"cam=([^&]+)", page.evaluate("location.hash")).group(1)
+    assert cam != re.search(r"cam=([^&]+)", before_hash).group(1)
+    page.screenshot(path=str(shots / "helix-orbited.png"))
+    # The link reopens the same view: the page starts from the camera in the hash.
+    link = page.url
+    page.goto("about:blank")
+    page.goto(link)
+    wait_frames(page, 0)
+    page.wait_for_timeout(300)
+    reopened = re.search(r"cam=([^&]+)", page.evaluate("location.hash")).group(1)
+    assert reopened == cam
+
+
+def test_selecting_an_element_changes_the_frame(page, server, shots):
+    open_view(page, server, "#ds=population")
+    page.wait_for_timeout(800)
+    before, n = canvas_digest(page), frames(page)
+    page.locator("#elements tbody tr").nth(3).click()
+    page.wait_for_function("location.hash.includes('el=') && !location.hash.includes('el=all')")
+    wait_frames(page, n)
+    page.wait_for_timeout(600)
+    assert canvas_digest(page) != before
+    page.screenshot(path=str(shots / "one-element.png"))
+
+
+def test_clicking_an_element_shows_its_id(page, server, shots):
+    open_view(page, server, "#ds=straight")
+    box = page.locator("#view").bounding_box()
+    page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.wait_for_selector("#picked-id")
+    assert page.inner_text("#picked-id") == "element 1"
+    page.screenshot(path=str(shots / "picked.png"))
+
+
+def test_a_wrong_token_shows_an_error(page, server, shots):
+    page.goto(f"{server.url}/?token=wrong")
+    page.wait_for_selector("#error:not([hidden])")
+    assert "token" in page.inner_text("#error")
+    page.screenshot(path=str(shots / "wrong-token.png"))
+
+
+def test_frames_come_back_after_a_server_restart(page, server):
+    open_view(page, server, "#ds=helix")
+    server.stop()
+    page.wait_for_function("document.querySelector('#status').textContent.includes('retrying')", timeout=15000)
+    n = frames(page)
+    server.start()
+    wait_frames(page, n, timeout=30000)
+    assert "live" in page.inner_text("#status")
+
+
+def test_mjpeg_fallback_when_the_websocket_port_is_closed(page, server, shots):
+    from conftest import free_port
+    closed = free_port()
+
+    def config(route):
+        response = route.fetch()
+        body = response.json()
+        body["websocket_port"] = closed  # as if only the main port were forwarded
+        route.fulfill(response=response, json=body)
+
+    page.route("**/api/v1/config", config)
+    page.goto(f"{server.url}/?token={TOKEN}#ds=population")
+    wait_frames(page, 0, timeout=30000)
+    page.wait_for_function("document.querySelector('#status').textContent.includes('MJPEG')")
+    n = frames(page)
+    box = page.locator("#view").bounding_box()
+    page.mouse.move(box["x"] + 300, box["y"] + 300)
+    page.mouse.down()
+    page.mouse.move(box["x"] + 420, box["y"] + 330, steps=6)
+    page.mouse.up()
+    wait_frames(page, n)
+    page.screenshot(path=str(shots / "mjpeg-fallback.png"))
+
+
+def test_save_image_downloads_a_full_quality_png(page, server):
+    open_view(page, server, "#ds=helix")
+    with page.expect_download() as d:
+        page.click("#save")
+    path = d.value.path()
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and d.value.suggested_filename == "helix.png"
+    width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+    size = page.evaluate("[document.querySelector('#view').width, document.querySelector('#view').height]")
+    assert [width, height] == size
+
+
+def test_filters_narrow_the_element_list(page, server):
+    open_view(page, server, "#ds=population")
+    total = page.locator("#elements tbody tr").count()
+    page.fill("#min-length", "30")
+    page.dispatch_event("#min-length", "change")
+    page.wait_for_function(f"document.querySelectorAll('#elements tbody tr').length < {total}")
+    lengths = [float(t) for t in page.locator("#elements tbody tr td:nth-child(3)").all_inner_texts()]
+    assert lengths and all(v >= 30 for v in lengths)
