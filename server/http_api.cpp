@@ -316,17 +316,30 @@ struct HttpApi::Impl {
     auto sink = std::make_shared<MjpegSink>();
     session->attach(sink);
     res.set_header("Cache-Control", "no-store");
+    // A still view sends nothing; every few seconds the last frame is sent again so that a
+    // client that went away is noticed (a failed write) and its thread freed.
+    struct Last {
+      std::string part;
+      std::chrono::steady_clock::time_point at;
+    };
+    auto last = std::make_shared<Last>();
     res.set_chunked_content_provider(
         std::string("multipart/x-mixed-replace; boundary=") + kMjpegBoundary,
-        [sink](std::size_t, httplib::DataSink& out) {
+        [sink, last](std::size_t, httplib::DataSink& out) {
           std::function<void()> done;
           const auto frame = sink->next(std::chrono::milliseconds(500), done);
           if (!frame) {
-            if (sink->closed()) out.done();
-            return true;  // nothing new: keep the stream open
+            if (sink->closed()) {
+              out.done();
+              return true;
+            }
+            if (last->part.empty() || std::chrono::steady_clock::now() - last->at < std::chrono::seconds(5)) return true;
+            last->at = std::chrono::steady_clock::now();
+            return out.write(last->part.data(), last->part.size());
           }
-          const std::string part = mjpeg_part(*frame);
-          const bool ok = out.write(part.data(), part.size());
+          last->part = mjpeg_part(*frame);
+          last->at = std::chrono::steady_clock::now();
+          const bool ok = out.write(last->part.data(), last->part.size());
           if (done) done();
           return ok;  // false ends the stream (the client went away)
         },

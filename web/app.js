@@ -115,8 +115,12 @@ function sendCamera(fit = false) {
 const stream = new FrameStream(api, {
   restore: () => ({ ...sceneFields(), ...settingsFields(), camera: camera.known ? camera.toJSON() : "fit" }),
   onFrame: (header, bitmap) => {
+    // Latency of the first frame that answers a camera; sharper frames of it keep that figure.
     const sent = state.sentAt.get(header.seq);
-    header.latency = sent === undefined ? undefined : performance.now() - sent;
+    for (const seq of state.sentAt.keys()) if (seq <= header.seq) state.sentAt.delete(seq);  // answered or coalesced
+    const previous = state.lastHeader;
+    header.latency = sent !== undefined ? performance.now() - sent
+      : previous && previous.seq === header.seq ? previous.latency : undefined;
     state.lastHeader = header;
     state.frames.push(performance.now());
     if (!camera.known) {

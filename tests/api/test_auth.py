@@ -3,7 +3,7 @@ import requests
 import websocket
 import pytest
 
-from conftest import start_server, stop_server
+from server_process import start_server, stop_server
 
 
 def test_no_token_wrong_token_and_header_token(server):

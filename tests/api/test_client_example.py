@@ -2,7 +2,7 @@
 import subprocess
 import sys
 
-from conftest import REPO
+from server_process import REPO
 from frames import png_size
 
 

@@ -5,7 +5,7 @@ import subprocess
 import requests
 import yaml
 
-from conftest import REPO
+from server_process import REPO
 
 
 def test_health_needs_no_token(server):

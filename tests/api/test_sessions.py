@@ -263,3 +263,16 @@ def test_fit_frames_report_the_fitted_camera(server, client):
     assert header["camera"]["target"] == pytest.approx(fitted["target"], rel=1e-5)
     ws.close()
     client.close_session(links["id"])
+
+
+def test_mjpeg_repeats_the_last_frame_while_still(server, client):
+    # So that a client that went away is noticed by a failed write even when nothing changes.
+    links = client.create_session(dataset="straight", width=40, height=30, max_accumulation=1)
+    r = requests.get(server.url + links["mjpeg_url"], headers={"Authorization": f"Bearer {server.token}"}, stream=True, timeout=30)
+    first_headers, first = read_part(r.raw)
+    t0 = time.monotonic()
+    again_headers, again = read_part(r.raw)
+    assert time.monotonic() - t0 >= 4
+    assert again == first and again_headers["X-Frame"] == first_headers["X-Frame"]
+    r.close()
+    client.close_session(links["id"])

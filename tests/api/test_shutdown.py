@@ -4,7 +4,7 @@ import signal
 
 import websocket
 
-from conftest import TOKEN, start_server
+from server_process import TOKEN, start_server
 from frames import next_frame, next_message
 
 

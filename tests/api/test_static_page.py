@@ -2,7 +2,7 @@
 data), the API behind it."""
 import requests
 
-from conftest import TOKEN, start_server, stop_server
+from server_process import TOKEN, start_server, stop_server
 
 
 def test_page_files_are_public_and_the_api_is_not(build_dir, data_dir, tmp_path):

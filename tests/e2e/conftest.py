@@ -3,23 +3,12 @@ and Playwright driving Debian's chromium. Screenshots of the main states go to
 BUILD_DIR/e2e-screenshots for review."""
 import os
 import pathlib
-import re
-import signal
-import socket
 import subprocess
-import time
 
 import pytest
 from playwright.sync_api import sync_playwright
 
-REPO = pathlib.Path(__file__).resolve().parents[2]
-TOKEN = "e2e0e2e0e2e0e2e0e2e0e2e0e2e0e2e0"
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+from browser_server import REPO, Server
 
 
 @pytest.fixture(scope="session")
@@ -35,34 +24,6 @@ def shots(build_dir) -> pathlib.Path:
     d = build_dir / "e2e-screenshots"
     d.mkdir(exist_ok=True)
     return d
-
-
-class Server:
-    def __init__(self, build_dir, data, jobs):
-        self.args = [str(build_dir / "server" / "de-server"), "--data", str(data), "--web", str(REPO / "web"),
-                     "--jobs-dir", str(jobs), "--token", TOKEN, "--threads", "2"]
-        self.port, self.ws_port = free_port(), free_port()
-        self.proc = None
-
-    @property
-    def url(self):
-        return f"http://127.0.0.1:{self.port}"
-
-    def start(self):
-        self.proc = subprocess.Popen(self.args + ["--listen", f"127.0.0.1:{self.port}", "--ws-port", str(self.ws_port)],
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        deadline = time.monotonic() + 30
-        while time.monotonic() < deadline:
-            line = self.proc.stdout.readline()
-            if re.search(r"http://127\.0\.0\.1:\d+/", line):
-                return
-            if self.proc.poll() is not None:
-                break
-        raise RuntimeError("de-server did not start: " + self.proc.stderr.read())
-
-    def stop(self):
-        self.proc.send_signal(signal.SIGTERM)
-        assert self.proc.wait(timeout=20) == 0
 
 
 @pytest.fixture(scope="session")

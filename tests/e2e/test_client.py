@@ -2,7 +2,7 @@
 the MJPEG fallback."""
 import re
 
-from conftest import TOKEN
+from browser_server import TOKEN, free_port
 
 
 def frames(page) -> int:
@@ -57,6 +57,7 @@ def test_dragging_changes_the_image_and_the_url(page, server, shots):
     page.wait_for_function(f"location.hash !== {before_hash!r}")
     page.wait_for_timeout(500)
     assert canvas_digest(page) != before_img
+    page.wait_for_function("/latency \\d+ ms/.test(document.querySelector('#status').textContent)")
     cam = re.search(r"cam=([^&]+)", page.evaluate("location.hash")).group(1)
     assert cam != re.search(r"cam=([^&]+)", before_hash).group(1)
     page.screenshot(path=str(shots / "helix-orbited.png"))
@@ -109,7 +110,6 @@ def test_frames_come_back_after_a_server_restart(page, server):
 
 
 def test_mjpeg_fallback_when_the_websocket_port_is_closed(page, server, shots):
-    from conftest import free_port
     closed = free_port()
 
     def config(route):
