@@ -153,10 +153,7 @@ int render(const Options& o) {
   RayCounts total;
   const auto t0 = std::chrono::steady_clock::now();
   for (int f = 0; f < o.accumulate; ++f) {
-    const RayCounts c = render_frame(scene, camera, settings, fb);
-    total.primary += c.primary;
-    total.shadow += c.shadow;
-    total.ao += c.ao;
+    total += render_frame(scene, camera, settings, fb);
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   JpegOptions jpeg;
@@ -190,11 +187,7 @@ double orbit_ms_per_frame(const RenderScene& scene, const Camera& start, const R
   const auto t0 = std::chrono::steady_clock::now();
   for (int f = 0; f < frames; ++f) {
     fb.reset();  // no accumulation: every frame is a first frame
-    const RayCounts c =
-        render_frame(scene, orbit(start, 2 * std::numbers::pi_v<float> * float(f) / float(frames)), s, fb);
-    counts.primary += c.primary;
-    counts.shadow += c.shadow;
-    counts.ao += c.ao;
+    counts += render_frame(scene, orbit(start, 2 * std::numbers::pi_v<float> * float(f) / float(frames)), s, fb);
   }
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
 }

@@ -40,6 +40,12 @@ std::string check_settings(const RenderSettings& s);
 struct RayCounts {
   std::uint64_t primary = 0, shadow = 0, ao = 0;
   std::uint64_t total() const { return primary + shadow + ao; }
+  RayCounts& operator+=(const RayCounts& o) {
+    primary += o.primary;
+    shadow += o.shadow;
+    ao += o.ao;
+    return *this;
+  }
 };
 
 // Marks pixels that show no element in the id buffer.

@@ -4,23 +4,29 @@
 
 namespace de {
 
-std::string mime_type(ImageFormat f) {
-  switch (f) {
-    case ImageFormat::jpeg: return "image/jpeg";
-    case ImageFormat::png: return "image/png";
-    case ImageFormat::exr: return "image/x-exr";
-  }
-  return "application/octet-stream";
+namespace {
+
+// Every image format the API speaks: its request name, MIME type and file extension.
+struct FormatInfo {
+  ImageFormat format;
+  const char *name, *mime, *extension;
+};
+constexpr FormatInfo kFormats[] = {
+    {ImageFormat::jpeg, "jpeg", "image/jpeg", ".jpg"},
+    {ImageFormat::png, "png", "image/png", ".png"},
+    {ImageFormat::exr, "exr", "image/x-exr", ".exr"},
+};
+
+const FormatInfo& info(ImageFormat f) {
+  for (const FormatInfo& i : kFormats)
+    if (i.format == f) return i;
+  return kFormats[0];
 }
 
-std::string extension(ImageFormat f) {
-  switch (f) {
-    case ImageFormat::jpeg: return ".jpg";
-    case ImageFormat::png: return ".png";
-    case ImageFormat::exr: return ".exr";
-  }
-  return "";
-}
+}  // namespace
+
+std::string mime_type(ImageFormat f) { return info(f).mime; }
+std::string extension(ImageFormat f) { return info(f).extension; }
 
 std::string color_by_name(ColorBy c) {
   switch (c) {
@@ -41,8 +47,12 @@ Vec3f parse_vec3(const nlohmann::json& v, const std::string& path) {
 }
 
 ImageFormat parse_format(JsonFields& f) {
-  const std::string s = f.choice("format", {"jpeg", "png", "exr"}, "jpeg");
-  return s == "png" ? ImageFormat::png : s == "exr" ? ImageFormat::exr : ImageFormat::jpeg;
+  std::set<std::string> names;
+  for (const FormatInfo& i : kFormats) names.insert(i.name);
+  const std::string s = f.choice("format", names, "jpeg");
+  for (const FormatInfo& i : kFormats)
+    if (s == i.name) return i.format;
+  return ImageFormat::jpeg;
 }
 
 // The fields of a render request other than the camera.

@@ -36,12 +36,7 @@ EncodedImage render_and_encode(const RenderScene& scene, const Camera& camera, c
   EncodedImage out;
   if (reset) fb.reset();
   const auto t0 = std::chrono::steady_clock::now();
-  for (int f = 0; f < accumulate; ++f) {
-    const RayCounts c = render_frame(scene, camera, settings, fb);
-    out.rays.primary += c.primary;
-    out.rays.shadow += c.shadow;
-    out.rays.ao += c.ao;
-  }
+  for (int f = 0; f < accumulate; ++f) out.rays += render_frame(scene, camera, settings, fb);
   out.render_ms = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   out.bytes = encode_framebuffer(fb, format, quality);

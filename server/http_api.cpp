@@ -38,25 +38,28 @@ std::string cookie_token(const Request& req) {
   return std::regex_search(cookies, m, kToken) ? m[1].str() : std::string();
 }
 
-// A query parameter as a number in [lo, hi] (or the fallback when absent).
-double query_number(const Request& req, const std::string& key, double lo, double hi, double fallback) {
-  if (!req.has_param(key)) return fallback;
-  const std::string s = req.get_param_value(key);
+// Text from a URL (a query parameter or a path segment) read as a JSON number, so that it is
+// checked by the same rules as the fields of a request body.
+json number_text(const std::string& text, const std::string& field) {
   try {
-    return json_number(json::parse(s), key, lo, hi);
+    const json v = json::parse(text);
+    if (v.is_number()) return v;
   } catch (const json::exception&) {
-    throw RequestError(key, "expected a number, got '" + s + "'");
   }
+  throw RequestError(field, "expected a number, got '" + text + "'");
+}
+
+std::int64_t integer_text(const std::string& text, const std::string& field, std::int64_t lo, std::int64_t hi) {
+  return json_integer(number_text(text, field), field, lo, hi);
+}
+
+// A query parameter in [lo, hi], or the fallback when absent.
+double query_number(const Request& req, const std::string& key, double lo, double hi, double fallback) {
+  return req.has_param(key) ? json_number(number_text(req.get_param_value(key), key), key, lo, hi) : fallback;
 }
 
 std::int64_t query_integer(const Request& req, const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback) {
-  if (!req.has_param(key)) return fallback;
-  const std::string s = req.get_param_value(key);
-  try {
-    return json_integer(json::parse(s), key, lo, hi);
-  } catch (const json::exception&) {
-    throw RequestError(key, "expected an integer, got '" + s + "'");
-  }
+  return req.has_param(key) ? integer_text(req.get_param_value(key), key, lo, hi) : fallback;
 }
 
 std::string query_choice(const Request& req, const std::string& key, const std::vector<std::string>& words) {
@@ -198,13 +201,7 @@ struct HttpApi::Impl {
   }
   void get_element(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
-    const std::string id_text = req.matches[2];
-    std::uint64_t id = 0;
-    try {
-      id = std::uint64_t(json_integer(json::parse(id_text), "id", 0, INT64_MAX));
-    } catch (const json::exception&) {
-      throw RequestError("id", "expected an element id, got '" + id_text + "'");
-    }
+    const auto id = std::uint64_t(integer_text(req.matches[2], "id", 0, INT64_MAX));
     const auto pos = d->reader().find(id);
     if (!pos) throw ApiError(404, "id", "no element with id " + std::to_string(id) + " in data set '" + d->name() + "'");
     const Element e = d->reader().load(*pos);
@@ -223,15 +220,14 @@ struct HttpApi::Impl {
     const RenderRequest r = parse_render_request(parse_json_body(req.body));
     check_image_size(ctx, r.settings.width, r.settings.height);
     const auto cached = scene_for(ctx, r.scene);
+    const RenderScene& scene = *cached->scene;
+    const Camera camera = resolve_camera(r.camera, scene, r.settings.width, r.settings.height);
     const EncodedImage img = ctx.scheduler.run(Priority::request, client_owner(req), [&] {
-      const RenderScene& scene = *cached->scene;
-      const Camera camera = resolve_camera(r.camera, scene, r.settings.width, r.settings.height);
       Framebuffer fb(r.settings.width, r.settings.height);
-      EncodedImage out = render_and_encode(scene, camera, r.settings, r.accumulate, true, fb, r.format, r.quality);
-      res.set_header("X-Camera", camera_json(camera).dump());
-      return out;
+      return render_and_encode(scene, camera, r.settings, r.accumulate, true, fb, r.format, r.quality);
     });
     ctx.metrics.frame_rendered(FrameKind::rest, img.render_ms, img.rays);
+    res.set_header("X-Camera", camera_json(camera).dump());
     res.set_header("X-Render-Ms", std::to_string(img.render_ms));
     res.set_header("X-Encode-Ms", std::to_string(img.encode_ms));
     res.set_header("X-Accumulated", std::to_string(img.accumulated));
@@ -372,18 +368,10 @@ struct HttpApi::Impl {
   }
   void get_job_frame(const Request& req, Response& res) {
     const std::string id = req.matches[1], n = req.matches[2];
-    const auto job = jobs.describe(id);
-    if (!job) throw ApiError(404, "id", "no job with id " + id);
-    std::int64_t index = -1;
-    try {
-      index = json_integer(json::parse(n), "n", 0, kMaxJobFrames);
-    } catch (const json::exception&) {
-      throw RequestError("n", "expected a frame number, got '" + n + "'");
-    }
-    const auto path = jobs.frame_file(id, int(index));
-    if (!path) throw ApiError(404, "n", "job " + id + " has no finished frame " + n);
-    const std::string ext = path->extension().string();
-    send_file(res, *path, ext == ".png" ? "image/png" : ext == ".exr" ? "image/x-exr" : "image/jpeg");
+    if (!jobs.describe(id)) throw ApiError(404, "id", "no job with id " + id);
+    const auto frame = jobs.frame_file(id, int(integer_text(n, "n", 0, kMaxJobFrames)));
+    if (!frame) throw ApiError(404, "n", "job " + id + " has no finished frame " + n);
+    send_file(res, frame->path, mime_type(frame->format));
   }
   void get_job_archive(const Request& req, Response& res) {
     const auto path = jobs.archive_file(req.matches[1]);

@@ -226,11 +226,12 @@ JobManager::Removal JobManager::cancel_or_delete(const std::string& id) {
   return Removal::deleted;
 }
 
-std::optional<fs::path> JobManager::frame_file(const std::string& id, int index) const {
+std::optional<JobManager::FrameFile> JobManager::frame_file(const std::string& id, int index) const {
   std::lock_guard<std::mutex> g(lock_);
   const auto it = jobs_.find(id);
   if (it == jobs_.end() || index < 0 || index >= it->second->done) return std::nullopt;
-  return it->second->dir / job_frame_name(index, it->second->request.frame.format);
+  const ImageFormat format = it->second->request.frame.format;
+  return FrameFile{it->second->dir / job_frame_name(index, format), format};
 }
 
 std::optional<fs::path> JobManager::archive_file(const std::string& id) const {

@@ -31,8 +31,12 @@ class JobManager {
   // Cancels a queued or running job (its finished frames stay), or deletes a finished one.
   Removal cancel_or_delete(const std::string& id);
 
-  // A finished frame's file, or nullopt.
-  std::optional<std::filesystem::path> frame_file(const std::string& id, int index) const;
+  // A finished frame's file and format, or nullopt.
+  struct FrameFile {
+    std::filesystem::path path;
+    ImageFormat format;
+  };
+  std::optional<FrameFile> frame_file(const std::string& id, int index) const;
   // The archive, once the job is done; throws ApiError 409 while it is not.
   std::optional<std::filesystem::path> archive_file(const std::string& id) const;
 

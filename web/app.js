@@ -89,24 +89,25 @@ function sendSettings() {
   stream.send({ type: "settings", ...settingsFields() });
 }
 
-// Camera messages: at most one per animation frame.
+// Camera messages: at most one per animation frame, each with the next sequence number.
+function postCamera(cam) {
+  state.seq++;
+  state.sentAt.set(state.seq, performance.now());
+  if (state.sentAt.size > 500) state.sentAt.delete(state.sentAt.keys().next().value);  // none answered for long
+  stream.send({ type: "camera", seq: state.seq, camera: cam });
+}
 let cameraQueued = false;
 function sendCamera(fit = false) {
   if (fit) {
-    camera.known = false;
-    state.seq++;
-    state.sentAt.set(state.seq, performance.now());
-    stream.send({ type: "camera", seq: state.seq, camera: "fit" });
+    camera.known = false;  // the next frame's header brings the fitted camera
+    postCamera("fit");
     return;
   }
   if (cameraQueued) return;
   cameraQueued = true;
   requestAnimationFrame(() => {
     cameraQueued = false;
-    state.seq++;
-    state.sentAt.set(state.seq, performance.now());
-    if (state.sentAt.size > 500) state.sentAt.delete(state.sentAt.keys().next().value);
-    stream.send({ type: "camera", seq: state.seq, camera: camera.toJSON() });
+    postCamera(camera.toJSON());
     writeHash();
   });
 }

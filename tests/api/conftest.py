@@ -8,15 +8,7 @@ import subprocess
 
 import pytest
 
-from server_process import REPO, TOKEN, DeClient, Server, start_server, stop_server
-
-
-@pytest.fixture(scope="session")
-def build_dir() -> pathlib.Path:
-    path = pathlib.Path(os.environ.get("DE_BUILD_DIR", REPO / "build"))
-    if not (path / "server" / "de-server").exists():
-        pytest.fail(f"no de-server in {path}: run deploy/test.sh (or set DE_BUILD_DIR)")
-    return path
+from server_process import TOKEN, DeClient, Server, start_server, stop_server
 
 
 @pytest.fixture(scope="session")

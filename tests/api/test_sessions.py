@@ -1,6 +1,7 @@
 """Interactive sessions: WebSocket frames, coalescing of fast cameras, accumulation when still,
 two sessions at once, bad messages, the session cap, and the MJPEG fallback."""
 import json
+import re
 import threading
 import time
 
@@ -68,8 +69,8 @@ def test_a_hundred_fast_cameras_are_coalesced(server, client):
             break
     assert answered == sorted(answered)  # never an older camera after a newer one
     assert len(answered) < 100, f"{len(answered)} frames for 100 cameras: nothing was coalesced"
-    metrics = client.metrics()
-    assert "de_camera_messages_coalesced_total" in metrics
+    coalesced = re.search(r"^de_camera_messages_coalesced_total (\S+)$", client.metrics(), re.M)
+    assert coalesced and float(coalesced.group(1)) >= 100 - len(answered)  # each unanswered camera was counted
     ws.close()
     client.close_session(links["id"])
 

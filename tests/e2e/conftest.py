@@ -1,22 +1,13 @@
 """Browser tests: a real de-server on fixed free ports (so a restart keeps them) serving web/,
 and Playwright driving Debian's chromium. Screenshots of the main states go to
 BUILD_DIR/e2e-screenshots for review."""
-import os
 import pathlib
 import subprocess
 
 import pytest
 from playwright.sync_api import sync_playwright
 
-from browser_server import REPO, Server
-
-
-@pytest.fixture(scope="session")
-def build_dir() -> pathlib.Path:
-    path = pathlib.Path(os.environ.get("DE_BUILD_DIR", REPO / "build"))
-    if not (path / "server" / "de-server").exists():
-        pytest.fail(f"no de-server in {path}: run deploy/test.sh (or set DE_BUILD_DIR)")
-    return path
+from browser_server import Server
 
 
 @pytest.fixture(scope="session")

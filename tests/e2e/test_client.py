@@ -25,6 +25,8 @@ def canvas_stats(page):
 
 
 def canvas_digest(page) -> str:
+    """The tail of the canvas as PNG: it ends in the checksums of all the pixel data, so it changes
+    whenever the image does."""
     return page.evaluate("() => document.querySelector('#view').toDataURL('image/png').slice(-200)")
 
 

@@ -1,19 +1,8 @@
-"""Shared fixtures for the command-line tool tests: where the built programs are."""
-import os
-import pathlib
+"""Shared fixtures for the command-line tool tests: running the built programs (the build
+folder itself is tests/conftest.py's)."""
 import subprocess
 
 import pytest
-
-REPO = pathlib.Path(__file__).resolve().parents[2]
-
-
-@pytest.fixture(scope="session")
-def build_dir() -> pathlib.Path:
-    path = pathlib.Path(os.environ.get("DE_BUILD_DIR", REPO / "build"))
-    if not (path / "core" / "de-scene").exists():
-        pytest.fail(f"no build in {path}: run deploy/test.sh (or set DE_BUILD_DIR)")
-    return path
 
 
 @pytest.fixture(scope="session")
