@@ -16,37 +16,31 @@ namespace de {
 namespace {
 
 // The extrema found so far: end points within merge_radius (cells, minimal image on a periodic
-// grid) of a known extremum are that extremum. Shared by all threads under one lock; a lookup
-// is a handful of distance tests, far cheaper than the trajectory that led there.
+// grid) of a known extremum are that extremum. Which end points merge depends on the order they
+// come in (a chain of points each within the radius of the next), so the registry is filled in
+// seed order, after the parallel trajectories: the result does not depend on the threads.
 class ExtremumRegistry {
  public:
   ExtremumRegistry(const GradientField& g, double radius) : g_(g), radius_(radius) {}
 
-  // The extremum's id, and its folded position (copied under the lock: the list may grow).
-  // An extremum keeps the end point of the lowest seed that reached it, so its position does
-  // not depend on the order in which threads got there.
-  std::int32_t find_or_add(const Vec3d& end, bool is_max, std::uint64_t seed, Vec3d& canonical) {
+  // The extremum's id, and its folded position: that of the first end point that reached it.
+  std::int32_t find_or_add(const Vec3d& end, bool is_max, Vec3d& canonical) {
     const Vec3d w = g_.fold(end);
     const int cx = int(std::floor(w.x)), cy = int(std::floor(w.y)), cz = int(std::floor(w.z));
-    std::lock_guard<std::mutex> lock(m_);
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const auto it = cells_.find(key(cx + dx, cy + dy, cz + dz));
           if (it == cells_.end()) continue;
           for (std::int32_t id : it->second) {
-            Entry& x = list_[std::size_t(id)];
+            const Entry& x = list_[std::size_t(id)];
             if (x.is_max != is_max || distance(x.position, w) >= radius_) continue;
-            if (seed < x.seed) {
-              x.position = w;
-              x.seed = seed;
-            }
             canonical = x.position;
             return id;
           }
         }
     const auto id = std::int32_t(list_.size());
-    list_.push_back({w, is_max, seed});
+    list_.push_back({w, is_max});
     cells_[key(cx, cy, cz)].push_back(id);
     canonical = w;
     return id;
@@ -97,11 +91,9 @@ class ExtremumRegistry {
 
   const GradientField& g_;
   double radius_;
-  std::mutex m_;
   struct Entry {
     Vec3d position;
     bool is_max;
-    std::uint64_t seed;
   };
   std::unordered_map<std::int64_t, std::vector<std::int32_t>> cells_;
   std::vector<Entry> list_;
@@ -113,6 +105,13 @@ std::array<int, 3> periods_of(const ScalarField& f, const Vec3d& end, const Vec3
   const Vec3d d = end - canonical;
   return {int(std::lround(d.x / f.dims[0])), int(std::lround(d.y / f.dims[1])), int(std::lround(d.z / f.dims[2]))};
 }
+
+// Where a seed's two trajectories ended (unwrapped), from the parallel phase. Float: positions
+// are within a few boxes of the origin, and the merge radius and period rounding need far less.
+struct SeedEnds {
+  Vec3f down, up;
+  bool reached = false;
+};
 
 struct SeedResult {
   std::int32_t min = -1, max = -1;
@@ -140,12 +139,13 @@ std::uint64_t seed_key(const ScalarField& f, int i, int j, int k) { return f.ind
 ExtractionResult extract_dissipation_elements(const ScalarField& f, const ExtractionSettings& s) {
   const GradientField g(f);
   ExtremumRegistry registry(g, s.merge_radius);
-  std::vector<SeedResult> seeds(f.size());
+  std::vector<SeedEnds> ends(f.size());
   std::atomic<std::uint64_t> done{0};
   std::mutex progress_lock;
   const std::uint64_t total = f.size();
   const int nx = f.dims[0], ny = f.dims[1];
 
+  // Phase 1, in parallel: both trajectories of every seed.
   tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, f.size(), 512), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -155,15 +155,7 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
         const std::uint64_t key = seed_key(f, i, j, k);
         const TrajectoryEnd down = follow_gradient(g, start, -1, s.trajectory, key);
         const TrajectoryEnd up = follow_gradient(g, start, +1, s.trajectory, key ^ 0xA5A5A5A5ull);
-        if (!down.reached || !up.reached) continue;
-        Vec3d cmin, cmax;
-        const std::int32_t lo = registry.find_or_add(down.position, false, n, cmin);
-        const std::int32_t hi = registry.find_or_add(up.position, true, n, cmax);
-        const auto kmin = periods_of(f, down.position, cmin), kmax = periods_of(f, up.position, cmax);
-        SeedResult& out = seeds[n];
-        out.min = lo;
-        out.max = hi;
-        for (int a = 0; a < 3; ++a) out.periods[a] = std::int16_t(kmax[a] - kmin[a]);
+        if (down.reached && up.reached) ends[n] = {Vec3f(down.position), Vec3f(up.position), true};
       }
       const std::uint64_t now = done += r.size();
       if (s.progress && progress_lock.try_lock()) {
@@ -174,6 +166,20 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
   });
   // try_lock may skip the last chunk's report; the bar must still end at 100%.
   if (s.progress) s.progress(1.0);
+
+  // Phase 2, in seed order: end points to extrema (a few distance tests a seed).
+  std::vector<SeedResult> seeds(f.size());
+  for (std::size_t n = 0; n < f.size(); ++n) {
+    if (!ends[n].reached) continue;
+    const Vec3d down(ends[n].down), up(ends[n].up);
+    Vec3d cmin, cmax;
+    SeedResult& out = seeds[n];
+    out.min = registry.find_or_add(down, false, cmin);
+    out.max = registry.find_or_add(up, true, cmax);
+    const auto kmin = periods_of(f, down, cmin), kmax = periods_of(f, up, cmax);
+    for (int a = 0; a < 3; ++a) out.periods[a] = std::int16_t(kmax[a] - kmin[a]);
+  }
+  ends = {};
 
   ExtractionResult result;
   std::vector<std::int32_t> renumber;
