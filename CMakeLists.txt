@@ -9,6 +9,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
+# Every program lands in BUILD_DIR/bin (the scripts and tests look for them there).
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(DE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(DE_WERROR "Treat warnings as errors" OFF)
@@ -34,9 +36,15 @@ endif()
 
 enable_testing()
 
-# Each part is optional so that the build never needs a folder whose issue has not landed yet.
-foreach(part core approx protocol server tests)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# de_library(): how every library of the project is declared, with the libraries it may use;
+# it checks the layering (ARCHITECTURE.md, "Libraries and layers") at configure time.
+include(deploy/cmake/de_library.cmake)
+
+# Bottom to top: a library may use only libraries declared before it.
+add_subdirectory(core)
+add_subdirectory(approx)
+add_subdirectory(protocol)
+add_subdirectory(server)
+add_subdirectory(tests)
+
+de_check_layers()

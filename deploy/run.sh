@@ -18,14 +18,14 @@ cmake --build "$build_dir" --target de-scene de-render de-synth de-extract de-ap
 demo="$build_dir/demo"
 mkdir -p "$demo"
 for scene in straight helix torus population; do
-  [ -f "$demo/$scene.dee" ] || "$build_dir/core/de-scene" make "$scene" -o "$demo/$scene.dee"
+  [ -f "$demo/$scene.dee" ] || "$build_dir/bin/de-scene" make "$scene" -o "$demo/$scene.dee"
 done
 if [ ! -f "$demo/grf64-d5.dee" ]; then
-  "$build_dir/approx/de-synth" grf --n 64 --seed 7 -o "$demo/grf64.h5"
-  "$build_dir/approx/de-extract" "$demo/grf64.h5" -o "$demo/grf64-des.h5"
-  "$build_dir/approx/de-approx" "$demo/grf64-des.h5" --delta 5 -o "$demo/grf64-d5.dee"
+  "$build_dir/bin/de-synth" grf --n 64 --seed 7 -o "$demo/grf64.h5"
+  "$build_dir/bin/de-extract" "$demo/grf64.h5" -o "$demo/grf64-des.h5"
+  "$build_dir/bin/de-approx" "$demo/grf64-des.h5" --delta 5 -o "$demo/grf64-d5.dee"
 fi
 for data in straight helix torus population grf64-d5; do
-  "$build_dir/core/de-scene" inspect "$demo/$data.dee"
+  "$build_dir/bin/de-scene" inspect "$demo/$data.dee"
 done
-exec "$build_dir/server/de-server" --data "$demo" --web web --jobs-dir "$build_dir/jobs" "$@"
+exec "$build_dir/bin/de-server" --data "$demo" --web web --jobs-dir "$build_dir/jobs" "$@"

@@ -9,7 +9,7 @@ add_library(de_stability STATIC
   stability/ray_families.cpp
   stability/stability_eval.cpp
 )
-target_link_libraries(de_stability PUBLIC de_core Threads::Threads)
+target_link_libraries(de_stability PUBLIC de_geometry Threads::Threads)
 
 add_executable(de-bench-stability bench/stability_bench.cpp)
 target_link_libraries(de-bench-stability PRIVATE de_stability nlohmann_json::nlohmann_json)

@@ -11,7 +11,7 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="session")
 def build_dir() -> pathlib.Path:
     path = pathlib.Path(os.environ.get("DE_BUILD_DIR", REPO / "build"))
-    for program in ("core/de-scene", "server/de-server"):
+    for program in ("bin/de-scene", "bin/de-server"):
         if not (path / program).exists():
             pytest.fail(f"no {program} in {path}: run deploy/test.sh (or set DE_BUILD_DIR)")
     return path

@@ -40,25 +40,25 @@ def main():
     build = pathlib.Path(os.environ.get("BUILD_DIR", REPO / "build"))
     out = build / "report"
     out.mkdir(parents=True, exist_ok=True)
-    tool = lambda part, name: build / part / name
+    tool = lambda name: build / "bin" / name
     protocol = [] if args.full else ["--warmup", 5, "--frames", 30, "--repeats", 3]
 
     field, des = out / f"grf{args.n}.h5", out / f"grf{args.n}-des.h5"
-    run([tool("approx", "de-synth"), "grf", "--n", args.n, "--seed", args.seed, "-o", field])
+    run([tool("de-synth"), "grf", "--n", args.n, "--seed", args.seed, "-o", field])
     t0 = time.monotonic()
-    extraction = json.loads(run([tool("approx", "de-extract"), field, "-o", des, "--json"]))
+    extraction = json.loads(run([tool("de-extract"), field, "-o", des, "--json"]))
     extraction["wall_seconds"] = time.monotonic() - t0
-    approx = json.loads(run([tool("approx", "de-approx"), des, "--delta", ",".join(map(str, DELTAS)),
+    approx = json.loads(run([tool("de-approx"), des, "--delta", ",".join(map(str, DELTAS)),
                              "-o", out / "grf-d{delta}.dee", "--metrics", "--json"]))
     rows = []
     for o in approx["outputs"]:
         dee = o["file"]
-        population = json.loads(run([tool("core", "de-render"), "--bench", dee, "--json", *protocol]))
+        population = json.loads(run([tool("de-render"), "--bench", dee, "--json", *protocol]))
         rows.append({**o, "render_population": population})
     # The three largest elements (most grid points), rendered together.
     largest = largest_elements(des, 3)
     for r in rows:
-        few = json.loads(run([tool("core", "de-render"), "--bench", r["file"], "--elements", ",".join(map(str, largest)),
+        few = json.loads(run([tool("de-render"), "--bench", r["file"], "--elements", ",".join(map(str, largest)),
                               "--json", *protocol]))
         r["render_few"] = few
     report = {"n": args.n, "seed": args.seed, "full_protocol": args.full, "extraction": extraction,

@@ -27,7 +27,7 @@ def main():
     build = pathlib.Path(os.environ.get("BUILD_DIR", REPO / "build"))
     out_dir = build / "bench"
     out_dir.mkdir(parents=True, exist_ok=True)
-    synth, extract = build / "approx" / "de-synth", build / "approx" / "de-extract"
+    synth, extract = build / "bin" / "de-synth", build / "bin" / "de-extract"
     results = []
     for n in sorted(int(s) for s in args.sizes.split(",")):  # ascending: maxrss of children only grows
         field = out_dir / f"grf{n}.h5"

@@ -13,7 +13,7 @@ out="$build_dir/bench"
 mkdir -p "$out"
 cmake --build "$build_dir" --target de-render > /dev/null
 for scene in helix population; do
-  "$build_dir/core/de-render" --bench --demo "$scene" --json "$@" > "$out/render-$scene.json.tmp"
+  "$build_dir/bin/de-render" --bench --demo "$scene" --json "$@" > "$out/render-$scene.json.tmp"
   mv "$out/render-$scene.json.tmp" "$out/render-$scene.json"
   python3 - "$out/render-$scene.json" <<'PY'
 import json, sys

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/tubelet.h"
+#include "core/geometry/tubelet.h"
 
 namespace de::stability {
 

@@ -10,7 +10,7 @@
 // inside), where float inputs cannot decide; hit/miss disagreements there are not errors.
 #pragma once
 
-#include "core/tubelet.h"
+#include "core/geometry/tubelet.h"
 #include "tests/stability/ray_families.h"
 
 namespace de::stability {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/tubelet_intersect.h"
+#include "core/geometry/tubelet_intersect.h"
 #include "tests/stability/ray_families.h"
 #include "tests/stability/reference_intersect.h"
 

@@ -13,12 +13,12 @@ def run(build_dir):
         return subprocess.run([str(path_of(program)), *map(str, args)], capture_output=True, text=True, timeout=timeout)
 
     def path_of(program: str):
-        exe = {"de-scene": build_dir / "core" / "de-scene",
-               "de-render": build_dir / "core" / "de-render",
-               "de-synth": build_dir / "approx" / "de-synth",
-               "de-extract": build_dir / "approx" / "de-extract",
-               "de-approx": build_dir / "approx" / "de-approx",
-               "de-bench-stability": build_dir / "tests" / "de-bench-stability"}[program]
+        exe = {"de-scene": build_dir / "bin" / "de-scene",
+               "de-render": build_dir / "bin" / "de-render",
+               "de-synth": build_dir / "bin" / "de-synth",
+               "de-extract": build_dir / "bin" / "de-extract",
+               "de-approx": build_dir / "bin" / "de-approx",
+               "de-bench-stability": build_dir / "bin" / "de-bench-stability"}[program]
         return exe
 
     _run.path_of = path_of

@@ -51,17 +51,17 @@ def test_failed_make_leaves_existing_file(run, tmp_path):
     assert run("de-scene", "make", "torus", "-o", dee).returncode == 0
     before = dee.read_bytes()
     res = run("de-scene", "make", "nonsense", "-o", dee)
-    assert res.returncode == 2 and "unknown scene" in res.stderr
+    assert res.returncode == 2 and "nonsense not in" in res.stderr
     assert dee.read_bytes() == before
 
 
 @pytest.mark.parametrize("args, message", [
-    ([], "usage"),
-    (["frobnicate"], "unknown command"),
-    (["make", "helix"], "needs a scene NAME and -o"),
+    ([], "A subcommand is required"),
+    (["frobnicate"], "A subcommand is required"),
+    (["make", "helix"], "--output is required"),
     (["make", "helix", "-o", "x.dee", "--seed", "abc"], "--seed"),
-    (["inspect"], "needs a .dee FILE"),
-    (["inspect", "x.dee", "--bogus"], "unexpected argument"),
+    (["inspect"], "file is required"),
+    (["inspect", "x.dee", "--bogus"], "not expected: --bogus"),
 ])
 def test_bad_arguments_get_usage_errors(run, tmp_path, args, message):
     res = run("de-scene", *args)

@@ -1,0 +1,7 @@
+# de_extract: the gradient field, gradient trajectories, DE extraction and trajectory files.
+# May depend on: de_field, de_util, TBB.
+find_package(TBB REQUIRED)
+de_library(de_extract
+  SOURCES gradient_field.cpp gradient_trajectory.cpp de_extraction.cpp trajectory_file.cpp trajectory_store.cpp
+  USES de_field
+  PUBLIC TBB::tbb)

@@ -1,0 +1,71 @@
+// Dissipation-element extraction (paper §3.1, Wang & Peters 2006): from every grid point follow
+// the gradient trajectory up to a maximum and down to a minimum; grid points whose trajectories
+// end at the same pair of extrema form one DE. On a periodic grid two DEs can share a pair, so a
+// DE is keyed by the pair and the unwrapped min→max displacement (in whole periods).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "approx/extract/gradient_trajectory.h"
+#include "approx/field/scalar_field.h"
+
+namespace de {
+
+struct ExtractionSettings {
+  TrajectorySettings trajectory;
+  double merge_radius = 0.2;          // end points closer than this (cells) are one extremum
+  std::optional<double> crossing;     // keep only DEs with φ_min < crossing < φ_max
+  int threads = 0;                    // 0: all cores
+  // Progress callback (fraction done), called from one thread now and then; may be empty.
+  std::function<void(double)> progress;
+};
+
+struct Extremum {
+  Vec3d position;  // index coordinates, folded into the grid
+  double value = 0;
+  bool is_max = false;
+};
+
+struct DissipationElement {
+  std::uint64_t id = 0;
+  std::int32_t min_extremum = -1, max_extremum = -1;  // positions in ExtractionResult::extrema
+  std::array<int, 3> periods{0, 0, 0};                // whole periods from the min's image to the max's
+  Vec3d min_position, max_position;                   // physical; the max in the min's frame
+  double phi_min = 0, phi_max = 0;
+  double linear_length = 0;                           // |max − min|, physical
+  std::uint64_t grid_points = 0;
+  double scalar_difference() const { return phi_max - phi_min; }
+};
+
+struct ExtractionResult {
+  std::vector<Extremum> extrema;
+  std::vector<DissipationElement> elements;  // sorted by id
+  // Per grid point (x fastest): position in `elements`, or −1 (trajectory failed, or the DE
+  // was filtered out by `crossing`).
+  std::vector<std::int32_t> labels;
+  std::uint64_t unassigned = 0;  // grid points whose trajectories did not reach an extremum
+  std::uint64_t trajectories = 0;
+};
+
+ExtractionResult extract_dissipation_elements(const ScalarField& f, const ExtractionSettings& s);
+
+// The full trajectory through grid point `seed` (index coordinates), from its minimum to its
+// maximum, as physical points with φ, in the frame where the DE's minimum is at its
+// min_position. Empty if either half does not reach an extremum.
+struct TrajectoryPoint {
+  Vec3d position;
+  double phi;
+};
+using Trajectory = std::vector<TrajectoryPoint>;
+std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed,
+                                              const ExtractionResult& r, std::int32_t element,
+                                              const TrajectorySettings& s, double spacing);
+
+// The seed used for kicks at grid point (i, j, k): the same for both passes of extraction.
+std::uint64_t seed_key(const ScalarField& f, int i, int j, int k);
+
+}  // namespace de

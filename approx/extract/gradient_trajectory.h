@@ -1,0 +1,38 @@
+// Following a gradient trajectory from a point up to a maximum or down to a minimum (paper
+// §3.1, after Wang & Peters): RK4 along the unit gradient on the interpolated gradient field,
+// the step halved whenever it would overshoot (the flow at its end points back), until it is
+// below min_step: the trajectory has reached a critical point. A divergence test of the normalised gradient, backed
+// by the sign of the Hessian, tells a sink (the extremum sought) from a saddle; at a saddle or
+// on a plateau the point is kicked off and the trajectory goes on.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "approx/extract/gradient_field.h"
+
+namespace de {
+
+struct TrajectorySettings {
+  double step = 0.5;       // RK4 step, cells
+  double min_step = 0.01;  // convergence: every step this long overshoots, cells
+  int max_steps = 20000;
+  int max_kicks = 8;
+};
+
+struct TrajectoryEnd {
+  bool reached = false;  // false: no extremum within max_steps / max_kicks
+  Vec3d position;        // index coordinates, unwrapped (continuous from the start)
+  int steps = 0, kicks = 0;
+};
+
+// direction +1 ascends to a maximum, −1 descends to a minimum. When `path` is given, it gets
+// the start, every point at least `spacing` cells from the previous one, and the end.
+TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int direction, const TrajectorySettings& s,
+                              std::uint64_t kick_seed, std::vector<Vec3d>* path = nullptr, double spacing = 0.3);
+
+// The divergence test and Hessian at a critical point: is p a sink of the flow along
+// direction·∇φ (a maximum for +1, a minimum for −1)?
+bool is_sink(const GradientField& g, const Vec3d& p, int direction);
+
+}  // namespace de

@@ -1,0 +1,78 @@
+// The trajectory file (protocol/trajectory-format.md): the DEs of a field with their statistics,
+// the trajectories of a subsample of each DE's grid points, the extrema and the label volume,
+// in HDF5. Written by de-extract (streamed, element by element, to a temporary file that is
+// renamed when complete), read by de-approx.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "approx/extract/de_extraction.h"
+#include "approx/field/hdf5_file.h"
+
+namespace de {
+
+inline constexpr const char* kTrajectoryFormat = "de-trajectories";
+inline constexpr int kTrajectoryFormatVersion = 1;
+
+class TrajectoryFileWriter {
+ public:
+  TrajectoryFileWriter(std::string path, const ScalarField& field, const std::string& source);
+  ~TrajectoryFileWriter();  // discards the temporary file unless finish() succeeded
+  TrajectoryFileWriter(const TrajectoryFileWriter&) = delete;
+  TrajectoryFileWriter& operator=(const TrajectoryFileWriter&) = delete;
+
+  // The trajectories of the next element (elements in the order of ExtractionResult::elements).
+  void add_element(const std::vector<Trajectory>& trajectories);
+  // Writes the element table, extrema and labels, and renames the file into place.
+  void finish(const ExtractionResult& r);
+
+ private:
+  std::string path_, tmp_;
+  const ScalarField& field_;
+  H5Handle file_;
+  std::unique_ptr<H5Appender> points_, starts_;
+  std::vector<std::uint64_t> element_starts_{0};
+  std::uint64_t points_written_ = 0, trajectories_written_ = 0;
+  bool finished_ = false;
+};
+
+struct StoredElement {
+  std::uint64_t id = 0;
+  Vec3d min_position, max_position;  // physical; the max in the min's frame
+  double phi_min = 0, phi_max = 0, linear_length = 0;
+  std::uint64_t grid_points = 0;
+  std::uint64_t first_trajectory = 0, trajectory_count = 0;
+};
+
+class TrajectoryFile {
+ public:
+  explicit TrajectoryFile(const std::string& path);  // checks the whole index; FieldError on problems
+
+  const std::string& path() const { return path_; }
+  const std::vector<StoredElement>& elements() const { return elements_; }
+  const std::array<int, 3>& dims() const { return dims_; }
+  const Vec3d& spacing() const { return spacing_; }
+  bool periodic() const { return periodic_; }
+  std::uint64_t point_count() const { return points_; }
+  std::uint64_t trajectory_count() const { return starts_.size() - 1; }
+
+  // The trajectories of one element (position in elements()), each from its min to its max.
+  std::vector<Trajectory> load(std::size_t element) const;
+  std::vector<std::int32_t> labels() const;
+
+ private:
+  std::string path_;
+  H5Handle file_;
+  std::array<int, 3> dims_{};
+  Vec3d spacing_;
+  bool periodic_ = true;
+  std::uint64_t points_ = 0;
+  std::vector<std::uint64_t> starts_;
+  std::vector<StoredElement> elements_;
+};
+
+}  // namespace de

@@ -1,0 +1,34 @@
+// Scalar-field files (protocol/scalar-field-format.md): raw binary with a JSON sidecar, and
+// HDF5. Readers validate everything (sizes against dims, NaN/Inf, absurd dims) and name the file
+// and field in their errors; writers write to a temporary name and rename.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "approx/field/scalar_field.h"
+
+namespace de {
+
+class FieldError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class RawType { float32, float64 };
+enum class RawOrder { c, fortran };  // C: the last of (x, y, z) varies fastest; Fortran: x fastest
+
+// By extension: .h5/.hdf5 is HDF5 (dataset `dataset`, or the file's only 3-D dataset when
+// empty), anything else is raw with a sidecar PATH.json.
+ScalarField read_field(const std::string& path, const std::string& dataset = "");
+
+// .h5 and .hdf5 (any case) are HDF5; everything else is raw with a sidecar.
+bool is_hdf5_path(const std::string& path);
+// By extension, as read_field reads it (raw: of `type`, Fortran order).
+void write_field(const std::string& path, const ScalarField& f, RawType type = RawType::float64);
+
+void write_field_h5(const std::string& path, const ScalarField& f, const std::string& dataset = "phi");
+void write_field_raw(const std::string& path, const ScalarField& f, RawType type = RawType::float64,
+                     RawOrder order = RawOrder::fortran);
+
+}  // namespace de

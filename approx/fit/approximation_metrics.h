@@ -1,0 +1,39 @@
+// How good an approximation is, per element (issue 5): the centre-line error against the
+// dense isopoint centre curve, how much of the trajectories the tube covers (core's
+// point-in-tubelet test), and how far the trajectory points lie from the tube's surface.
+#pragma once
+
+#include <vector>
+
+#include "approx/extract/de_extraction.h"
+#include "core/geometry/element.h"
+#include "core/geometry/tubelet.h"
+
+namespace de {
+
+inline constexpr int kDenseLevels = 256;
+
+struct ElementMetrics {
+  double centre_error_max = 0;   // physical
+  double centre_error_mean = 0;
+  double coverage = 0;           // fraction of trajectory points inside the tube
+  double surface_distance_p50 = 0, surface_distance_p95 = 0;  // physical, unsigned
+  std::size_t points = 0;        // trajectory points measured
+  std::size_t ellipses = 0;
+  // Per trajectory point, the radius scale k (r = k·√λ) at which the tube would contain it
+  // (+∞ beyond the tube's ends): its quantile q is the k that covers a fraction q of the points.
+  std::vector<float> scale_to_cover;
+};
+
+// The quantile q ∈ [0, 1] of values (reorders them).
+double quantile(std::vector<float>& values, double q);
+
+// The approximation's centre at level σ: linear between the samples that bracket σ.
+Vec3d approximated_centre(const Element& e, double sigma);
+
+// The tube is built with `tubes` (shortening off by default here: coverage and distances are
+// about the shape, not the rendering gaps).
+ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, const Element& approximation,
+                               const TubeletSettings& tubes = TubeletSettings{0.0});
+
+}  // namespace de

@@ -1,0 +1,186 @@
+#include "approx/fit/de_approximation.h"
+
+#include "approx/fit/approximation_metrics.h"
+#include "core/util/sym2.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace de {
+
+namespace {
+
+// The point where one trajectory crosses level σ (linear interpolation between its points);
+// its end points stand for levels beyond its range.
+Vec3d isopoint(const Trajectory& t, double phi_min, double range, double sigma) {
+  auto level = [&](const TrajectoryPoint& p) { return (p.phi - phi_min) / range; };
+  if (sigma <= level(t.front())) return t.front().position;
+  if (sigma >= level(t.back())) return t.back().position;
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    const double a = level(t[i]), b = level(t[i + 1]);
+    if ((a - sigma) * (b - sigma) <= 0 && a != b) {
+      const double w = (sigma - a) / (b - a);
+      return t[i].position + w * (t[i + 1].position - t[i].position);
+    }
+  }
+  return t.back().position;  // not monotone and never crossing: cannot happen after the tests above
+}
+
+// The trajectory's crossing of the plane through c with normal n closest to c, if any.
+bool closest_crossing(const Trajectory& t, const Vec3d& c, const Vec3d& n, Vec3d& out) {
+  double best = std::numeric_limits<double>::infinity();
+  // Points within rounding of the plane are on it (trajectories start and end exactly on the
+  // planes at σ = 0 and 1, which a 1e-17 tilt would otherwise make them miss).
+  const double tol = 1e-9 * (1 + length(c));
+  auto side = [&](const Vec3d& p) {
+    const double d = dot(p - c, n);
+    return std::fabs(d) <= tol ? 0.0 : d;
+  };
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    const Vec3d a = t[i].position, b = t[i + 1].position;
+    const double da = side(a), db = side(b);
+    if (da * db > 0) continue;
+    const Vec3d x = da == db ? a : a + (da / (da - db)) * (b - a);
+    const double d = length(x - c);
+    if (d < best) {
+      best = d;
+      out = x;
+    }
+  }
+  return best < std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+Vec3d isopoint_centre(const std::vector<Trajectory>& trajectories, double phi_min, double phi_max, double sigma) {
+  const double range = phi_max - phi_min;
+  Vec3d sum{0, 0, 0};
+  std::size_t n = 0;
+  for (const Trajectory& t : trajectories) {
+    if (t.empty()) continue;
+    sum += isopoint(t, phi_min, range, sigma);
+    ++n;
+  }
+  return sum / double(n);
+}
+
+ApproximationResult approximate_element(const std::vector<Trajectory>& trajectories, std::uint64_t id, double phi_min,
+                                        double phi_max, const ApproximationSettings& s) {
+  const std::string who = "element id " + std::to_string(id) + ": ";
+  std::vector<Trajectory> usable;
+  for (const Trajectory& t : trajectories) {
+    bool finite = !t.empty();
+    for (const TrajectoryPoint& p : t) finite = finite && isfinite(p.position) && std::isfinite(p.phi);
+    if (finite) usable.push_back(t);
+  }
+  if (usable.empty()) throw ApproximationError(who + "no usable trajectories");
+  if (!(std::isfinite(phi_min) && std::isfinite(phi_max) && phi_max > phi_min))
+    throw ApproximationError(who + "scalar range [" + std::to_string(phi_min) + ", " + std::to_string(phi_max) + "] is empty");
+  if (!(s.delta_e > 0) || !(s.cell > 0) || !(s.min_level_interval > 0))
+    throw ApproximationError("delta_e, cell and the level floor must be > 0");
+
+  // Step 1: centre line, depth-first refinement from σ ∈ {0, .25, .5, .75, 1} (paper §3.2).
+  ApproximationResult result;
+  std::map<double, Vec3d> centre;
+  auto c = [&](double sigma) {
+    auto it = centre.find(sigma);
+    if (it == centre.end()) it = centre.emplace(sigma, isopoint_centre(usable, phi_min, phi_max, sigma)).first;
+    return it->second;
+  };
+  const double bound = s.delta_e * s.cell;
+  std::vector<double> levels = {0.0};
+  auto refine = [&](auto&& self, double sigma, double tau) -> void {
+    const double mu = 0.5 * (sigma + tau);
+    const double err = length(c(mu) - 0.5 * (c(sigma) + c(tau)));
+    bool split = err > bound && 0.5 * (tau - sigma) >= s.min_level_interval;
+    if (s.strict && !split && 0.5 * (tau - sigma) >= s.min_level_interval) {
+      // The paper's rule tests only the midpoint; strict mode tests every dense level inside.
+      for (int l = int(std::ceil(sigma * (kDenseLevels - 1))); l <= int(std::floor(tau * (kDenseLevels - 1))) && !split; ++l) {
+        const double x = double(l) / (kDenseLevels - 1);
+        if (x <= sigma || x >= tau) continue;
+        const double w = (x - sigma) / (tau - sigma);
+        split = length(c(x) - ((1 - w) * c(sigma) + w * c(tau))) > bound;
+      }
+    }
+    result.checks.push_back({sigma, tau, mu, err, split});
+    if (split) {
+      self(self, sigma, mu);
+      self(self, mu, tau);
+    } else {
+      levels.push_back(tau);
+    }
+  };
+  const double start[] = {0.0, 0.25, 0.5, 0.75, 1.0};
+  for (int i = 0; i + 1 < 5; ++i) refine(refine, start[i], start[i + 1]);
+
+  // Consecutive samples must have distinct centres (the tangent between them is the plane normal).
+  std::vector<double> kept;
+  for (double l : levels) {
+    if (!kept.empty() && length(c(l) - c(kept.back())) <= 1e-9 * (1 + length(c(l)))) continue;
+    kept.push_back(l);
+  }
+  if (kept.size() < 2) throw ApproximationError(who + "all isopoint centres coincide: no centre line");
+
+  // Step 2: cross sections ⊥ the centre line (paper §3.3).
+  Element& e = result.element;
+  e.id = id;
+  e.phi_min = phi_min;
+  e.phi_max = phi_max;
+  e.samples.resize(kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k) e.samples[k].c = c(kept[k]);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    Sample& smp = e.samples[k];
+    smp.sigma = kept[k];
+    const Vec3d t = sample_tangent(e, k);
+    const Vec3d n = any_perpendicular(t), b = cross(t, n);
+    std::vector<std::pair<double, double>> pts;
+    for (const Trajectory& tr : usable) {
+      Vec3d x;
+      if (closest_crossing(tr, smp.c, t, x)) pts.push_back({dot(x - smp.c, n), dot(x - smp.c, b)});
+    }
+    double ma = 0, mb = 0;
+    for (const auto& [a, bb] : pts) {
+      ma += a;
+      mb += bb;
+    }
+    const double m = double(std::max<std::size_t>(pts.size(), 1));
+    ma /= m;
+    mb /= m;
+    double saa = 0, sab = 0, sbb = 0;
+    for (const auto& [a, bb] : pts) {
+      saa += (a - ma) * (a - ma);
+      sab += (a - ma) * (bb - mb);
+      sbb += (bb - mb) * (bb - mb);
+    }
+    saa /= m;
+    sab /= m;
+    sbb /= m;
+    // The covariance's principal axes: λ1 ≥ λ2 ≥ 0 (clamped against rounding), q1 along λ1's.
+    const Eigen2 cov = eigen(Sym2<double>{saa, sab, sbb});
+    const double l1 = std::max(cov.large, 0.0), l2 = std::max(cov.small, 0.0), theta = cov.theta;
+    smp.q1 = std::cos(theta) * n + std::sin(theta) * b;
+    smp.q2 = cross(t, smp.q1);
+    smp.r1 = std::max(s.radius_scale * std::sqrt(l1), s.min_radius * s.cell);
+    smp.r2 = std::max(s.radius_scale * std::sqrt(l2), s.min_radius * s.cell);
+    if (s.orientation_continuity && k > 0) {
+      // The same ellipse as ±q1 (and, when nearly circular, as ±q2 with the radii swapped):
+      // keep the representative closest to the previous sample's first axis.
+      const Sample& prev = e.samples[k - 1];
+      Vec3d ref = prev.q1 - dot(prev.q1, t) * t;
+      if (length(ref) > 1e-6) {
+        ref = normalize(ref);
+        if (std::fabs(smp.r1 - smp.r2) <= 0.1 * smp.r1 && std::fabs(dot(smp.q2, ref)) > std::fabs(dot(smp.q1, ref))) {
+          std::swap(smp.r1, smp.r2);
+          smp.q1 = smp.q2;
+        }
+        if (dot(smp.q1, ref) < 0) smp.q1 = -smp.q1;
+        smp.q2 = cross(t, smp.q1);
+      }
+    }
+  }
+  if (std::string bad = check_element(e, AxisCheck::q1_and_q2); !bad.empty()) throw ApproximationError(who + bad);
+  return result;
+}
+
+}  // namespace de

@@ -1,0 +1,7 @@
+# de_geometry: the data model (elements, samples, their statistics), the .dee format and file,
+# tubelets, the cubic solvers and the ray-tubelet intersector. May depend on: de_util, zlib.
+find_package(ZLIB REQUIRED)
+de_library(de_geometry
+  SOURCES element.cpp element_stats.cpp dee_file.cpp tubelet.cpp
+  USES de_util
+  PRIVATE ZLIB::ZLIB)

@@ -1,0 +1,32 @@
+// What colours an element: a stable hue per element id, or a colour map over the scene's range
+// of one of its statistics. The names ("id", "length", "scalar") are the ones requests and the
+// command line use, parsed here only.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/util/vec3.h"
+
+namespace de {
+
+class RenderScene;
+
+enum class ColorBy { id, length, scalar_difference };
+
+// Every choice with its name, in the order messages list them.
+struct ColorByName {
+  ColorBy by;
+  const char* name;
+};
+std::span<const ColorByName> color_by_names();
+const char* color_by_name(ColorBy by);
+std::optional<ColorBy> parse_color_by(std::string_view name);
+
+// The colour of every element in the scene (linear RGB), by position.
+std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by);
+
+}  // namespace de

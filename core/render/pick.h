@@ -1,0 +1,24 @@
+// Picking: which element, and which of its sample pairs, is under an image position, traced
+// with the same primary ray the renderer's first frame uses there.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "core/render/camera.h"
+#include "core/render/render_scene.h"
+
+namespace de {
+
+struct PickResult {
+  std::uint64_t element_id = 0;
+  std::uint32_t segment = 0;  // sample pair (k, k+1)
+  Vec3f point;                // the hit, world space
+  float depth = 0;            // distance from the camera position
+};
+
+// The hit under image position (x, y) in pixels of a width × height image (pixel (i, j) has its
+// centre at (i + ½, j + ½)), or none where the ray misses every element.
+std::optional<PickResult> pick(const RenderScene& scene, const Camera& camera, int width, int height, double x, double y);
+
+}  // namespace de

@@ -1,0 +1,65 @@
+#include "core/render/render_scene.h"
+
+#include "core/geometry/element_stats.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace de {
+
+RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Element*>& elements,
+                         const TubeletSettings& settings, GeometryKind kind, RTCSceneFlags flags)
+    : kind_(kind) {
+  elements_.reserve(elements.size());
+  for (const Element* e : elements)
+    elements_.push_back({e->id, linear_length(*e), scalar_difference(*e)});
+
+  scene_ = rtcNewScene(device.get());
+  device.check("creating a scene");
+  rtcSetSceneFlags(scene_, flags);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  if (kind == GeometryKind::tubelets) {
+    std::vector<Tubelet> tubelets;
+    for (std::size_t i = 0; i < elements.size(); ++i) append_tubelets(*elements[i], std::uint32_t(i), settings, tubelets);
+    if (!tubelets.empty()) {
+      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets));
+      rtcAttachGeometry(scene_, tubelets_->handle());
+    }
+  } else if (!elements.empty()) {
+    curves_ = std::make_unique<RoundCurveGeometry>(device, elements, settings.min_radius);
+    rtcAttachGeometry(scene_, curves_->handle());
+  }
+  rtcCommitScene(scene_);
+  device.check("building the scene's BVH");
+
+  RTCBounds b;
+  rtcGetSceneBounds(scene_, &b);
+  bounds_ = {{b.lower_x, b.lower_y, b.lower_z}, {b.upper_x, b.upper_y, b.upper_z}};
+  if (primitive_count() == 0) bounds_ = {{0, 0, 0}, {0, 0, 0}};
+  const Vec3f diag = bounds_.hi - bounds_.lo;
+  const float extent = std::max({std::fabs(bounds_.lo.x), std::fabs(bounds_.lo.y), std::fabs(bounds_.lo.z),
+                                 std::fabs(bounds_.hi.x), std::fabs(bounds_.hi.y), std::fabs(bounds_.hi.z)});
+  epsilon_ = 1e-5f * length(diag) + 4e-7f * extent;
+}
+
+RenderScene::~RenderScene() { rtcReleaseScene(scene_); }
+
+HitSource RenderScene::source(unsigned primID) const {
+  if (tubelets_) {
+    const Tubelet& t = tubelets_->tubelets()[primID];
+    return {t.element, t.segment};
+  }
+  return {curves_->element(primID), curves_->segment(primID)};
+}
+
+std::size_t RenderScene::primitive_count() const {
+  if (tubelets_) return tubelets_->tubelets().size();
+  return curves_ ? curves_->segment_count() : 0;
+}
+
+const std::vector<Tubelet>& RenderScene::tubelets() const {
+  static const std::vector<Tubelet> none;
+  return tubelets_ ? tubelets_->tubelets() : none;
+}
+
+}  // namespace de

@@ -1,0 +1,64 @@
+// A renderable scene: the chosen elements only, as tubelets (or, for comparison, as Embree's
+// native round curves), in one Embree BVH. Elements the scene was not asked for are never
+// turned into geometry.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/render/embree_device.h"
+#include "core/render/round_curve_geometry.h"
+#include "core/geometry/tubelet.h"
+#include "core/render/tubelet_geometry.h"
+
+namespace de {
+
+enum class GeometryKind { tubelets, round_curves };
+
+// What the renderer and picking need to know of each element in the scene.
+struct SceneElement {
+  std::uint64_t id = 0;
+  double linear_length = 0;      // distance between the first and last centre (the extrema)
+  double scalar_difference = 0;  // phi_max − phi_min
+};
+
+// Where a hit came from: position in RenderScene::elements() and sample pair (k, k+1).
+struct HitSource {
+  std::uint32_t element = 0;
+  std::uint32_t segment = 0;
+};
+
+class RenderScene {
+ public:
+  // `elements` are borrowed only during construction.
+  RenderScene(const EmbreeDevice& device, const std::vector<const Element*>& elements, const TubeletSettings& settings,
+              GeometryKind kind = GeometryKind::tubelets, RTCSceneFlags flags = RTC_SCENE_FLAG_NONE);
+  ~RenderScene();
+  RenderScene(const RenderScene&) = delete;
+  RenderScene& operator=(const RenderScene&) = delete;
+
+  RTCScene handle() const { return scene_; }
+  GeometryKind kind() const { return kind_; }
+  const std::vector<SceneElement>& elements() const { return elements_; }
+  HitSource source(unsigned primID) const;
+  Box3f bounds() const { return bounds_; }
+  std::size_t primitive_count() const;
+  // Offset for rays leaving a surface (shadow and AO rays): relative to the scene's size.
+  float ray_epsilon() const { return epsilon_; }
+  // The tubelets, when kind() is tubelets (empty otherwise).
+  const std::vector<Tubelet>& tubelets() const;
+
+ private:
+  GeometryKind kind_;
+  RTCScene scene_ = nullptr;
+  std::unique_ptr<TubeletGeometry> tubelets_;
+  std::unique_ptr<RoundCurveGeometry> curves_;
+  std::vector<SceneElement> elements_;
+  Box3f bounds_;
+  float epsilon_ = 0;
+};
+
+}  // namespace de

@@ -1,0 +1,196 @@
+#include "core/render/renderer.h"
+
+#include "core/render/primary_ray.h"
+#include "core/util/random.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace de {
+
+namespace {
+
+constexpr int kTile = 16;
+constexpr int kPacket = 8;
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// A cosine-weighted direction in the hemisphere around unit n (Malley's method).
+Vec3f cosine_hemisphere(const Vec3f& n, float u1, float u2) {
+  const float r = std::sqrt(u1), phi = 2 * std::numbers::pi_v<float> * u2;
+  const Vec3f t = any_perpendicular(n), b = cross(n, t);
+  return r * std::cos(phi) * t + r * std::sin(phi) * b + std::sqrt(std::max(0.0f, 1 - u1)) * n;
+}
+
+struct FrameContext {
+  const RenderScene& scene;
+  const RenderSettings& s;
+  CameraRays rays;
+  std::vector<Vec3f> colours;
+  Vec3f light;
+  float ao_distance;
+  int frame;
+};
+
+bool occluded(const FrameContext& fc, const Vec3f& o, const Vec3f& d, float tfar) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r = embree_ray(o, d, tfar);
+  rtcOccluded1(fc.scene.handle(), &ctx, &r);
+  return r.tfar < 0;
+}
+
+// Shades one primary hit (scivis: albedo × (ambient × AO visibility + diffuse × N·L × shadow)).
+Vec3f shade(const FrameContext& fc, const Vec3f& org, const Vec3f& dir, float t, const Vec3f& ng, std::uint32_t element,
+            CounterRandom& rng, RayCounts& counts) {
+  Vec3f n = normalize(ng);
+  if (dot(n, dir) > 0) n = -n;  // seen from inside (through an open end): light the side we see
+  const Vec3f p = org + t * dir + fc.scene.ray_epsilon() * n;
+  float ambient = fc.s.ambient;
+  if (fc.s.ao_samples > 0) {
+    int open = 0;
+    for (int i = 0; i < fc.s.ao_samples; ++i) {
+      const float u1 = rng.next_float(), u2 = rng.next_float();
+      ++counts.ao;
+      if (!occluded(fc, p, cosine_hemisphere(n, u1, u2), fc.ao_distance)) ++open;
+    }
+    ambient *= float(open) / float(fc.s.ao_samples);
+  }
+  float direct = 0;
+  const float ndotl = dot(n, fc.light);
+  if (ndotl > 0) {
+    direct = fc.s.diffuse * ndotl;
+    if (fc.s.shadows) {
+      ++counts.shadow;
+      if (occluded(fc, p, fc.light, kInf)) direct = 0;
+    }
+  }
+  return (ambient + direct) * fc.colours[element];
+}
+
+// The sample position of pixel (x, y) in this frame: the centre first, then jittered.
+void pixel_position(int frame, int x, int y, CounterRandom& rng, float& px, float& py) {
+  const float jx = frame == 0 ? 0.5f : rng.next_float(), jy = frame == 0 ? 0.5f : rng.next_float();
+  px = float(x) + jx;
+  py = float(y) + jy;
+}
+
+}  // namespace
+
+std::string check_settings(const RenderSettings& s) {
+  if (s.width < 1 || s.height < 1 || s.width > kMaxImageSide || s.height > kMaxImageSide)
+    return "size " + std::to_string(s.width) + "x" + std::to_string(s.height) + " is outside 1x1 to " +
+           std::to_string(kMaxImageSide) + "x" + std::to_string(kMaxImageSide);
+  if (s.ao_samples < 0 || s.ao_samples > kMaxAoSamples)
+    return "ao samples " + std::to_string(s.ao_samples) + " outside 0 to " + std::to_string(kMaxAoSamples);
+  if (!(s.ao_distance >= 0) || !std::isfinite(s.ao_distance)) return "ao distance must be finite and >= 0";
+  if (!isfinite(s.light_direction) || !(length(s.light_direction) > 0)) return "light direction must be a finite non-zero vector";
+  if (!(s.ambient >= 0 && s.diffuse >= 0) || !std::isfinite(s.ambient) || !std::isfinite(s.diffuse))
+    return "light intensities must be finite and >= 0";
+  if (!isfinite(s.background)) return "background must be finite";
+  return {};
+}
+
+RayCounts render_frame(const RenderScene& scene, const Camera& camera, const RenderSettings& s, Framebuffer& fb) {
+  if (fb.width() != s.width || fb.height() != s.height)
+    throw std::invalid_argument("framebuffer size does not match the render settings");
+  if (const std::string bad = check_settings(s); !bad.empty()) throw std::invalid_argument(bad);
+  if (const std::string bad = check_camera(camera); !bad.empty()) throw std::invalid_argument(bad);
+  const Box3f b = scene.bounds();
+  const FrameContext fc{scene,
+                        s,
+                        CameraRays(camera, s.width, s.height),
+                        element_colors(scene, s.color_by),
+                        normalize(s.light_direction),
+                        s.ao_distance > 0 ? s.ao_distance : 0.1f * length(b.hi - b.lo),
+                        fb.frames()};
+  const bool first = fb.frames() == 0;
+  const bool needs_random = !first || s.ao_samples > 0;  // jitter, AO directions
+  const int tiles_x = (s.width + kTile - 1) / kTile, tiles_y = (s.height + kTile - 1) / kTile;
+  std::atomic<std::uint64_t> primary{0}, shadow{0}, ao{0};
+
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
+    RayCounts counts;
+    RTCIntersectContext ctx;
+    for (int tile = range.begin(); tile != range.end(); ++tile) {
+      const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+      const int x1 = std::min(x0 + kTile, s.width), y1 = std::min(y0 + kTile, s.height);
+      for (int y = y0; y < y1; ++y) {
+        for (int xs = x0; xs < x1; xs += kPacket) {
+          const int lanes = std::min(kPacket, x1 - xs);
+          CounterRandom rng[kPacket];
+          Vec3f dirs[kPacket];
+          float px_of[kPacket], py_of[kPacket];
+          for (int i = 0; i < lanes; ++i) {
+            const std::size_t pixel = std::size_t(y) * s.width + xs + i;
+            if (needs_random) rng[i] = CounterRandom(s.seed, std::uint64_t(fc.frame), pixel);
+            pixel_position(fc.frame, xs + i, y, rng[i], px_of[i], py_of[i]);
+            dirs[i] = fc.rays.plane_direction(px_of[i], py_of[i]);  // t is then in units of |dir|
+          }
+          // Primary rays: one packet of up to 8 (invalid lanes masked off), or one by one.
+          float t[kPacket];
+          Vec3f ng[kPacket];
+          unsigned geom[kPacket], prim[kPacket];
+          rtcInitIntersectContext(&ctx);
+          ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+          if (s.packets) {
+            alignas(32) int valid[kPacket];
+            alignas(32) RTCRayHit8 rh;
+            for (int i = 0; i < kPacket; ++i) {
+              valid[i] = i < lanes ? -1 : 0;
+              const Vec3f& d = dirs[i < lanes ? i : 0];
+              const Vec3f& o = fc.rays.origin();
+              rh.ray.org_x[i] = o.x; rh.ray.org_y[i] = o.y; rh.ray.org_z[i] = o.z;
+              rh.ray.dir_x[i] = d.x; rh.ray.dir_y[i] = d.y; rh.ray.dir_z[i] = d.z;
+              rh.ray.tnear[i] = 0; rh.ray.tfar[i] = kInf; rh.ray.time[i] = 0;
+              rh.ray.mask[i] = 0xFFFFFFFFu; rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
+              rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+              rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+            }
+            rtcIntersect8(valid, scene.handle(), &ctx, &rh);
+            for (int i = 0; i < lanes; ++i) {
+              t[i] = rh.ray.tfar[i];
+              ng[i] = {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]};
+              geom[i] = rh.hit.geomID[i];
+              prim[i] = rh.hit.primID[i];
+            }
+          } else {
+            for (int i = 0; i < lanes; ++i) {
+              RTCRayHit rh = primary_ray(fc.rays, px_of[i], py_of[i]);
+              rtcIntersect1(scene.handle(), &ctx, &rh);
+              t[i] = rh.ray.tfar;
+              ng[i] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+              geom[i] = rh.hit.geomID;
+              prim[i] = rh.hit.primID;
+            }
+          }
+          counts.primary += std::uint64_t(lanes);
+          for (int i = 0; i < lanes; ++i) {
+            const std::size_t pixel = std::size_t(y) * s.width + xs + i;
+            Vec3f c = s.background;
+            HitSource src{kNoElement, 0};
+            if (geom[i] != RTC_INVALID_GEOMETRY_ID) {
+              src = scene.source(prim[i]);
+              c = shade(fc, fc.rays.origin(), dirs[i], t[i], ng[i], src.element, rng[i], counts);
+            }
+            fb.add(pixel, c);
+            if (first) fb.set_hit(pixel, src.element == kNoElement ? kInf : t[i] * length(dirs[i]), src.element, src.segment);
+          }
+        }
+      }
+    }
+    primary += counts.primary;
+    shadow += counts.shadow;
+    ao += counts.ao;
+  });
+  fb.finish_frame();
+  return {primary.load(), shadow.load(), ao.load()};
+}
+
+}  // namespace de

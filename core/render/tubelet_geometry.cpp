@@ -1,0 +1,126 @@
+#include "core/render/tubelet_geometry.h"
+
+#include <limits>
+
+#include "core/geometry/tubelet_intersect.h"
+
+namespace de {
+
+namespace {
+
+struct RayLane {
+  Vec3f org, dir;
+  float tnear, tfar;
+};
+
+RayLane read_lane(RTCRayN* rays, unsigned N, unsigned i) {
+  return {{RTCRayN_org_x(rays, N, i), RTCRayN_org_y(rays, N, i), RTCRayN_org_z(rays, N, i)},
+          {RTCRayN_dir_x(rays, N, i), RTCRayN_dir_y(rays, N, i), RTCRayN_dir_z(rays, N, i)},
+          RTCRayN_tnear(rays, N, i),
+          RTCRayN_tfar(rays, N, i)};
+}
+
+void write_hit(RTCHitN* hits, unsigned N, unsigned i, const TubeletHit& h, const Tubelet& tb, unsigned primID,
+               unsigned geomID, const RTCIntersectContext* context) {
+  RTCHitN_Ng_x(hits, N, i) = h.normal.x;
+  RTCHitN_Ng_y(hits, N, i) = h.normal.y;
+  RTCHitN_Ng_z(hits, N, i) = h.normal.z;
+  RTCHitN_u(hits, N, i) = h.v / tb.length;
+  RTCHitN_v(hits, N, i) = h.cap ? 1.0f : 0.0f;
+  RTCHitN_primID(hits, N, i) = primID;
+  RTCHitN_geomID(hits, N, i) = geomID;
+  for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l) RTCHitN_instID(hits, N, i, l) = context->instID[l];
+}
+
+void copy_hit_lane(RTCHitN* to, RTCHitN* from, unsigned N, unsigned i) {
+  RTCHitN_Ng_x(to, N, i) = RTCHitN_Ng_x(from, N, i);
+  RTCHitN_Ng_y(to, N, i) = RTCHitN_Ng_y(from, N, i);
+  RTCHitN_Ng_z(to, N, i) = RTCHitN_Ng_z(from, N, i);
+  RTCHitN_u(to, N, i) = RTCHitN_u(from, N, i);
+  RTCHitN_v(to, N, i) = RTCHitN_v(from, N, i);
+  RTCHitN_primID(to, N, i) = RTCHitN_primID(from, N, i);
+  RTCHitN_geomID(to, N, i) = RTCHitN_geomID(from, N, i);
+  for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l) RTCHitN_instID(to, N, i, l) = RTCHitN_instID(from, N, i, l);
+}
+
+}  // namespace
+
+TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets)
+    : tubelets_(std::move(tubelets)) {
+  geometry_ = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
+  device.check("creating the tubelet geometry");
+  rtcSetGeometryUserPrimitiveCount(geometry_, unsigned(tubelets_.size()));
+  rtcSetGeometryUserData(geometry_, this);
+  rtcSetGeometryBoundsFunction(geometry_, &TubeletGeometry::bounds, this);
+  rtcSetGeometryIntersectFunction(geometry_, &TubeletGeometry::intersect);
+  rtcSetGeometryOccludedFunction(geometry_, &TubeletGeometry::occluded);
+  rtcCommitGeometry(geometry_);
+  device.check("committing the tubelet geometry");
+}
+
+TubeletGeometry::~TubeletGeometry() { rtcReleaseGeometry(geometry_); }
+
+void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
+  const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
+  const Box3f b = tubelet_bounds(self->tubelets_[args->primID]);
+  *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0.0f, b.hi.x, b.hi.y, b.hi.z, 0.0f};
+}
+
+// Tests every valid lane and fills `candidate` (lanes that hit get filter_valid = −1 and their
+// tfar set to the hit, as filters expect); returns whether any lane hit.
+template <class Args>
+bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, HitPacket& candidate, Lanes& lanes) const {
+  const Tubelet& tb = tubelets_[args->primID];
+  const unsigned N = args->N;
+  bool any = false;
+  for (unsigned i = 0; i < N; ++i) {
+    lanes.filter_valid[i] = 0;
+    lanes.had_candidate[i] = false;
+    if (args->valid[i] != -1) continue;
+    const RayLane r = read_lane(rays, N, i);
+    TubeletHit h;
+    if (!intersect_tubelet(tb, r.org, r.dir, r.tnear, r.tfar, h)) continue;
+    write_hit(candidate.get(), N, i, h, tb, args->primID, args->geomID, args->context);
+    lanes.old_tfar[i] = r.tfar;
+    RTCRayN_tfar(rays, N, i) = h.t;
+    lanes.filter_valid[i] = -1;
+    lanes.had_candidate[i] = true;
+    any = true;
+  }
+  return any;
+}
+
+void TubeletGeometry::intersect(const RTCIntersectFunctionNArguments* args) {
+  const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
+  const unsigned N = args->N;
+  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, N);
+  RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, N);
+  HitPacket candidate;
+  Lanes lanes;
+  if (!self->test_lanes(args, rays, candidate, lanes)) return;
+  RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
+  rtcFilterIntersection(args, &fargs);
+  for (unsigned i = 0; i < N; ++i) {
+    if (!lanes.had_candidate[i]) continue;
+    if (lanes.filter_valid[i] == -1) copy_hit_lane(hits, candidate.get(), N, i);
+    else RTCRayN_tfar(rays, N, i) = lanes.old_tfar[i];  // a filter rejected it
+  }
+}
+
+void TubeletGeometry::occluded(const RTCOccludedFunctionNArguments* args) {
+  const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
+  const unsigned N = args->N;
+  RTCRayN* rays = args->ray;
+  HitPacket candidate;
+  Lanes lanes;
+  if (!self->test_lanes(args, rays, candidate, lanes)) return;
+  RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
+  rtcFilterOcclusion(args, &fargs);
+  for (unsigned i = 0; i < N; ++i) {
+    if (!lanes.had_candidate[i]) continue;
+    // Embree's convention for an occluded ray: tfar = −∞.
+    RTCRayN_tfar(rays, N, i) = lanes.filter_valid[i] == -1 ? -std::numeric_limits<float>::infinity() : lanes.old_tfar[i];
+  }
+}
+
+}  // namespace de

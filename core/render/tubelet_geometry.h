@@ -1,0 +1,57 @@
+// Tubelets as an Embree user geometry. In the manner of OSPRay's geometry types, this small
+// host file owns the primitives and registers the callbacks; the math lives in
+// tubelet_intersect.h (the kernel) and tubelet.h (bounds).
+//
+// The callbacks take ray packets of any width N (single rays are N = 1), leave lanes whose
+// valid mask is not −1 untouched, and pass every candidate hit through the geometry's and the
+// context's filter functions before committing it.
+//
+// Hit attributes: Ng is the outward normal, u the position along the tubelet (0 at its start,
+// 1 at its end), v is 1 on a cap and 0 on the wall; primID indexes tubelets().
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <vector>
+
+#include "core/render/embree_device.h"
+#include "core/geometry/tubelet.h"
+
+namespace de {
+
+class TubeletGeometry {
+ public:
+  // Creates and commits the geometry. The tubelets are kept here: Embree calls back into them.
+  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets);
+  ~TubeletGeometry();
+  TubeletGeometry(const TubeletGeometry&) = delete;
+  TubeletGeometry& operator=(const TubeletGeometry&) = delete;
+
+  RTCGeometry handle() const { return geometry_; }
+  const std::vector<Tubelet>& tubelets() const { return tubelets_; }
+
+ private:
+  // Embree hands packets of at most 16 rays to user geometry callbacks.
+  static constexpr unsigned kMaxPacket = 16;
+  // Room for an RTCHitN of up to kMaxPacket lanes (fields are laid out with stride N).
+  struct alignas(64) HitPacket {
+    float data[sizeof(RTCHit16) / sizeof(float)];
+    RTCHitN* get() { return reinterpret_cast<RTCHitN*>(data); }
+  };
+  struct Lanes {
+    int filter_valid[kMaxPacket];
+    float old_tfar[kMaxPacket];
+    bool had_candidate[kMaxPacket];
+  };
+  template <class Args>
+  bool test_lanes(const Args* args, RTCRayN* rays, HitPacket& candidate, Lanes& lanes) const;
+
+  static void bounds(const RTCBoundsFunctionArguments* args);
+  static void intersect(const RTCIntersectFunctionNArguments* args);
+  static void occluded(const RTCOccludedFunctionNArguments* args);
+
+  std::vector<Tubelet> tubelets_;
+  RTCGeometry geometry_ = nullptr;
+};
+
+}  // namespace de

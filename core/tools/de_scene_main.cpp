@@ -1,0 +1,77 @@
+// de-scene: writes the built-in scenes as .dee files, and inspects .dee files: validates every
+// element and builds its tubelets (de-render draws them).
+//
+//   de-scene make NAME -o OUT.dee [--seed S]
+//   de-scene inspect FILE.dee [--no-shorten] [--caps]
+#include <chrono>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "core/demo/demo_scenes.h"
+#include "core/geometry/dee_file.h"
+#include "core/geometry/tubelet.h"
+#include "core/tools/cli_main.h"
+
+namespace {
+
+using namespace de;
+
+constexpr const char* kUsage =
+    "de-scene make NAME -o OUT.dee [--seed S]     NAME: straight, helix, torus, population\n"
+    "       de-scene inspect FILE.dee [--no-shorten] [--caps]";
+
+int make(const std::string& name, const std::string& out, std::uint64_t seed) {
+  const DataSet d = demo_scene(name, seed);
+  write_dee(out, d);
+  std::size_t samples = 0;
+  for (const Element& e : d.elements) samples += e.samples.size();
+  std::cout << "wrote " << out << ": " << d.elements.size() << " elements, " << samples << " samples\n";
+  return 0;
+}
+
+int inspect(const std::string& file, const TubeletSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  DeeReader reader(file);
+  std::vector<Tubelet> tubelets;
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < reader.index().size(); ++i) {
+    const Element e = reader.load(i);
+    samples += e.samples.size();
+    append_tubelets(e, std::uint32_t(i), settings, tubelets);
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::cout << file << ": valid, " << reader.index().size() << " elements, " << samples << " samples, "
+            << tubelets.size() << " tubelets after subdivision (" << ms << " ms to read and build)\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Write the built-in scenes as .dee files; validate .dee files", "de-scene"};
+  app.require_subcommand(1);
+
+  std::string name, out;
+  std::uint64_t seed = 1;
+  CLI::App* make_cmd = app.add_subcommand("make", "write a built-in scene");
+  make_cmd->add_option("name", name, "straight, helix, torus or population")->required()
+      ->check(CLI::IsMember(demo_scene_names()));
+  make_cmd->add_option("-o,--output", out, "the .dee file to write")->required();
+  make_cmd->add_option("--seed", seed, "seed of the random population");
+
+  std::string file;
+  bool no_shorten = false, caps = false;
+  CLI::App* inspect_cmd = app.add_subcommand("inspect", "validate a .dee file and build its tubelets");
+  inspect_cmd->add_option("file", file, "a .dee file")->required();
+  inspect_cmd->add_flag("--no-shorten", no_shorten, "do not shorten tubelets (epsilon = 0)");
+  inspect_cmd->add_flag("--caps", caps, "close tubelet ends with caps");
+
+  return run_cli(app, argc, argv, kUsage, [&] {
+    if (make_cmd->parsed()) return make(name, out, seed);
+    TubeletSettings settings;
+    if (no_shorten) settings.shorten = 0;
+    settings.caps = caps;
+    return inspect(file, settings);
+  });
+}

@@ -1,0 +1,67 @@
+#include "protocol/cpp/session_messages.h"
+
+namespace de {
+
+namespace {
+
+void parse_session_settings(JsonFields& f, SessionSettings& s) {
+  parse_render_settings(f, s.render);
+  s.quality = int(f.integer("quality", 1, 100, s.quality));
+  s.moving_quality = int(f.integer("moving_quality", 1, 100, s.moving_quality));
+  s.max_accumulation = int(f.integer("max_accumulation", 1, kMaxAccumulation, s.max_accumulation));
+  s.moving_scale = f.number("moving_scale", 0.05, 1.0, s.moving_scale);
+}
+
+}  // namespace
+
+void parse_session_fields(JsonFields& f, std::optional<SceneRequest>& scene, CameraChoice& camera,
+                          SessionSettings& settings) {
+  if (f.has("dataset")) scene = parse_scene_fields(f);
+  else if (f.has("elements")) throw RequestError("elements", "needs a 'dataset'");
+  if (f.has("camera")) camera = parse_camera_choice(f.raw("camera"), "camera");
+  parse_session_settings(f, settings);
+}
+
+ClientMessage parse_client_message(const std::string& text, const SessionSettings& current) {
+  const nlohmann::json body = parse_json_body(text);
+  JsonFields f(body, "");
+  const std::string type = f.choice("type", {"camera", "scene", "settings", "close"});
+  ClientMessage m;
+  if (type == "camera") {
+    m.kind = ClientMessage::Kind::camera;
+    m.seq = std::uint64_t(f.integer("seq", 0, INT64_MAX));
+    m.camera = parse_camera_choice(f.raw("camera"), "camera");
+  } else if (type == "scene") {
+    m.kind = ClientMessage::Kind::scene;
+    m.scene = parse_scene_fields(f);
+  } else if (type == "settings") {
+    m.kind = ClientMessage::Kind::settings;
+    SessionSettings s = current;
+    parse_session_settings(f, s);
+    m.settings = s;
+  } else {
+    m.kind = ClientMessage::Kind::close;
+  }
+  f.finish();
+  return m;
+}
+
+nlohmann::json header_json(const FrameHeader& h) {
+  return {{"type", "frame"},       {"seq", h.seq},       {"frame", h.frame},
+          {"render_ms", h.render_ms}, {"encode_ms", h.encode_ms}, {"quality", h.quality},
+          {"width", h.width},      {"height", h.height}, {"accumulated", h.accumulated},
+          {"still", h.still},      {"camera", camera_json(h.camera)}};
+}
+
+std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg) {
+  const std::string header = header_json(h).dump();
+  const auto n = std::uint32_t(header.size());
+  std::string out;
+  out.reserve(4 + header.size() + jpeg.size());
+  for (int i = 0; i < 4; ++i) out.push_back(char((n >> (8 * i)) & 0xFF));
+  out += header;
+  out.append(reinterpret_cast<const char*>(jpeg.data()), jpeg.size());
+  return out;
+}
+
+}  // namespace de

@@ -1,0 +1,80 @@
+#include "server/domain/render_scheduler.h"
+
+#include <tbb/info.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+namespace de {
+
+RenderScheduler::RenderScheduler(int threads)
+    : threads_(threads > 0 ? threads : tbb::info::default_concurrency()), arena_(threads_), worker_([this] { loop(); }) {}
+
+RenderScheduler::~RenderScheduler() { stop(); }
+
+bool RenderScheduler::post(Priority p, std::uint64_t owner, std::function<void()> task) {
+  {
+    std::lock_guard<std::mutex> g(lock_);
+    if (stopping_) return false;
+    auto& q = queues_[int(p)];
+    auto it = std::find_if(q.begin(), q.end(), [&](const OwnerQueue& o) { return o.owner == owner; });
+    if (it == q.end()) it = q.insert(q.end(), OwnerQueue{owner, {}});
+    it->tasks.push_back(std::move(task));
+    ++counts_[int(p)];
+  }
+  wake_.notify_one();
+  return true;
+}
+
+bool RenderScheduler::take(std::function<void()>& task) {
+  for (int p = 0; p < kPriorityCount; ++p) {
+    auto& q = queues_[p];
+    if (q.empty()) continue;
+    OwnerQueue& front = q.front();
+    task = std::move(front.tasks.front());
+    front.tasks.pop_front();
+    --counts_[p];
+    if (front.tasks.empty()) q.pop_front();
+    else q.splice(q.end(), q, q.begin());  // its turn is over
+    return true;
+  }
+  return false;
+}
+
+void RenderScheduler::loop() {
+  for (;;) {
+    std::function<void()> task;
+    {
+      std::unique_lock<std::mutex> g(lock_);
+      wake_.wait(g, [&] { return stopping_ || take(task); });
+      if (!task) return;  // stopping
+    }
+    // Tasks report their own errors (REST through their futures, sessions to their client);
+    // anything that still escapes is a bug worth a line in the log, not a dead render thread.
+    try {
+      arena_.execute([&] { task(); });
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "de-server: render task failed: %s\n", e.what());
+    }
+  }
+}
+
+void RenderScheduler::stop() {
+  {
+    std::lock_guard<std::mutex> g(lock_);
+    if (stopping_ && !worker_.joinable()) return;
+    stopping_ = true;
+    for (auto& q : queues_) q.clear();
+    counts_.fill(0);
+  }
+  wake_.notify_all();
+  if (worker_.joinable() && worker_.get_id() != std::this_thread::get_id()) worker_.join();
+}
+
+std::size_t RenderScheduler::queued(Priority p) const {
+  std::lock_guard<std::mutex> g(lock_);
+  return counts_[int(p)];
+}
+
+}  // namespace de

@@ -1,0 +1,73 @@
+// Built scenes (tubelets and their BVH) of the element selections that requests asked for,
+// kept for the next request with the same selection and evicted least recently used first once
+// their estimated memory passes the bound. A scene in use stays alive until its last user is
+// done with it, even if evicted. Two requests for the same new selection build it once.
+#pragma once
+
+#include <cstdint>
+#include <future>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "core/render/render_scene.h"
+#include "protocol/cpp/render_request.h"
+#include "server/domain/dataset_catalog.h"
+
+namespace de {
+
+// A selection names an element the data set does not have.
+class UnknownElement : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct CachedScene {
+  std::shared_ptr<const Dataset> dataset;
+  std::unique_ptr<RenderScene> scene;
+  std::uint64_t bytes = 0;  // estimate: elements' samples, tubelets and BVH nodes
+  double build_ms = 0;
+};
+
+class SceneCache {
+ public:
+  SceneCache(const EmbreeDevice& device, TubeletSettings tubelets, std::uint64_t max_bytes);
+
+  // The scene of `selection` in `dataset`, built on first use. Throws UnknownElement or DeeError.
+  std::shared_ptr<const CachedScene> get(const std::shared_ptr<const Dataset>& dataset, const ElementSelection& selection,
+                                         const TubeletOptions& options = {});
+
+  std::uint64_t bytes() const;
+  std::size_t size() const;
+  std::uint64_t builds() const;
+  std::uint64_t evictions() const;
+
+ private:
+  using Future = std::shared_future<std::shared_ptr<const CachedScene>>;
+  struct Entry {
+    Future scene;
+    std::uint64_t bytes = 0;  // 0 until built
+    std::uint64_t generation = 0;
+    std::list<std::string>::iterator lru;
+  };
+  std::shared_ptr<const CachedScene> build(const std::shared_ptr<const Dataset>& dataset, const ElementSelection& selection,
+                                           const TubeletOptions& options) const;
+  // With lock_ held:
+  void evict_over_bound();
+  void drop(std::map<std::string, Entry>::iterator it);
+
+  const EmbreeDevice& device_;
+  TubeletSettings tubelets_;
+  std::uint64_t max_bytes_;
+  mutable std::mutex lock_;
+  std::map<std::string, Entry> entries_;
+  std::list<std::string> lru_;  // most recently used first
+  std::uint64_t bytes_ = 0, builds_ = 0, evictions_ = 0, generations_ = 0;
+};
+
+// The cache key of a selection and its tubelet options.
+std::string selection_key(const std::string& dataset, const ElementSelection& s, const TubeletOptions& o);
+
+}  // namespace de

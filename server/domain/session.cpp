@@ -1,0 +1,205 @@
+#include "server/domain/session.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace de {
+
+Session::Session(std::string id, std::uint64_t number, ServerContext& ctx, std::optional<SceneRequest> scene,
+                 CameraChoice camera, SessionSettings settings)
+    : id_(std::move(id)), number_(number), ctx_(ctx), scene_(std::move(scene)), camera_(camera),
+      settings_(settings), last_active_(std::chrono::steady_clock::now()) {
+  if (scene_) find_dataset(ctx_, scene_->dataset);
+  check_image_size(ctx_, settings_.render.width, settings_.render.height);
+}
+
+void Session::handle(const ClientMessage& m) {
+  using Kind = ClientMessage::Kind;
+  if (m.kind == Kind::scene) find_dataset(ctx_, m.scene->dataset);  // before anything changes
+  if (m.kind == Kind::settings) check_image_size(ctx_, m.settings->render.width, m.settings->render.height);
+  std::lock_guard<std::mutex> g(lock_);
+  last_active_ = std::chrono::steady_clock::now();
+  switch (m.kind) {
+    case Kind::camera:
+      ++cameras_received_;
+      if (m.seq < seq_) {  // older than one already taken: it can only be stale
+        ctx_.metrics.camera_coalesced();
+        return;
+      }
+      if (dirty_ && (scheduled_ || in_flight_)) ctx_.metrics.camera_coalesced();  // replaces one not yet rendered
+      seq_ = m.seq;
+      camera_ = m.camera;
+      break;
+    case Kind::scene: scene_ = m.scene; break;
+    case Kind::settings: settings_ = *m.settings; break;
+    case Kind::close: closed_ = true; break;
+  }
+  dirty_ = true;
+  failed_ = false;
+  kick();
+}
+
+void Session::attach(std::shared_ptr<FrameSink> sink) {
+  std::shared_ptr<FrameSink> old;
+  {
+    std::lock_guard<std::mutex> g(lock_);
+    old = std::exchange(sink_, std::move(sink));
+    in_flight_ = false;  // the old sink's pending frame no longer holds the session
+    dirty_ = true;       // the new client has seen nothing yet
+    last_active_ = std::chrono::steady_clock::now();
+    kick();
+  }
+  if (old) old->close("another client took over this session");
+}
+
+void Session::detach(const FrameSink* sink) {
+  std::lock_guard<std::mutex> g(lock_);
+  if (sink_.get() != sink) return;
+  sink_.reset();
+  in_flight_ = false;
+  last_active_ = std::chrono::steady_clock::now();
+}
+
+void Session::close(const std::string& reason) {
+  std::shared_ptr<FrameSink> sink;
+  {
+    std::lock_guard<std::mutex> g(lock_);
+    closed_ = true;
+    sink = std::move(sink_);
+  }
+  if (sink) sink->close(reason);
+}
+
+bool Session::closed() const {
+  std::lock_guard<std::mutex> g(lock_);
+  return closed_;
+}
+
+bool Session::has_sink() const {
+  std::lock_guard<std::mutex> g(lock_);
+  return sink_ != nullptr;
+}
+
+SessionSettings Session::settings() const {
+  std::lock_guard<std::mutex> g(lock_);
+  return settings_;
+}
+
+std::chrono::steady_clock::time_point Session::last_active() const {
+  std::lock_guard<std::mutex> g(lock_);
+  return last_active_;
+}
+
+nlohmann::json Session::describe() const {
+  std::lock_guard<std::mutex> g(lock_);
+  nlohmann::json j{{"id", id_},
+                   {"connected", sink_ != nullptr},
+                   {"seq", seq_},
+                   {"frames_sent", frames_sent_},
+                   {"cameras_received", cameras_received_},
+                   {"accumulated", accumulated_},
+                   {"width", settings_.render.width},
+                   {"height", settings_.render.height}};
+  j["dataset"] = scene_ ? nlohmann::json(scene_->dataset) : nlohmann::json(nullptr);
+  return j;
+}
+
+void Session::kick() {
+  if (closed_ || scheduled_ || in_flight_ || failed_ || !sink_ || !scene_) return;
+  if (!dirty_ && accumulated_ >= settings_.max_accumulation) return;  // still and sharp: nothing to send
+  scheduled_ = true;
+  const Priority p = dirty_ ? Priority::interactive : Priority::refine;
+  std::weak_ptr<Session> self = weak_from_this();
+  if (!ctx_.scheduler.post(p, number_, [self] {
+        if (auto s = self.lock()) s->render_once();
+      }))
+    scheduled_ = false;
+}
+
+void Session::fail(const std::string& field, const std::string& message) {
+  std::shared_ptr<FrameSink> sink;
+  {
+    std::lock_guard<std::mutex> g(lock_);
+    scheduled_ = false;
+    failed_ = true;
+    sink = sink_;
+  }
+  if (sink) sink->send_text(nlohmann::json{{"type", "error"}, {"field", field}, {"message", message}}.dump());
+}
+
+void Session::render_once() {
+  std::unique_lock<std::mutex> l(lock_);
+  if (closed_ || !scene_) {
+    scheduled_ = false;
+    return;
+  }
+  const SceneRequest scene_request = *scene_;
+  const CameraChoice camera_choice = camera_;
+  const SessionSettings settings = settings_;
+  const std::uint64_t seq = seq_;
+  bool reset = dirty_;
+  const bool moving = dirty_;
+  dirty_ = false;
+  l.unlock();
+
+  EncodedImage image;
+  try {
+    scene_cache_ = scene_for(ctx_, scene_request);
+    const RenderScene& scene = *scene_cache_->scene;
+    // A moving frame may be rendered smaller (moving_scale); the full-size image then starts
+    // afresh with the first still frame.
+    const bool small = moving && settings.moving_scale < 1;
+    RenderSettings rs = settings.render;
+    if (small) {
+      rs.width = std::max(1, int(std::lround(rs.width * settings.moving_scale)));
+      rs.height = std::max(1, int(std::lround(rs.height * settings.moving_scale)));
+    }
+    std::unique_ptr<Framebuffer>& fb = small ? small_fb_ : fb_;
+    if (!fb || fb->width() != rs.width || fb->height() != rs.height) {
+      fb = std::make_unique<Framebuffer>(rs.width, rs.height);
+      reset = true;
+    }
+    if (!small && full_image_stale_) reset = true;
+    full_image_stale_ = small;
+    // The camera is fitted to the full image's aspect, so both sizes show the same view.
+    const Camera camera = resolve_camera(camera_choice, scene, settings.render.width, settings.render.height);
+    const int quality = moving ? settings.moving_quality : settings.quality;
+    image = render_and_encode(scene, camera, rs, 1, reset, *fb, ImageFormat::jpeg, quality);
+    ctx_.metrics.frame_rendered(FrameKind::interactive, image.render_ms, image.rays);
+    SessionFrame frame;
+    frame.header = {seq, 0, image.render_ms, image.encode_ms, quality, rs.width, rs.height, image.accumulated, false, camera};
+    frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
+
+    std::shared_ptr<FrameSink> sink;
+    l.lock();
+    scheduled_ = false;
+    accumulated_ = small ? 0 : image.accumulated;  // a small frame leaves the full image to do
+    frame.header.still = !dirty_;
+    if (sink_ && !closed_) {
+      sink = sink_;
+      frame.header.frame = ++frames_sent_;
+      in_flight_ = true;
+    }
+    l.unlock();
+    if (!sink) return;
+    std::weak_ptr<Session> self = weak_from_this();
+    const FrameSink* target = sink.get();
+    sink->send_frame(frame, [self, target] {
+      auto s = self.lock();
+      if (!s) return;
+      std::lock_guard<std::mutex> g(s->lock_);
+      if (s->sink_.get() != target) return;  // a frame of a sink since replaced
+      s->in_flight_ = false;
+      s->kick();
+    });
+  } catch (const RequestError& e) {
+    fail(e.field(), e.what());
+  } catch (const std::exception& e) {
+    fail("", e.what());
+  }
+  // Whatever arrived while rendering (if the frame was not sent, nothing else will kick).
+  std::lock_guard<std::mutex> g(lock_);
+  kick();
+}
+
+}  // namespace de

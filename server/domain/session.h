@@ -1,0 +1,90 @@
+// An interactive session (protocol/session.md): the newest camera a client sent, its scene and
+// settings, and a framebuffer that accumulates while the camera is still. The session renders
+// only when it has something new to show and its previous frame has left (one frame in flight):
+// cameras that arrive meanwhile replace each other, so a fast client gets fewer frames, never
+// stale ones, and the next frame always answers the newest camera. Once still, it sends sharper
+// frames (accumulated, higher JPEG quality) up to its limit, then stops sending.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "protocol/cpp/session_messages.h"
+#include "server/domain/frame_renderer.h"
+#include "server/domain/server_context.h"
+
+namespace de {
+
+struct SessionFrame {
+  FrameHeader header;
+  std::shared_ptr<const std::vector<unsigned char>> jpeg;
+};
+
+// Where a session's frames go: a WebSocket connection or an MJPEG stream.
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  // Sends the frame; calls done() once it has been written (the session then may render again).
+  virtual void send_frame(const SessionFrame& frame, std::function<void()> done) = 0;
+  // A JSON message to the client (errors; WebSocket only).
+  virtual void send_text(const std::string& json) = 0;
+  // Ends the connection with a reason the client can show.
+  virtual void close(const std::string& reason) = 0;
+};
+
+class Session : public std::enable_shared_from_this<Session> {
+ public:
+  Session(std::string id, std::uint64_t number, ServerContext& ctx, std::optional<SceneRequest> scene,
+          CameraChoice camera, SessionSettings settings);
+
+  const std::string& id() const { return id_; }
+  // Applies a client message. Throws RequestError/ApiError for a scene or settings that cannot
+  // be used (nothing changes then).
+  void handle(const ClientMessage& m);
+  // The sink frames go to (replacing and closing any earlier one); a session without one does
+  // not render.
+  void attach(std::shared_ptr<FrameSink> sink);
+  void detach(const FrameSink* sink);
+  void close(const std::string& reason);
+  bool closed() const;
+  bool has_sink() const;
+  SessionSettings settings() const;
+
+  nlohmann::json describe() const;
+  std::chrono::steady_clock::time_point last_active() const;
+
+ private:
+  void kick();  // with lock_ held: schedules a render if one is due
+  void render_once();
+  void fail(const std::string& field, const std::string& message);
+
+  const std::string id_;
+  const std::uint64_t number_;  // the scheduler's owner id
+  ServerContext& ctx_;
+
+  mutable std::mutex lock_;
+  std::optional<SceneRequest> scene_;
+  CameraChoice camera_;
+  std::uint64_t seq_ = 0;
+  SessionSettings settings_;
+  bool dirty_ = true;        // something changed since the last frame: start a new image
+  bool scheduled_ = false;   // a render is queued or running
+  bool in_flight_ = false;   // a frame was handed to the sink and is not written yet
+  bool failed_ = false;      // the last render failed: wait for a new message
+  bool closed_ = false;
+  int accumulated_ = 0;      // frames in the current image
+  std::uint64_t frames_sent_ = 0, cameras_received_ = 0;
+  std::shared_ptr<FrameSink> sink_;
+  std::chrono::steady_clock::time_point last_active_;
+  // Touched only by the render task (scheduled_ keeps it to one at a time).
+  std::unique_ptr<Framebuffer> fb_, small_fb_;  // full size; moving frames at moving_scale
+  bool full_image_stale_ = false;                 // fb_ does not show the newest camera
+  std::shared_ptr<const CachedScene> scene_cache_;
+};
+
+}  // namespace de

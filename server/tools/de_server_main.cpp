@@ -1,0 +1,157 @@
+// de-server: holds the .dee data sets of a folder and renders them on request, for browsers
+// (WebSocket sessions, MJPEG fallback, the web page) and scripts (REST, batch jobs).
+//
+//   de-server --data DIR [--listen 127.0.0.1:8080] [--ws-port 8081] [--token T | --no-auth]
+//             [--threads N] [--cache-mb 1024] [--jobs-dir DIR] [--web DIR] [limits...]
+//   de-server --list-routes
+//
+// It prints the page's URL with its access token, serves until SIGTERM or SIGINT, then stops
+// the jobs, closes the sessions' sockets with a reason, and exits 0.
+#include <signal.h>
+
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "core/tools/cli_main.h"
+#include "server/transport/http_api.h"
+#include "server/domain/job_manager.h"
+#include "server/domain/session_manager.h"
+#include "server/transport/websocket_server.h"
+
+namespace {
+
+using namespace de;
+
+struct Options {
+  std::string data, listen = "127.0.0.1:8080", token, jobs_dir, web = "web";
+  std::vector<std::string> origins;
+  int ws_port = 8081, threads = 0;
+  double cache_mb = 1024;
+  bool no_auth = false, list_routes = false;
+  ServerLimits limits;
+};
+
+void split_listen(const std::string& s, std::string& host, int& port) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos) throw CLI::ValidationError("--listen: expected HOST:PORT, got '" + s + "'");
+  host = s.substr(0, colon);
+  try {
+    std::size_t used = 0;
+    port = std::stoi(s.substr(colon + 1), &used);
+    if (used != s.size() - colon - 1 || port < 0 || port > 65535) throw std::invalid_argument("port");
+  } catch (const std::exception&) {
+    throw CLI::ValidationError("--listen: '" + s.substr(colon + 1) + "' is not a port number");
+  }
+}
+
+int serve(const Options& o) {
+  // Signals are taken by sigwait() below, so every thread (TBB's too) must have them blocked.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);  // a client that goes away is a failed write, not a dead server
+
+  std::string host;
+  int port = 0;
+  split_listen(o.listen, host, port);
+  AccessPolicy access{!o.no_auth, o.no_auth ? "" : (o.token.empty() ? random_hex_id() : o.token)};
+
+  DatasetCatalog catalog(o.data);
+  EmbreeDevice device;
+  SceneCache scenes(device, TubeletSettings{}, std::uint64_t(o.cache_mb * 1024 * 1024));
+  RenderScheduler scheduler(o.threads);
+  Metrics metrics;
+  ServerContext ctx{catalog, scenes, scheduler, metrics, o.limits};
+  SessionManager sessions(ctx);
+  const std::filesystem::path jobs_dir =
+      o.jobs_dir.empty() ? std::filesystem::temp_directory_path() / ("de-server-jobs-" + std::to_string(getpid())) : std::filesystem::path(o.jobs_dir);
+  JobManager jobs(ctx, jobs_dir);
+
+  WebSocketServer::Options wso;
+  wso.host = host;
+  wso.port = o.ws_port;
+  wso.access = access;
+  wso.allowed_origins = o.origins;
+  WebSocketServer ws(wso, sessions);
+  ws.start();
+
+  HttpOptions ho{host, port, access, o.web};
+  HttpApi http(ho, ctx, sessions, jobs, ws);
+  const int http_port = http.bind();
+  // The page's own origins may open WebSockets; so may the WebSocket port's own origin, which
+  // non-browser clients (websocket-client) send by default and no page can have.
+  for (const std::string& h : {host, std::string("127.0.0.1"), std::string("localhost")})
+    for (const int p : {http_port, ws.port()}) ws.allow_origin("http://" + h + ":" + std::to_string(p));
+
+  metrics.add_gauge({"de_sessions", "Open interactive sessions.", [&] { return double(sessions.count()); }});
+  metrics.add_gauge({"de_websocket_connections", "Open WebSocket connections.", [&] { return double(ws.connections()); }});
+  metrics.add_gauge({"de_scene_cache_bytes", "Estimated bytes of cached scenes.", [&] { return double(scenes.bytes()); }});
+  metrics.add_gauge({"de_scene_cache_scenes", "Cached scenes.", [&] { return double(scenes.size()); }});
+  metrics.add_gauge({"de_scene_builds", "Scenes built since start.", [&] { return double(scenes.builds()); }});
+  metrics.add_gauge({"de_scene_evictions", "Scenes evicted since start.", [&] { return double(scenes.evictions()); }});
+  metrics.add_gauge({"de_render_queue_interactive", "Queued interactive frames.", [&] { return double(scheduler.queued(Priority::interactive)); }});
+  metrics.add_gauge({"de_render_queue_batch", "Queued batch frames.", [&] { return double(scheduler.queued(Priority::batch)); }});
+
+  std::cout << "de-server: " << catalog.list().size() << " data set(s) in " << o.data << ", " << scheduler.threads()
+            << " render thread(s)\n"
+            << "de-server: http://" << host << ":" << http_port << "/" << (access.required ? "?token=" + access.token : "")
+            << " (WebSocket port " << ws.port() << ")\n"
+            << std::flush;
+
+  std::thread http_thread([&] { http.listen(); });
+  // The main thread waits for the stop signal, closing idle sessions once a minute.
+  int sig = 0;
+  for (;;) {
+    timespec wait{60, 0};
+    siginfo_t info;
+    sig = sigtimedwait(&stop_signals, &info, &wait);
+    if (sig > 0) break;
+    sessions.expire_idle();
+  }
+  std::cout << "de-server: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ", shutting down\n" << std::flush;
+  jobs.stop();
+  sessions.close_all("server shutting down");
+  ws.stop("server shutting down");
+  http.stop();
+  http_thread.join();
+  scheduler.stop();
+  std::cout << "de-server: stopped\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"Render server for dissipation-element approximations (.dee)", "de-server"};
+  app.add_option("--data", o.data, "folder of .dee files (each is a data set)");
+  app.add_option("--listen", o.listen, "HOST:PORT of the REST API and page (port 0: any free one)");
+  app.add_option("--ws-port", o.ws_port, "WebSocket port (0: any free one)")->check(CLI::Range(0, 65535));
+  app.add_option("--token", o.token, "access token (default: a random one, printed)");
+  app.add_flag("--no-auth", o.no_auth, "serve without an access token");
+  app.add_option("--threads", o.threads, "render threads (0: all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--cache-mb", o.cache_mb, "memory bound of the scene cache")->check(CLI::Range(1.0, 1e7));
+  app.add_option("--jobs-dir", o.jobs_dir, "where batch jobs write their frames (default: a new temporary folder)");
+  app.add_option("--web", o.web, "folder of the web page");
+  app.add_option("--allow-origin", o.origins, "a further page origin allowed to open WebSockets");
+  app.add_option("--max-pixels", o.limits.max_pixels, "largest image, width x height")->check(CLI::Range(1, 1 << 28));
+  app.add_option("--max-sessions", o.limits.max_sessions, "most open sessions")->check(CLI::Range(1, 100000));
+  app.add_option("--max-body-bytes", o.limits.max_body_bytes, "largest request body")->check(CLI::Range(1024, 1 << 30));
+  app.add_option("--max-job-frames", o.limits.max_job_frames, "most frames a job")->check(CLI::Range(1, kMaxJobFrames));
+  app.add_option("--max-jobs", o.limits.max_jobs, "most jobs kept")->check(CLI::Range(1, 100000));
+  app.add_option("--idle-seconds", o.limits.idle_session_seconds, "close sessions without a client after this long")
+      ->check(CLI::Range(1, 86400 * 30));
+  app.add_flag("--list-routes", o.list_routes, "print the REST routes and exit");
+  return run_cli(app, argc, argv, "de-server --data DIR [options]", [&] {
+    if (o.list_routes) {
+      for (const RouteInfo& r : HttpApi::routes()) std::cout << r.method << " " << r.path << "\n";
+      return 0;
+    }
+    if (o.data.empty()) throw CLI::ValidationError("--data DIR is required");
+    if (o.no_auth && !o.token.empty()) throw CLI::ValidationError("give --token or --no-auth, not both");
+    return serve(o);
+  });
+}

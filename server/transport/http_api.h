@@ -1,0 +1,55 @@
+// The REST API under /api/v1 (protocol/openapi.yaml), on cpp-httplib: data sets and elements,
+// rendering and picking, sessions (with the MJPEG fallback), batch jobs, metrics, and the web
+// page. Every route is one entry of routes(), which `de-server --list-routes` prints and a test
+// compares with the OpenAPI spec. Every error is a 4xx/5xx with {"error": {"field", "message"}}.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "server/transport/access_token.h"
+#include "server/domain/job_manager.h"
+#include "server/domain/session_manager.h"
+#include "server/transport/websocket_server.h"
+
+namespace de {
+
+struct HttpOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: any free port
+  AccessPolicy access;
+  std::filesystem::path web_dir;  // served at / when it exists
+};
+
+struct RouteInfo {
+  std::string method;  // GET, POST, DELETE
+  std::string path;    // as the OpenAPI spec writes it: /api/v1/jobs/{id}
+  bool public_route;   // served without the token
+};
+
+class HttpApi {
+ public:
+  HttpApi(HttpOptions options, ServerContext& ctx, SessionManager& sessions, JobManager& jobs, WebSocketServer& ws);
+  ~HttpApi();
+
+  // Binds (throws std::runtime_error naming the address); returns the port.
+  int bind();
+  // Serves until stop().
+  void listen();
+  void stop();
+
+  static std::vector<RouteInfo> routes();
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// The OpenAPI spec, compiled in from protocol/openapi.yaml.
+extern const char* const kOpenApiYaml;
+
+}  // namespace de

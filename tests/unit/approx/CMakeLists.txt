@@ -1,0 +1,7 @@
+# Tests of approx's libraries: de_field, de_extract, de_fit.
+target_sources(de_unit_tests PRIVATE
+  field/field_io_test.cpp
+  field/synthetic_fields_test.cpp
+  extract/extraction_test.cpp
+  fit/approximation_test.cpp
+)

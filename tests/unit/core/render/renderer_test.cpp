@@ -1,0 +1,219 @@
+// The renderer: rays traced only as the settings ask, determinism, scenes holding only the
+// requested elements, agreement with Embree's own round curves, and reference images.
+#include "core/render/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "core/render/image_io.h"
+#include "core/demo/demo_scenes.h"
+#include "tests/unit/support/render_test_support.h"
+
+namespace de {
+namespace {
+
+std::size_t hit_pixels(const Framebuffer& fb) {
+  std::size_t n = 0;
+  for (std::uint32_t e : fb.element()) n += e != kNoElement;
+  return n;
+}
+
+RenderSettings small(int w = 96, int h = 72) {
+  RenderSettings s;
+  s.width = w;
+  s.height = h;
+  return s;
+}
+
+TEST(Renderer, ShadowsOffAndNoAoTraceOneRayAPixel) {
+  const DataSet d = demo_scene("helix");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  const RenderSettings s = small();
+  const Camera cam = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
+  Framebuffer fb(s.width, s.height);
+  const RayCounts c = render_frame(scene, cam, s, fb);
+  EXPECT_EQ(c.primary, std::uint64_t(s.width) * s.height);
+  EXPECT_EQ(c.shadow, 0u);
+  EXPECT_EQ(c.ao, 0u);
+  EXPECT_EQ(c.total(), std::uint64_t(s.width) * s.height);
+  EXPECT_GT(hit_pixels(fb), std::size_t(s.width) * s.height / 10) << "the helix should fill the fitted view";
+}
+
+TEST(Renderer, ShadowAndAoRaysOnlyWhereAskedAndCountedExactly) {
+  const DataSet d = demo_scene("helix");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small();
+  const Camera cam = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
+  s.shadows = true;
+  Framebuffer fb(s.width, s.height);
+  const RayCounts with_shadows = render_frame(scene, cam, s, fb);
+  const std::size_t hits = hit_pixels(fb);
+  EXPECT_GT(with_shadows.shadow, 0u);
+  EXPECT_LE(with_shadows.shadow, hits) << "at most one shadow ray per lit hit";
+  EXPECT_EQ(with_shadows.ao, 0u);
+  s.shadows = false;
+  s.ao_samples = 3;
+  fb.reset();
+  const RayCounts with_ao = render_frame(scene, cam, s, fb);
+  EXPECT_EQ(with_ao.ao, 3 * hits);
+  EXPECT_EQ(with_ao.shadow, 0u);
+}
+
+TEST(Renderer, DeterministicForASeed) {
+  const DataSet d = demo_scene("torus");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small();
+  s.ao_samples = 2;
+  s.shadows = true;
+  const Camera cam = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
+  auto image = [&](std::uint64_t seed, int frames) {
+    s.seed = seed;
+    Framebuffer fb(s.width, s.height);
+    for (int i = 0; i < frames; ++i) render_frame(scene, cam, s, fb);
+    return fb.rgb8();
+  };
+  EXPECT_EQ(image(5, 3), image(5, 3));
+  EXPECT_NE(image(5, 3), image(6, 3));
+}
+
+TEST(Renderer, PacketsAndSingleRaysGiveTheSameImage) {
+  const DataSet d = demo_scene("population");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small(101, 67);  // not a multiple of the packet width
+  s.ao_samples = 1;
+  s.shadows = true;
+  const Camera cam = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
+  Framebuffer a(s.width, s.height), b(s.width, s.height);
+  render_frame(scene, cam, s, a);
+  s.packets = false;
+  render_frame(scene, cam, s, b);
+  EXPECT_EQ(a.rgb8(), b.rgb8());
+  EXPECT_EQ(a.element(), b.element());
+}
+
+TEST(Renderer, SceneHoldsOnlyTheRequestedElements) {
+  const DataSet d = demo_scene("population");
+  const std::vector<const Element*> chosen = {&d.elements[3], &d.elements[50], &d.elements[120]};
+  const RenderScene scene(test_device(), chosen, {});
+  ASSERT_EQ(scene.elements().size(), 3u);
+  std::vector<Tubelet> expected;
+  for (std::size_t i = 0; i < chosen.size(); ++i) append_tubelets(*chosen[i], std::uint32_t(i), {}, expected);
+  EXPECT_EQ(scene.primitive_count(), expected.size());
+  RenderSettings s = small(128, 96);
+  Framebuffer fb(s.width, s.height);
+  render_frame(scene, fit_to_bounds(scene.bounds(), 4.0f / 3), s, fb);
+  std::set<std::uint64_t> seen;
+  for (std::uint32_t e : fb.element())
+    if (e != kNoElement) seen.insert(scene.elements()[e].id);
+  EXPECT_FALSE(seen.empty());
+  for (std::uint64_t id : seen) EXPECT_TRUE(id == d.elements[3].id || id == d.elements[50].id || id == d.elements[120].id);
+}
+
+TEST(Renderer, ConstantCircularTubeAgreesWithEmbreeRoundCurve) {
+  // A long straight tube, shortening and caps off, seen from several sides with its ends outside
+  // the view: the tubelets and Embree's round curve (radius √(r1·r2) = r) are the same cylinder.
+  std::vector<Element> tube = {straight_tube(1, 400, 2.5, 2.5, 41)};
+  TubeletSettings ts;
+  ts.shorten = 0;
+  ts.caps = false;
+  const RenderScene tubes(test_device(), pointers(tube), ts, GeometryKind::tubelets);
+  const RenderScene curves(test_device(), pointers(tube), ts, GeometryKind::round_curves);
+  RenderSettings s = small(320, 240);
+  std::size_t agree = 0, total = 0, hits = 0;
+  for (const Vec3f eye : {Vec3f{200, -30, 5}, Vec3f{210, 20, 25}, Vec3f{190, 8, -30}}) {
+    const Camera cam{eye, {200, 0, 0}, {0, 0, 1}, 40};
+    Framebuffer a(s.width, s.height), b(s.width, s.height);
+    render_frame(tubes, cam, s, a);
+    render_frame(curves, cam, s, b);
+    for (std::size_t i = 0; i < a.element().size(); ++i) {
+      const bool ha = a.element()[i] != kNoElement, hb = b.element()[i] != kNoElement;
+      agree += ha == hb;
+      hits += ha;
+      ++total;
+    }
+  }
+  EXPECT_GT(hits, total / 10);
+  EXPECT_GE(double(agree) / double(total), 0.995) << agree << " of " << total << " pixels agree";
+  RecordProperty("agreement", std::to_string(double(agree) / double(total)));
+}
+
+// Reference images: the built-in scenes rendered with fixed settings and committed as PNG.
+// DE_UPDATE_REFERENCE=1 rewrites them (after a deliberate change of the renderer's output).
+class ReferenceImage : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ReferenceImage, MatchesWithinOneLevelMeanAbsoluteError) {
+  const std::string name = GetParam();
+  const DataSet d = demo_scene(name, 1);
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small(160, 120);
+  s.shadows = true;
+  s.ao_samples = 2;
+  s.seed = 1;
+  const Camera cam = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
+  Framebuffer fb(s.width, s.height);
+  for (int i = 0; i < 2; ++i) render_frame(scene, cam, s, fb);
+  const Rgb8Image got{s.width, s.height, fb.rgb8()};
+  const std::string path = std::string(DE_SOURCE_DIR) + "/tests/unit/reference/" + name + ".png";
+  if (std::getenv("DE_UPDATE_REFERENCE")) write_image(path, got);
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing (DE_UPDATE_REFERENCE=1 writes it)";
+  const Rgb8Image want = read_image_rgb8(path);
+  ASSERT_EQ(want.width, got.width);
+  ASSERT_EQ(want.height, got.height);
+  double sum = 0;
+  for (std::size_t i = 0; i < got.rgb.size(); ++i) sum += std::abs(int(got.rgb[i]) - int(want.rgb[i]));
+  const double mae = sum / double(got.rgb.size());
+  RecordProperty("mean_absolute_error", std::to_string(mae));
+  EXPECT_LE(mae, 1.0) << "mean absolute error per channel, in 8-bit levels";
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltInScenes, ReferenceImage, ::testing::Values("straight", "helix", "torus", "population"));
+
+TEST(Renderer, ElementColoursAreStableAcrossSelections) {
+  const DataSet d = demo_scene("population");
+  const RenderScene all(test_device(), pointers(d.elements), {});
+  const RenderScene some(test_device(), {&d.elements[42], &d.elements[7]}, {});
+  const auto a = element_colors(all, ColorBy::id), b = element_colors(some, ColorBy::id);
+  EXPECT_EQ(b[0], a[42]);
+  EXPECT_EQ(b[1], a[7]);
+  EXPECT_FALSE(a[42] == a[7]);
+  // By value: the colour map spans the scene's range, so the longest element gets the top colour.
+  const auto by_length = element_colors(all, ColorBy::length);
+  std::size_t longest = 0;
+  for (std::size_t i = 0; i < all.elements().size(); ++i)
+    if (all.elements()[i].linear_length > all.elements()[longest].linear_length) longest = i;
+  for (std::size_t i = 0; i < by_length.size(); ++i) EXPECT_LE(by_length[i].z + by_length[i].y, by_length[longest].z + by_length[longest].y + 1e-6f);
+}
+
+TEST(Renderer, RejectsBadSettings) {
+  const DataSet d = demo_scene("straight");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small();
+  Framebuffer fb(s.width, s.height);
+  const Camera cam = fit_to_bounds(scene.bounds(), 4.0f / 3);
+  s.width = 0;
+  EXPECT_NE(check_settings(s), "");
+  s = small();
+  s.ao_samples = -1;
+  EXPECT_THROW(render_frame(scene, cam, s, fb), std::invalid_argument);
+  s = small(50, 50);
+  EXPECT_THROW(render_frame(scene, cam, s, fb), std::invalid_argument) << "framebuffer size mismatch";
+  Camera bad = cam;
+  bad.target = bad.position;
+  EXPECT_THROW(render_frame(scene, bad, small(), fb), std::invalid_argument);
+}
+
+TEST(Renderer, EmptySceneRendersBackground) {
+  const RenderScene scene(test_device(), {}, {});
+  const RenderSettings s = small(16, 16);
+  Framebuffer fb(s.width, s.height);
+  const RayCounts c = render_frame(scene, {{0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 45}, s, fb);
+  EXPECT_EQ(c.primary, 256u);
+  EXPECT_EQ(hit_pixels(fb), 0u);
+}
+
+}  // namespace
+}  // namespace de

@@ -1,0 +1,202 @@
+// The Embree user geometry: packets of 4, 8 and 16 agree with single rays and leave masked
+// lanes alone; occlusion likewise; filter functions see every candidate and can reject it.
+#include "core/render/tubelet_geometry.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+
+#include "core/render/render_scene.h"
+#include "core/demo/demo_scenes.h"
+#include "tests/unit/support/render_test_support.h"
+#include "tests/unit/support/test_seed.h"
+
+namespace de {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+struct Probe {
+  Vec3f org, dir;
+};
+
+std::vector<Probe> random_probes(const Box3f& box, std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(0, 1);
+  std::normal_distribution<float> g(0, 1);
+  std::vector<Probe> out;
+  const Vec3f ext = box.hi - box.lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3f target{box.lo.x + u(rng) * ext.x, box.lo.y + u(rng) * ext.y, box.lo.z + u(rng) * ext.z};
+    const Vec3f d = normalize(Vec3f{g(rng), g(rng), g(rng)});
+    out.push_back({target - 2 * length(ext) * d, d});
+  }
+  return out;
+}
+
+RTCRayHit single(const RenderScene& scene, const Probe& p) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh{};
+  rh.ray = {p.org.x, p.org.y, p.org.z, 0, p.dir.x, p.dir.y, p.dir.z, 0, kInf, 0xFFFFFFFFu, 0, 0};
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene.handle(), &ctx, &rh);
+  return rh;
+}
+
+template <int N, class RayHitN, class Fn>
+void check_packets(const RenderScene& scene, const std::vector<Probe>& probes, Fn intersect_n, std::mt19937_64& rng) {
+  for (std::size_t base = 0; base + N <= probes.size(); base += N) {
+    alignas(64) int valid[N];
+    alignas(64) RayHitN rh;
+    for (int i = 0; i < N; ++i) {
+      const Probe& p = probes[base + i];
+      valid[i] = (rng() % 4 == 0) ? 0 : -1;  // a quarter of the lanes masked off
+      rh.ray.org_x[i] = p.org.x; rh.ray.org_y[i] = p.org.y; rh.ray.org_z[i] = p.org.z;
+      rh.ray.dir_x[i] = p.dir.x; rh.ray.dir_y[i] = p.dir.y; rh.ray.dir_z[i] = p.dir.z;
+      rh.ray.tnear[i] = 0; rh.ray.tfar[i] = kInf; rh.ray.time[i] = 0; rh.ray.mask[i] = 0xFFFFFFFFu;
+      rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.primID[i] = 12345;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    intersect_n(valid, scene.handle(), &ctx, &rh);
+    for (int i = 0; i < N; ++i) {
+      if (valid[i] == 0) {
+        EXPECT_EQ(rh.ray.tfar[i], kInf) << "a masked lane was changed";
+        EXPECT_EQ(rh.hit.geomID[i], RTC_INVALID_GEOMETRY_ID);
+        EXPECT_EQ(rh.hit.primID[i], 12345u);
+        continue;
+      }
+      const RTCRayHit one = single(scene, probes[base + i]);
+      ASSERT_EQ(rh.hit.geomID[i], one.hit.geomID);
+      if (one.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
+      EXPECT_EQ(rh.hit.primID[i], one.hit.primID);
+      EXPECT_EQ(rh.ray.tfar[i], one.ray.tfar);
+      EXPECT_EQ(rh.hit.Ng_x[i], one.hit.Ng_x);
+    }
+  }
+}
+
+TEST(TubeletGeometry, PacketsAgreeWithSingleRaysAndHonourTheValidMask) {
+  const DataSet d = demo_scene("population");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  const auto probes = random_probes(scene.bounds(), 4096, test_seed());
+  std::mt19937_64 rng(test_seed());
+  // Embree keeps a packet (and its valid mask) intact only for the widths the CPU runs natively;
+  // otherwise it re-packs the rays and may trace masked-off lanes (rtcIntersect4/8/16 docs: "may
+  // change the ray packet size"). The renderer reads back only its valid lanes, so it is right
+  // either way; the mask contract is checked where Embree makes it.
+  const auto native = [](RTCDeviceProperty p) { return rtcGetDeviceProperty(test_device().get(), p) != 0; };
+  if (native(RTC_DEVICE_PROPERTY_NATIVE_RAY4_SUPPORTED)) check_packets<4, RTCRayHit4>(scene, probes, rtcIntersect4, rng);
+  if (native(RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED)) check_packets<8, RTCRayHit8>(scene, probes, rtcIntersect8, rng);
+  if (native(RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED)) check_packets<16, RTCRayHit16>(scene, probes, rtcIntersect16, rng);
+  std::size_t hits = 0;
+  for (const Probe& p : probes) hits += single(scene, p).hit.geomID != RTC_INVALID_GEOMETRY_ID;
+  EXPECT_GT(hits, probes.size() / 20);
+}
+
+TEST(TubeletGeometry, OccludedPacketsAgreeWithSingleRays) {
+  const DataSet d = demo_scene("population");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  const auto probes = random_probes(scene.bounds(), 2048, test_seed() + 1);
+  for (std::size_t base = 0; base + 8 <= probes.size(); base += 8) {
+    alignas(32) int valid[8];
+    alignas(32) RTCRay8 r;
+    for (int i = 0; i < 8; ++i) {
+      const Probe& p = probes[base + i];
+      valid[i] = i % 3 == 0 ? 0 : -1;
+      r.org_x[i] = p.org.x; r.org_y[i] = p.org.y; r.org_z[i] = p.org.z;
+      r.dir_x[i] = p.dir.x; r.dir_y[i] = p.dir.y; r.dir_z[i] = p.dir.z;
+      r.tnear[i] = 0; r.tfar[i] = kInf; r.time[i] = 0; r.mask[i] = 0xFFFFFFFFu; r.id[i] = 0; r.flags[i] = 0;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    rtcOccluded8(valid, scene.handle(), &ctx, &r);
+    for (int i = 0; i < 8; ++i) {
+      if (valid[i] == 0) {
+        EXPECT_EQ(r.tfar[i], kInf);
+        continue;
+      }
+      const bool hit = single(scene, probes[base + i]).hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      EXPECT_EQ(r.tfar[i] < 0, hit);
+    }
+  }
+}
+
+// A context filter that rejects every hit on one scene element, and counts what it saw.
+struct RejectElement {
+  RTCIntersectContext base;  // first member: Embree passes &base back to the filter
+  const RenderScene* scene;
+  std::uint32_t rejected_element;
+  int calls = 0;
+};
+
+void reject_filter(const RTCFilterFunctionNArguments* args) {
+  auto* self = reinterpret_cast<RejectElement*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    ++self->calls;
+    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
+    if (self->scene->source(prim).element == self->rejected_element) args->valid[i] = 0;
+  }
+}
+
+TEST(TubeletGeometry, FilterFunctionsSeeCandidatesAndCanRejectThem) {
+  // Two parallel tubes along x, one behind the other as seen from −y.
+  std::vector<Element> tubes = {straight_tube(1, 20, 1, 1, 5), straight_tube(2, 20, 1, 1, 5)};
+  for (Sample& s : tubes[1].samples) s.c.y += 10;
+  const RenderScene scene(test_device(), pointers(tubes), {}, GeometryKind::tubelets, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  const Probe ray{{12.5f, -20, 0}, {0, 1, 0}};  // mid-segment, away from the shortening gaps
+  const RTCRayHit plain = single(scene, ray);
+  ASSERT_NE(plain.hit.geomID, RTC_INVALID_GEOMETRY_ID);
+  ASSERT_EQ(scene.source(plain.hit.primID).element, 0u);
+
+  RejectElement ctx{};
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.filter = reject_filter;
+  ctx.scene = &scene;
+  ctx.rejected_element = 0;
+  RTCRayHit rh{};
+  rh.ray = {ray.org.x, ray.org.y, ray.org.z, 0, ray.dir.x, ray.dir.y, ray.dir.z, 0, kInf, 0xFFFFFFFFu, 0, 0};
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene.handle(), &ctx.base, &rh);
+  ASSERT_NE(rh.hit.geomID, RTC_INVALID_GEOMETRY_ID);
+  EXPECT_EQ(scene.source(rh.hit.primID).element, 1u) << "the filter rejected the front tube";
+  EXPECT_NEAR(rh.ray.tfar, 29.0f, 1e-4f);
+  EXPECT_GE(ctx.calls, 2);
+
+  // Occlusion: with the front tube rejected the back one still occludes; with the front tube
+  // alone, nothing does.
+  RTCRay r = rh.ray;
+  r.tfar = kInf;
+  ctx.rejected_element = 0;
+  rtcOccluded1(scene.handle(), &ctx.base, &r);
+  EXPECT_LT(r.tfar, 0);
+  std::vector<Element> one = {tubes[0]};
+  const RenderScene single_tube(test_device(), pointers(one), {}, GeometryKind::tubelets, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
+  ctx.scene = &single_tube;
+  r.tfar = kInf;
+  rtcOccluded1(single_tube.handle(), &ctx.base, &r);
+  EXPECT_EQ(r.tfar, kInf);
+}
+
+TEST(TubeletGeometry, HitAttributesLocateTheHit) {
+  std::vector<Element> tube = {straight_tube(7, 40, 2, 2, 9)};
+  TubeletSettings ts;
+  ts.shorten = 0;
+  const RenderScene scene(test_device(), pointers(tube), ts);
+  const RTCRayHit h = single(scene, {{12.5f, -10, 0}, {0, 1, 0}});
+  ASSERT_NE(h.hit.geomID, RTC_INVALID_GEOMETRY_ID);
+  const HitSource src = scene.source(h.hit.primID);
+  EXPECT_EQ(scene.elements()[src.element].id, 7u);
+  EXPECT_EQ(src.segment, 2u);  // samples every 5 cells: x = 12.5 is in segment 2
+  EXPECT_NEAR(h.hit.u, 0.5f, 1e-5f);
+  EXPECT_EQ(h.hit.v, 0.0f);
+  EXPECT_NEAR(h.ray.tfar, 8.0f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace de

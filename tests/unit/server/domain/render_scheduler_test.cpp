@@ -1,0 +1,63 @@
+// The scheduler: higher classes first, owners in turn within a class, results and errors back
+// through run(), nothing runs after stop().
+#include "server/domain/render_scheduler.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <future>
+#include <string>
+#include <vector>
+
+namespace de {
+namespace {
+
+TEST(RenderScheduler, InteractiveBeforeBatchAndOwnersTakeTurns) {
+  RenderScheduler s(1);
+  std::promise<void> gate, started;
+  std::shared_future<void> open = gate.get_future().share();
+  s.post(Priority::batch, 99, [open, &started] {  // holds the render thread while we queue
+    started.set_value();
+    open.wait();
+  });
+  started.get_future().wait();
+  std::mutex lock;
+  std::vector<std::string> order;
+  auto note = [&](std::string what) {
+    return [&, what] {
+      std::lock_guard<std::mutex> g(lock);
+      order.push_back(what);
+    };
+  };
+  for (int i = 0; i < 3; ++i) s.post(Priority::batch, 1, note("b1"));
+  s.post(Priority::batch, 2, note("b2"));
+  s.post(Priority::refine, 5, note("r5"));
+  s.post(Priority::interactive, 7, note("i7"));
+  s.post(Priority::interactive, 7, note("i7"));
+  s.post(Priority::interactive, 8, note("i8"));
+  s.post(Priority::request, 3, note("q3"));
+  gate.set_value();
+  // Behind owner 1's own tasks, so everything above has run when it returns.
+  s.run(Priority::batch, 1, [] { return 0; });
+  const std::vector<std::string> want = {"i7", "i8", "i7", "q3", "r5", "b1", "b2", "b1", "b1"};
+  EXPECT_EQ(order, want);
+}
+
+TEST(RenderScheduler, RunReturnsResultsAndRethrows) {
+  RenderScheduler s(2);
+  EXPECT_EQ(s.run(Priority::request, 1, [] { return 42; }), 42);
+  EXPECT_THROW(s.run(Priority::request, 1, []() -> int { throw std::runtime_error("boom"); }), std::runtime_error);
+  EXPECT_EQ(s.threads(), 2);
+}
+
+TEST(RenderScheduler, NothingRunsAfterStop) {
+  RenderScheduler s(1);
+  s.stop();
+  std::atomic<bool> ran{false};
+  EXPECT_FALSE(s.post(Priority::interactive, 1, [&] { ran = true; }));
+  EXPECT_THROW(s.run(Priority::request, 1, [] { return 1; }), std::runtime_error);
+  EXPECT_FALSE(ran);
+}
+
+}  // namespace
+}  // namespace de

@@ -1,0 +1,104 @@
+// The scene cache and the data-set catalog: only the selected elements become geometry, a
+// selection is built once, the memory bound evicts least recently used scenes, and bad names
+// or files are refused.
+#include "server/domain/scene_cache.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/geometry/dee_file.h"
+#include "core/demo/demo_scenes.h"
+#include "tests/unit/support/render_test_support.h"
+#include "tests/unit/support/temp_dir.h"
+
+namespace de {
+namespace {
+
+struct Fixture {
+  TempDir dir;
+  Fixture() {
+    write_dee(dir.file("population.dee"), demo_scene("population"));
+    write_dee(dir.file("helix.dee"), demo_scene("helix"));
+    std::ofstream(dir.file("bad.dee")) << "not a dee file";
+    std::ofstream(dir.file(".hidden.dee")) << "x";
+  }
+};
+
+ElementSelection ids(std::vector<std::uint64_t> v) { return {false, std::move(v)}; }
+
+TEST(DatasetCatalog, ListsDeeFilesAndRefusesNamesThatLeaveTheFolder) {
+  Fixture f;
+  DatasetCatalog c(f.dir.path());
+  ASSERT_EQ(c.list().size(), 3u);  // bad, helix, population (not the hidden one)
+  EXPECT_TRUE(c.find("helix"));
+  EXPECT_FALSE(c.find("../helix"));
+  EXPECT_FALSE(c.find(".hidden"));
+  EXPECT_FALSE(c.find("helix.dee"));
+  EXPECT_FALSE(c.find(""));
+  ASSERT_TRUE(c.find("bad"));
+  EXPECT_TRUE(c.find("bad")->error().has_value());
+  EXPECT_EQ(c.find("population")->stats().size(), 200u);
+  EXPECT_THROW(DatasetCatalog(f.dir.file("helix.dee")), std::runtime_error);
+}
+
+TEST(SceneCache, BuildsOnlyTheSelectedElementsOnce) {
+  Fixture f;
+  DatasetCatalog c(f.dir.path());
+  SceneCache cache(test_device(), {}, 1ull << 30);
+  const auto pop = c.find("population");
+  const auto first = pop->stats()[0].id, second = pop->stats()[1].id;
+  const auto a = cache.get(pop, ids({first, second}));
+  ASSERT_EQ(a->scene->elements().size(), 2u);
+  EXPECT_EQ(a->scene->elements()[0].id, first);
+  const auto b = cache.get(pop, ids({first, second}));
+  EXPECT_EQ(a.get(), b.get());
+  EXPECT_EQ(cache.builds(), 1u);
+  EXPECT_EQ(cache.get(pop, {})->scene->elements().size(), 200u);
+  EXPECT_EQ(cache.builds(), 2u);
+  EXPECT_THROW(cache.get(pop, ids({123456789})), UnknownElement);
+  EXPECT_EQ(cache.size(), 2u);  // the failed build is not kept
+}
+
+TEST(SceneCache, TubeletOptionsMakeTheirOwnScenes) {
+  Fixture f;
+  DatasetCatalog c(f.dir.path());
+  SceneCache cache(test_device(), {}, 1ull << 30);
+  const auto helix = c.find("helix");
+  const auto plain = cache.get(helix, {});
+  const auto capped = cache.get(helix, {}, {true, true});
+  const auto unshortened = cache.get(helix, {}, {false, false});
+  EXPECT_EQ(cache.builds(), 3u);
+  EXPECT_NE(plain.get(), capped.get());
+  EXPECT_EQ(plain->scene->tubelets().front().caps, 0);
+  EXPECT_NE(capped->scene->tubelets().front().caps, 0);
+  EXPECT_EQ(unshortened->scene->tubelets().front().vmin, 0.0f);  // ε = 0: each tubelet starts at its sample
+  EXPECT_GT(plain->scene->tubelets().front().vmin, 0.0f);
+}
+
+TEST(SceneCache, EvictsLeastRecentlyUsedOverTheBound) {
+  Fixture f;
+  DatasetCatalog c(f.dir.path());
+  const auto pop = c.find("population");
+  const auto& st = pop->stats();
+  SceneCache probe(test_device(), {}, 1ull << 30);
+  const std::uint64_t one = probe.get(pop, ids({st[0].id}))->bytes;
+  // Room for about three single-element scenes.
+  SceneCache cache(test_device(), {}, 3 * one + one / 2);
+  auto keep = cache.get(pop, ids({st[0].id}));
+  cache.get(pop, ids({st[1].id}));
+  cache.get(pop, ids({st[2].id}));
+  cache.get(pop, ids({st[0].id}));  // touch: now the most recent
+  cache.get(pop, ids({st[3].id}));  // evicts st[1], the least recent
+  EXPECT_GE(cache.evictions(), 1u);
+  EXPECT_LE(cache.bytes(), 3 * one + one / 2 + one);
+  const std::uint64_t builds = cache.builds();
+  cache.get(pop, ids({st[0].id}));
+  EXPECT_EQ(cache.builds(), builds);  // still cached
+  cache.get(pop, ids({st[1].id}));
+  EXPECT_EQ(cache.builds(), builds + 1);  // was evicted
+  EXPECT_EQ(keep->scene->elements().size(), 1u);  // an evicted scene in use stays valid
+}
+
+}  // namespace
+}  // namespace de
