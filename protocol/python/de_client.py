@@ -1,4 +1,5 @@
-"""A small Python client of de-server's REST API (protocol/openapi.yaml), over requests.
+"""A small Python client of de-server: its REST API (protocol/openapi.yaml) over requests, and
+its interactive sessions (protocol/session.md) over websocket-client, with frames decoded by Pillow.
 
     from de_client import DeClient
     c = DeClient("http://127.0.0.1:8080", token="...")
@@ -7,20 +8,33 @@
     job = c.submit_job("helix", orbit={"frames": 36}, format="png")
     c.wait_job(job["id"], progress=lambda j: print(j["frames_done"], "/", j["frames_total"]))
 
+    with c.open_session(dataset="helix", width=640, height=480) as s:
+        seq = s.send_camera({"position": [90, 0, 30], "target": [0, 0, 15]})
+        for header, image in s.frames():
+            if header["seq"] == seq:
+                image.save("view.jpg")
+                break
+
 Every error of the server becomes a DeError with its HTTP status, the field it names and the
-message.
+message; a session message it cannot use becomes a SessionError, and the end of a session's socket
+a SessionClosed.
 """
 from __future__ import annotations
 
 import dataclasses
+import io
 import json
 import time
-from typing import Any, Callable, Optional
+from typing import Any, Callable, Iterator, NamedTuple, Optional, Union
 
 import requests
+import websocket
+from PIL import Image
 
 
 class DeError(Exception):
+    """An error answer of the REST API: the HTTP status, the request field it names and why."""
+
     def __init__(self, status: int, field: str, message: str):
         super().__init__(f"{status}: {message}")
         self.status, self.field, self.message = status, field, message
@@ -28,6 +42,8 @@ class DeError(Exception):
 
 @dataclasses.dataclass
 class RenderResult:
+    """The answer of POST /render: the encoded image and what its headers report."""
+
     image: bytes
     content_type: str
     render_ms: float
@@ -37,8 +53,11 @@ class RenderResult:
 
 
 class DeClient:
+    """A connection to one de-server: base URL, access token and the timeout of each request."""
+
     def __init__(self, base_url: str, token: Optional[str] = None, timeout: float = 120):
         self.base = base_url.rstrip("/")
+        self.token = token
         self.session = requests.Session()
         if token:
             self.session.headers["Authorization"] = f"Bearer {token}"
@@ -96,12 +115,18 @@ class DeClient:
 
     # --- sessions ---
     def create_session(self, **fields) -> dict:
+        """Opens a session without connecting to it: its id and links (websocket_url, mjpeg_url, ...)."""
         return self._json("POST", "/api/v1/sessions", json=fields)
+
+    def open_session(self, **fields) -> Session:
+        """Opens a session (scene, settings and camera fields) and connects to its WebSocket."""
+        return Session(self.create_session(**fields), self.token, self.timeout)
 
     def close_session(self, session_id: str) -> None:
         self._call("DELETE", f"/api/v1/sessions/{session_id}")
 
     def send_camera(self, session_id: str, seq: int, camera) -> None:
+        """A camera message over REST, for a client that reads the session's MJPEG stream."""
         self._call("POST", f"/api/v1/sessions/{session_id}/camera", json={"seq": seq, "camera": camera})
 
     # --- jobs ---
@@ -134,3 +159,114 @@ class DeClient:
 
     def job_archive(self, job_id: str) -> bytes:
         return self._call("GET", f"/api/v1/jobs/{job_id}/archive").content
+
+
+class Frame(NamedTuple):
+    """One frame of a session: its header (protocol/session.md) and its JPEG opened with Pillow
+    (size and mode known at once, pixels decoded on first use)."""
+    header: dict
+    image: Image.Image
+
+
+def parse_frame(data: bytes) -> Frame:
+    """A binary session message: a 4-byte little-endian header length, the header JSON, the JPEG."""
+    n = int.from_bytes(data[:4], "little")
+    return Frame(json.loads(data[4:4 + n]), Image.open(io.BytesIO(data[4 + n:])))
+
+
+class SessionError(Exception):
+    """An error message of a session: the server could not use a message (the field it names, why)."""
+
+    def __init__(self, field: str, message: str):
+        super().__init__(f"{field or 'message'}: {message}")
+        self.field, self.message = field, message
+
+
+class SessionClosed(Exception):
+    """The server closed a session's socket: the close code (1001 with the session) and the reason."""
+
+    def __init__(self, code: Optional[int], reason: str):
+        super().__init__(f"session closed ({code}: {reason})")
+        self.code, self.reason = code, reason
+
+
+class Session:
+    """A live view: one session's WebSocket, which takes camera, scene and settings messages and
+    sends frames and text messages (protocol/session.md). `hello` is the server's first message."""
+
+    def __init__(self, links: dict, token: Optional[str], timeout: float):
+        self.id, self.links, self.timeout = links["id"], links, timeout
+        auth = [f"Authorization: Bearer {token}"] if token else []
+        self.ws = websocket.create_connection(links["websocket_url"], header=auth, timeout=timeout)
+        self.seq = 0
+        self.closed: Optional[SessionClosed] = None
+        self.hello = self.receive()
+
+    def __enter__(self) -> Session:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def send(self, message: dict) -> None:
+        """Sends one client message as JSON."""
+        self.ws.send(json.dumps(message))
+
+    def send_camera(self, camera, seq: Optional[int] = None) -> int:
+        """Sends a camera ("fit" or {position, target, up, fovy}) with `seq`, by default one more
+        than the last; returns the seq sent, which the frames answering it carry."""
+        self.seq = self.seq + 1 if seq is None else seq
+        self.send({"type": "camera", "seq": self.seq, "camera": camera})
+        return self.seq
+
+    def send_scene(self, dataset: str, **fields) -> None:
+        """What to show: the data set and any of elements, shorten, caps."""
+        self.send({"type": "scene", "dataset": dataset, **fields})
+
+    def send_settings(self, **fields) -> None:
+        """Any of width, height, shadows, ao_samples, ..., moving_scale; the rest keep their values."""
+        self.send({"type": "settings", **fields})
+
+    def receive(self, timeout: Optional[float] = None) -> Union[Frame, dict]:
+        """The next message from the server: a Frame, or a text message as a dict. Raises
+        SessionClosed once the socket is closed, TimeoutError when nothing comes in time."""
+        if self.closed:
+            raise SessionClosed(self.closed.code, self.closed.reason)
+        self.ws.settimeout(self.timeout if timeout is None else timeout)
+        try:
+            opcode, data = self.ws.recv_data()
+        except websocket.WebSocketTimeoutException:
+            raise TimeoutError(f"session {self.id}: nothing received in time") from None
+        if opcode == websocket.ABNF.OPCODE_BINARY:
+            return parse_frame(data)
+        if opcode == websocket.ABNF.OPCODE_CLOSE:
+            code = int.from_bytes(data[:2], "big") if len(data) >= 2 else None
+            self.closed = SessionClosed(code, data[2:].decode(errors="replace"))
+            raise self.closed
+        return json.loads(data)
+
+    def frames(self, timeout: Optional[float] = None) -> Iterator[Frame]:
+        """The frames as they come, each a (header, image) Frame, until the server closes the
+        socket; an error message raises SessionError."""
+        while True:
+            try:
+                message = self.receive(timeout)
+            except SessionClosed:
+                return
+            if isinstance(message, Frame):
+                yield message
+            elif message.get("type") == "error":
+                raise SessionError(message.get("field", ""), message.get("message", ""))
+
+    def close(self) -> None:
+        """Closes the session: a close message, after which the server closes the socket and the
+        session; frames still on the way are dropped. Nothing to send if the socket is closed."""
+        try:
+            if not self.closed:
+                self.send({"type": "close"})
+                while True:
+                    self.receive()
+        except SessionClosed:
+            pass
+        finally:
+            self.ws.close()

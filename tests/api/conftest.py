@@ -15,7 +15,7 @@ from server_process import TOKEN, DeClient, Server, start_server, stop_server
 def data_dir(build_dir, tmp_path_factory) -> pathlib.Path:
     data = tmp_path_factory.mktemp("data")
     for scene in ("helix", "straight", "population"):
-        subprocess.run([str(build_dir / "core" / "de-scene"), "make", scene, "-o", str(data / f"{scene}.dee")],
+        subprocess.run([str(build_dir / "bin" / "de-scene"), "make", scene, "-o", str(data / f"{scene}.dee")],
                        check=True, capture_output=True)
     (data / "broken.dee").write_bytes(b"DEE\x00" + os.urandom(200))
     (data / "notes.txt").write_text("not a data set")

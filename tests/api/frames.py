@@ -1,12 +1,16 @@
-"""Reading the server's binary session frames (protocol/session.md) and image headers."""
+"""What the server sends, checked: session messages (read with de_client's Session) against
+protocol/session.schema.json, and images decoded with Pillow."""
+import io
 import json
-import pathlib
-import struct
+import math
 
 import jsonschema
-import websocket
+from PIL import Image
 
-SCHEMA = json.loads((pathlib.Path(__file__).resolve().parents[2] / "protocol" / "session.schema.json").read_text())
+from server_process import REPO
+from de_client import Frame
+
+SCHEMA = json.loads((REPO / "protocol" / "session.schema.json").read_text())
 
 
 def check(kind: str, message) -> None:
@@ -14,61 +18,43 @@ def check(kind: str, message) -> None:
     jsonschema.validate(message, {"$ref": f"#/$defs/{kind}", **SCHEMA})
 
 
-def parse_frame(data: bytes):
-    """4-byte little-endian header length, header JSON, JPEG → (header dict, jpeg bytes)."""
-    (n,) = struct.unpack_from("<I", data, 0)
-    header = json.loads(data[4:4 + n].decode())
-    return header, data[4 + n:]
+def decoded(data: bytes, image_format: str) -> Image.Image:
+    """The image in `data`, fully decoded by Pillow; fails unless it is in `image_format` ("JPEG", "PNG")."""
+    image = Image.open(io.BytesIO(data))
+    assert image.format == image_format, f"{image.format} image where {image_format} was expected"
+    image.load()
+    return image
 
 
-def jpeg_size(data: bytes):
-    """(width, height) from a JPEG's SOF marker."""
-    assert data[:2] == b"\xff\xd8", "not a JPEG"
-    i = 2
-    while i < len(data):
-        marker, length = data[i + 1], struct.unpack(">H", data[i + 2:i + 4])[0]
-        if marker in (0xC0, 0xC1, 0xC2):
-            h, w = struct.unpack(">HH", data[i + 5:i + 9])
-            return w, h
-        i += 2 + length
-    raise AssertionError("no SOF marker")
+def next_message(session, timeout: float = 30):
+    """The session's next message, a Frame (its header valid, its JPEG decodable) or a valid text
+    message; de_client.SessionClosed once the server has closed the socket."""
+    message = session.receive(timeout)
+    if isinstance(message, Frame):
+        check("frame_header", message.header)
+        assert message.image.format == "JPEG"
+        message.image.load()
+    else:
+        check("server_text", message)
+    return message
 
 
-def png_size(data: bytes):
-    assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
-    return struct.unpack(">II", data[16:24])
+def next_frame(session, timeout: float = 30) -> Frame:
+    """The session's next message, which must be a frame (not an error message, not the close)."""
+    message = next_message(session, timeout)
+    assert isinstance(message, Frame), f"server message while waiting for a frame: {message}"
+    return message
 
 
-def next_message(ws, timeout=30):
-    """The next data message: ('frame', header, jpeg) or ('text', dict); ('close', code, reason) at the end."""
-    ws.settimeout(timeout)
-    while True:
-        opcode, data = ws.recv_data(control_frame=True)
-        if opcode == websocket.ABNF.OPCODE_BINARY:
-            header, jpeg = parse_frame(data)
-            check("frame_header", header)
-            return "frame", header, jpeg
-        if opcode == websocket.ABNF.OPCODE_TEXT:
-            text = json.loads(data.decode())
-            check("server_text", text)
-            return "text", text, None
-        if opcode == websocket.ABNF.OPCODE_CLOSE:
-            code = struct.unpack(">H", data[:2])[0] if len(data) >= 2 else None
-            return "close", code, data[2:].decode(errors="replace")
+def open_session(client, **fields):
+    """A connected de_client.Session whose hello is valid and names it."""
+    session = client.open_session(**fields)
+    check("server_text", session.hello)
+    assert session.hello == {"type": "hello", "session": session.id}
+    return session
 
 
-def next_frame(ws, timeout=30):
-    while True:
-        kind, a, b = next_message(ws, timeout)
-        if kind == "frame":
-            return a, b
-        if kind == "close":
-            raise AssertionError(f"socket closed ({a}: {b}) while waiting for a frame")
-        if a.get("type") == "error":
-            raise AssertionError(f"server error while waiting for a frame: {a}")
-
-
-def orbit_camera(i: int, radius: float = 60.0):
-    import math
+def orbit_camera(i: int, radius: float = 60.0) -> dict:
+    """Camera i of 100 on a circle of `radius` around the origin, 20 above it."""
     a = 2 * math.pi * i / 100
     return {"position": [radius * math.cos(a), radius * math.sin(a), 20.0], "target": [0, 0, 0], "up": [0, 0, 1], "fovy": 45}

@@ -33,7 +33,7 @@ class Server:
 
 
 def start_server(build_dir: pathlib.Path, data: pathlib.Path, jobs: pathlib.Path, *extra: str):
-    args = [str(build_dir / "server" / "de-server"), "--data", str(data), "--listen", "127.0.0.1:0", "--ws-port", "0",
+    args = [str(build_dir / "bin" / "de-server"), "--data", str(data), "--listen", "127.0.0.1:0", "--ws-port", "0",
             "--jobs-dir", str(jobs), "--max-pixels", str(LIMITS["max_pixels"]), "--max-sessions", str(LIMITS["max_sessions"]),
             "--max-job-frames", str(LIMITS["max_job_frames"]), "--max-body-bytes", str(LIMITS["max_body_bytes"]),
             "--threads", "2", *extra]

@@ -56,6 +56,6 @@ def test_no_auth_server_serves_without_token(build_dir, data_dir, tmp_path):
 
 def test_token_and_no_auth_together_is_a_usage_error(build_dir, data_dir):
     import subprocess
-    r = subprocess.run([str(build_dir / "server" / "de-server"), "--data", str(data_dir), "--no-auth", "--token", "x"],
+    r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--no-auth", "--token", "x"],
                        capture_output=True, text=True, timeout=30)
     assert r.returncode == 2 and "--no-auth" in r.stderr

@@ -3,7 +3,7 @@ import subprocess
 import sys
 
 from server_process import REPO
-from frames import png_size
+from frames import decoded
 
 
 def test_render_orbit_example_writes_numbered_pngs(server, tmp_path):
@@ -14,7 +14,7 @@ def test_render_orbit_example_writes_numbered_pngs(server, tmp_path):
     assert r.returncode == 0, r.stderr
     files = sorted(p.name for p in out.iterdir())
     assert files == [f"frame_{n:05d}.png" for n in range(4)]
-    assert all(png_size((out / f).read_bytes()) == (64, 48) for f in files)
+    assert all(decoded((out / f).read_bytes(), "PNG").size == (64, 48) for f in files)
 
 
 def test_render_orbit_example_reports_server_errors(server, tmp_path):

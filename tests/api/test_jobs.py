@@ -6,7 +6,7 @@ import time
 import pytest
 
 from de_client import DeError
-from frames import jpeg_size, png_size
+from frames import decoded
 
 
 def test_orbit_job_frames_and_archive(client):
@@ -17,8 +17,9 @@ def test_orbit_job_frames_and_archive(client):
     assert final["state"] == "done" and final["frames_done"] == 6 and final["progress"] == 1.0
     assert seen == sorted(seen)
     frames = [client.job_frame(job["id"], n) for n in range(6)]
-    assert all(png_size(f) == (80, 60) for f in frames)
-    assert len({f for f in frames}) > 1  # the camera moved
+    images = [decoded(f, "PNG") for f in frames]
+    assert all(image.size == (80, 60) for image in images)
+    assert len({image.tobytes() for image in images}) > 1  # the camera moved
     with tarfile.open(fileobj=io.BytesIO(client.job_archive(job["id"]))) as tar:
         names = tar.getnames()
         assert names == [f"frame_{n:05d}.png" for n in range(6)]
@@ -31,7 +32,7 @@ def test_camera_list_job(client):
     job = client.submit_job("straight", cameras=cams, width=50, height=40)
     final = client.wait_job(job["id"])
     assert final["state"] == "done"
-    assert jpeg_size(client.job_frame(job["id"], 1)) == (50, 40)
+    assert decoded(client.job_frame(job["id"], 1), "JPEG").size == (50, 40)
 
 
 def test_cancel_a_running_job_keeps_whole_frames(client):
@@ -44,7 +45,7 @@ def test_cancel_a_running_job_keeps_whole_frames(client):
     time.sleep(1.0)
     final = client.job(job["id"])
     assert final["state"] == "cancelled" and 1 <= final["frames_done"] < 40
-    assert jpeg_size(client.job_frame(job["id"], 0)) == (640, 480)
+    assert decoded(client.job_frame(job["id"], 0), "JPEG").size == (640, 480)
     with pytest.raises(DeError) as e:
         client.job_archive(job["id"])
     assert e.value.status == 409

@@ -1,21 +1,19 @@
 """POST /render and /pick: formats, headers, and every kind of bad request answered with a 4xx
 naming the field."""
 import json
-import struct
 
 import pytest
-import requests
 
-from frames import jpeg_size, png_size
+from frames import decoded
 
 
 def test_render_jpeg_png_exr(client):
     j = client.render("population", width=160, height=120, shadows=True, ao_samples=1)
-    assert j.content_type == "image/jpeg" and jpeg_size(j.image) == (160, 120)
+    assert j.content_type == "image/jpeg" and decoded(j.image, "JPEG").size == (160, 120)
     assert j.render_ms > 0 and j.encode_ms >= 0
     assert j.rays["primary"] == 160 * 120 and j.rays["shadow"] > 0 and j.rays["ao"] > 0
     p = client.render("population", width=100, height=50, format="png")
-    assert p.content_type == "image/png" and png_size(p.image) == (100, 50)
+    assert p.content_type == "image/png" and decoded(p.image, "PNG").size == (100, 50)
     assert p.rays["shadow"] == 0 and p.rays["ao"] == 0  # no shadow rays without shadows, no AO rays without AO
     e = client.render("straight", width=32, height=16, format="exr")
     assert e.content_type == "image/x-exr" and e.image[:4] == b"\x76\x2f\x31\x01"
@@ -96,9 +94,11 @@ def test_shortening_and_caps_change_the_geometry(client):
     # Seen along its axis, the straight tube shows its sections: open, shortened tubelets let the
     # view through the gaps between them; caps close them.
     cam = {"position": [-30, 0, 0], "target": [20, 0, 0], "up": [0, 0, 1], "fovy": 20}
-    plain = client.render("straight", camera=cam, width=64, height=64, format="png").image
-    capped = client.render("straight", camera=cam, width=64, height=64, format="png", caps=True).image
-    unshortened = client.render("straight", camera=cam, width=64, height=64, format="png", shorten=False).image
-    assert plain != capped and plain != unshortened
+
+    def pixels(**fields):
+        return decoded(client.render("straight", camera=cam, width=64, height=64, format="png", **fields).image, "PNG").tobytes()
+
+    plain = pixels()
+    assert plain != pixels(caps=True) and plain != pixels(shorten=False)
     r = client.session.post(client.base + "/api/v1/render", json={"dataset": "straight", "caps": "yes"})
     assert r.status_code == 400 and r.json()["error"]["field"] == "caps"

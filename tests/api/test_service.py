@@ -5,6 +5,7 @@ import subprocess
 import requests
 import yaml
 
+from metrics_text import metric, metric_type, parse_metrics
 from server_process import REPO
 
 
@@ -36,7 +37,7 @@ def test_the_spec_is_valid_openapi():
 def test_every_route_is_in_the_spec_and_every_spec_route_is_served(build_dir):
     spec = yaml.safe_load((REPO / "protocol" / "openapi.yaml").read_text())
     documented = {(m.upper(), p) for p, item in spec["paths"].items() for m in item if m in ("get", "post", "delete", "put", "patch")}
-    out = subprocess.run([str(build_dir / "server" / "de-server"), "--list-routes"], capture_output=True, text=True, check=True)
+    out = subprocess.run([str(build_dir / "bin" / "de-server"), "--list-routes"], capture_output=True, text=True, check=True)
     served = {tuple(line.split(" ", 1)) for line in out.stdout.splitlines()}
     assert served == documented, f"only served: {served - documented}; only documented: {documented - served}"
     # The one public route is the one the spec exempts from security.
@@ -50,21 +51,30 @@ def test_unknown_route_is_a_json_404(client, server):
 
 
 def test_metrics_are_prometheus_text_and_count_frames(client):
-    before = client.metrics()
+    before = parse_metrics(client.metrics())
     client.render("straight", width=64, height=48)
-    after = client.metrics()
+    after = parse_metrics(client.metrics())
 
-    def value(text, name):
-        m = re.search(rf"^{re.escape(name)} (\S+)$", text, re.M)
-        assert m, f"{name} missing"
-        return float(m.group(1))
+    def grew(name, **labels):
+        return metric(after, name, **labels) - metric(before, name, **labels)
 
-    assert value(after, 'de_frames_total{kind="rest"}') == value(before, 'de_frames_total{kind="rest"}') + 1
-    assert value(after, 'de_rays_total{kind="primary"}') >= value(before, 'de_rays_total{kind="primary"}') + 64 * 48
-    assert value(after, "de_render_milliseconds_count") == value(before, "de_render_milliseconds_count") + 1
-    assert value(after, 'de_render_milliseconds_bucket{le="+Inf"}') == value(after, "de_render_milliseconds_count")
+    assert grew("de_frames_total", kind="rest") == 1
+    assert grew("de_rays_total", kind="primary") >= 64 * 48
+    assert grew("de_render_milliseconds_count") == 1
+    assert metric_type(after, "de_render_milliseconds") == "histogram"
+    assert metric(after, "de_render_milliseconds_bucket", le="+Inf") == metric(after, "de_render_milliseconds_count")
     for gauge in ("de_sessions", "de_scene_cache_bytes", "de_websocket_connections"):
-        value(after, gauge)
-    assert value(after, "de_scene_cache_bytes") > 0
-    for line in after.splitlines():  # every line is a comment or "name{labels} number"
-        assert line.startswith("# ") or re.fullmatch(r"[a-z_]+(\{[^}]*\})? [-+0-9.eE]+|[a-z_]+(\{[^}]*\})? \+?Inf", line), line
+        metric(after, gauge)
+    assert metric(after, "de_scene_cache_bytes") > 0
+
+
+def test_metric_lookup_takes_counts_exported_as_counters():
+    # Monotonic counts as prometheus-cpp writes them: counter-typed, the sample name ending in _total
+    # (or not, when the counter's own name lacks it).
+    families = parse_metrics('# TYPE de_scene_builds_total counter\nde_scene_builds_total 3\n'
+                             '# TYPE de_scene_evictions counter\nde_scene_evictions 1\n'
+                             '# TYPE de_frames_total counter\nde_frames_total{kind="rest"} 2\n')
+    assert metric(families, "de_scene_builds") == 3
+    assert metric(families, "de_scene_evictions") == 1
+    assert metric(families, "de_frames_total", kind="rest") == 2
+    assert metric_type(families, "de_scene_builds") == "counter"

@@ -12,7 +12,7 @@ at half width and height). Then POST /render throughput with 1 and 4 concurrent 
     tests/bench/latency.py [--clients 1,4,16] [--seconds 10] [--rate 60] [--size 1024x768] [--json]
     tests/bench/latency.py --url http://127.0.0.1:8080 --token T --dataset helix ...   (a running server)
 
-Without --url it starts BUILD_DIR/server/de-server (BUILD_DIR=build) on a folder holding the
+Without --url it starts BUILD_DIR/bin/de-server (BUILD_DIR=build) on a folder holding the
 built-in helix scene, on free ports.
 """
 import argparse
@@ -23,7 +23,6 @@ import pathlib
 import re
 import signal
 import statistics
-import struct
 import subprocess
 import sys
 import tempfile
@@ -32,11 +31,11 @@ import time
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "protocol" / "python"))
-import requests  # noqa: E402
-import websocket  # noqa: E402
+from de_client import DeClient, Frame  # noqa: E402
 
 
 def quantile(values, q):
+    """The q-quantile of values, interpolated linearly; NaN for none."""
     if not values:
         return float("nan")
     v = sorted(values)
@@ -46,10 +45,11 @@ def quantile(values, q):
 
 
 def start_server(build: pathlib.Path, data: pathlib.Path):
-    subprocess.run([str(build / "core" / "de-scene"), "make", "helix", "-o", str(data / "helix.dee")], check=True,
+    """A de-server on free ports over DATA holding the helix scene: (process, base URL, token)."""
+    subprocess.run([str(build / "bin" / "de-scene"), "make", "helix", "-o", str(data / "helix.dee")], check=True,
                    capture_output=True)
     token = "b" * 32
-    proc = subprocess.Popen([str(build / "server" / "de-server"), "--data", str(data), "--listen", "127.0.0.1:0",
+    proc = subprocess.Popen([str(build / "bin" / "de-server"), "--data", str(data), "--listen", "127.0.0.1:0",
                              "--ws-port", "0", "--token", token, "--jobs-dir", str(data / "jobs")],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     for line in proc.stdout:
@@ -63,14 +63,9 @@ class Client:
     """One orbiting WebSocket client: a sender at `rate` cameras a second, a receiver of frames."""
 
     def __init__(self, url, token, dataset, width, height, rate, seconds, index, moving_scale):
-        h = {"Authorization": f"Bearer {token}"}
-        body = {"dataset": dataset, "width": width, "height": height, "shadows": True, "ao_samples": 1,
-                "max_accumulation": 1, "moving_scale": moving_scale}
-        links = requests.post(url + "/api/v1/sessions", json=body, headers=h, timeout=30).json()
-        self.session = links["id"]
-        self.ws = websocket.create_connection(links["websocket_url"] + f"?token={token}", timeout=30)
-        self.ws.recv()  # hello
-        self.url, self.headers = url, h
+        self.session = DeClient(url, token, timeout=30).open_session(
+            dataset=dataset, width=width, height=height, shadows=True, ao_samples=1, max_accumulation=1,
+            moving_scale=moving_scale)
         self.rate, self.seconds, self.index = rate, seconds, index
         self.sent = {}  # seq → send time
         self.latencies, self.render_ms = [], []
@@ -78,10 +73,12 @@ class Client:
         self.done = threading.Event()
 
     def camera(self, seq):
+        """Camera number `seq` of the orbit."""
         a = 2 * math.pi * (seq / (self.rate * 4.0)) + self.index  # a turn every 4 s
         return {"position": [90 * math.cos(a), 90 * math.sin(a), 30], "target": [0, 0, 15], "up": [0, 0, 1], "fovy": 45}
 
     def send_loop(self):
+        """Sends `rate` cameras a second for `seconds`, noting when each went."""
         start = time.perf_counter()
         seq = 0
         while True:
@@ -90,26 +87,25 @@ class Client:
                 break
             seq += 1
             self.sent[seq] = time.perf_counter()
-            self.ws.send(json.dumps({"type": "camera", "seq": seq, "camera": self.camera(seq)}))
+            self.session.send_camera(self.camera(seq), seq)
             next_at = start + seq / self.rate
             time.sleep(max(0.0, next_at - time.perf_counter()))
         self.last_seq = seq
         self.done.set()
 
     def receive_loop(self):
-        self.ws.settimeout(2.0)
+        """Takes frames, noting each answered camera's latency and render time, until the last one."""
         while True:
             try:
-                opcode, data = self.ws.recv_data()
-            except websocket.WebSocketTimeoutException:
+                message = self.session.receive(timeout=2.0)
+            except TimeoutError:
                 if self.done.is_set():
                     return
                 continue
             t = time.perf_counter()
-            if opcode != websocket.ABNF.OPCODE_BINARY:
+            if not isinstance(message, Frame):
                 continue
-            (n,) = struct.unpack_from("<I", data, 0)
-            header = json.loads(data[4:4 + n])
+            header = message.header
             seq = header["seq"]
             if seq in self.sent:
                 self.latencies.append((t - self.sent[seq]) * 1000)
@@ -119,11 +115,12 @@ class Client:
                 return
 
     def close(self):
-        self.ws.close()
-        requests.delete(self.url + f"/api/v1/sessions/{self.session}", headers=self.headers, timeout=30)
+        """Closes the session."""
+        self.session.close()
 
 
 def interactive(url, token, dataset, n, width, height, rate, seconds, moving_scale):
+    """N clients orbiting at once: latency quantiles, frames a second, coalesced share, render time."""
     clients = [Client(url, token, dataset, width, height, rate, seconds, i, moving_scale) for i in range(n)]
     threads = []
     for c in clients:
@@ -146,18 +143,16 @@ def interactive(url, token, dataset, n, width, height, rate, seconds, moving_sca
 
 
 def rest_throughput(url, token, dataset, concurrency, width, height, seconds):
-    h = {"Authorization": f"Bearer {token}"}
-    body = {"dataset": dataset, "width": width, "height": height, "shadows": True, "ao_samples": 1}
+    """POST /render with `concurrency` clients for `seconds`: requests a second and latency."""
     lat = []
     lock = threading.Lock()
     stop = time.perf_counter() + seconds
 
     def loop():
-        s = requests.Session()
+        client = DeClient(url, token, timeout=60)
         while time.perf_counter() < stop:
             t0 = time.perf_counter()
-            r = s.post(url + "/api/v1/render", json=body, headers=h, timeout=60)
-            r.raise_for_status()
+            client.render(dataset, width=width, height=height, shadows=True, ao_samples=1)
             with lock:
                 lat.append((time.perf_counter() - t0) * 1000)
 

@@ -18,7 +18,7 @@ def free_port() -> int:
 
 class Server:
     def __init__(self, build_dir, data, jobs):
-        self.args = [str(build_dir / "server" / "de-server"), "--data", str(data), "--web", str(REPO / "web"),
+        self.args = [str(build_dir / "bin" / "de-server"), "--data", str(data), "--web", str(REPO / "web"),
                      "--jobs-dir", str(jobs), "--token", TOKEN, "--threads", "2"]
         self.port, self.ws_port = free_port(), free_port()
         self.proc = None

@@ -21,7 +21,7 @@ def shots(build_dir) -> pathlib.Path:
 def server(build_dir, tmp_path_factory):
     data = tmp_path_factory.mktemp("data")
     for scene in ("helix", "straight", "population"):
-        subprocess.run([str(build_dir / "core" / "de-scene"), "make", scene, "-o", str(data / f"{scene}.dee")],
+        subprocess.run([str(build_dir / "bin" / "de-scene"), "make", scene, "-o", str(data / f"{scene}.dee")],
                        check=True, capture_output=True)
     s = Server(build_dir, data, tmp_path_factory.mktemp("jobs"))
     s.start()
@@ -41,5 +41,11 @@ def browser():
 def page(browser):
     context = browser.new_context(viewport={"width": 1100, "height": 700})
     p = context.new_page()
+    # Console lines show in the test's output (-rA, or on failure); an uncaught error, a broken
+    # import among them, fails the test even where the page still looks alive.
+    uncaught = []
+    p.on("console", lambda m: print(f"console.{m.type}: {m.text} ({m.location.get('url', '')})"))
+    p.on("pageerror", lambda e: uncaught.append(str(e)))
     yield p
     context.close()
+    assert not uncaught, f"uncaught errors in the page: {uncaught}"

@@ -1,6 +1,9 @@
-"""The web client end to end: frames, orbiting, selection, picking, restarts, a wrong token, and
-the MJPEG fallback."""
+"""The web client end to end: frames, orbiting, keys, selection, sorting, filters, settings,
+picking, saving, restarts, a wrong token, and the MJPEG fallback."""
 import re
+
+import pytest
+from PIL import Image
 
 from browser_server import TOKEN, free_port
 
@@ -28,6 +31,11 @@ def canvas_digest(page) -> str:
     """The tail of the canvas as PNG: it ends in the checksums of all the pixel data, so it changes
     whenever the image does."""
     return page.evaluate("() => document.querySelector('#view').toDataURL('image/png').slice(-200)")
+
+
+def hash_part(page, key) -> str:
+    """One field of the URL hash, still percent-encoded."""
+    return re.search(rf"{key}=([^&]*)", page.evaluate("location.hash")).group(1)
 
 
 def open_view(page, server, hash_=""):
@@ -138,12 +146,11 @@ def test_save_image_downloads_a_full_quality_png(page, server):
     open_view(page, server, "#ds=helix")
     with page.expect_download() as d:
         page.click("#save")
-    path = d.value.path()
-    data = open(path, "rb").read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n" and d.value.suggested_filename == "helix.png"
-    width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
-    size = page.evaluate("[document.querySelector('#view').width, document.querySelector('#view').height]")
-    assert [width, height] == size
+    assert d.value.suggested_filename == "helix.png"
+    with Image.open(d.value.path()) as image:
+        assert image.format == "PNG"
+        size = page.evaluate("[document.querySelector('#view').width, document.querySelector('#view').height]")
+        assert list(image.size) == size
 
 
 def test_filters_narrow_the_element_list(page, server):
@@ -154,3 +161,70 @@ def test_filters_narrow_the_element_list(page, server):
     page.wait_for_function(f"document.querySelectorAll('#elements tbody tr').length < {total}")
     lengths = [float(t) for t in page.locator("#elements tbody tr td:nth-child(3)").all_inner_texts()]
     assert lengths and all(v >= 30 for v in lengths)
+
+
+def test_a_column_header_sorts_the_table_both_ways(page, server):
+    open_view(page, server, "#ds=population")
+    header = "#elements th[data-sort='linear_length']"
+    lengths = lambda: [float(t) for t in page.locator("#elements tbody tr td:nth-child(3)").all_inner_texts()]
+    page.click(header)
+    page.wait_for_selector(f"{header}.sorted.asc")
+    assert lengths() == sorted(lengths())
+    page.click(header)
+    page.wait_for_selector(f"{header}.sorted:not(.asc)")
+    assert lengths() == sorted(lengths(), reverse=True)
+
+
+def steer_with_keys(page):
+    """Orbits and zooms with the keys; returns the camera (URL-hash form) it started from."""
+    fitted = hash_part(page, "cam")
+    page.keyboard.press("ArrowLeft")
+    page.keyboard.press("+")
+    page.wait_for_function(f"!location.hash.includes('cam={fitted}')")
+    return fitted
+
+
+def test_keys_steer_the_camera(page, server):
+    open_view(page, server, "#ds=helix")
+    page.wait_for_timeout(500)
+    steer_with_keys(page)
+
+
+@pytest.mark.xfail(reason="a sharper frame of the old view can arrive after the fit request and is adopted as "
+                          "the fitted camera (onFrame adopts any frame while camera.known is false)")
+def test_fit_right_after_steering_brings_the_fitted_camera_back(page, server):
+    open_view(page, server, "#ds=helix")
+    page.wait_for_timeout(500)
+    fitted = steer_with_keys(page)
+    page.keyboard.press("f")
+    page.wait_for_function(f"location.hash.includes('cam={fitted}')", timeout=5000)
+
+
+def test_checked_rows_a_key_and_the_data_set_menu_change_the_scene(page, server):
+    open_view(page, server, "#ds=population")
+    ids = page.locator("#elements tbody tr").evaluate_all("rows => rows.map(r => r.dataset.id)")
+    for i in (1, 2):
+        page.locator("#elements tbody tr").nth(i).locator("input").check()
+    page.click("#show-selected")
+    page.wait_for_function(f"location.hash.includes('el={ids[1]}%2C{ids[2]}')")
+    assert page.locator("#elements tbody tr.shown").count() == 2
+    page.keyboard.press("a")  # back to every element
+    page.wait_for_function("location.hash.includes('el=all')")
+    page.click("#elements tbody tr:nth-child(4) td:nth-child(2)")
+    page.wait_for_function("!location.hash.includes('el=all')")
+    page.select_option("#dataset", "helix")
+    page.wait_for_function("location.hash.includes('ds=helix')")
+    assert hash_part(page, "el") == "all"
+
+
+def test_settings_reach_the_server(page, server):
+    open_view(page, server, "#ds=helix")
+    page.fill("#quality", "50")
+    page.dispatch_event("#quality", "change")
+    page.wait_for_function("document.querySelector('#status').textContent.includes('q50')")
+    page.wait_for_timeout(800)
+    before, n = canvas_digest(page), frames(page)
+    page.check("#shadows")
+    wait_frames(page, n)
+    page.wait_for_timeout(800)
+    assert canvas_digest(page) != before

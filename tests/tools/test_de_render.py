@@ -1,24 +1,30 @@
 """de-render: renders files and built-in scenes to every image format, writes the analysis
 buffers, benchmarks against Embree's curves, and answers bad arguments with usage errors."""
 import json
-import struct
 
 import pytest
+from PIL import Image
+
+EXR_MAGIC = b"\x76\x2f\x31\x01"  # Pillow reads no OpenEXR; its files are told by this signature
 
 
-def png_size(path):
-    data = path.read_bytes()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    return struct.unpack(">II", data[16:24])
+def opened(path, image_format: str) -> Image.Image:
+    """The image file at `path`, fully decoded by Pillow; fails unless it is in `image_format`."""
+    image = Image.open(path)
+    assert image.format == image_format, f"{path}: {image.format} where {image_format} was expected"
+    image.load()
+    return image
 
 
-@pytest.mark.parametrize("ext, magic", [("png", b"\x89PNG"), ("jpg", b"\xff\xd8\xff"), ("tif", b"II*\x00"),
-                                        ("exr", b"\x76\x2f\x31\x01")])
-def test_demo_renders_each_format(run, tmp_path, ext, magic):
+@pytest.mark.parametrize("ext, image_format", [("png", "PNG"), ("jpg", "JPEG"), ("tif", "TIFF"), ("exr", None)])
+def test_demo_renders_each_format(run, tmp_path, ext, image_format):
     out = tmp_path / f"helix.{ext}"
     res = run("de-render", "--demo", "helix", "-o", out, "--size", "80x60", "--shadows", "--ao", 2)
     assert res.returncode == 0, res.stderr
-    assert out.read_bytes()[:len(magic)] == magic
+    if image_format:
+        assert opened(out, image_format).size == (80, 60)
+    else:
+        assert out.read_bytes()[:len(EXR_MAGIC)] == EXR_MAGIC
     assert "80x60" in res.stdout and "shadow" in res.stdout
 
 
@@ -30,7 +36,7 @@ def test_file_with_element_selection_depth_and_ids(run, tmp_path):
               "--ids", ids, "--caps", "--no-shorten", "--color-by", "length")
     assert res.returncode == 0, res.stderr
     assert "2 elements" in res.stdout
-    assert png_size(out) == (64, 48)
+    assert opened(out, "PNG").size == (64, 48)
     assert depth.stat().st_size > 0 and ids.stat().st_size > 0
 
 
@@ -40,6 +46,7 @@ def test_explicit_camera_and_accumulation(run, tmp_path):
               "--camera", "0,-60,30,0,0,0,0,0,1,40", "--quality", 70, "--subsampling", "444")
     assert res.returncode == 0, res.stderr
     assert "3 frame(s)" in res.stdout
+    assert opened(out, "JPEG").size == (40, 30)
 
 
 def test_bench_json_compares_with_round_curves(run):

@@ -1,0 +1,114 @@
+// The data panel: the data-set menu, the element table (sort, filters, which elements are shown)
+// and the details of a picked element, which come from the table's rows.
+import { ApiError } from "./api.js";
+
+const $ = (id) => document.getElementById(id);
+
+// shared: { dataset, elements }; onShow() tells the server the scene changed and refits the view.
+export function createDataPanel({ shared, api, onShow, showError }) {
+  let rows = [];  // statistics of the listed elements
+  let sort = "id", order = "asc";
+
+  async function loadDatasets() {
+    const sets = await api.datasets();
+    const select = $("dataset");
+    select.innerHTML = "";
+    for (const d of sets) {
+      const o = document.createElement("option");
+      o.value = d.name;
+      o.textContent = d.error ? `${d.name} (unreadable)` : `${d.name} (${d.elements} element${d.elements === 1 ? "" : "s"})`;
+      o.disabled = Boolean(d.error);
+      select.append(o);
+    }
+    const usable = sets.filter((d) => !d.error);
+    if (!usable.length) throw new ApiError(0, "", "the server has no readable data sets");
+    if (!usable.some((d) => d.name === shared.dataset)) shared.dataset = usable[0].name;
+    select.value = shared.dataset;
+  }
+
+  async function loadElements() {
+    const q = { limit: 10000, sort, order };
+    const filters = { "min-length": "min_length", "max-length": "max_length",
+      "min-scalar": "min_scalar_difference", "max-scalar": "max_scalar_difference" };
+    for (const [id, key] of Object.entries(filters)) if ($(id).value !== "") q[key] = $(id).value;
+    const page = await api.elements(shared.dataset, q);
+    rows = page.elements;
+    $("element-count").textContent = `${page.total} listed`;
+    const body = $("elements").tBodies[0];
+    body.innerHTML = "";
+    const shown = new Set(shared.elements === "all" ? [] : shared.elements);
+    for (const s of page.elements) {
+      const tr = document.createElement("tr");
+      tr.dataset.id = s.id;
+      if (shared.elements === "all" || shown.has(s.id)) tr.classList.add("shown");
+      const box = document.createElement("input");
+      box.type = "checkbox";
+      box.checked = shown.has(s.id);
+      const cells = [s.id, s.linear_length.toFixed(2), s.scalar_difference.toFixed(3), s.samples];
+      const first = document.createElement("td");
+      first.append(box);
+      tr.append(first, ...cells.map((v) => Object.assign(document.createElement("td"), { textContent: v })));
+      tr.addEventListener("click", (e) => {
+        if (e.target === box) return;
+        showElements([s.id]);  // a row click shows that element alone
+      });
+      body.append(tr);
+    }
+    for (const th of $("elements").tHead.rows[0].cells) {
+      th.classList.toggle("sorted", th.dataset.sort === sort);
+      th.classList.toggle("asc", order === "asc");
+    }
+  }
+
+  function showElements(selection) {
+    shared.elements = selection;
+    for (const tr of $("elements").tBodies[0].rows) {
+      tr.classList.toggle("shown", selection === "all" || selection.includes(Number(tr.dataset.id)));
+    }
+    onShow();
+  }
+
+  function showPicked(hit) {
+    const box = $("picked");
+    box.hidden = false;
+    if (!hit.hit) {
+      box.textContent = "nothing under the cursor";
+      return;
+    }
+    const row = rows.find((s) => s.id === hit.element);
+    box.innerHTML = "";
+    const title = document.createElement("strong");
+    title.id = "picked-id";
+    title.textContent = `element ${hit.element}`;
+    box.append(title, document.createElement("br"));
+    const lines = [`sample pair ${hit.sample}–${hit.sample + 1}`, `depth ${hit.depth.toFixed(2)}`];
+    if (row) lines.push(`linear length ${row.linear_length.toFixed(2)}`, `Δφ ${row.scalar_difference.toFixed(3)}`,
+      `${row.samples} samples`);
+    box.append(lines.join(" · "));
+  }
+
+  $("dataset").addEventListener("change", async () => {
+    shared.dataset = $("dataset").value;
+    shared.elements = "all";
+    await loadElements().catch((e) => showError(e.message));
+    onShow();
+  });
+  for (const th of $("elements").tHead.rows[0].cells) {
+    if (!th.dataset.sort) continue;
+    th.addEventListener("click", () => {
+      order = sort === th.dataset.sort && order === "asc" ? "desc" : "asc";
+      sort = th.dataset.sort;
+      loadElements().catch((e) => showError(e.message));
+    });
+  }
+  for (const id of ["min-length", "max-length", "min-scalar", "max-scalar"]) {
+    $(id).addEventListener("change", () => loadElements().catch((e) => showError(e.message)));
+  }
+  $("show-all").addEventListener("click", () => showElements("all"));
+  $("show-selected").addEventListener("click", () => {
+    const ids = [...$("elements").tBodies[0].rows].filter((tr) => tr.cells[0].firstChild.checked).map((tr) => Number(tr.dataset.id));
+    if (ids.length) showElements(ids);
+  });
+
+  return { loadDatasets, loadElements, showElements, showPicked };
+}

@@ -1,0 +1,148 @@
+// The live view's canvas: pointer, touch, wheel and keys steer the camera, a click picks, the
+// canvas follows the window, and arriving frames are drawn into it.
+const $ = (id) => document.getElementById(id);
+
+// shared.size is the rendered size in pixels; send(message) goes to the live session;
+// cameraSent(seq) is told of every camera message before it goes; onCameraMoved() follows each
+// steered camera; maxPixels() is the server's limit, if known yet; sceneFields() is what a pick
+// looks at and onPicked(hit) shows its answer; shortcuts maps further keys to other panels' actions.
+export function createLiveView({ shared, api, camera, send, cameraSent, onCameraMoved, sendSettings, maxPixels,
+  sceneFields, onPicked, showError, shortcuts }) {
+  const canvas = $("view");
+  const ctx2d = canvas.getContext("2d");
+
+  // Camera messages: at most one per animation frame, each with the next sequence number.
+  let seq = 0;
+  function postCamera(cam) {
+    seq++;
+    cameraSent(seq);
+    send({ type: "camera", seq, camera: cam });
+  }
+  let cameraQueued = false;
+  function sendCamera(fit = false) {
+    if (fit) {
+      camera.known = false;  // the next frame's header brings the fitted camera
+      postCamera("fit");
+      return;
+    }
+    if (cameraQueued) return;
+    cameraQueued = true;
+    requestAnimationFrame(() => {
+      cameraQueued = false;
+      postCamera(camera.toJSON());
+      onCameraMoved();
+    });
+  }
+  const fit = () => sendCamera(true);
+
+  function draw(bitmap) {
+    ctx2d.imageSmoothingEnabled = true;
+    ctx2d.drawImage(bitmap, 0, 0, canvas.width, canvas.height);
+    bitmap.close();
+    canvas.dataset.frames = String(Number(canvas.dataset.frames || 0) + 1);
+  }
+
+  // Size: the canvas follows the window (throttled), at a device pixel ratio of at most 1.5 and
+  // within the server's pixel limit.
+  let resizeTimer = 0;
+  function resize() {
+    clearTimeout(resizeTimer);
+    resizeTimer = setTimeout(() => {
+      const dpr = Math.min(window.devicePixelRatio || 1, 1.5);
+      let w = Math.max(16, Math.round(canvas.clientWidth * dpr));
+      let h = Math.max(16, Math.round(canvas.clientHeight * dpr));
+      const max = maxPixels() || 4096 * 4096;
+      if (w * h > max) {
+        const s = Math.sqrt(max / (w * h));
+        w = Math.floor(w * s);
+        h = Math.floor(h * s);
+      }
+      if (w === shared.size[0] && h === shared.size[1]) return;
+      shared.size = [w, h];
+      canvas.width = w;
+      canvas.height = h;
+      sendSettings();
+    }, 120);
+  }
+  new ResizeObserver(resize).observe(canvas);
+
+  // Pointer: drag orbits (shift or right button pans), a click without movement picks, two
+  // fingers pinch to zoom.
+  let drag = null;
+  const touches = new Map();  // pointerId → last position, while two fingers are down
+  const spread = () => {
+    const [a, b] = [...touches.values()];
+    return Math.hypot(a.x - b.x, a.y - b.y);
+  };
+  canvas.addEventListener("contextmenu", (e) => e.preventDefault());
+  canvas.addEventListener("pointerdown", (e) => {
+    canvas.setPointerCapture(e.pointerId);
+    if (e.pointerType === "touch") touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
+    drag = { x: e.clientX, y: e.clientY, moved: 0, pan: e.shiftKey || e.button === 2 };
+  });
+  canvas.addEventListener("pointercancel", (e) => touches.delete(e.pointerId));
+  canvas.addEventListener("pointermove", (e) => {
+    if (touches.has(e.pointerId) && touches.size === 2) {
+      const before = spread();
+      touches.set(e.pointerId, { x: e.clientX, y: e.clientY });
+      if (camera.known && before > 0) {
+        camera.zoom(before / Math.max(1, spread()));
+        sendCamera();
+      }
+      if (drag) drag.moved += 10;  // a pinch is not a click
+      return;
+    }
+    if (!drag || !camera.known) return;
+    const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+    drag.x = e.clientX;
+    drag.y = e.clientY;
+    drag.moved += Math.abs(dx) + Math.abs(dy);
+    if (drag.pan) camera.pan(dx, dy, canvas.clientHeight);
+    else camera.orbit(dx, dy);
+    sendCamera();
+  });
+  canvas.addEventListener("pointerup", (e) => {
+    touches.delete(e.pointerId);
+    const click = drag && drag.moved < 4;
+    drag = null;
+    if (click && e.button === 0) pick(e);
+  });
+  canvas.addEventListener("wheel", (e) => {
+    e.preventDefault();
+    if (!camera.known) return;
+    camera.zoom(Math.exp(e.deltaY * 0.001));
+    sendCamera();
+  }, { passive: false });
+  canvas.addEventListener("dblclick", fit);
+
+  // The server picks in the rendered image, so the click is scaled from CSS to its pixels.
+  async function pick(e) {
+    if (!camera.known) return;
+    const r = canvas.getBoundingClientRect();
+    const x = ((e.clientX - r.left) / r.width) * shared.size[0];
+    const y = ((e.clientY - r.top) / r.height) * shared.size[1];
+    try {
+      const hit = await api.pick({ ...sceneFields(), camera: camera.toJSON(), width: shared.size[0], height: shared.size[1], x, y });
+      onPicked(hit);
+    } catch (err) {
+      showError(err.message);
+    }
+  }
+
+  window.addEventListener("keydown", (e) => {
+    if (e.target.tagName === "INPUT" || e.target.tagName === "SELECT") return;
+    const step = 12;
+    const keys = {
+      ...shortcuts, f: fit,
+      ArrowLeft: () => { camera.orbit(-step, 0); sendCamera(); }, ArrowRight: () => { camera.orbit(step, 0); sendCamera(); },
+      ArrowUp: () => { camera.orbit(0, -step); sendCamera(); }, ArrowDown: () => { camera.orbit(0, step); sendCamera(); },
+      "+": () => { camera.zoom(0.9); sendCamera(); }, "-": () => { camera.zoom(1.1); sendCamera(); },
+    };
+    if (keys[e.key]) {
+      keys[e.key]();
+      e.preventDefault();
+    }
+  });
+
+  return { sendCamera, fit, draw };
+}

@@ -1,0 +1,51 @@
+// The settings panel: how the scene is drawn and encoded. It also builds the scene and settings
+// messages, because every other part that talks to the server needs the same fields.
+const $ = (id) => document.getElementById(id);
+
+// shared: { dataset, elements, size }; send(message) goes to the live session; onSceneSent()
+// follows every scene message; fit() refits the camera.
+export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fit, showError }) {
+  function settingsFields() {
+    return {
+      width: shared.size[0], height: shared.size[1],
+      shadows: $("shadows").checked,
+      ao_samples: Math.max(0, Math.min(16, Number($("ao").value) || 0)),
+      color_by: $("color-by").value,
+      quality: Number($("quality").value),
+      moving_quality: Math.min(Number($("quality").value), 60),
+    };
+  }
+  function sceneFields() {
+    return { dataset: shared.dataset, elements: shared.elements, shorten: $("shorten").checked, caps: $("caps").checked };
+  }
+  function sendScene() {
+    send({ type: "scene", ...sceneFields() });
+    onSceneSent();
+  }
+  function sendSettings() {
+    send({ type: "settings", ...settingsFields() });
+  }
+
+  // The saved image is sharper than the stream: more AO samples and accumulated passes.
+  async function save() {
+    try {
+      const blob = await api.renderPng({ ...sceneFields(), camera: camera.known ? camera.toJSON() : "fit",
+        width: shared.size[0], height: shared.size[1], shadows: $("shadows").checked,
+        ao_samples: Math.max(4, Number($("ao").value) || 0), accumulate: 16, color_by: $("color-by").value });
+      const a = document.createElement("a");
+      a.href = URL.createObjectURL(blob);
+      a.download = `${shared.dataset}.png`;
+      a.click();
+      setTimeout(() => URL.revokeObjectURL(a.href), 10000);
+    } catch (e) {
+      showError(`save image: ${e.message}`);
+    }
+  }
+
+  for (const id of ["shadows", "ao", "color-by", "quality"]) $(id).addEventListener("change", sendSettings);
+  for (const id of ["shorten", "caps"]) $(id).addEventListener("change", sendScene);
+  $("fit").addEventListener("click", () => fit());
+  $("save").addEventListener("click", save);
+
+  return { settingsFields, sceneFields, sendScene, sendSettings, save };
+}
