@@ -46,10 +46,13 @@ const statusLine = createStatusLine();
 const showError = statusLine.showError;
 
 const stream = new FrameStream(api, {
-  restore: () => ({ ...settings.sceneFields(), ...settings.settingsFields(), camera: camera.known ? camera.toJSON() : "fit" }),
+  restore: () => {
+    if (!camera.known) view.forgetFit();
+    return { ...settings.sceneFields(), ...settings.settingsFields(), camera: camera.known ? camera.toJSON() : "fit" };
+  },
   onFrame: (header, bitmap) => {
     statusLine.frameArrived(header);
-    if (!camera.known) {
+    if (!camera.known && view.answersFit(header.seq)) {
       camera.adopt(header.camera);
       writeHash();
     }

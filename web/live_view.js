@@ -18,11 +18,17 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
     cameraSent(seq);
     send({ type: "camera", seq, camera: cam });
   }
+  // While a fit is asked for, only a frame answering that camera message (or a later one)
+  // brings the fitted camera: a frame of the old view can still be on its way.
+  let fitSeq = 0;
+  const answersFit = (frameSeq) => frameSeq >= fitSeq;
+  const forgetFit = () => { fitSeq = 0; };  // a new session starts its sequence afresh
   let cameraQueued = false;
   function sendCamera(fit = false) {
     if (fit) {
-      camera.known = false;  // the next frame's header brings the fitted camera
+      camera.known = false;  // the frame answering this message brings the fitted camera
       postCamera("fit");
+      fitSeq = seq;
       return;
     }
     if (cameraQueued) return;
@@ -144,5 +150,5 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
     }
   });
 
-  return { sendCamera, fit, draw };
+  return { sendCamera, fit, draw, answersFit, forgetFit };
 }

@@ -2,7 +2,6 @@
 picking, saving, restarts, a wrong token, and the MJPEG fallback."""
 import re
 
-import pytest
 from PIL import Image
 
 from browser_server import TOKEN, free_port
@@ -190,8 +189,6 @@ def test_keys_steer_the_camera(page, server):
     steer_with_keys(page)
 
 
-@pytest.mark.xfail(reason="a sharper frame of the old view can arrive after the fit request and is adopted as "
-                          "the fitted camera (onFrame adopts any frame while camera.known is false)")
 def test_fit_right_after_steering_brings_the_fitted_camera_back(page, server):
     open_view(page, server, "#ds=helix")
     page.wait_for_timeout(500)
