@@ -1,7 +1,9 @@
-# de_extract: the gradient field, gradient trajectories, DE extraction and trajectory files.
+# de_extract: the gradient field, gradient trajectories, DE extraction and its statistics, and
+# trajectory files.
 # May depend on: de_field, de_util, TBB.
 find_package(TBB REQUIRED)
 de_library(de_extract
-  SOURCES gradient_field.cpp gradient_trajectory.cpp de_extraction.cpp trajectory_file.cpp trajectory_store.cpp
+  SOURCES gradient_field.cpp gradient_trajectory.cpp de_extraction.cpp extraction_statistics.cpp trajectory_file.cpp
+          trajectory_store.cpp
   USES de_field
   PUBLIC TBB::tbb)

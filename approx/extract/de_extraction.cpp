@@ -1,5 +1,7 @@
 #include "approx/extract/de_extraction.h"
 
+#include "core/util/random.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -134,7 +136,7 @@ Vec3d physical(const ScalarField& f, const Vec3d& p) { return {p.x * f.spacing.x
 
 }  // namespace
 
-std::uint64_t seed_key(const ScalarField& f, int i, int j, int k) { return f.index(i, j, k) * 0x9E3779B97F4A7C15ull + 1; }
+std::uint64_t seed_key(const ScalarField& f, int i, int j, int k) { return f.index(i, j, k) * kGoldenGamma + 1; }
 
 ExtractionResult extract_dissipation_elements(const ScalarField& f, const ExtractionSettings& s) {
   const GradientField g(f);

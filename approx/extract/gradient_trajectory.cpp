@@ -1,18 +1,13 @@
 #include "approx/extract/gradient_trajectory.h"
 
+#include "core/util/random.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace de {
 
 namespace {
-
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 // Newton's method on ∇φ(p) = 0 (the Jacobian by central differences of the interpolated
 // gradient): end points of one extremum then agree to ~1e-9 cells instead of the stepping's
@@ -147,8 +142,8 @@ TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int di
       break;
     }
     if (end.kicks >= s.max_kicks) break;
-    const std::uint64_t r = mix(kick_seed + 0x51ED27ull * std::uint64_t(++end.kicks));
-    const double u = double(r >> 11) / 9007199254740992.0, w = double(mix(r) >> 11) / 9007199254740992.0;
+    const std::uint64_t r = splitmix64(kick_seed + 0x51ED27ull * std::uint64_t(++end.kicks));
+    const double u = unit_double(r), w = unit_double(splitmix64(r));
     const double z = 2 * u - 1, phi_angle = 6.283185307179586 * w, rr = std::sqrt(std::max(0.0, 1 - z * z));
     p = keep(p + 0.5 * Vec3d{rr * std::cos(phi_angle), rr * std::sin(phi_angle), z});
     step = h0;

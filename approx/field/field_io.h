@@ -1,4 +1,4 @@
-// Scalar-field files (protocol/scalar-field-format.md): raw binary with a JSON sidecar, and
+// Scalar-field files (protocol/trajectory-format.md, "Scalar fields"): raw binary with a JSON sidecar, and
 // HDF5. Readers validate everything (sizes against dims, NaN/Inf, absurd dims) and name the file
 // and field in their errors; writers write to a temporary name and rename.
 #pragma once

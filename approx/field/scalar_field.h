@@ -1,4 +1,4 @@
-// A scalar field on a regular 3D grid (DESIGN.md "Data"): the input of DE extraction.
+// A scalar field on a regular 3D grid (ARCHITECTURE.md, "Data"): the input of DE extraction.
 // Values are stored x fastest: index(i, j, k) = i + nx·(j + ny·k). Positions are physical:
 // grid point (i, j, k) sits at (i·dx, j·dy, k·dz).
 #pragma once

@@ -1,4 +1,4 @@
-// Synthetic scalar fields that stand in for DNS data (DESIGN.md "Data").
+// Synthetic scalar fields that stand in for DNS data (ARCHITECTURE.md, "Data").
 //
 // Units: lengths are in grid cells (spacing 1), wavenumbers in radians per cell (a wave of
 // wavelength ℓ cells has k = 2π/ℓ; the grid resolves k up to π).
@@ -30,9 +30,5 @@ ScalarField gaussian_random_field(const GrfParameters& p);
 // grid point lies on a DE boundary; with spacing (2π/n)·scale, so the box is [0, 2π·scale).
 // Its DEs are exactly the boxes between the planes x, y, z ∈ {0, π}·scale.
 ScalarField cosine_field(int n, double a = 1, double b = 1, double c = 1, Vec3d scale = {1, 1, 1});
-
-// The scalar Taylor microscale λ = sqrt(⟨φ'²⟩ / ⟨(∂φ/∂x)²⟩) (φ' the fluctuation), averaged over
-// the three axes, in cells, with derivatives by central differences.
-double taylor_scale_cells(const ScalarField& f);
 
 }  // namespace de

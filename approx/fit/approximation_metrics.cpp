@@ -1,5 +1,7 @@
 #include "approx/fit/approximation_metrics.h"
 
+#include "core/util/quantile.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -52,21 +54,7 @@ double scale_to_contain(const Tubelet& tb, const Vec3d& p) {
   return std::sqrt(std::max(0.0, tb.section(v).quad(dot(r, Vec3d(tb.u1)), dot(r, Vec3d(tb.u2)))));
 }
 
-double percentile(std::vector<double>& v, double q) {
-  if (v.empty()) return 0;
-  const std::size_t k = std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(k), v.end());
-  return v[k];
-}
-
 }  // namespace
-
-double quantile(std::vector<float>& values, double q) {
-  if (values.empty()) return 0;
-  const std::size_t k = std::min(values.size() - 1, std::size_t(q * double(values.size() - 1) + 0.5));
-  std::nth_element(values.begin(), values.begin() + std::ptrdiff_t(k), values.end());
-  return values[k];
-}
 
 ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, const Element& e, const TubeletSettings& tubes) {
   ElementMetrics m;
@@ -97,8 +85,8 @@ ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, cons
   }
   m.points = distances.size();
   m.coverage = m.points ? double(inside) / double(m.points) : 0;
-  m.surface_distance_p50 = percentile(distances, 0.50);
-  m.surface_distance_p95 = percentile(distances, 0.95);
+  m.surface_distance_p50 = quantile(distances, 0.50);
+  m.surface_distance_p95 = quantile(distances, 0.95);
   return m;
 }
 

@@ -1,4 +1,4 @@
-// How good an approximation is, per element (issue 5): the centre-line error against the
+// How good an approximation is, per element: the centre-line error against the
 // dense isopoint centre curve, how much of the trajectories the tube covers (core's
 // point-in-tubelet test), and how far the trajectory points lie from the tube's surface.
 #pragma once
@@ -25,8 +25,6 @@ struct ElementMetrics {
   std::vector<float> scale_to_cover;
 };
 
-// The quantile q ∈ [0, 1] of values (reorders them).
-double quantile(std::vector<float>& values, double q);
 
 // The approximation's centre at level σ: linear between the samples that bracket σ.
 Vec3d approximated_centre(const Element& e, double sigma);

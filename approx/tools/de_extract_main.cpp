@@ -1,4 +1,4 @@
-// de-extract: dissipation elements of a scalar field (approx/de_extraction.h), written as a
+// de-extract: dissipation elements of a scalar field (approx/extract/de_extraction.h), written as a
 // trajectory file (protocol/trajectory-format.md).
 //
 //   de-extract field.h5 -o des.h5 [--dataset NAME] [--threads N] [--crossing VALUE]
@@ -14,6 +14,7 @@
 #include "core/tools/cli_main.h"
 #include "approx/field/field_io.h"
 #include "approx/field/synthetic_fields.h"
+#include "approx/extract/extraction_statistics.h"
 #include "approx/extract/trajectory_store.h"
 
 using namespace de;
@@ -64,24 +65,16 @@ int main(int argc, char** argv) {
     const StorageSummary stored = store_trajectories(out, f, r, ss, in);
     const auto t3 = std::chrono::steady_clock::now();
     auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-    const double lambda = taylor_scale_cells(f);
-    const double cell = std::min({f.spacing.x, f.spacing.y, f.spacing.z});
-    double mean = 0, sq = 0;
-    for (const auto& e : r.elements) mean += e.linear_length / cell / lambda;
-    mean /= std::max<std::size_t>(1, r.elements.size());
-    for (const auto& e : r.elements) sq += std::pow(e.linear_length / cell / lambda - mean, 2);
-    const double spread = std::sqrt(sq / std::max<std::size_t>(1, r.elements.size()));
-    std::size_t maxima = 0;
-    for (const auto& x : r.extrema) maxima += x.is_max;
+    const ExtractionStatistics st = extraction_statistics(f, r);
     const nlohmann::json summary{{"field", in},
                                  {"dims", {f.dims[0], f.dims[1], f.dims[2]}},
-                                 {"elements", r.elements.size()},
-                                 {"maxima", maxima},
-                                 {"minima", r.extrema.size() - maxima},
-                                 {"unassigned_grid_points", r.unassigned},
-                                 {"taylor_scale_cells", lambda},
-                                 {"linear_length_mean_taylor", mean},
-                                 {"linear_length_std_taylor", spread},
+                                 {"elements", st.elements},
+                                 {"maxima", st.maxima},
+                                 {"minima", st.minima},
+                                 {"unassigned_grid_points", st.unassigned_grid_points},
+                                 {"taylor_scale_cells", st.taylor_scale_cells},
+                                 {"linear_length_mean_taylor", st.linear_length_mean_taylor},
+                                 {"linear_length_std_taylor", st.linear_length_std_taylor},
                                  {"stored_trajectories", stored.trajectories},
                                  {"stored_points", stored.points},
                                  {"points_per_trajectory", stored.trajectories ? double(stored.points) / double(stored.trajectories) : 0.0},
@@ -95,10 +88,11 @@ int main(int argc, char** argv) {
     } else {
       std::printf("%s: %zu DEs from %zu maxima and %zu minima (%llu grid points unassigned) in %.1f s; "
                   "%llu trajectories stored (%.0f per DE, %.0f points each)\n",
-                  out.c_str(), r.elements.size(), maxima, r.extrema.size() - maxima, (unsigned long long)r.unassigned,
+                  out.c_str(), st.elements, st.maxima, st.minima, (unsigned long long)st.unassigned_grid_points,
                   sec(t1, t3), (unsigned long long)stored.trajectories, summary["trajectories_per_element"].get<double>(),
                   summary["points_per_trajectory"].get<double>());
-      std::printf("Taylor scale %.2f cells; linear length %.2f ± %.2f Taylor scales\n", lambda, mean, spread);
+      std::printf("Taylor scale %.2f cells; linear length %.2f ± %.2f Taylor scales\n", st.taylor_scale_cells,
+                  st.linear_length_mean_taylor, st.linear_length_std_taylor);
     }
     return 0;
   });

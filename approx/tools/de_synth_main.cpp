@@ -1,4 +1,4 @@
-// de-synth: synthetic scalar fields (approx/synthetic_fields.h).
+// de-synth: synthetic scalar fields (approx/field/synthetic_fields.h).
 //
 //   de-synth grf --n 128 [--eta E] [--k0 K] [--seed S] -o field.h5
 //   de-synth cosine --n 64 [--a 1 --b 1 --c 1] [--scale sx,sy,sz] -o field.h5
@@ -8,6 +8,7 @@
 
 #include "core/tools/cli_main.h"
 #include "approx/field/field_io.h"
+#include "approx/field/field_statistics.h"
 #include "approx/field/synthetic_fields.h"
 
 using namespace de;

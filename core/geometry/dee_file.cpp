@@ -319,44 +319,29 @@ DeeWriter::DeeWriter(std::string path, double cell_size, std::string metadata)
     throw DeeError(path_ + ": cell_size " + std::to_string(cell_size_) + " is not a finite positive number");
   if (metadata_.size() > kMaxMetadataBytes) throw DeeError(path_ + ": metadata exceeds the 1 MiB limit");
   if (!valid_utf8(metadata_)) throw DeeError(path_ + ": metadata is not valid UTF-8");
-  const std::filesystem::path target(path_);
-  const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
-  std::string tmpl = dir + "/." + target.filename().string() + ".tmp-XXXXXX";
-  fd_ = ::mkstemp(tmpl.data());
-  if (fd_ < 0) throw DeeError(path_ + ": cannot create a temporary file in " + dir + ": " + errno_text());
-  tmp_path_ = tmpl;
+  try {
+    file_ = std::make_unique<AtomicFile>(path_);
+  } catch (const FileError& e) {
+    throw DeeError(e.what());
+  }
   unsigned char placeholder[kHeaderBytes] = {};
-  write_all(placeholder, sizeof placeholder);
-  write_all(metadata_.data(), metadata_.size());
+  append(placeholder, sizeof placeholder);
+  append(metadata_.data(), metadata_.size());
 }
 
-DeeWriter::~DeeWriter() { discard(); }
+DeeWriter::~DeeWriter() = default;
 
-void DeeWriter::discard() noexcept {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-  if (!tmp_path_.empty()) ::unlink(tmp_path_.c_str());
-  tmp_path_.clear();
-}
-
-void DeeWriter::write_all(const void* src, std::size_t bytes) {
-  const auto* p = static_cast<const unsigned char*>(src);
-  while (bytes > 0) {
-    const ssize_t put_bytes = ::write(fd_, p, bytes);
-    if (put_bytes < 0 && errno == EINTR) continue;
-    if (put_bytes <= 0) {
-      const std::string why = errno_text();
-      discard();
-      throw DeeError(path_ + ": write failed: " + why);
-    }
-    p += put_bytes;
-    bytes -= std::size_t(put_bytes);
-    offset_ += std::uint64_t(put_bytes);
+void DeeWriter::append(const void* src, std::size_t bytes) {
+  try {
+    file_->append(src, bytes);
+  } catch (const FileError& e) {
+    file_.reset();
+    throw DeeError(e.what());
   }
 }
 
 void DeeWriter::add(const Element& e) {
-  if (fd_ < 0) throw DeeError(path_ + ": writer already finished or failed");
+  if (!file_) throw DeeError(path_ + ": writer already finished or failed");
   const std::string elem = "element id " + std::to_string(e.id) + ": ";
   if (ids_.count(e.id)) throw DeeError(path_ + ": " + elem + "duplicate element id");
   if (e.samples.size() > UINT32_MAX) throw DeeError(path_ + ": " + elem + "too many samples");
@@ -364,22 +349,22 @@ void DeeWriter::add(const Element& e) {
     throw DeeError(path_ + ": " + elem + bad);
   // What a reader will see must pass the reader's checks too (float rounding can merge centres).
   DeeElementInfo info = info_of(e);
-  info.block_offset = offset_;
+  info.block_offset = file_->size();
   const std::vector<unsigned char> block = encode_block(e, info.origin);
   Element stored;
   if (std::string bad = decode_block(block.data(), info, stored); !bad.empty())
     throw DeeError(path_ + ": " + elem + "after rounding to the file's precision, " + bad);
   info.block_crc = crc(block.data(), block.size());
-  write_all(block.data(), block.size());
+  append(block.data(), block.size());
   ids_.insert(e.id);
   index_.push_back(info);
   sample_count_ += info.sample_count;
 }
 
 void DeeWriter::finish() {
-  if (fd_ < 0) throw DeeError(path_ + ": writer already finished or failed");
+  if (!file_) throw DeeError(path_ + ": writer already finished or failed");
   std::sort(index_.begin(), index_.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
-  const std::uint64_t index_offset = offset_;
+  const std::uint64_t index_offset = file_->size();
   std::vector<unsigned char> raw(index_.size() * kIndexEntryBytes);
   for (std::size_t i = 0; i < index_.size(); ++i) {
     unsigned char* p = raw.data() + i * kIndexEntryBytes;
@@ -395,7 +380,7 @@ void DeeWriter::finish() {
     put(p, entry::origin + 16, e.origin.z);
     put(p, entry::grid_points, e.grid_points);
   }
-  write_all(raw.data(), raw.size());
+  append(raw.data(), raw.size());
 
   unsigned char h[kHeaderBytes] = {};
   std::memcpy(h + header::magic, kMagic.data(), kMagic.size());
@@ -409,20 +394,14 @@ void DeeWriter::finish() {
   put(h, header::metadata_crc, crc(metadata_.data(), metadata_.size()));
   put(h, header::index_crc, crc(raw.data(), raw.size()));
   put(h, header::header_crc, crc(h, header::header_crc));
-  if (::pwrite(fd_, h, kHeaderBytes, 0) != ssize_t(kHeaderBytes) || ::fsync(fd_) != 0) {
-    const std::string why = errno_text();
-    discard();
-    throw DeeError(path_ + ": writing the header failed: " + why);
+  try {
+    file_->overwrite(0, h, kHeaderBytes);
+    file_->commit();
+  } catch (const FileError& e) {
+    file_.reset();
+    throw DeeError(e.what());
   }
-  ::fchmod(fd_, 0644);
-  ::close(fd_);
-  fd_ = -1;
-  if (::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
-    const std::string why = errno_text();
-    discard();
-    throw DeeError(path_ + ": cannot rename the finished file into place: " + why);
-  }
-  tmp_path_.clear();
+  file_.reset();
 }
 
 // ---------------------------------------------------------------------------------------------

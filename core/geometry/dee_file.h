@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "core/geometry/element.h"
+#include "core/util/atomic_file.h"
 
 namespace de {
 
@@ -83,14 +85,13 @@ class DeeWriter {
   void finish();
 
  private:
-  void write_all(const void* src, std::size_t bytes);
-  void discard() noexcept;
+  void append(const void* src, std::size_t bytes);  // FileError becomes DeeError
 
-  std::string path_, tmp_path_;
-  int fd_ = -1;
+  std::string path_;
+  std::unique_ptr<AtomicFile> file_;  // null once finished or failed
   double cell_size_;
   std::string metadata_;
-  std::uint64_t offset_ = 0, sample_count_ = 0;
+  std::uint64_t sample_count_ = 0;
   std::vector<DeeElementInfo> index_;
   std::unordered_set<std::uint64_t> ids_;
 };

@@ -1,4 +1,4 @@
-// Elliptic tubelets (paper §4, DESIGN.md "Core: tubelets"): the straight pieces between two
+// Elliptic tubelets (paper §4; ARCHITECTURE.md, "Tubelets"): the straight pieces between two
 // centre-line samples, whose elliptical section is the linear interpolation of the quadratic
 // forms at the two ends.
 //

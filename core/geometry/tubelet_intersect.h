@@ -1,4 +1,5 @@
-// Ray–tubelet intersection (paper §4.1–4.3 and appendix, derived anew; DESIGN.md "Core").
+// Ray–tubelet intersection (paper §4.1–4.3 and appendix, derived anew;
+// ARCHITECTURE.md, "Tubelets").
 //
 // In the tubelet's frame (tubelet.h) a ray o + t·d has
 //   in-plane offset  w(t) = h + t·g,   h = ((o−c0)·u1, (o−c0)·u2),  g = (d·u1, d·u2),

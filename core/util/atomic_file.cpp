@@ -1,10 +1,14 @@
 #include "core/util/atomic_file.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 
 #include <atomic>
 #include <filesystem>
-#include <fstream>
 
 namespace de {
 
@@ -32,18 +36,66 @@ void move_into_place(const std::string& tmp, const std::string& path) {
   }
 }
 
-void write_file_atomically(const std::string& path, const void* data, std::size_t bytes) {
-  const std::string tmp = temporary_path_beside(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(static_cast<const char*>(data), std::streamsize(bytes));
-    out.flush();
-    if (!out) {
-      discard_temporary(tmp);
-      throw FileError(path + ": cannot write");
-    }
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
+  const fs::path target(path_);
+  const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
+  std::string tmpl = dir + "/." + target.filename().string() + ".tmp-XXXXXX";
+  fd_ = ::mkstemp(tmpl.data());
+  if (fd_ < 0) throw FileError(path_ + ": cannot create a temporary file in " + dir + ": " + std::strerror(errno));
+  tmp_path_ = tmpl;
+}
+
+AtomicFile::~AtomicFile() { discard(); }
+
+void AtomicFile::discard() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (!tmp_path_.empty()) ::unlink(tmp_path_.c_str());
+  tmp_path_.clear();
+}
+
+void AtomicFile::fail(const std::string& what) {
+  const std::string why = std::strerror(errno);
+  discard();
+  throw FileError(path_ + ": " + what + ": " + why);
+}
+
+void AtomicFile::append(const void* data, std::size_t bytes) {
+  if (fd_ < 0) throw FileError(path_ + ": file already committed or failed");
+  const auto* p = static_cast<const unsigned char*>(data);
+  while (bytes > 0) {
+    const ssize_t put = ::write(fd_, p, bytes);
+    if (put < 0 && errno == EINTR) continue;
+    if (put <= 0) fail("write failed");
+    p += put;
+    bytes -= std::size_t(put);
+    size_ += std::uint64_t(put);
   }
-  move_into_place(tmp, path);
+}
+
+void AtomicFile::overwrite(std::uint64_t offset, const void* data, std::size_t bytes) {
+  if (fd_ < 0) throw FileError(path_ + ": file already committed or failed");
+  if (offset + bytes > size_) throw FileError(path_ + ": overwrite beyond the bytes written");
+  if (::pwrite(fd_, data, bytes, off_t(offset)) != ssize_t(bytes)) fail("write failed");
+}
+
+void AtomicFile::commit() {
+  if (fd_ < 0) throw FileError(path_ + ": file already committed or failed");
+  if (::fsync(fd_) != 0) fail("flushing to disk failed");
+  ::fchmod(fd_, 0644);
+  if (::close(fd_) != 0) {
+    fd_ = -1;
+    fail("closing failed");
+  }
+  fd_ = -1;
+  if (::rename(tmp_path_.c_str(), path_.c_str()) != 0) fail("cannot move the finished file into place");
+  tmp_path_.clear();
+}
+
+void write_file_atomically(const std::string& path, const void* data, std::size_t bytes) {
+  AtomicFile file(path);
+  file.append(data, bytes);
+  file.commit();
 }
 
 }  // namespace de

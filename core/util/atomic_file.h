@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -22,6 +23,32 @@ void move_into_place(const std::string& tmp, const std::string& path);
 
 // Removes `tmp` if it exists, ignoring errors (for cleanup paths).
 void discard_temporary(const std::string& tmp) noexcept;
+
+// A file being written under a temporary name beside its target. commit() flushes it to disk
+// and renames it into place; destroyed uncommitted (an error, an exception), it is removed, so
+// the target is either untouched or complete. Errors throw FileError naming the target.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  // Appends bytes; overwrites bytes already written at `offset` (a header written last).
+  void append(const void* data, std::size_t bytes);
+  void overwrite(std::uint64_t offset, const void* data, std::size_t bytes);
+  std::uint64_t size() const { return size_; }
+  // fsync, mode 0644, close, rename into place.
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  void fail(const std::string& what);  // discards, then throws
+  void discard() noexcept;
+  std::string path_, tmp_path_;
+  int fd_ = -1;
+  std::uint64_t size_ = 0;
+};
 
 // Writes bytes to `path` atomically.
 void write_file_atomically(const std::string& path, const void* data, std::size_t bytes);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Approximation error against run time (issue 5): extracts the DEs of the demo Gaussian random
+"""Approximation error against run time: extracts the DEs of the demo Gaussian random
 field (128³, default spectrum) once, approximates them at δ_e ∈ {1, 2, 5, 10, 20}, measures every
 approximation (de-approx --metrics), times rendering with de-render --bench on the whole
 population and on its three largest elements, and writes BUILD_DIR/report/report.md (a table

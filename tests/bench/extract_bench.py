@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""DE extraction benchmark (issue 4): a Gaussian random field with the default spectrum at 64³
+"""DE extraction benchmark: a Gaussian random field with the default spectrum at 64³
 and 128³, extracted with de-extract on all cores. Reports per size the extraction time, peak
 memory, trajectories per second, the DE count and the linear length in Taylor scales.
 Reports, never fails on time.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Interactive latency and REST throughput of de-server (issue 6). Reports, never fails on time.
+"""Interactive latency and REST throughput of de-server. Reports, never fails on time.
 
 For N concurrent WebSocket clients (default 1, 4, 16), each orbits the helix-sized element at
 1024x768 with the paper's lighting (shadows, one AO sample), sending 60 camera events a second

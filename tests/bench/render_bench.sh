@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The rendering benchmark of issue 3: de-render --bench with the paper's protocol (camera fitted
+# The rendering benchmark: de-render --bench with the paper's protocol (camera fitted
 # to the bounds, 1024x768, shadows, 1 AO sample, no accumulation, 100 warm-up frames, then a
 # 100-frame 360° orbit repeated 10 times) on the helix and the population demo scenes. Tubelets
 # and Embree's native round curves run side by side in one process. Writes one JSON report per

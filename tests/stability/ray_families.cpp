@@ -1,5 +1,7 @@
 #include "tests/stability/ray_families.h"
 
+#include "core/util/random.h"
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -223,7 +225,7 @@ std::string family_description(Family f) {
 }
 
 std::vector<RayCase> make_family(Family f, std::size_t n, std::uint64_t seed) {
-  Gen g(seed * 0x9E3779B97F4A7C15ull + std::uint64_t(f) + 1);
+  Gen g(seed * kGoldenGamma + std::uint64_t(f) + 1);
   std::vector<RayCase> cases;
   cases.reserve(n);
   for (std::size_t i = 0; i < n; ++i) cases.push_back(make_case(f, g));

@@ -1,5 +1,7 @@
 // Families of rays and tubelets for the numerical stability tests and de-bench-stability:
-// random rays over random tubelets, and the extreme cases issue 2 names (DESIGN.md "Core").
+// random rays over random tubelets, and the extreme cases of ARCHITECTURE.md, "Tubelets": radius
+// ratios to 10⁴, eccentric sections, far from the origin, long and short, parallel, grazing,
+// starting on the surface, constant sections.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,7 @@
 #include "tests/stability/stability_eval.h"
 
+#include "core/util/quantile.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -59,10 +61,9 @@ FamilyStats evaluate(Family f, const std::vector<RayCase>& cases, const std::vec
   }
   s.t_compared = errors.size();
   if (!errors.empty()) {
-    std::sort(errors.begin(), errors.end());
-    s.rel_t_err_median = errors[errors.size() / 2];
-    s.rel_t_err_p99 = errors[std::min(errors.size() - 1, errors.size() * 99 / 100)];
-    s.rel_t_err_max = errors.back();
+    s.rel_t_err_median = quantile(errors, 0.5);
+    s.rel_t_err_p99 = quantile(errors, 0.99);
+    s.rel_t_err_max = quantile(errors, 1.0);
   }
   if (timed && !cases.empty()) {
     // Median of five passes over all cases, one thread.
@@ -79,8 +80,7 @@ FamilyStats evaluate(Family f, const std::vector<RayCase>& cases, const std::vec
       sink = sink + acc;
       passes.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / double(cases.size()));
     }
-    std::sort(passes.begin(), passes.end());
-    s.ns_per_ray = passes[passes.size() / 2];
+    s.ns_per_ray = median(passes);
   }
   return s;
 }

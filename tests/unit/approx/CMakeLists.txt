@@ -3,5 +3,7 @@ target_sources(de_unit_tests PRIVATE
   field/field_io_test.cpp
   field/synthetic_fields_test.cpp
   extract/extraction_test.cpp
+  extract/extraction_statistics_test.cpp
   fit/approximation_test.cpp
+  fit/approximation_batch_test.cpp
 )

@@ -2,6 +2,7 @@
 // and an arc whose cross sections are ellipses with known axes and rotation. Also the paper's
 // guarantee on the tested levels, the options beyond the paper, and degenerate input.
 #include "approx/fit/de_approximation.h"
+#include "core/util/quantile.h"
 
 #include <gtest/gtest.h>
 

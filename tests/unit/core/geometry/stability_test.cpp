@@ -1,5 +1,5 @@
 // Numerical stability of the ray–tubelet intersection against the long-double reference, on
-// fresh random rays: a million over random tubelets, and each extreme family of issue 2. The
+// fresh random rays: a million over random tubelets, and each extreme family (tests/stability/ray_families.h). The
 // bounds asserted here are what the renderer's variant (double/bracketed) meets; Blinn's
 // solver, the paper's, is held to the same. de-bench-stability prints the full table, float variants included.
 #include <gtest/gtest.h>
@@ -14,7 +14,7 @@ struct Bounds {
   double rel_t_median, rel_t_max, false_per_million;
 };
 
-// Measured with de-bench-stability (see the closing note of issue 2): double precision reaches
+// Measured with de-bench-stability (tests/bench/stability_bench.cpp): double precision reaches
 // the float rounding of the returned t (half an ulp, 6e-8) in every family. False hits and misses
 // outside the ambiguity band: none in 10⁶ random rays; in the extreme families about one in
 // 10⁵ at most, from flared open ends (radius ratio 10⁴ over a short tubelet) seen from 10⁵

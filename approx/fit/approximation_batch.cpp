@@ -1,0 +1,189 @@
+#include "approx/fit/approximation_batch.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "core/geometry/dee_file.h"
+#include "core/util/quantile.h"
+
+namespace de {
+
+namespace {
+
+constexpr std::size_t kBatch = 64;  // elements in memory at once
+constexpr std::size_t kProblemsKept = 5;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One element at every δ_e: its approximations, their metrics and times, or why it failed.
+struct ElementWork {
+  std::vector<std::optional<Element>> made;
+  std::vector<ElementMetrics> measured;
+  std::vector<double> took;
+  std::string error;
+  std::uint64_t points = 0;
+};
+
+ElementWork approximate_one(const TrajectoryFile& file, std::size_t e, const BatchSettings& s, double cell) {
+  const StoredElement& se = file.elements()[e];
+  const std::vector<Trajectory> t = file.load(e);
+  ElementWork w;
+  w.made.resize(s.deltas.size());
+  w.measured.resize(s.deltas.size());
+  w.took.assign(s.deltas.size(), 0.0);
+  for (const Trajectory& tr : t) w.points += tr.size();
+  for (std::size_t d = 0; d < s.deltas.size(); ++d) {
+    ApproximationSettings a = s.base;
+    a.delta_e = s.deltas[d];
+    a.cell = cell;
+    try {
+      const auto a0 = std::chrono::steady_clock::now();
+      w.made[d] = approximate_element(t, se.id, se.phi_min, se.phi_max, a).element;
+      w.took[d] = seconds_since(a0);
+      w.made[d]->grid_points = se.grid_points;
+      if (s.metrics) w.measured[d] = measure_element(t, *w.made[d]);
+    } catch (const ApproximationError& err) {
+      w.error = err.what();
+    }
+  }
+  return w;
+}
+
+void add_to_totals(OutputTotals& o, const ElementMetrics& m, double seconds) {
+  o.approximation_seconds += seconds;
+  o.centre_error_max = std::max(o.centre_error_max, m.centre_error_max);
+  o.centre_error_mean_sum += m.centre_error_mean;
+  o.surface_p50_sum += m.surface_distance_p50;
+  o.surface_p95_sum += m.surface_distance_p95;
+  o.points_inside += m.coverage * double(m.points);
+  o.points += double(m.points);
+  o.scale_to_cover.insert(o.scale_to_cover.end(), m.scale_to_cover.begin(), m.scale_to_cover.end());
+}
+
+}  // namespace
+
+std::string output_for(const std::string& pattern, double delta) {
+  std::ostringstream d;
+  d << delta;
+  const auto at = pattern.find("{delta}");
+  return at == std::string::npos ? pattern : pattern.substr(0, at) + d.str() + pattern.substr(at + 7);
+}
+
+std::string approximation_metadata(const std::string& source, double delta, const ApproximationSettings& s) {
+  return nlohmann::json{{"source", source},
+                        {"delta_e", delta},
+                        {"orientation_continuity", s.orientation_continuity},
+                        {"radius_scale", s.radius_scale},
+                        {"min_radius", s.min_radius}}
+      .dump();
+}
+
+BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s,
+                             const std::function<void(double)>& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  BatchResult r;
+  r.source = file.path();
+  r.cell = std::min({file.spacing().x, file.spacing().y, file.spacing().z});
+  r.radius_scale = s.base.radius_scale;
+  std::vector<std::unique_ptr<DeeWriter>> writers;
+  for (double d : s.deltas) {
+    OutputTotals o;
+    o.delta_e = d;
+    o.file = output_for(s.output_pattern, d);
+    writers.push_back(std::make_unique<DeeWriter>(o.file, r.cell, approximation_metadata(r.source, d, s.base)));
+    r.outputs.push_back(std::move(o));
+  }
+  const std::size_t E = file.elements().size();
+  tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
+  for (std::size_t first = 0; first < E; first += kBatch) {
+    const std::size_t last = std::min(E, first + kBatch);
+    std::vector<ElementWork> work(last - first);
+    arena.execute([&] {
+      tbb::parallel_for(first, last, [&](std::size_t e) { work[e - first] = approximate_one(file, e, s, r.cell); });
+    });
+    // In file order, so the files and rows do not depend on the thread count.
+    for (std::size_t e = first; e < last; ++e) {
+      const ElementWork& w = work[e - first];
+      r.trajectory_points += w.points;
+      if (!w.error.empty()) {
+        ++r.skipped;
+        if (r.problems.size() < kProblemsKept) r.problems.push_back(w.error);
+        continue;
+      }
+      for (std::size_t d = 0; d < s.deltas.size(); ++d) {
+        OutputTotals& o = r.outputs[d];
+        o.ellipses += w.made[d]->samples.size();
+        writers[d]->add(*w.made[d]);
+        add_to_totals(o, w.measured[d], w.took[d]);
+        if (s.metrics) r.rows.push_back({w.made[d]->id, s.deltas[d], w.measured[d], w.took[d]});
+      }
+    }
+    if (progress) progress(double(last) / double(E));
+  }
+  for (auto& w : writers) w->finish();
+  for (OutputTotals& o : r.outputs) o.bytes = std::filesystem::file_size(o.file);
+  r.elements = E - r.skipped;
+  r.seconds = seconds_since(t0);
+  return r;
+}
+
+nlohmann::json batch_summary(const BatchResult& r, bool metrics) {
+  nlohmann::json summary{{"trajectories", r.source},     {"elements", r.elements}, {"skipped", r.skipped},
+                         {"problems", r.problems},       {"seconds", r.seconds},   {"trajectory_points", r.trajectory_points},
+                         {"outputs", nlohmann::json::array()}};
+  const double kept = double(std::max<std::uint64_t>(1, r.elements));
+  const std::uint64_t full = kFullGeometryBytesPerPoint * r.trajectory_points;
+  for (const OutputTotals& t : r.outputs) {
+    nlohmann::json o{{"delta_e", t.delta_e},
+                     {"file", t.file},
+                     {"ellipses", t.ellipses},
+                     {"bytes", t.bytes},
+                     {"bytes_full_geometry", full},
+                     {"ratio_to_full", double(full) / double(t.bytes)},
+                     {"approximation_seconds_cpu", t.approximation_seconds}};
+    if (metrics) {
+      o["centre_error_max_cells"] = t.centre_error_max / r.cell;
+      o["centre_error_mean_cells"] = t.centre_error_mean_sum / kept / r.cell;
+      o["coverage"] = t.points > 0 ? t.points_inside / t.points : 0.0;
+      o["surface_distance_p50_cells"] = t.surface_p50_sum / kept / r.cell;
+      o["surface_distance_p95_cells"] = t.surface_p95_sum / kept / r.cell;
+      // The radius scale k that would make the tubes cover a given fraction of the points;
+      // points beyond every tubelet's ends (outside bends, past the extrema) no k can cover.
+      std::vector<float> k = t.scale_to_cover;
+      const auto reachable = std::size_t(std::count_if(k.begin(), k.end(), [](float x) { return std::isfinite(x); }));
+      const double coverable = k.empty() ? 0.0 : double(reachable) / double(k.size());
+      o["coverable_fraction"] = coverable;
+      nlohmann::json for_coverage = nlohmann::json::object();
+      for (double q : {0.25, 0.5, 0.75, 0.9})
+        if (q < coverable) for_coverage[std::to_string(q).substr(0, 4)] = quantile(k, q) * r.radius_scale;
+      o["radius_scale_for_coverage"] = for_coverage;
+    }
+    summary["outputs"].push_back(o);
+  }
+  return summary;
+}
+
+std::string element_rows_csv(const BatchResult& r) {
+  std::ostringstream csv;
+  csv << "element_id,delta_e,ellipses,centre_error_max_cells,centre_error_mean_cells,coverage,"
+         "surface_distance_p50_cells,surface_distance_p95_cells,trajectory_points,seconds\n";
+  for (const ElementRow& row : r.rows) {
+    const ElementMetrics& m = row.metrics;
+    csv << row.id << "," << row.delta_e << "," << m.ellipses << "," << m.centre_error_max / r.cell << ","
+        << m.centre_error_mean / r.cell << "," << m.coverage << "," << m.surface_distance_p50 / r.cell << ","
+        << m.surface_distance_p95 / r.cell << "," << m.points << "," << row.seconds << "\n";
+  }
+  return csv.str();
+}
+
+}  // namespace de

@@ -1,0 +1,143 @@
+#include "approx/fit/approximation_batch.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "approx/extract/trajectory_store.h"
+#include "approx/field/synthetic_fields.h"
+#include "core/geometry/dee_file.h"
+#include "tests/unit/support/temp_dir.h"
+
+namespace de {
+namespace {
+
+// The trajectories of a cosine field's 8 box-shaped DEs, stored once for all tests, with cells
+// of edge 0.5 so that "in cells" and "physical" differ.
+class ApproximationBatch : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    ScalarField f = cosine_field(24);
+    f.spacing = {0.5, 0.5, 0.5};
+    store_trajectories(dir_->file("des.h5"), f, extract_dissipation_elements(f, {}), {}, "cosine 24");
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string trajectories() { return dir_->file("des.h5"); }
+  static inline TempDir* dir_ = nullptr;
+};
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+TEST(OutputFor, ReplacesTheDeltaPlaceholder) {
+  EXPECT_EQ(output_for("des-d{delta}.dee", 2.5), "des-d2.5.dee");
+  EXPECT_EQ(output_for("des-d{delta}.dee", 5), "des-d5.dee");
+  EXPECT_EQ(output_for("plain.dee", 5), "plain.dee");
+}
+
+TEST_F(ApproximationBatch, SeveralDeltasInOnePassEqualOneElementAtATime) {
+  TempDir out;
+  BatchSettings s;
+  s.deltas = {0.5, 4};
+  s.output_pattern = out.file("d{delta}.dee");
+  const TrajectoryFile file(trajectories());
+  const BatchResult r = approximate_file(file, s);
+  ASSERT_EQ(r.outputs.size(), 2u);
+  EXPECT_EQ(r.elements + r.skipped, file.elements().size());
+  EXPECT_EQ(r.cell, 0.5);
+  for (std::size_t d = 0; d < 2; ++d) {
+    const DeeReader dee(r.outputs[d].file);
+    EXPECT_EQ(dee.index().size(), r.elements);
+    EXPECT_EQ(r.outputs[d].bytes, std::filesystem::file_size(r.outputs[d].file));
+    std::uint64_t ellipses = 0;
+    for (std::size_t e = 0; e < file.elements().size(); ++e) {
+      ApproximationSettings a;
+      a.delta_e = s.deltas[d];
+      a.cell = 0.5;
+      const StoredElement& se = file.elements()[e];
+      const Element alone = approximate_element(file.load(e), se.id, se.phi_min, se.phi_max, a).element;
+      const Element stored = dee.load(*dee.find(se.id));
+      ASSERT_EQ(stored.samples.size(), alone.samples.size()) << "element " << se.id << " δ " << s.deltas[d];
+      for (std::size_t k = 0; k < alone.samples.size(); ++k)
+        EXPECT_LT(length(stored.samples[k].c - alone.samples[k].c), 1e-4) << "float storage only";
+      EXPECT_EQ(stored.grid_points, se.grid_points);
+      ellipses += alone.samples.size();
+    }
+    EXPECT_EQ(r.outputs[d].ellipses, ellipses);
+  }
+  EXPECT_GT(r.outputs[0].ellipses, r.outputs[1].ellipses) << "a tighter bound needs more ellipses";
+  const nlohmann::json j = batch_summary(r, false);
+  EXPECT_EQ(j["outputs"][0]["bytes_full_geometry"], 16 * r.trajectory_points);
+  EXPECT_DOUBLE_EQ(j["outputs"][1]["ratio_to_full"].get<double>(), 16.0 * double(r.trajectory_points) / double(r.outputs[1].bytes));
+  EXPECT_FALSE(j["outputs"][0].contains("coverage")) << "metrics only when asked for";
+  const nlohmann::json meta = nlohmann::json::parse(DeeReader(r.outputs[1].file).metadata());
+  EXPECT_EQ(meta["delta_e"], 4.0);
+  EXPECT_EQ(meta["source"], trajectories());
+}
+
+TEST_F(ApproximationBatch, FilesDoNotDependOnTheThreadCount) {
+  TempDir out;
+  BatchSettings s;
+  s.deltas = {1};
+  s.metrics = true;
+  const TrajectoryFile file(trajectories());
+  s.threads = 1;
+  s.output_pattern = out.file("one.dee");
+  const BatchResult one = approximate_file(file, s);
+  s.threads = 0;
+  s.output_pattern = out.file("all.dee");
+  const BatchResult all = approximate_file(file, s);
+  EXPECT_EQ(bytes_of(out.file("one.dee")), bytes_of(out.file("all.dee")));
+  EXPECT_EQ(element_rows_csv(one).substr(0, 200), element_rows_csv(all).substr(0, 200));
+}
+
+TEST_F(ApproximationBatch, MetricsRowsAreInCellsAndTotalsSummarise) {
+  TempDir out;
+  BatchSettings s;
+  s.deltas = {1, 3};
+  s.metrics = true;
+  s.output_pattern = out.file("m{delta}.dee");
+  const BatchResult r = approximate_file(TrajectoryFile(trajectories()), s);
+  ASSERT_EQ(r.rows.size(), r.elements * 2);
+  double max_error = 0;
+  for (const ElementRow& row : r.rows)
+    if (row.delta_e == 1) max_error = std::max(max_error, row.metrics.centre_error_max);
+  const nlohmann::json j = batch_summary(r, true);
+  EXPECT_DOUBLE_EQ(j["outputs"][0]["centre_error_max_cells"].get<double>(), max_error / 0.5);
+  EXPECT_GE(j["outputs"][0]["coverage"].get<double>(), 0.0);
+  EXPECT_LE(j["outputs"][0]["coverage"].get<double>(), 1.0);
+  // The CSV: a header and one line per row, the first row's error in cells.
+  std::istringstream csv(element_rows_csv(r));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("element_id,delta_e,ellipses,centre_error_max_cells", 0), 0u);
+  std::size_t lines = 0;
+  std::string first;
+  while (std::getline(csv, line)) {
+    if (lines == 0) first = line;
+    ++lines;
+  }
+  EXPECT_EQ(lines, r.rows.size());
+  std::ostringstream expect;
+  expect << r.rows[0].id << "," << r.rows[0].delta_e << "," << r.rows[0].metrics.ellipses << ","
+         << r.rows[0].metrics.centre_error_max / 0.5 << ",";
+  EXPECT_EQ(first.rfind(expect.str(), 0), 0u) << first;
+}
+
+TEST_F(ApproximationBatch, AFailedOutputLeavesNoFiles) {
+  TempDir out;
+  BatchSettings s;
+  s.deltas = {1, 2};
+  s.output_pattern = out.file("missing-folder/d{delta}.dee");
+  EXPECT_THROW(approximate_file(TrajectoryFile(trajectories()), s), DeeError);
+  EXPECT_EQ(out.entries(), 0u);
+}
+
+}  // namespace
+}  // namespace de
