@@ -14,6 +14,7 @@ target_sources(de_unit_tests PRIVATE
   render/camera_test.cpp
   render/image_format_test.cpp
   render/element_colors_test.cpp
+  render/pick_test.cpp
   render/image_io_test.cpp
   render/renderer_test.cpp
   render/tubelet_geometry_test.cpp
