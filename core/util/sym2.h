@@ -22,12 +22,15 @@ template <class T> Sym2<T> operator*(T s, const Sym2<T>& m) { return {s * m.a, s
 // Eigenvalues large ≥ small of a symmetric 2×2 matrix, and the angle θ ∈ [−π/2, π/2] of the
 // eigenvector of `large` ((cos θ, sin θ); that of `small` is at θ + π/2). Closed form:
 // λ = mean ± hypot((a − c)/2, b), θ = ½·atan2(2b, a − c); hypot keeps it exact for b ≪ a − c.
+// In any floating-point type: the long-double references of the tests use it too.
+template <class T>
 struct Eigen2 {
-  double large, small, theta;
+  T large, small, theta;
 };
-inline Eigen2 eigen(const Sym2<double>& m) {
-  const double mean = 0.5 * (m.a + m.c), half = std::hypot(0.5 * (m.a - m.c), m.b);
-  return {mean + half, mean - half, 0.5 * std::atan2(2 * m.b, m.a - m.c)};
+template <class T>
+Eigen2<T> eigen(const Sym2<T>& m) {
+  const T mean = (m.a + m.c) / 2, half = std::hypot((m.a - m.c) / 2, m.b);
+  return {mean + half, mean - half, std::atan2(2 * m.b, m.a - m.c) / 2};
 }
 
 }  // namespace de

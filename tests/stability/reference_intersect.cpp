@@ -11,10 +11,7 @@ namespace {
 using LD = long double;
 using V = Vec3<LD>;
 
-struct Form {
-  LD a, b, c;
-  LD quad(LD x, LD y) const { return a * x * x + 2 * b * x * y + c * y * y; }
-};
+using Form = Sym2<LD>;
 
 // The tubelet and ray in the tubelet's frame, in long double.
 struct Local {
@@ -32,7 +29,7 @@ struct Local {
 };
 
 LD largest_semi_axis_sq(const Form& m) {
-  const LD lmin = (m.a + m.c) / 2 - std::hypot((m.a - m.c) / 2, m.b);
+  const LD lmin = eigen(m).small;
   return lmin > 0 ? 1 / lmin : std::numeric_limits<LD>::infinity();
 }
 

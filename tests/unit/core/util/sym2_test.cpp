@@ -49,7 +49,7 @@ TEST(Eigen2, ExtremeCases) {
   expect_eigenpairs({1, 1e-300, 1});         // a tiny coupling decides the axes
   expect_eigenpairs({1e4, 1e4 - 1e-4, 1e4});  // nearly singular
   expect_eigenpairs({0, 0, 0});
-  const Eigen2 e = eigen({4, 0, 1});
+  const Eigen2 e = eigen(Sym2<double>{4, 0, 1});
   EXPECT_EQ(e.large, 4);
   EXPECT_EQ(e.small, 1);
   EXPECT_EQ(e.theta, 0);
