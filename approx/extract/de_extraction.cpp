@@ -11,6 +11,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace de {
@@ -139,6 +140,7 @@ Vec3d physical(const ScalarField& f, const Vec3d& p) { return {p.x * f.spacing.x
 std::uint64_t seed_key(const ScalarField& f, int i, int j, int k) { return f.index(i, j, k) * kGoldenGamma + 1; }
 
 ExtractionResult extract_dissipation_elements(const ScalarField& f, const ExtractionSettings& s) {
+  if (const std::string bad = check_field(f); !bad.empty()) throw std::invalid_argument("scalar field: " + bad);
   const GradientField g(f);
   ExtremumRegistry registry(g, s.merge_radius);
   std::vector<SeedEnds> ends(f.size());

@@ -83,19 +83,29 @@ TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int di
   const ScalarField& f = g.field();
   const Vec3d h{f.spacing.x, f.spacing.y, f.spacing.z};
   const double cell = std::min({h.x, h.y, h.z});
-  // Velocity in index space for unit physical speed along ±∇φ; false where ∇φ vanishes.
-  auto velocity = [&](const Vec3d& p, Vec3d& v) {
-    const Vec3d grad = g.gradient(p);
-    const double len = length(grad);
-    if (!(len > 0)) return false;
-    const double k = direction / len;
-    v = {k * grad.x / h.x, k * grad.y / h.y, k * grad.z / h.z};
-    return true;
-  };
+  // A non-periodic field ends at its faces: positions are kept inside the box, and on a face the
+  // flow loses its outward component (projected gradient flow), so a trajectory that meets the
+  // boundary slides along it to a constrained extremum instead of pushing into it in place.
   auto keep = [&](const Vec3d& p) {
     if (!f.periodic) return Vec3d{std::clamp(p.x, 0.0, f.dims[0] - 1.0), std::clamp(p.y, 0.0, f.dims[1] - 1.0),
                                   std::clamp(p.z, 0.0, f.dims[2] - 1.0)};
     return p;
+  };
+  // Velocity in index space for unit physical speed along ±∇φ (projected on a face); false
+  // where it vanishes.
+  auto velocity = [&](const Vec3d& at, Vec3d& v) {
+    const Vec3d p = keep(at);
+    const Vec3d grad = g.gradient(p);
+    Vec3d u{direction * grad.x, direction * grad.y, direction * grad.z};  // physical direction of travel
+    if (!f.periodic)
+      for (int a = 0; a < 3; ++a) {
+        const double hi = f.dims[a] - 1.0;
+        if ((p[a] <= 0 && u[a] < 0) || (p[a] >= hi && u[a] > 0)) (a == 0 ? u.x : a == 1 ? u.y : u.z) = 0;
+      }
+    const double len = std::hypot(u.x, u.y, u.z);  // no overflow for steep fields
+    if (!(len > 0)) return false;
+    v = {u.x / len / h.x, u.y / len / h.y, u.z / len / h.z};
+    return true;
   };
   const double h0 = s.step * cell, hmin = s.min_step * cell;
   TrajectoryEnd end;

@@ -128,6 +128,11 @@ ScalarField read_h5(const std::string& path, std::string dataset) {
     // HDF5 stores C order: dims are (nz, ny, nx) with x fastest.
     const std::array<std::int64_t, 3> d = {std::int64_t(dims[2]), std::int64_t(dims[1]), std::int64_t(dims[0])};
     H5Handle set(H5Dopen2(file.get(), dataset.c_str(), H5P_DEFAULT), H5Dclose);
+    // A scalar field holds floating-point values; integer data (a trajectory file's labels, a
+    // mask) is not one.
+    const H5Handle type(H5Dget_type(set.get()), H5Tclose);
+    if (H5Tget_class(type.get()) != H5T_FLOAT)
+      fail(path, "dataset '" + dataset + "' does not hold floating-point values, so it is not a scalar field");
     Vec3d spacing{1, 1, 1};
     if (h5_attr_exists(set.get(), "spacing")) {
       const auto s = h5_attr_read_doubles(set.get(), "spacing");

@@ -7,7 +7,7 @@ namespace de {
 
 // The scalar Taylor microscale λ = sqrt(⟨φ'²⟩ / ⟨(∂φ/∂x)²⟩) (φ' the fluctuation), averaged over
 // the three axes, in cells, with derivatives by central differences (one-sided points of a
-// non-periodic field's faces are left out).
+// non-periodic field's faces are left out). NaN for a constant field.
 double taylor_scale_cells(const ScalarField& f);
 
 }  // namespace de

@@ -1,5 +1,6 @@
 #include "approx/field/hdf5_file.h"
 
+#include <filesystem>
 #include <mutex>
 
 namespace de {
@@ -16,15 +17,17 @@ void h5_quiet() {
 H5Handle h5_create_file(const std::string& path) {
   h5_quiet();
   H5Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (!f.valid()) fail(path + ": cannot create an HDF5 file");
+  if (!f.valid()) fail("cannot create an HDF5 file");
   return f;
 }
 
 H5Handle h5_open_file(const std::string& path) {
   h5_quiet();
-  if (H5Fis_hdf5(path.c_str()) <= 0) fail(path + ": not an HDF5 file (or unreadable)");
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) fail("no such file");
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file (or unreadable)");
   H5Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!f.valid()) fail(path + ": cannot open as HDF5 (truncated or damaged?)");
+  if (!f.valid()) fail("cannot open as HDF5 (truncated or damaged?)");
   return f;
 }
 

@@ -12,6 +12,8 @@
 
 namespace de {
 
+// What went wrong, without the file's name: the caller, who knows the file the user named
+// (not a temporary one), adds it.
 class H5Error : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

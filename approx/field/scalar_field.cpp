@@ -34,10 +34,11 @@ std::string check_field(const ScalarField& f) {
     return m.str();
   }
   for (std::size_t n = 0; n < f.values.size(); ++n) {
-    if (!std::isfinite(f.values[n])) {
+    if (!std::isfinite(f.values[n]) || std::fabs(f.values[n]) > kMaxFieldMagnitude) {
       const std::size_t i = n % f.dims[0], j = (n / f.dims[0]) % f.dims[1], k = n / (std::size_t(f.dims[0]) * f.dims[1]);
       std::ostringstream m;
       m << "value at grid point (" << i << ", " << j << ", " << k << ") is " << f.values[n];
+      if (std::isfinite(f.values[n])) m << ", beyond ±" << kMaxFieldMagnitude << " (gradients would overflow; rescale the field)";
       return m.str();
     }
   }

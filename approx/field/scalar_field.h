@@ -15,6 +15,8 @@ namespace de {
 // Limits on what a field file may claim (each side, and points in all).
 inline constexpr std::int64_t kMaxFieldSide = 8192;
 inline constexpr std::int64_t kMaxFieldPoints = std::int64_t(1) << 31;
+// Largest |φ| taken: differences of values and their squares (gradients, variances) stay finite.
+inline constexpr double kMaxFieldMagnitude = 1e150;
 
 struct ScalarField {
   std::array<int, 3> dims{0, 0, 0};  // nx, ny, nz
@@ -30,8 +32,8 @@ struct ScalarField {
 // "" if the dims (each side 2..kMaxFieldSide, at most kMaxFieldPoints in all) and spacing
 // (finite, > 0) are usable, else what is wrong.
 std::string check_field_shape(const std::array<std::int64_t, 3>& dims, const Vec3d& spacing);
-// The same for a whole field, plus its values: the size matches and no value is NaN or infinite
-// (naming the first bad point).
+// The same for a whole field, plus its values: the size matches and every value is finite and
+// within ±kMaxFieldMagnitude (naming the first bad point).
 std::string check_field(const ScalarField& f);
 
 }  // namespace de

@@ -140,6 +140,10 @@ RenderSettings render_settings(const Options& o) {
 int render(const Options& o) {
   if (o.output.empty()) usage_error("-o OUT is required (the format follows the extension)");
   if (const std::string bad = check_image_path(o.output); !bad.empty()) usage_error("-o: " + bad);
+  // Every output is checked before any is written, so a bad one leaves no other behind.
+  for (const auto& [flag, path] : {std::pair{"--depth", &o.depth}, std::pair{"--ids", &o.ids}})
+    if (!path->empty() && format_of_path(*path) != ImageFormat::exr)
+      usage_error(std::string(flag) + ": '" + *path + "' must be an .exr file");
   if (o.accumulate < 1 || o.accumulate > 4096) usage_error("--accumulate must be 1..4096");
   const RenderSettings settings = render_settings(o);
   const std::vector<Element> elements = load_elements(o);

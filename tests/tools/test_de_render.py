@@ -94,3 +94,12 @@ def test_damaged_file_is_an_error_naming_it(run, tmp_path):
     assert res.returncode == 1
     assert str(bad) in res.stderr and "magic" in res.stderr
     assert not (tmp_path / "x.png").exists()
+
+
+def test_a_bad_buffer_path_leaves_no_image_behind(run, tmp_path):
+    """--depth and --ids are checked before anything is written (the image used to be left)."""
+    out = tmp_path / "main.png"
+    for flag in ("--depth", "--ids"):
+        res = run("de-render", "--demo", "helix", "-o", out, "--size", "64x48", flag, tmp_path / "buffer.png")
+        assert res.returncode == 2 and f"{flag}: " in res.stderr and ".exr" in res.stderr
+        assert not out.exists()

@@ -183,5 +183,54 @@ TEST(TrajectoryFile, RejectsWhatIsNotOneAndLeavesNoHalfFile) {
       FieldError);
 }
 
+// A non-periodic field ends at its faces: trajectories that meet a face slide along it to a
+// constrained extremum. Before, they pushed into the face in place until their step budget ran
+// out: a 32³ random field took 80 s and left 64% of its grid points unassigned.
+TEST(Extraction, NonPeriodicFieldsEndOnTheirFaces) {
+  GrfParameters p;
+  p.n = 32;
+  p.k0 = 0.25;
+  p.seed = test_seed();
+  ScalarField f = gaussian_random_field(p);
+  f.periodic = false;
+  const ExtractionResult r = extract_dissipation_elements(f, {});
+  EXPECT_EQ(r.unassigned, 0u);
+  EXPECT_GT(r.elements.size(), 10u);
+  for (const DissipationElement& e : r.elements) {
+    EXPECT_GT(e.linear_length, 0);
+    EXPECT_GT(e.phi_max, e.phi_min);
+  }
+  // Every extremum lies in the box (no unwrapping without periodicity).
+  for (const Extremum& x : r.extrema)
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(x.position[a], 0);
+      EXPECT_LE(x.position[a], f.dims[a] - 1);
+    }
+}
+
+TEST(Extraction, NonPeriodicCosineRunsFromTheCentreToEachCorner) {
+  // On the box of grid points [½h, 2π − ½h]³ the cosine field has one minimum, at π in each axis,
+  // and its maxima where the box is nearest to 0 or 2π on every axis: the eight corners.
+  ScalarField f = cosine_field(16);
+  f.periodic = false;
+  const ExtractionResult r = extract_dissipation_elements(f, {});
+  ASSERT_EQ(r.elements.size(), 8u);
+  EXPECT_EQ(r.unassigned, 0u);
+  const double half_diagonal = length(Vec3d{7.5, 7.5, 7.5}) * f.spacing.x;  // centre (7.5 cells) to a corner
+  for (const DissipationElement& e : r.elements) EXPECT_NEAR(e.linear_length, half_diagonal, 0.6 * f.spacing.x);
+}
+
+TEST(Extraction, RefusesFieldsWhoseGradientsWouldOverflow) {
+  ScalarField f = cosine_field(8);
+  f.periodic = false;
+  f.values[f.index(2, 3, 4)] = 1e300;
+  try {
+    extract_dissipation_elements(f, {});
+    FAIL() << "extracted a field with a value of 1e300";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("(2, 3, 4) is 1e+300"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace de

@@ -136,6 +136,29 @@ TEST(FieldIo, RejectsNaNNamingThePoint) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("n.h5")));
 }
 
+TEST(FieldIo, RejectsValuesWhoseGradientsWouldOverflow) {
+  // 1e300 is finite, but its differences and squares are not: de-extract crashed in the gradient.
+  TempDir dir;
+  ScalarField f = small_field();
+  f.values[f.index(1, 2, 3)] = 1e300;
+  EXPECT_NE(check_field(f).find("grid point (1, 2, 3) is 1e+300, beyond"), std::string::npos) << check_field(f);
+  expect_rejected([&] { write_field_h5(dir.file("big.h5"), f); }, "grid point (1, 2, 3)");
+  f.values[f.index(1, 2, 3)] = -1e150;
+  EXPECT_EQ(check_field(f), "") << "the bound itself is fine";
+}
+
+TEST(FieldIo, MissingFilesAndIntegerDatasetsAreNamedAsSuch) {
+  TempDir dir;
+  expect_rejected([&] { read_field(dir.file("none.h5")); }, "none.h5: no such file");
+  // An HDF5 file whose only 3-D dataset holds integers (a trajectory file's labels) is no field.
+  {
+    const H5Handle file = h5_create_file(dir.file("labels.h5"));
+    std::vector<std::int32_t> labels(4 * 5 * 6, 1);
+    h5_write(file.get(), "labels", H5T_NATIVE_INT32, {6, 5, 4}, labels.data());
+  }
+  expect_rejected([&] { read_field(dir.file("labels.h5")); }, "labels.h5: dataset 'labels' does not hold floating-point values");
+}
+
 TEST(FieldIo, RejectsBadHdf5Files) {
   TempDir dir;
   write_text(dir.file("text.h5"), "this is not hdf5");

@@ -118,5 +118,15 @@ TEST(CosineField, SamplesCellCentresAndScalesTheBox) {
   EXPECT_DOUBLE_EQ(f.spacing.z, 0.5 * h);
 }
 
+TEST(TaylorScale, DoesNotDependOnTheFieldsScaleUpToTheLargestValueTaken) {
+  // Squares of values near 1e150 overflowed: the Taylor scale came out NaN.
+  ScalarField f = cosine_field(16);
+  const double lambda = taylor_scale_cells(f);
+  for (double& v : f.values) v *= 9e149 / 3;
+  EXPECT_NEAR(taylor_scale_cells(f), lambda, 1e-12 * lambda);
+  for (double& v : f.values) v = 4;
+  EXPECT_TRUE(std::isnan(taylor_scale_cells(f))) << "a constant field has no Taylor scale";
+}
+
 }  // namespace
 }  // namespace de
