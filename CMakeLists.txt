@@ -13,6 +13,9 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(DE_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+# Fuzz build (clang): the libraries with libFuzzer's coverage, ASan and UBSan, and the fuzz
+# targets of tests/fuzz only.
+option(DE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(DE_WERROR "Treat warnings as errors" OFF)
 # The kernels run where they are built (deploy/ builds on the machine that runs them); native
 # code gives them hardware FMA, which the robust solvers use in every step.
@@ -29,9 +32,12 @@ endif()
 if(DE_WERROR)
   add_compile_options(-Werror)
 endif()
-if(DE_SANITIZE)
+if(DE_SANITIZE OR DE_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(DE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 enable_testing()
@@ -44,7 +50,11 @@ include(deploy/cmake/de_library.cmake)
 add_subdirectory(core)
 add_subdirectory(approx)
 add_subdirectory(protocol)
-add_subdirectory(server)
-add_subdirectory(tests)
+if(DE_FUZZ)
+  add_subdirectory(tests/fuzz)
+else()
+  add_subdirectory(server)
+  add_subdirectory(tests)
+endif()
 
 de_check_layers()

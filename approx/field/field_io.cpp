@@ -61,7 +61,7 @@ ScalarField read_raw(const std::string& path) {
   const std::array<std::int64_t, 3> d = {dims[0].get<std::int64_t>(), dims[1].get<std::int64_t>(), dims[2].get<std::int64_t>()};
   const json& dtype = need("dtype");
   if (!dtype.is_string() || (dtype != "float32" && dtype != "float64")) fail(sidecar, "'dtype' must be \"float32\" or \"float64\"");
-  const std::string order = meta.value("order", std::string("F"));
+  const json order = meta.value("order", json("F"));
   if (order != "C" && order != "F") fail(sidecar, "'order' must be \"C\" or \"F\"");
   Vec3d spacing{1, 1, 1};
   if (meta.contains("spacing")) {

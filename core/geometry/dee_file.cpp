@@ -153,6 +153,16 @@ std::string decode_block(const unsigned char* p, const DeeElementInfo& info, Ele
 DeeReader::DeeReader(std::string path) : path_(std::move(path)) {
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw DeeError(path_ + ": cannot open: " + errno_text());
+  try {
+    read_header_and_index();
+  } catch (...) {
+    ::close(fd_);  // no destructor runs for a constructor that throws
+    fd_ = -1;
+    throw;
+  }
+}
+
+void DeeReader::read_header_and_index() {
   struct stat st {};
   if (::fstat(fd_, &st) != 0) fail("cannot stat: " + errno_text());
   if (!S_ISREG(st.st_mode)) fail("not a regular file");

@@ -59,6 +59,7 @@ class DeeReader {
   DataSet load_all() const;
 
  private:
+  void read_header_and_index();  // the constructor's checks; throws DeeError
   void read_exact(std::uint64_t offset, void* dst, std::size_t bytes, const char* what) const;
   [[noreturn]] void fail(const std::string& what) const;
   [[noreturn]] void fail_element(std::size_t position, const std::string& what) const;

@@ -112,6 +112,9 @@ TEST(FieldIo, RejectsBadRawFilesByName) {
   expect_rejected([&] { read_field(path); }, "spacing[1]");
   write_text(path + ".json", R"({"dims": [5, 3, 4], "dtype": "float64", "order": "X"})");
   expect_rejected([&] { read_field(path); }, "'order'");
+  // Found by fuzzing: a non-string order escaped as nlohmann's type_error.
+  write_text(path + ".json", R"({"dims": [5, 3, 4], "dtype": "float64", "order": ["C"]})");
+  expect_rejected([&] { read_field(path); }, "'order'");
   write_text(path + ".json", "{not json");
   expect_rejected([&] { read_field(path); }, "not valid JSON");
   std::filesystem::remove(path + ".json");

@@ -318,6 +318,21 @@ TEST(DeeFile, RejectsEachInvalidFieldByName) {
                          false);
 }
 
+TEST(DeeFile, RefusedFilesLeaveNoDescriptorOpen) {
+  // Found by fuzzing: a reader whose constructor refused the file kept its descriptor, so a
+  // server scanning damaged files ran out of them.
+  TempDir dir;
+  write_dee(dir.file("h.dee"), demo_scene("helix"));
+  std::filesystem::copy_file(dir.file("h.dee"), dir.file("cut.dee"));
+  std::filesystem::resize_file(dir.file("cut.dee"), 100);
+  const auto open_descriptors = [] {
+    return std::distance(std::filesystem::directory_iterator("/proc/self/fd"), std::filesystem::directory_iterator{});
+  };
+  const auto before = open_descriptors();
+  for (int i = 0; i < 200; ++i) EXPECT_THROW(DeeReader(dir.file("cut.dee")), DeeError);
+  EXPECT_EQ(open_descriptors(), before);
+}
+
 TEST(DeeFile, MissingFileAndDirectoryAreClearErrors) {
   TempDir dir;
   expect_rejected(dir.file("nope.dee"), "cannot open");
