@@ -16,47 +16,19 @@ Without --url it starts BUILD_DIR/bin/de-server (BUILD_DIR=build) on a folder ho
 built-in helix scene, on free ports.
 """
 import argparse
+import contextlib
 import json
 import math
 import os
 import pathlib
-import re
-import signal
 import statistics
-import subprocess
 import sys
-import tempfile
 import threading
 import time
 
-REPO = pathlib.Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "protocol" / "python"))
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from service_bench import percentile, server_under_test  # noqa: E402
 from de_client import DeClient, Frame  # noqa: E402
-
-
-def quantile(values, q):
-    """The q-quantile of values, interpolated linearly; NaN for none."""
-    if not values:
-        return float("nan")
-    v = sorted(values)
-    pos = q * (len(v) - 1)
-    lo, hi = math.floor(pos), math.ceil(pos)
-    return v[lo] + (v[hi] - v[lo]) * (pos - lo)
-
-
-def start_server(build: pathlib.Path, data: pathlib.Path):
-    """A de-server on free ports over DATA holding the helix scene: (process, base URL, token)."""
-    subprocess.run([str(build / "bin" / "de-scene"), "make", "helix", "-o", str(data / "helix.dee")], check=True,
-                   capture_output=True)
-    token = "b" * 32
-    proc = subprocess.Popen([str(build / "bin" / "de-server"), "--data", str(data), "--listen", "127.0.0.1:0",
-                             "--ws-port", "0", "--token", token, "--jobs-dir", str(data / "jobs")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    for line in proc.stdout:
-        m = re.search(r"http://127\.0\.0\.1:(\d+)/", line)
-        if m:
-            return proc, f"http://127.0.0.1:{m.group(1)}", token
-    sys.exit("de-server did not start: " + proc.stderr.read())
 
 
 class Client:
@@ -136,7 +108,7 @@ def interactive(url, token, dataset, n, width, height, rate, seconds, moving_sca
     answered = sum(c.frames for c in clients)
     render = [v for c in clients for v in c.render_ms]
     return {"clients": n, "moving_scale": moving_scale, "cameras_sent": sent, "frames_received": answered,
-            "latency_ms": {"p50": quantile(lat, 0.5), "p95": quantile(lat, 0.95), "p99": quantile(lat, 0.99)},
+            "latency_ms": {"p50": percentile(lat, 0.5), "p95": percentile(lat, 0.95), "p99": percentile(lat, 0.99)},
             "frames_per_second_per_client": answered / n / seconds,
             "coalesced_ratio": 1 - answered / sent if sent else float("nan"),
             "render_ms_median": statistics.median(render) if render else float("nan")}
@@ -164,7 +136,7 @@ def rest_throughput(url, token, dataset, concurrency, width, height, seconds):
         t.join()
     elapsed = time.perf_counter() - t_start
     return {"concurrency": concurrency, "requests": len(lat), "requests_per_second": len(lat) / elapsed,
-            "latency_ms": {"p50": quantile(lat, 0.5), "p95": quantile(lat, 0.95)}}
+            "latency_ms": {"p50": percentile(lat, 0.5), "p95": percentile(lat, 0.95)}}
 
 
 def main():
@@ -180,14 +152,10 @@ def main():
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     width, height = (int(v) for v in a.size.split("x"))
-    proc = None
-    tmp = None
-    url, token = a.url, a.token
-    if not url:
-        tmp = tempfile.TemporaryDirectory()
-        build = pathlib.Path(os.environ.get("BUILD_DIR", REPO / "build"))
-        proc, url, token = start_server(build, pathlib.Path(tmp.name))
-    try:
+    with contextlib.ExitStack() as stack:
+        url, token = a.url, a.token
+        if not url:
+            _, url, token = stack.enter_context(server_under_test())
         report = {"size": [width, height], "rate": a.rate, "seconds": a.seconds, "dataset": a.dataset,
                   "cores": os.cpu_count(), "interactive": [], "rest": []}
         for scale in (float(v) for v in a.moving_scales.split(",")):
@@ -218,12 +186,6 @@ def main():
                           f"full render {full['render_ms_median']:.1f} + 10 ms: {'met' if run['met'] else 'not met'}")
         if a.json:
             print(json.dumps(report, indent=2))
-    finally:
-        if proc:
-            proc.send_signal(signal.SIGTERM)
-            proc.wait(timeout=30)
-        if tmp:
-            tmp.cleanup()
 
 
 if __name__ == "__main__":
