@@ -19,6 +19,7 @@ debian_packages=(
   libcpp-httplib-dev                                 # the server's REST API, static files, MJPEG
   libboost-dev                                       # Boost.Beast: the server's WebSocket endpoint
   libarchive-dev                                     # batch-job frame archives (tar)
+  prometheus-cpp-dev                                 # the server's metrics: registry, counters, histogram, text format
   libgtest-dev googletest                            # unit tests (ctest)
   chromium                                           # browser tests (Playwright drives it)
   python3 python3-venv                               # API / tool tests (pytest)

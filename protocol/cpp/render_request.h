@@ -1,6 +1,6 @@
 // The C++ side of the REST and session contracts (protocol/openapi.yaml, protocol/session.md):
-// what a client asks the server to render, parsed from JSON with every field checked, and the
-// JSON the server answers with. One parser per request kind; all share the scene and image
+// what a client asks the server to render, parsed from JSON with every field checked (the
+// answers are built in responses.h). One parser per request kind; all share the scene and image
 // fields below so a camera or a colour setting means the same thing everywhere.
 #pragma once
 
@@ -36,7 +36,7 @@ struct CameraChoice {
   Camera camera;
 };
 
-// How elements become tubelets (DESIGN.md: shortening ε = 0.1 and open ends by default).
+// How elements become tubelets (protocol/openapi.yaml: shortened by ε = 0.1, open ends, by default).
 struct TubeletOptions {
   bool shorten = true;  // false: ε = 0, tubelets meet at the samples
   bool caps = false;    // close each tubelet's ends with flat discs

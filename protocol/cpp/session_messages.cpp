@@ -64,4 +64,12 @@ std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& j
   return out;
 }
 
+std::string hello_message(const std::string& session_id) {
+  return nlohmann::json{{"type", "hello"}, {"session", session_id}}.dump();
+}
+
+std::string error_message(const std::string& field, const std::string& message) {
+  return nlohmann::json{{"type", "error"}, {"field", field}, {"message", message}}.dump();
+}
+
 }  // namespace de

@@ -51,4 +51,9 @@ nlohmann::json header_json(const FrameHeader& h);
 // The binary WebSocket frame: 4-byte little-endian header length, header JSON, JPEG bytes.
 std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg);
 
+// The text messages the server sends: {"type": "hello", "session"} once connected, and
+// {"type": "error", "field", "message"} for a message (or a render) that could not be used.
+std::string hello_message(const std::string& session_id);
+std::string error_message(const std::string& field, const std::string& message);
+
 }  // namespace de

@@ -42,6 +42,18 @@ std::optional<std::string> Dataset::error() const {
   return error_;
 }
 
+DatasetDescription Dataset::description() const {
+  DatasetDescription d;
+  d.name = name_;
+  d.file_bytes = file_bytes_;
+  d.error = error();
+  if (d.error) return d;
+  d.elements = reader_->index().size();
+  d.samples = reader_->sample_count();
+  d.cell_size = reader_->cell_size();
+  return d;
+}
+
 const std::vector<ElementStats>& Dataset::stats() const {
   const DeeReader& r = reader();
   std::call_once(stats_once_, [&] {

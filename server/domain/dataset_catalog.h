@@ -15,6 +15,7 @@
 
 #include "core/geometry/dee_file.h"
 #include "core/geometry/element_stats.h"
+#include "protocol/cpp/responses.h"
 
 namespace de {
 
@@ -33,6 +34,8 @@ class Dataset {
   const std::vector<ElementStats>& stats() const;
   // The file's problem, if opening it failed.
   std::optional<std::string> error() const;
+  // What GET /datasets tells of it (opens the file, if not yet open).
+  DatasetDescription description() const;
 
  private:
   std::string name_;

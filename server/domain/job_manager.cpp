@@ -9,8 +9,8 @@
 #include <numbers>
 
 #include "core/util/atomic_file.h"
-#include "server/domain/frame_renderer.h"
-#include "server/domain/session_manager.h"
+#include "server/domain/domain_errors.h"
+#include "server/domain/random_id.h"
 
 namespace de {
 
@@ -22,12 +22,11 @@ struct JobManager::Job {
   JobRequest request;
   fs::path dir;
   int total = 0;
-  std::string state = "queued";  // queued, running, done, cancelled, failed, interrupted
+  JobState state = JobState::queued;
   std::string error;
   int done = 0;
-  std::atomic<bool> cancel{false};
-  std::shared_ptr<const CachedScene> scene;
-  std::chrono::system_clock::time_point created = std::chrono::system_clock::now();
+  std::shared_ptr<const CachedScene> scene;  // held from the first frame to the last
+  Clock::time_point created;
   double render_ms = 0;
 };
 
@@ -37,9 +36,21 @@ std::string job_frame_name(int index, ImageFormat format) {
   return std::string(name) + format_info(format).extension;
 }
 
-namespace {
+const char* job_state_name(JobState s) {
+  switch (s) {
+    case JobState::queued: return "queued";
+    case JobState::running: return "running";
+    case JobState::done: return "done";
+    case JobState::failed: return "failed";
+    case JobState::cancelled: return "cancelled";
+    case JobState::interrupted: return "interrupted";
+  }
+  return "unknown";
+}
 
-bool finished(const std::string& state) { return state != "queued" && state != "running"; }
+bool is_final(JobState s) { return s != JobState::queued && s != JobState::running; }
+
+namespace {
 
 // A tar of the job's frames, through libarchive, written beside the target and renamed.
 void write_archive(const fs::path& target, const fs::path& dir, int frames, ImageFormat format) {
@@ -76,7 +87,8 @@ void write_archive(const fs::path& target, const fs::path& dir, int frames, Imag
 
 }  // namespace
 
-JobManager::JobManager(ServerContext& ctx, fs::path dir) : ctx_(ctx), dir_(std::move(dir)) {
+JobManager::JobManager(RenderService& renders, const Clock& clock, const ServerLimits& limits, fs::path dir)
+    : renders_(renders), clock_(clock), limits_(limits), dir_(std::move(dir)) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("--jobs-dir: cannot create '" + dir_.string() + "': " + ec.message());
@@ -86,26 +98,27 @@ JobManager::~JobManager() { stop(); }
 
 std::string JobManager::submit(const JobRequest& request) {
   const RenderRequest& f = request.frame;
-  check_image_size(ctx_, f.settings.width, f.settings.height);
+  renders_.check_image_size(f.settings.width, f.settings.height);
   const int total = request.orbit_frames > 0 ? request.orbit_frames : int(request.cameras.size());
-  if (total > ctx_.limits.max_job_frames) {
-    throw ApiError(413, request.orbit_frames > 0 ? "orbit.frames" : "cameras",
-                   std::to_string(total) + " frames is over this server's limit of " + std::to_string(ctx_.limits.max_job_frames));
+  if (total > limits_.max_job_frames) {
+    throw TooLarge(request.orbit_frames > 0 ? "orbit.frames" : "cameras",
+                   std::to_string(total) + " frames is over this server's limit of " + std::to_string(limits_.max_job_frames));
   }
-  find_dataset(ctx_, f.scene.dataset);  // 404 now rather than a failed job later
+  renders_.check_dataset(f.scene.dataset);  // now rather than a failed job later
   auto job = std::make_shared<Job>();
   job->request = request;
   job->total = total;
+  job->created = clock_.now();
   {
     std::lock_guard<std::mutex> g(lock_);
-    if (stopping_) throw ApiError(503, "", "the server is shutting down");
-    if (int(jobs_.size()) >= ctx_.limits.max_jobs) {
+    if (stopping_) throw Unavailable("", "the server is shutting down");
+    if (int(jobs_.size()) >= limits_.max_jobs) {
       // Make room by forgetting the oldest finished job (its files go too).
       auto oldest = jobs_.end();
       for (auto it = jobs_.begin(); it != jobs_.end(); ++it)
-        if (finished(it->second->state) && (oldest == jobs_.end() || it->second->created < oldest->second->created)) oldest = it;
+        if (is_final(it->second->state) && (oldest == jobs_.end() || it->second->created < oldest->second->created)) oldest = it;
       if (oldest == jobs_.end())
-        throw ApiError(429, "jobs", "this server already runs its maximum of " + std::to_string(ctx_.limits.max_jobs) + " jobs");
+        throw Busy("jobs", "this server already runs its maximum of " + std::to_string(limits_.max_jobs) + " jobs");
       std::error_code ec;
       fs::remove_all(oldest->second->dir, ec);
       jobs_.erase(oldest);
@@ -115,16 +128,16 @@ std::string JobManager::submit(const JobRequest& request) {
     job->dir = dir_ / job->id;
     std::error_code ec;
     fs::create_directories(job->dir, ec);
-    if (ec) throw ApiError(500, "", "cannot create the job's folder: " + ec.message());
+    if (ec) throw InternalFailure("", "cannot create the job's folder: " + ec.message());
     jobs_[job->id] = job;
   }
-  ctx_.scheduler.post(Priority::batch, job->number, [this, job] { run_frame(job); });
+  renders_.schedule(Priority::batch, job->number, [this, job] { run_frame(job); });
   return job->id;
 }
 
-void JobManager::finish(const std::shared_ptr<Job>& job, const std::string& state, const std::string& error) {
+void JobManager::finish(const std::shared_ptr<Job>& job, JobState state, const std::string& error) {
   std::lock_guard<std::mutex> g(lock_);
-  if (!finished(job->state)) {
+  if (!is_final(job->state)) {
     job->state = state;
     job->error = error;
   }
@@ -132,31 +145,36 @@ void JobManager::finish(const std::shared_ptr<Job>& job, const std::string& stat
 }
 
 void JobManager::run_frame(const std::shared_ptr<Job>& job) {
-  if (stopping_) return finish(job, "interrupted");
+  if (stopping_) return finish(job, JobState::interrupted);
   int index = 0;
   {
     std::lock_guard<std::mutex> g(lock_);
-    if (finished(job->state)) {  // cancelled (or interrupted) while queued
+    if (is_final(job->state)) {  // cancelled (or interrupted) while queued
       job->scene.reset();
       return;
     }
-    job->state = "running";
+    job->state = JobState::running;
     index = job->done;
   }
   const RenderRequest& f = job->request.frame;
   try {
-    if (!job->scene) job->scene = scene_for(ctx_, f.scene);
-    const RenderScene& scene = *job->scene->scene;
-    Camera camera;
+    if (!job->scene) job->scene = renders_.scene(f.scene);
+    ImageOrder order;
     if (job->request.orbit_frames > 0) {
-      const Camera start = resolve_camera(job->request.orbit_start, scene, f.settings.width, f.settings.height);
-      camera = orbit(start, 2 * std::numbers::pi_v<float> * float(index) / float(job->total));
+      order.camera = job->request.orbit_start;
+      order.orbit_angle = 2 * std::numbers::pi_v<float> * float(index) / float(job->total);
     } else {
-      camera = resolve_camera(job->request.cameras[std::size_t(index)], scene, f.settings.width, f.settings.height);
+      order.camera = job->request.cameras[std::size_t(index)];
     }
+    order.view_width = f.settings.width;
+    order.view_height = f.settings.height;
+    order.settings = f.settings;
+    order.accumulate = f.accumulate;
+    order.format = f.format;
+    order.quality = f.quality;
+    order.kind = FrameKind::batch;
     Framebuffer fb(f.settings.width, f.settings.height);
-    const EncodedImage img = render_and_encode(scene, camera, f.settings, f.accumulate, true, fb, f.format, f.quality);
-    ctx_.metrics.frame_rendered(FrameKind::batch, img.render_ms, img.rays);
+    const RenderedImage img = renders_.render(*job->scene, order, fb);
     write_file_atomically((job->dir / job_frame_name(index, f.format)).string(), img.bytes.data(), img.bytes.size());
     bool last = false;
     {
@@ -167,57 +185,58 @@ void JobManager::run_frame(const std::shared_ptr<Job>& job) {
     }
     if (last) {
       write_archive(job->dir / "frames.tar", job->dir, job->total, f.format);
-      return finish(job, "done");
+      return finish(job, JobState::done);
     }
   } catch (const std::exception& e) {
-    return finish(job, "failed", e.what());
+    return finish(job, JobState::failed, e.what());
   }
-  if (!ctx_.scheduler.post(Priority::batch, job->number, [this, job] { run_frame(job); })) finish(job, "interrupted");
+  if (!renders_.schedule(Priority::batch, job->number, [this, job] { run_frame(job); })) finish(job, JobState::interrupted);
 }
 
-std::optional<nlohmann::json> JobManager::describe(const std::string& id) const {
+namespace {
+
+JobDescription description_of(const JobManager::Job& j);
+
+}  // namespace
+
+std::optional<JobDescription> JobManager::describe(const std::string& id) const {
   std::lock_guard<std::mutex> g(lock_);
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return std::nullopt;
-  const Job& j = *it->second;
-  const std::string base = "/api/v1/jobs/" + j.id;
-  nlohmann::json frames = nlohmann::json::array();
-  for (int i = 0; i < j.done; ++i) frames.push_back(base + "/frames/" + std::to_string(i));
-  return nlohmann::json{{"id", j.id},
-                        {"state", j.state},
-                        {"dataset", j.request.frame.scene.dataset},
-                        {"frames_total", j.total},
-                        {"frames_done", j.done},
-                        {"progress", double(j.done) / double(j.total)},
-                        {"render_ms", j.render_ms},
-                        {"error", j.error.empty() ? nlohmann::json(nullptr) : nlohmann::json(j.error)},
-                        {"frames", frames},
-                        {"archive", j.state == "done" ? nlohmann::json(base + "/archive") : nlohmann::json(nullptr)}};
+  return description_of(*it->second);
 }
 
-nlohmann::json JobManager::list() const {
-  std::vector<std::string> ids;
-  {
-    std::lock_guard<std::mutex> g(lock_);
-    for (const auto& [id, job] : jobs_) ids.push_back(id);
-  }
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& id : ids)
-    if (auto d = describe(id)) {
-      d->erase("frames");
-      out.push_back(*d);
-    }
+std::vector<JobDescription> JobManager::list() const {
+  std::lock_guard<std::mutex> g(lock_);
+  std::vector<JobDescription> out;
+  for (const auto& [id, job] : jobs_) out.push_back(description_of(*job));
   return out;
 }
+
+namespace {
+
+JobDescription description_of(const JobManager::Job& j) {
+  JobDescription d;
+  d.id = j.id;
+  d.state = job_state_name(j.state);
+  d.dataset = j.request.frame.scene.dataset;
+  d.frames_total = j.total;
+  d.frames_done = j.done;
+  d.render_ms = j.render_ms;
+  d.error = j.error;
+  d.has_archive = j.state == JobState::done;
+  return d;
+}
+
+}  // namespace
 
 JobManager::Removal JobManager::cancel_or_delete(const std::string& id) {
   std::lock_guard<std::mutex> g(lock_);
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return Removal::not_found;
   Job& j = *it->second;
-  if (!finished(j.state)) {
-    j.cancel = true;
-    j.state = "cancelled";  // the queued frame task sees the flag and does nothing
+  if (!is_final(j.state)) {
+    j.state = JobState::cancelled;  // the queued frame task sees it and does nothing
     return Removal::cancelled;
   }
   std::error_code ec;
@@ -238,8 +257,8 @@ std::optional<fs::path> JobManager::archive_file(const std::string& id) const {
   std::lock_guard<std::mutex> g(lock_);
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return std::nullopt;
-  if (it->second->state != "done")
-    throw ApiError(409, "", "job " + id + " is " + it->second->state + "; its archive exists once it is done");
+  if (it->second->state != JobState::done)
+    throw Conflict("", "job " + id + " is " + job_state_name(it->second->state) + "; its archive exists once it is done");
   return it->second->dir / "frames.tar";
 }
 
@@ -247,10 +266,7 @@ void JobManager::stop() {
   if (stopping_.exchange(true)) return;
   std::lock_guard<std::mutex> g(lock_);
   for (auto& [id, job] : jobs_)
-    if (!finished(job->state)) {
-      job->cancel = true;
-      job->state = "interrupted";
-    }
+    if (!is_final(job->state)) job->state = JobState::interrupted;
 }
 
 }  // namespace de

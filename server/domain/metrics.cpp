@@ -1,64 +1,93 @@
 #include "server/domain/metrics.h"
 
-#include <algorithm>
-#include <sstream>
+#include <prometheus/collectable.h>
+#include <prometheus/counter.h>
+#include <prometheus/family.h>
+#include <prometheus/histogram.h>
+#include <prometheus/metric_family.h>
+#include <prometheus/registry.h>
+#include <prometheus/text_serializer.h>
 
 namespace de {
 
+// The values owners keep, as prometheus-cpp collects them: one family of one sample each.
+class Metrics::Readings : public prometheus::Collectable {
+ public:
+  void add(Reading r) {
+    std::lock_guard<std::mutex> g(lock_);
+    readings_.push_back(std::move(r));
+  }
+
+  std::vector<prometheus::MetricFamily> Collect() const override {
+    std::lock_guard<std::mutex> g(lock_);
+    std::vector<prometheus::MetricFamily> out;
+    for (const Reading& r : readings_) {
+      prometheus::MetricFamily family;
+      family.name = r.name;
+      family.help = r.help;
+      prometheus::ClientMetric sample;
+      if (r.type == ReadingType::counter) {
+        family.type = prometheus::MetricType::Counter;
+        sample.counter.value = r.value();
+      } else {
+        family.type = prometheus::MetricType::Gauge;
+        sample.gauge.value = r.value();
+      }
+      family.metric.push_back(sample);
+      out.push_back(std::move(family));
+    }
+    return out;
+  }
+
+ private:
+  mutable std::mutex lock_;
+  std::vector<Reading> readings_;
+};
+
+Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()), readings_(std::make_unique<Readings>()) {
+  auto& frames = prometheus::BuildCounter().Name("de_frames_total").Help("Frames rendered, by what asked for them.").Register(*registry_);
+  static const char* kFrameKinds[] = {"interactive", "rest", "batch"};
+  for (int k = 0; k < 3; ++k) frames_[std::size_t(k)] = &frames.Add({{"kind", kFrameKinds[k]}});
+  auto& rays = prometheus::BuildCounter().Name("de_rays_total").Help("Rays traced, by kind.").Register(*registry_);
+  static const char* kRayKinds[] = {"primary", "shadow", "ao"};
+  for (int k = 0; k < 3; ++k) rays_[std::size_t(k)] = &rays.Add({{"kind", kRayKinds[k]}});
+  coalesced_ = &prometheus::BuildCounter()
+                    .Name("de_camera_messages_coalesced_total")
+                    .Help("Camera messages replaced by a newer one before being rendered.")
+                    .Register(*registry_)
+                    .Add({});
+  render_ms_ = &prometheus::BuildHistogram()
+                    .Name("de_render_milliseconds")
+                    .Help("Time to render one frame (all kinds).")
+                    .Register(*registry_)
+                    .Add({}, prometheus::Histogram::BucketBoundaries(kRenderMsBuckets.begin(), kRenderMsBuckets.end()));
+  requests_ = &prometheus::BuildCounter().Name("de_http_requests_total").Help("HTTP requests answered, by status.").Register(*registry_);
+}
+
+Metrics::~Metrics() = default;
+
 void Metrics::frame_rendered(FrameKind kind, double render_ms, const RayCounts& rays) {
-  ++frames_[int(kind)];
-  rays_[0] += rays.primary;
-  rays_[1] += rays.shadow;
-  rays_[2] += rays.ao;
-  std::lock_guard<std::mutex> g(lock_);
-  const auto b = std::lower_bound(kRenderMsBuckets.begin(), kRenderMsBuckets.end(), render_ms) - kRenderMsBuckets.begin();
-  ++buckets_[std::size_t(b)];
-  render_ms_sum_ += render_ms;
-  ++render_count_;
+  frames_[std::size_t(kind)]->Increment();
+  rays_[0]->Increment(double(rays.primary));
+  rays_[1]->Increment(double(rays.shadow));
+  rays_[2]->Increment(double(rays.ao));
+  render_ms_->Observe(render_ms);
 }
 
-void Metrics::request(int status) {
-  std::lock_guard<std::mutex> g(lock_);
-  auto it = std::find_if(requests_.begin(), requests_.end(), [&](const auto& p) { return p.first == status; });
-  if (it == requests_.end()) requests_.push_back({status, 1});
-  else ++it->second;
-}
+void Metrics::camera_coalesced(std::uint64_t n) { coalesced_->Increment(double(n)); }
 
-void Metrics::add_gauge(Gauge g) {
-  std::lock_guard<std::mutex> l(lock_);
-  gauges_.push_back(std::move(g));
-}
+void Metrics::request(int status) { requests_->Add({{"status", std::to_string(status)}}).Increment(); }
+
+void Metrics::add_reading(Reading r) { readings_->add(std::move(r)); }
 
 std::string Metrics::prometheus_text() const {
-  std::ostringstream o;
-  o.precision(10);
-  static const char* kFrameKinds[] = {"interactive", "rest", "batch"};
-  static const char* kRayKinds[] = {"primary", "shadow", "ao"};
-  o << "# HELP de_frames_total Frames rendered, by what asked for them.\n# TYPE de_frames_total counter\n";
-  for (int k = 0; k < 3; ++k) o << "de_frames_total{kind=\"" << kFrameKinds[k] << "\"} " << frames_[k] << "\n";
-  o << "# HELP de_rays_total Rays traced, by kind.\n# TYPE de_rays_total counter\n";
-  for (int k = 0; k < 3; ++k) o << "de_rays_total{kind=\"" << kRayKinds[k] << "\"} " << rays_[k] << "\n";
-  o << "# HELP de_camera_messages_coalesced_total Camera messages replaced by a newer one before being rendered.\n"
-       "# TYPE de_camera_messages_coalesced_total counter\n"
-    << "de_camera_messages_coalesced_total " << coalesced_ << "\n";
-  std::lock_guard<std::mutex> g(lock_);
-  o << "# HELP de_render_milliseconds Time to render one frame (all kinds).\n# TYPE de_render_milliseconds histogram\n";
-  std::uint64_t cumulative = 0;
-  for (std::size_t b = 0; b < kRenderMsBuckets.size(); ++b) {
-    cumulative += buckets_[b];
-    o << "de_render_milliseconds_bucket{le=\"" << kRenderMsBuckets[b] << "\"} " << cumulative << "\n";
-  }
-  cumulative += buckets_.back();
-  o << "de_render_milliseconds_bucket{le=\"+Inf\"} " << cumulative << "\n"
-    << "de_render_milliseconds_sum " << render_ms_sum_ << "\n"
-    << "de_render_milliseconds_count " << render_count_ << "\n";
-  o << "# HELP de_http_requests_total HTTP requests answered, by status.\n# TYPE de_http_requests_total counter\n";
-  auto sorted = requests_;
-  std::sort(sorted.begin(), sorted.end());
-  for (const auto& [status, n] : sorted) o << "de_http_requests_total{status=\"" << status << "\"} " << n << "\n";
-  for (const Gauge& gauge : gauges_)
-    o << "# HELP " << gauge.name << " " << gauge.help << "\n# TYPE " << gauge.name << " gauge\n" << gauge.name << " " << gauge.value() << "\n";
-  return o.str();
+  std::vector<prometheus::MetricFamily> families = registry_->Collect();
+  for (auto& f : readings_->Collect()) families.push_back(std::move(f));
+  return prometheus::TextSerializer().Serialize(families);
 }
+
+std::uint64_t Metrics::frames(FrameKind kind) const { return std::uint64_t(frames_[std::size_t(kind)]->Value()); }
+
+std::uint64_t Metrics::cameras_coalesced() const { return std::uint64_t(coalesced_->Value()); }
 
 }  // namespace de

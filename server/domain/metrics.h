@@ -1,17 +1,27 @@
-// The server's counters, exposed at GET /api/v1/metrics in Prometheus' text format. Counters
-// and the render-time histogram are updated by whoever renders; gauges (sessions, cache bytes,
-// queue lengths) are read from their owners when the page is made.
+// The server's metrics, exposed at GET /api/v1/metrics in Prometheus' text format, kept and
+// written by prometheus-cpp. Counts of what renders (frames, rays, coalesced cameras, answered
+// requests) are counters and the render time a histogram, updated by whoever renders; values
+// their owners keep (sessions, cache bytes, queue lengths; scene builds and evictions, which
+// only grow) are read from them when the page is made.
 #pragma once
 
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/render/renderer.h"
+
+namespace prometheus {
+class Counter;
+class Histogram;
+class Registry;
+template <typename T>
+class Family;
+}  // namespace prometheus
 
 namespace de {
 
@@ -22,29 +32,38 @@ class Metrics {
   // Upper bounds (ms) of the render-time histogram's buckets; +Inf is implied.
   static constexpr std::array<double, 12> kRenderMsBuckets{1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000};
 
+  Metrics();
+  ~Metrics();
+  Metrics(const Metrics&) = delete;
+  Metrics& operator=(const Metrics&) = delete;
+
   void frame_rendered(FrameKind kind, double render_ms, const RayCounts& rays);
-  void camera_coalesced(std::uint64_t n = 1) { coalesced_ += n; }
+  void camera_coalesced(std::uint64_t n = 1);
   void request(int status);
 
-  struct Gauge {
+  // A value read from its owner at each scrape: a gauge, or a count that only grows (a counter).
+  enum class ReadingType { gauge, counter };
+  struct Reading {
+    ReadingType type;
     std::string name, help;
     std::function<double()> value;
   };
-  void add_gauge(Gauge g);
+  void add_reading(Reading r);
 
   std::string prometheus_text() const;
-  std::uint64_t frames(FrameKind kind) const { return frames_[int(kind)]; }
+  std::uint64_t frames(FrameKind kind) const;
+  std::uint64_t cameras_coalesced() const;
+
+  class Readings;
 
  private:
-  std::array<std::atomic<std::uint64_t>, 3> frames_{};
-  std::array<std::atomic<std::uint64_t>, 3> rays_{};  // primary, shadow, ao
-  std::atomic<std::uint64_t> coalesced_{0};
-  mutable std::mutex lock_;
-  std::array<std::uint64_t, kRenderMsBuckets.size() + 1> buckets_{};
-  double render_ms_sum_ = 0;
-  std::uint64_t render_count_ = 0;
-  std::vector<std::pair<int, std::uint64_t>> requests_;  // status → count
-  std::vector<Gauge> gauges_;
+  std::shared_ptr<prometheus::Registry> registry_;
+  std::array<prometheus::Counter*, 3> frames_{};
+  std::array<prometheus::Counter*, 3> rays_{};  // primary, shadow, ao
+  prometheus::Counter* coalesced_ = nullptr;
+  prometheus::Histogram* render_ms_ = nullptr;
+  prometheus::Family<prometheus::Counter>* requests_ = nullptr;  // by status
+  std::unique_ptr<Readings> readings_;
 };
 
 }  // namespace de

@@ -31,11 +31,11 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
     elements.reserve(selection.ids.size());
     for (std::uint64_t id : selection.ids) {
       const auto pos = reader.find(id);
-      if (!pos) throw UnknownElement("no element with id " + std::to_string(id) + " in data set '" + dataset->name() + "'");
+      if (!pos) throw NotFound("elements", "no element with id " + std::to_string(id) + " in data set '" + dataset->name() + "'");
       elements.push_back(reader.load(*pos));
     }
   }
-  if (elements.empty()) throw UnknownElement("data set '" + dataset->name() + "' has no elements");
+  if (elements.empty()) throw NotFound("elements", "data set '" + dataset->name() + "' has no elements");
   std::vector<const Element*> ptrs;
   for (const Element& e : elements) ptrs.push_back(&e);
   auto out = std::make_shared<CachedScene>();

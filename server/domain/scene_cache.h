@@ -15,14 +15,9 @@
 #include "core/render/render_scene.h"
 #include "protocol/cpp/render_request.h"
 #include "server/domain/dataset_catalog.h"
+#include "server/domain/domain_errors.h"
 
 namespace de {
-
-// A selection names an element the data set does not have.
-class UnknownElement : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct CachedScene {
   std::shared_ptr<const Dataset> dataset;
@@ -35,7 +30,8 @@ class SceneCache {
  public:
   SceneCache(const EmbreeDevice& device, TubeletSettings tubelets, std::uint64_t max_bytes);
 
-  // The scene of `selection` in `dataset`, built on first use. Throws UnknownElement or DeeError.
+  // The scene of `selection` in `dataset`, built on first use. Throws NotFound naming "elements"
+  // for an id the data set does not have (or a data set without elements), or DeeError.
   std::shared_ptr<const CachedScene> get(const std::shared_ptr<const Dataset>& dataset, const ElementSelection& selection,
                                          const TubeletOptions& options = {});
 

@@ -8,8 +8,8 @@ std::shared_ptr<const Dataset> find_dataset(const ServerContext& ctx, const std:
     ctx.catalog.rescan();  // a file may have been added since the last look
     d = ctx.catalog.find(name);
   }
-  if (!d) throw ApiError(404, "dataset", "no data set named '" + name + "'");
-  if (const auto bad = d->error()) throw ApiError(422, "dataset", "data set '" + name + "' cannot be read: " + *bad);
+  if (!d) throw NotFound("dataset", "no data set named '" + name + "'");
+  if (const auto bad = d->error()) throw InvalidField("dataset", "data set '" + name + "' cannot be read: " + *bad);
   return d;
 }
 
@@ -17,17 +17,15 @@ std::shared_ptr<const CachedScene> scene_for(ServerContext& ctx, const SceneRequ
   const auto d = find_dataset(ctx, r.dataset);
   try {
     return ctx.scenes.get(d, r.elements, r.tubelets);
-  } catch (const UnknownElement& e) {
-    throw ApiError(404, "elements", e.what());
   } catch (const DeeError& e) {
-    throw ApiError(422, "dataset", e.what());
+    throw InvalidField("dataset", e.what());
   }
 }
 
-void check_image_size(const ServerContext& ctx, int width, int height) {
-  if (std::int64_t(width) * height > ctx.limits.max_pixels) {
-    throw ApiError(413, "width", std::to_string(width) + "x" + std::to_string(height) + " is over this server's limit of " +
-                                     std::to_string(ctx.limits.max_pixels) + " pixels an image");
+void check_image_size(const ServerLimits& limits, int width, int height) {
+  if (std::int64_t(width) * height > limits.max_pixels) {
+    throw TooLarge("width", std::to_string(width) + "x" + std::to_string(height) + " is over this server's limit of " +
+                                std::to_string(limits.max_pixels) + " pixels an image");
   }
 }
 

@@ -5,28 +5,28 @@
 
 namespace de {
 
-Session::Session(std::string id, std::uint64_t number, ServerContext& ctx, std::optional<SceneRequest> scene,
-                 CameraChoice camera, SessionSettings settings)
-    : id_(std::move(id)), number_(number), ctx_(ctx), scene_(std::move(scene)), camera_(camera),
-      settings_(settings), last_active_(std::chrono::steady_clock::now()) {
-  if (scene_) find_dataset(ctx_, scene_->dataset);
-  check_image_size(ctx_, settings_.render.width, settings_.render.height);
+Session::Session(std::string id, std::uint64_t number, RenderService& renders, Metrics& metrics, const Clock& clock,
+                 std::optional<SceneRequest> scene, CameraChoice camera, SessionSettings settings)
+    : id_(std::move(id)), number_(number), renders_(renders), metrics_(metrics), clock_(clock), scene_(std::move(scene)),
+      camera_(camera), settings_(settings), last_active_(clock.now()) {
+  if (scene_) renders_.check_dataset(scene_->dataset);
+  renders_.check_image_size(settings_.render.width, settings_.render.height);
 }
 
 void Session::handle(const ClientMessage& m) {
   using Kind = ClientMessage::Kind;
-  if (m.kind == Kind::scene) find_dataset(ctx_, m.scene->dataset);  // before anything changes
-  if (m.kind == Kind::settings) check_image_size(ctx_, m.settings->render.width, m.settings->render.height);
+  if (m.kind == Kind::scene) renders_.check_dataset(m.scene->dataset);  // before anything changes
+  if (m.kind == Kind::settings) renders_.check_image_size(m.settings->render.width, m.settings->render.height);
   std::lock_guard<std::mutex> g(lock_);
-  last_active_ = std::chrono::steady_clock::now();
+  last_active_ = clock_.now();
   switch (m.kind) {
     case Kind::camera:
       ++cameras_received_;
       if (m.seq < seq_) {  // older than one already taken: it can only be stale
-        ctx_.metrics.camera_coalesced();
+        metrics_.camera_coalesced();
         return;
       }
-      if (dirty_ && (scheduled_ || in_flight_)) ctx_.metrics.camera_coalesced();  // replaces one not yet rendered
+      if (dirty_ && (scheduled_ || in_flight_)) metrics_.camera_coalesced();  // replaces one not yet rendered
       seq_ = m.seq;
       camera_ = m.camera;
       break;
@@ -46,7 +46,7 @@ void Session::attach(std::shared_ptr<FrameSink> sink) {
     old = std::exchange(sink_, std::move(sink));
     in_flight_ = false;  // the old sink's pending frame no longer holds the session
     dirty_ = true;       // the new client has seen nothing yet
-    last_active_ = std::chrono::steady_clock::now();
+    last_active_ = clock_.now();
     kick();
   }
   if (old) old->close("another client took over this session");
@@ -57,7 +57,7 @@ void Session::detach(const FrameSink* sink) {
   if (sink_.get() != sink) return;
   sink_.reset();
   in_flight_ = false;
-  last_active_ = std::chrono::steady_clock::now();
+  last_active_ = clock_.now();
 }
 
 void Session::close(const std::string& reason) {
@@ -85,23 +85,24 @@ SessionSettings Session::settings() const {
   return settings_;
 }
 
-std::chrono::steady_clock::time_point Session::last_active() const {
+Clock::time_point Session::last_active() const {
   std::lock_guard<std::mutex> g(lock_);
   return last_active_;
 }
 
-nlohmann::json Session::describe() const {
+SessionDescription Session::describe() const {
   std::lock_guard<std::mutex> g(lock_);
-  nlohmann::json j{{"id", id_},
-                   {"connected", sink_ != nullptr},
-                   {"seq", seq_},
-                   {"frames_sent", frames_sent_},
-                   {"cameras_received", cameras_received_},
-                   {"accumulated", accumulated_},
-                   {"width", settings_.render.width},
-                   {"height", settings_.render.height}};
-  j["dataset"] = scene_ ? nlohmann::json(scene_->dataset) : nlohmann::json(nullptr);
-  return j;
+  SessionDescription d;
+  d.id = id_;
+  d.connected = sink_ != nullptr;
+  d.seq = seq_;
+  d.frames_sent = frames_sent_;
+  d.cameras_received = cameras_received_;
+  d.accumulated = accumulated_;
+  d.width = settings_.render.width;
+  d.height = settings_.render.height;
+  if (scene_) d.dataset = scene_->dataset;
+  return d;
 }
 
 void Session::kick() {
@@ -110,7 +111,7 @@ void Session::kick() {
   scheduled_ = true;
   const Priority p = dirty_ ? Priority::interactive : Priority::refine;
   std::weak_ptr<Session> self = weak_from_this();
-  if (!ctx_.scheduler.post(p, number_, [self] {
+  if (!renders_.schedule(p, number_, [self] {
         if (auto s = self.lock()) s->render_once();
       }))
     scheduled_ = false;
@@ -124,7 +125,7 @@ void Session::fail(const std::string& field, const std::string& message) {
     failed_ = true;
     sink = sink_;
   }
-  if (sink) sink->send_text(nlohmann::json{{"type", "error"}, {"field", field}, {"message", message}}.dump());
+  if (sink) sink->send_text(error_message(field, message));
 }
 
 void Session::render_once() {
@@ -142,10 +143,8 @@ void Session::render_once() {
   dirty_ = false;
   l.unlock();
 
-  EncodedImage image;
   try {
-    scene_cache_ = scene_for(ctx_, scene_request);
-    const RenderScene& scene = *scene_cache_->scene;
+    const std::shared_ptr<const CachedScene> scene = renders_.scene(scene_request);
     // A moving frame may be rendered smaller (moving_scale); the full-size image then starts
     // afresh with the first still frame.
     const bool small = moving && settings.moving_scale < 1;
@@ -161,13 +160,19 @@ void Session::render_once() {
     }
     if (!small && full_image_stale_) reset = true;
     full_image_stale_ = small;
+    ImageOrder order;
+    order.camera = camera_choice;
     // The camera is fitted to the full image's aspect, so both sizes show the same view.
-    const Camera camera = resolve_camera(camera_choice, scene, settings.render.width, settings.render.height);
-    const int quality = moving ? settings.moving_quality : settings.quality;
-    image = render_and_encode(scene, camera, rs, 1, reset, *fb, ImageFormat::jpeg, quality);
-    ctx_.metrics.frame_rendered(FrameKind::interactive, image.render_ms, image.rays);
+    order.view_width = settings.render.width;
+    order.view_height = settings.render.height;
+    order.settings = rs;
+    order.reset = reset;
+    order.quality = moving ? settings.moving_quality : settings.quality;
+    order.kind = FrameKind::interactive;
+    RenderedImage image = renders_.render(*scene, order, *fb);
     SessionFrame frame;
-    frame.header = {seq, 0, image.render_ms, image.encode_ms, quality, rs.width, rs.height, image.accumulated, false, camera};
+    frame.header = {seq, 0, image.render_ms, image.encode_ms, order.quality, rs.width, rs.height, image.accumulated, false,
+                    image.camera};
     frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
 
     std::shared_ptr<FrameSink> sink;
@@ -192,6 +197,8 @@ void Session::render_once() {
       s->in_flight_ = false;
       s->kick();
     });
+  } catch (const DomainError& e) {
+    fail(e.field(), e.what());
   } catch (const RequestError& e) {
     fail(e.field(), e.what());
   } catch (const std::exception& e) {

@@ -14,37 +14,24 @@
 #include <optional>
 #include <string>
 
+#include "protocol/cpp/responses.h"
 #include "protocol/cpp/session_messages.h"
-#include "server/domain/frame_renderer.h"
-#include "server/domain/server_context.h"
+#include "server/domain/clock.h"
+#include "server/domain/frame_sink.h"
+#include "server/domain/metrics.h"
+#include "server/domain/render_service.h"
 
 namespace de {
 
-struct SessionFrame {
-  FrameHeader header;
-  std::shared_ptr<const std::vector<unsigned char>> jpeg;
-};
-
-// Where a session's frames go: a WebSocket connection or an MJPEG stream.
-class FrameSink {
- public:
-  virtual ~FrameSink() = default;
-  // Sends the frame; calls done() once it has been written (the session then may render again).
-  virtual void send_frame(const SessionFrame& frame, std::function<void()> done) = 0;
-  // A JSON message to the client (errors; WebSocket only).
-  virtual void send_text(const std::string& json) = 0;
-  // Ends the connection with a reason the client can show.
-  virtual void close(const std::string& reason) = 0;
-};
-
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(std::string id, std::uint64_t number, ServerContext& ctx, std::optional<SceneRequest> scene,
-          CameraChoice camera, SessionSettings settings);
+  // Throws what RenderService's checks throw for a data set or an image size that cannot be used.
+  Session(std::string id, std::uint64_t number, RenderService& renders, Metrics& metrics, const Clock& clock,
+          std::optional<SceneRequest> scene, CameraChoice camera, SessionSettings settings);
 
   const std::string& id() const { return id_; }
-  // Applies a client message. Throws RequestError/ApiError for a scene or settings that cannot
-  // be used (nothing changes then).
+  // Applies a client message. Throws a DomainError for a scene or settings that cannot be used
+  // (nothing changes then).
   void handle(const ClientMessage& m);
   // The sink frames go to (replacing and closing any earlier one); a session without one does
   // not render.
@@ -55,8 +42,8 @@ class Session : public std::enable_shared_from_this<Session> {
   bool has_sink() const;
   SessionSettings settings() const;
 
-  nlohmann::json describe() const;
-  std::chrono::steady_clock::time_point last_active() const;
+  SessionDescription describe() const;
+  Clock::time_point last_active() const;
 
  private:
   void kick();  // with lock_ held: schedules a render if one is due
@@ -65,7 +52,9 @@ class Session : public std::enable_shared_from_this<Session> {
 
   const std::string id_;
   const std::uint64_t number_;  // the scheduler's owner id
-  ServerContext& ctx_;
+  RenderService& renders_;
+  Metrics& metrics_;
+  const Clock& clock_;
 
   mutable std::mutex lock_;
   std::optional<SceneRequest> scene_;
@@ -80,11 +69,10 @@ class Session : public std::enable_shared_from_this<Session> {
   int accumulated_ = 0;      // frames in the current image
   std::uint64_t frames_sent_ = 0, cameras_received_ = 0;
   std::shared_ptr<FrameSink> sink_;
-  std::chrono::steady_clock::time_point last_active_;
+  Clock::time_point last_active_;
   // Touched only by the render task (scheduled_ keeps it to one at a time).
   std::unique_ptr<Framebuffer> fb_, small_fb_;  // full size; moving frames at moving_scale
   bool full_image_stale_ = false;                 // fb_ does not show the newest camera
-  std::shared_ptr<const CachedScene> scene_cache_;
 };
 
 }  // namespace de

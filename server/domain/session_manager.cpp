@@ -1,32 +1,22 @@
 #include "server/domain/session_manager.h"
 
-#include <random>
+#include "server/domain/domain_errors.h"
+#include "server/domain/random_id.h"
 
 namespace de {
 
-std::string random_hex_id() {
-  std::random_device rd;  // the kernel's random source
-  static const char* digits = "0123456789abcdef";
-  std::string s;
-  for (int i = 0; i < 4; ++i) {
-    std::uint32_t v = rd();
-    for (int k = 0; k < 8; ++k, v >>= 4) s.push_back(digits[v & 15]);
-  }
-  return s;
-}
-
-SessionManager::SessionManager(ServerContext& ctx) : ctx_(ctx) {}
+SessionManager::SessionManager(RenderService& renders, Metrics& metrics, const Clock& clock, const ServerLimits& limits)
+    : renders_(renders), metrics_(metrics), clock_(clock), limits_(limits) {}
 
 std::shared_ptr<Session> SessionManager::create(std::optional<SceneRequest> scene, CameraChoice camera,
                                                 SessionSettings settings) {
   expire_idle();
   std::lock_guard<std::mutex> g(lock_);
-  if (int(sessions_.size()) >= ctx_.limits.max_sessions) {
-    throw ApiError(429, "sessions", "this server already has its maximum of " + std::to_string(ctx_.limits.max_sessions) +
-                                        " sessions; close one (DELETE /api/v1/sessions/{id}) first");
+  if (int(sessions_.size()) >= limits_.max_sessions) {
+    throw Busy("sessions", "this server already has its maximum of " + std::to_string(limits_.max_sessions) + " sessions");
   }
   const std::string id = random_hex_id();
-  auto s = std::make_shared<Session>(id, next_number_++, ctx_, std::move(scene), camera, settings);
+  auto s = std::make_shared<Session>(id, next_number_++, renders_, metrics_, clock_, std::move(scene), camera, settings);
   sessions_[id] = s;
   return s;
 }
@@ -60,8 +50,8 @@ void SessionManager::close_all(const std::string& reason) {
 }
 
 std::size_t SessionManager::expire_idle() {
-  const auto now = std::chrono::steady_clock::now();
-  const auto limit = std::chrono::seconds(ctx_.limits.idle_session_seconds);
+  const auto now = clock_.now();
+  const auto limit = std::chrono::seconds(limits_.idle_session_seconds);
   std::vector<std::shared_ptr<Session>> gone;
   {
     std::lock_guard<std::mutex> g(lock_);

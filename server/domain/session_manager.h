@@ -1,6 +1,6 @@
-// The open interactive sessions: created by POST /sessions, found by id (a random 128-bit
-// hex string, unguessable by other clients), closed by DELETE, by the client, by the server's
-// shutdown, or after being left without a client for the idle limit.
+// The open interactive sessions: created at a client's request, found by id (a random 128-bit
+// hex string, unguessable by other clients), closed at its request, by the server's shutdown, or
+// after being left without a client for the idle limit.
 #pragma once
 
 #include <map>
@@ -9,15 +9,17 @@
 #include <string>
 #include <vector>
 
+#include "server/domain/server_limits.h"
 #include "server/domain/session.h"
 
 namespace de {
 
 class SessionManager {
  public:
-  explicit SessionManager(ServerContext& ctx);
+  // limits: max_sessions and idle_session_seconds.
+  SessionManager(RenderService& renders, Metrics& metrics, const Clock& clock, const ServerLimits& limits);
 
-  // Throws ApiError 429 (naming "sessions") at the session cap, or what Session throws.
+  // Throws Busy (naming "sessions") at the session cap, or what Session throws.
   std::shared_ptr<Session> create(std::optional<SceneRequest> scene, CameraChoice camera, SessionSettings settings);
   std::shared_ptr<Session> find(const std::string& id) const;
   bool close(const std::string& id, const std::string& reason);
@@ -28,13 +30,13 @@ class SessionManager {
   std::size_t count() const;
 
  private:
-  ServerContext& ctx_;
+  RenderService& renders_;
+  Metrics& metrics_;
+  const Clock& clock_;
+  const ServerLimits limits_;
   mutable std::mutex lock_;
   std::map<std::string, std::shared_ptr<Session>> sessions_;
   std::uint64_t next_number_ = 1;
 };
-
-// 32 hex digits from the system's random source.
-std::string random_hex_id();
 
 }  // namespace de

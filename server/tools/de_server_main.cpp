@@ -14,9 +14,11 @@
 #include <thread>
 
 #include "core/tools/cli_main.h"
-#include "server/transport/http_api.h"
 #include "server/domain/job_manager.h"
+#include "server/domain/random_id.h"
+#include "server/domain/server_render_service.h"
 #include "server/domain/session_manager.h"
+#include "server/transport/http_api.h"
 #include "server/transport/websocket_server.h"
 
 namespace {
@@ -57,7 +59,8 @@ int serve(const Options& o) {
   std::string host;
   int port = 0;
   split_listen(o.listen, host, port);
-  AccessPolicy access{!o.no_auth, o.no_auth ? "" : (o.token.empty() ? random_hex_id() : o.token)};
+  AccessPolicy access(!o.no_auth, o.no_auth ? "" : (o.token.empty() ? random_hex_id() : o.token));
+  for (const std::string& origin : o.origins) access.allow_origin(origin);
 
   DatasetCatalog catalog(o.data);
   EmbreeDevice device;
@@ -65,39 +68,41 @@ int serve(const Options& o) {
   RenderScheduler scheduler(o.threads);
   Metrics metrics;
   ServerContext ctx{catalog, scenes, scheduler, metrics, o.limits};
-  SessionManager sessions(ctx);
+  ServerRenderService renders(ctx);
+  const SteadyClock clock;
+  SessionManager sessions(renders, metrics, clock, o.limits);
   const std::filesystem::path jobs_dir =
       o.jobs_dir.empty() ? std::filesystem::temp_directory_path() / ("de-server-jobs-" + std::to_string(getpid())) : std::filesystem::path(o.jobs_dir);
-  JobManager jobs(ctx, jobs_dir);
+  JobManager jobs(renders, clock, o.limits, jobs_dir);
 
   WebSocketServer::Options wso;
   wso.host = host;
   wso.port = o.ws_port;
-  wso.access = access;
-  wso.allowed_origins = o.origins;
-  WebSocketServer ws(wso, sessions);
+  WebSocketServer ws(wso, sessions, access);
   ws.start();
 
-  HttpOptions ho{host, port, access, o.web};
-  HttpApi http(ho, ctx, sessions, jobs, ws);
+  HttpOptions ho{host, port, o.web};
+  HttpApi http(ho, access, ctx, sessions, jobs, ws);
   const int http_port = http.bind();
   // The page's own origins may open WebSockets; so may the WebSocket port's own origin, which
   // non-browser clients (websocket-client) send by default and no page can have.
   for (const std::string& h : {host, std::string("127.0.0.1"), std::string("localhost")})
-    for (const int p : {http_port, ws.port()}) ws.allow_origin("http://" + h + ":" + std::to_string(p));
+    for (const int p : {http_port, ws.port()}) access.allow_origin("http://" + h + ":" + std::to_string(p));
 
-  metrics.add_gauge({"de_sessions", "Open interactive sessions.", [&] { return double(sessions.count()); }});
-  metrics.add_gauge({"de_websocket_connections", "Open WebSocket connections.", [&] { return double(ws.connections()); }});
-  metrics.add_gauge({"de_scene_cache_bytes", "Estimated bytes of cached scenes.", [&] { return double(scenes.bytes()); }});
-  metrics.add_gauge({"de_scene_cache_scenes", "Cached scenes.", [&] { return double(scenes.size()); }});
-  metrics.add_gauge({"de_scene_builds", "Scenes built since start.", [&] { return double(scenes.builds()); }});
-  metrics.add_gauge({"de_scene_evictions", "Scenes evicted since start.", [&] { return double(scenes.evictions()); }});
-  metrics.add_gauge({"de_render_queue_interactive", "Queued interactive frames.", [&] { return double(scheduler.queued(Priority::interactive)); }});
-  metrics.add_gauge({"de_render_queue_batch", "Queued batch frames.", [&] { return double(scheduler.queued(Priority::batch)); }});
+  using Type = Metrics::ReadingType;
+  metrics.add_reading({Type::gauge, "de_sessions", "Open interactive sessions.", [&] { return double(sessions.count()); }});
+  metrics.add_reading({Type::gauge, "de_websocket_connections", "Open WebSocket connections.", [&] { return double(ws.connections()); }});
+  metrics.add_reading({Type::gauge, "de_scene_cache_bytes", "Estimated bytes of cached scenes.", [&] { return double(scenes.bytes()); }});
+  metrics.add_reading({Type::gauge, "de_scene_cache_scenes", "Cached scenes.", [&] { return double(scenes.size()); }});
+  metrics.add_reading({Type::counter, "de_scene_builds", "Scenes built since start.", [&] { return double(scenes.builds()); }});
+  metrics.add_reading({Type::counter, "de_scene_evictions", "Scenes evicted since start.", [&] { return double(scenes.evictions()); }});
+  metrics.add_reading({Type::gauge, "de_render_queue_interactive", "Queued interactive frames.",
+                       [&] { return double(scheduler.queued(Priority::interactive)); }});
+  metrics.add_reading({Type::gauge, "de_render_queue_batch", "Queued batch frames.", [&] { return double(scheduler.queued(Priority::batch)); }});
 
   std::cout << "de-server: " << catalog.list().size() << " data set(s) in " << o.data << ", " << scheduler.threads()
             << " render thread(s)\n"
-            << "de-server: http://" << host << ":" << http_port << "/" << (access.required ? "?token=" + access.token : "")
+            << "de-server: http://" << host << ":" << http_port << "/" << (access.required() ? "?token=" + access.token() : "")
             << " (WebSocket port " << ws.port() << ")\n"
             << std::flush;
 

@@ -2,15 +2,19 @@
 
 #include <httplib.h>
 
-#include <algorithm>
 #include <fstream>
 #include <functional>
 #include <regex>
 
-#include "core/geometry/dee_file.h"
 #include "core/render/pick.h"
+#include "protocol/cpp/responses.h"
+#include "server/domain/element_query.h"
 #include "server/domain/frame_renderer.h"
+#include "server/domain/server_render_service.h"
+#include "server/transport/element_query_parameters.h"
+#include "server/transport/error_answer.h"
 #include "server/transport/mjpeg_stream.h"
+#include "server/transport/url_values.h"
 
 namespace de {
 
@@ -28,7 +32,8 @@ void send_json(Response& res, const json& body, int status = 200) {
 }
 
 void send_error(Response& res, int status, const std::string& field, const std::string& message) {
-  send_json(res, {{"error", {{"field", field}, {"message", message}}}}, status);
+  res.status = status;
+  res.set_content(error_body(field, message), "application/json");
 }
 
 // The token from a "de_token" cookie (set when the page is opened with ?token=).
@@ -39,64 +44,11 @@ std::string cookie_token(const Request& req) {
   return std::regex_search(cookies, m, kToken) ? m[1].str() : std::string();
 }
 
-// Text from a URL (a query parameter or a path segment) read as a JSON number, so that it is
-// checked by the same rules as the fields of a request body.
-json number_text(const std::string& text, const std::string& field) {
-  try {
-    const json v = json::parse(text);
-    if (v.is_number()) return v;
-  } catch (const json::exception&) {
-  }
-  throw RequestError(field, "expected a number, got '" + text + "'");
-}
-
-std::int64_t integer_text(const std::string& text, const std::string& field, std::int64_t lo, std::int64_t hi) {
-  return json_integer(number_text(text, field), field, lo, hi);
-}
-
-// A query parameter in [lo, hi], or the fallback when absent.
-double query_number(const Request& req, const std::string& key, double lo, double hi, double fallback) {
-  return req.has_param(key) ? json_number(number_text(req.get_param_value(key), key), key, lo, hi) : fallback;
-}
-
-std::int64_t query_integer(const Request& req, const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback) {
-  return req.has_param(key) ? integer_text(req.get_param_value(key), key, lo, hi) : fallback;
-}
-
-std::string query_choice(const Request& req, const std::string& key, const std::vector<std::string>& words) {
-  if (!req.has_param(key)) return words.front();
-  const std::string s = req.get_param_value(key);
-  if (std::find(words.begin(), words.end(), s) != words.end()) return s;
-  std::string list;
-  for (const auto& w : words) list += (list.empty() ? "" : ", ") + w;
-  throw RequestError(key, "expected one of " + list + ", got '" + s + "'");
-}
-
-json vec_json(const Vec3d& v) { return {v.x, v.y, v.z}; }
-
-json stats_json(const ElementStats& s) {
-  return {{"id", s.id},
-          {"samples", s.samples},
-          {"phi_min", s.phi_min},
-          {"phi_max", s.phi_max},
-          {"scalar_difference", s.scalar_difference},
-          {"linear_length", s.linear_length},
-          {"centre_line_length", s.centre_line_length},
-          {"grid_points", s.grid_points}};
-}
-
-json dataset_json(const Dataset& d) {
-  json j{{"name", d.name()}, {"file_bytes", d.file_bytes()}};
-  if (const auto bad = d.error()) {
-    j["error"] = *bad;
-    return j;
-  }
-  const DeeReader& r = d.reader();
-  j["elements"] = r.index().size();
-  j["samples"] = r.sample_count();
-  j["cell_size"] = r.cell_size();
-  j["error"] = nullptr;
-  return j;
+QueryParameters query_parameters(const Request& req) {
+  return QueryParameters([&req](const std::string& key) -> std::optional<std::string> {
+    if (!req.has_param(key)) return std::nullopt;
+    return req.get_param_value(key);
+  });
 }
 
 // The path of a route as the regex cpp-httplib matches: each {param} one path segment.
@@ -115,7 +67,9 @@ std::string host_of(const Request& req, const std::string& fallback) {
 
 struct HttpApi::Impl {
   HttpOptions options;
+  const AccessPolicy& access;
   ServerContext& ctx;
+  ServerRenderService renders{ctx};
   SessionManager& sessions;
   JobManager& jobs;
   WebSocketServer& ws;
@@ -129,26 +83,16 @@ struct HttpApi::Impl {
   };
   static const std::vector<Route>& table();
 
-  Impl(HttpOptions o, ServerContext& c, SessionManager& s, JobManager& j, WebSocketServer& w)
-      : options(std::move(o)), ctx(c), sessions(s), jobs(j), ws(w) {}
+  Impl(HttpOptions o, const AccessPolicy& a, ServerContext& c, SessionManager& s, JobManager& j, WebSocketServer& w)
+      : options(std::move(o)), access(a), ctx(c), sessions(s), jobs(j), ws(w) {}
 
   // --- service ---
-  void health(const Request&, Response& res) { send_json(res, {{"status", "ok"}}); }
-  void version(const Request&, Response& res) {
-    send_json(res, {{"name", "de-server"}, {"version", DE_VERSION}, {"api", kApiVersion}});
-  }
+  void health(const Request&, Response& res) { send_json(res, health_json()); }
+  void version(const Request&, Response& res) { send_json(res, version_json(DE_VERSION, kApiVersion)); }
   void config(const Request&, Response& res) {
     const ServerLimits& l = ctx.limits;
-    send_json(res, {{"websocket_port", ws.port()},
-                    {"websocket_path", "/api/v1/sessions/{id}/ws"},
-                    {"auth", options.access.required},
-                    {"limits",
-                     {{"max_pixels", l.max_pixels},
-                      {"max_image_side", kMaxImageSide},
-                      {"max_sessions", l.max_sessions},
-                      {"max_body_bytes", l.max_body_bytes},
-                      {"max_job_frames", l.max_job_frames},
-                      {"max_jobs", l.max_jobs}}}});
+    send_json(res, config_json(ws.port(), access.required(),
+                               {l.max_pixels, l.max_sessions, l.max_body_bytes, l.max_job_frames, l.max_jobs}));
   }
   void openapi(const Request&, Response& res) { res.set_content(kOpenApiYaml, "application/yaml"); }
   void metrics(const Request&, Response& res) {
@@ -158,60 +102,28 @@ struct HttpApi::Impl {
   // --- data ---
   void list_datasets(const Request&, Response& res) {
     ctx.catalog.rescan();
-    json out = json::array();
-    for (const auto& d : ctx.catalog.list()) out.push_back(dataset_json(*d));
-    send_json(res, {{"datasets", out}});
+    std::vector<DatasetDescription> sets;
+    for (const auto& d : ctx.catalog.list()) sets.push_back(d->description());
+    send_json(res, dataset_list_json(sets));
   }
   void get_dataset(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
-    json j = dataset_json(*d);
-    const std::string& meta = d->reader().metadata();
-    j["metadata"] = json::accept(meta) ? json::parse(meta) : json(meta);
-    send_json(res, j);
+    send_json(res, dataset_detail_json(d->description(), d->reader().metadata()));
   }
   void list_elements(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
-    const auto& all = d->stats();
-    const std::int64_t offset = query_integer(req, "offset", 0, INT64_MAX, 0);
-    const std::int64_t limit = query_integer(req, "limit", 1, 10000, 100);
-    const std::string sort = query_choice(req, "sort", {"id", "linear_length", "scalar_difference", "samples", "centre_line_length"});
-    const std::string order = query_choice(req, "order", {"asc", "desc"});
-    const double min_len = query_number(req, "min_length", 0, 1e300, 0);
-    const double max_len = query_number(req, "max_length", 0, 1e300, 1e300);
-    const double min_ds = query_number(req, "min_scalar_difference", -1e300, 1e300, -1e300);
-    const double max_ds = query_number(req, "max_scalar_difference", -1e300, 1e300, 1e300);
-    std::vector<const ElementStats*> chosen;
-    for (const ElementStats& s : all)
-      if (s.linear_length >= min_len && s.linear_length <= max_len && s.scalar_difference >= min_ds && s.scalar_difference <= max_ds)
-        chosen.push_back(&s);
-    auto key = [&](const ElementStats* s) -> double {
-      if (sort == "linear_length") return s->linear_length;
-      if (sort == "scalar_difference") return s->scalar_difference;
-      if (sort == "samples") return s->samples;
-      if (sort == "centre_line_length") return s->centre_line_length;
-      return double(s->id);
-    };
-    std::stable_sort(chosen.begin(), chosen.end(), [&](const ElementStats* a, const ElementStats* b) {
-      const double ka = key(a), kb = key(b);
-      if (ka != kb) return order == "asc" ? ka < kb : ka > kb;
-      return a->id < b->id;  // ties in id order, so pages are stable
-    });
-    json page = json::array();
-    for (std::int64_t i = offset; i < std::int64_t(chosen.size()) && i < offset + limit; ++i) page.push_back(stats_json(*chosen[std::size_t(i)]));
-    send_json(res, {{"dataset", d->name()}, {"total", chosen.size()}, {"offset", offset}, {"limit", limit}, {"elements", page}});
+    const auto& stats = d->stats();
+    const ElementQuery query = parse_element_query(query_parameters(req));
+    const ElementPage page = answer_element_query(query, stats);
+    send_json(res, element_page_json(d->name(), page.total, query.offset, query.limit, page.elements));
   }
   void get_element(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
-    const auto id = std::uint64_t(integer_text(req.matches[2], "id", 0, INT64_MAX));
+    const auto id = std::uint64_t(url_integer(req.matches[2], "id", 0, INT64_MAX));
     const auto pos = d->reader().find(id);
-    if (!pos) throw ApiError(404, "id", "no element with id " + std::to_string(id) + " in data set '" + d->name() + "'");
+    if (!pos) throw NotFound("id", "no element with id " + std::to_string(id) + " in data set '" + d->name() + "'");
     const Element e = d->reader().load(*pos);
-    json samples = json::array();
-    for (const Sample& s : e.samples)
-      samples.push_back({{"c", vec_json(s.c)}, {"q1", vec_json(s.q1)}, {"q2", vec_json(s.q2)}, {"r1", s.r1}, {"r2", s.r2}, {"sigma", s.sigma}});
-    json j = stats_json(d->stats()[*pos]);
-    j["samples_data"] = samples;
-    send_json(res, j);
+    send_json(res, element_json(d->stats()[*pos], e));
   }
 
   // --- rendering ---
@@ -219,53 +131,42 @@ struct HttpApi::Impl {
 
   void render(const Request& req, Response& res) {
     const RenderRequest r = parse_render_request(parse_json_body(req.body));
-    check_image_size(ctx, r.settings.width, r.settings.height);
-    const auto cached = scene_for(ctx, r.scene);
-    const RenderScene& scene = *cached->scene;
-    const Camera camera = resolve_camera(r.camera, scene, r.settings.width, r.settings.height);
-    const EncodedImage img = ctx.scheduler.run(Priority::request, client_owner(req), [&] {
+    renders.check_image_size(r.settings.width, r.settings.height);
+    const auto scene = renders.scene(r.scene);
+    ImageOrder order;
+    order.camera = r.camera;
+    order.view_width = r.settings.width;
+    order.view_height = r.settings.height;
+    order.settings = r.settings;
+    order.accumulate = r.accumulate;
+    order.format = r.format;
+    order.quality = r.quality;
+    order.kind = FrameKind::rest;
+    const RenderedImage img = ctx.scheduler.run(Priority::request, client_owner(req), [&] {
       Framebuffer fb(r.settings.width, r.settings.height);
-      return render_and_encode(scene, camera, r.settings, r.accumulate, true, fb, r.format, r.quality);
+      return renders.render(*scene, order, fb);
     });
-    ctx.metrics.frame_rendered(FrameKind::rest, img.render_ms, img.rays);
-    res.set_header("X-Camera", camera_json(camera).dump());
-    res.set_header("X-Render-Ms", std::to_string(img.render_ms));
-    res.set_header("X-Encode-Ms", std::to_string(img.encode_ms));
-    res.set_header("X-Accumulated", std::to_string(img.accumulated));
-    res.set_header("X-Rays", json{{"primary", img.rays.primary}, {"shadow", img.rays.shadow}, {"ao", img.rays.ao}}.dump());
+    for (const auto& [name, value] : render_headers(img.camera, img.render_ms, img.encode_ms, img.accumulated, img.rays))
+      res.set_header(name, value);
     res.set_content(std::string(img.bytes.begin(), img.bytes.end()), format_info(r.format).mime);
   }
 
   void pick_pixel(const Request& req, Response& res) {
     const PickRequest p = parse_pick_request(parse_json_body(req.body));
-    check_image_size(ctx, p.width, p.height);
-    const auto cached = scene_for(ctx, p.scene);
+    renders.check_image_size(p.width, p.height);
+    const auto cached = renders.scene(p.scene);
     const RenderScene& scene = *cached->scene;
     const Camera camera = resolve_camera(p.camera, scene, p.width, p.height);
-    const auto hit = pick(scene, camera, p.width, p.height, p.x, p.y);
-    if (!hit) return send_json(res, {{"hit", false}, {"camera", camera_json(camera)}});
-    send_json(res, {{"hit", true},
-                    {"element", hit->element_id},
-                    {"sample", hit->segment},
-                    {"point", {hit->point.x, hit->point.y, hit->point.z}},
-                    {"depth", hit->depth},
-                    {"camera", camera_json(camera)}});
+    send_json(res, pick_json(pick(scene, camera, p.width, p.height, p.x, p.y), camera));
   }
 
   // --- sessions ---
   json session_links(const Request& req, const std::string& id) const {
-    const std::string base = "/api/v1/sessions/" + id;
-    const std::string host = host_of(req, options.host);
-    return {{"id", id},
-            {"websocket_url", "ws://" + host + ":" + std::to_string(ws.port()) + base + "/ws"},
-            {"websocket_path", base + "/ws"},
-            {"mjpeg_url", base + "/mjpeg"},
-            {"camera_url", base + "/camera"},
-            {"messages_url", base + "/messages"}};
+    return session_links_json(id, host_of(req, options.host), ws.port());
   }
   std::shared_ptr<Session> session_of(const Request& req) const {
     auto s = sessions.find(req.matches[1]);
-    if (!s) throw ApiError(404, "id", "no session with id " + std::string(req.matches[1]));
+    if (!s) throw NotFound("id", "no session with id " + std::string(req.matches[1]));
     return s;
   }
   void create_session(const Request& req, Response& res) {
@@ -276,21 +177,27 @@ struct HttpApi::Impl {
     JsonFields f(body, "");
     parse_session_fields(f, scene, camera, settings);
     f.finish();
-    const auto s = sessions.create(scene, camera, settings);
+    std::shared_ptr<Session> s;
+    try {
+      s = sessions.create(scene, camera, settings);
+    } catch (const Busy& e) {  // how to make room is the REST API's to say
+      throw Busy(e.field(), e.message() + "; close one (DELETE /api/v1/sessions/{id}) first");
+    }
     send_json(res, session_links(req, s->id()), 201);
   }
   void list_sessions(const Request&, Response& res) {
-    json out = json::array();
+    std::vector<SessionDescription> out;
     for (const auto& s : sessions.list()) out.push_back(s->describe());
-    send_json(res, {{"sessions", out}});
+    send_json(res, session_list_json(out));
   }
   void get_session(const Request& req, Response& res) {
-    json j = session_of(req)->describe();
-    j.update(session_links(req, j["id"]));
+    const SessionDescription d = session_of(req)->describe();
+    json j = session_json(d);
+    j.update(session_links(req, d.id));
     send_json(res, j);
   }
   void delete_session(const Request& req, Response& res) {
-    if (!sessions.close(req.matches[1], "closed by DELETE")) throw ApiError(404, "id", "no session with id " + std::string(req.matches[1]));
+    if (!sessions.close(req.matches[1], "closed by DELETE")) throw NotFound("id", "no session with id " + std::string(req.matches[1]));
     res.status = 204;
   }
   void session_message(const Request& req, Response& res, bool camera_only) {
@@ -304,7 +211,7 @@ struct HttpApi::Impl {
     const ClientMessage m = parse_client_message(body.dump(), s->settings());
     s->handle(m);
     if (m.kind == ClientMessage::Kind::close) sessions.close(s->id(), "closed by the client");
-    send_json(res, {{"accepted", true}}, 202);
+    send_json(res, accepted_json(), 202);
   }
   void session_camera(const Request& req, Response& res) { session_message(req, res, true); }
   void session_messages(const Request& req, Response& res) { session_message(req, res, false); }
@@ -346,37 +253,37 @@ struct HttpApi::Impl {
   // --- jobs ---
   void submit_job(const Request& req, Response& res) {
     const std::string id = jobs.submit(parse_job_request(parse_json_body(req.body)));
-    send_json(res, *jobs.describe(id), 202);
-    res.set_header("Location", "/api/v1/jobs/" + id);
+    send_json(res, job_json(*jobs.describe(id)), 202);
+    res.set_header("Location", job_url(id));
   }
-  void list_jobs(const Request&, Response& res) { send_json(res, {{"jobs", jobs.list()}}); }
+  void list_jobs(const Request&, Response& res) { send_json(res, job_list_json(jobs.list())); }
   void get_job(const Request& req, Response& res) {
     const auto j = jobs.describe(req.matches[1]);
-    if (!j) throw ApiError(404, "id", "no job with id " + std::string(req.matches[1]));
-    send_json(res, *j);
+    if (!j) throw NotFound("id", "no job with id " + std::string(req.matches[1]));
+    send_json(res, job_json(*j));
   }
   void delete_job(const Request& req, Response& res) {
     switch (jobs.cancel_or_delete(req.matches[1])) {
-      case JobManager::Removal::cancelled: return send_json(res, *jobs.describe(req.matches[1]));
+      case JobManager::Removal::cancelled: return send_json(res, job_json(*jobs.describe(req.matches[1])));
       case JobManager::Removal::deleted: res.status = 204; return;
-      case JobManager::Removal::not_found: throw ApiError(404, "id", "no job with id " + std::string(req.matches[1]));
+      case JobManager::Removal::not_found: throw NotFound("id", "no job with id " + std::string(req.matches[1]));
     }
   }
   void send_file(Response& res, const std::filesystem::path& path, const std::string& type) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw ApiError(500, "", "cannot read " + path.filename().string());
+    if (!in) throw InternalFailure("", "cannot read " + path.filename().string());
     res.set_content(std::string(std::istreambuf_iterator<char>(in), {}), type);
   }
   void get_job_frame(const Request& req, Response& res) {
     const std::string id = req.matches[1], n = req.matches[2];
-    if (!jobs.describe(id)) throw ApiError(404, "id", "no job with id " + id);
-    const auto frame = jobs.frame_file(id, int(integer_text(n, "n", 0, kMaxJobFrames)));
-    if (!frame) throw ApiError(404, "n", "job " + id + " has no finished frame " + n);
+    if (!jobs.describe(id)) throw NotFound("id", "no job with id " + id);
+    const auto frame = jobs.frame_file(id, int(url_integer(n, "n", 0, kMaxJobFrames)));
+    if (!frame) throw NotFound("n", "job " + id + " has no finished frame " + n);
     send_file(res, frame->path, format_info(frame->format).mime);
   }
   void get_job_archive(const Request& req, Response& res) {
     const auto path = jobs.archive_file(req.matches[1]);
-    if (!path) throw ApiError(404, "id", "no job with id " + std::string(req.matches[1]));
+    if (!path) throw NotFound("id", "no job with id " + std::string(req.matches[1]));
     res.set_header("Content-Disposition", "attachment; filename=\"job-" + std::string(req.matches[1]) + ".tar\"");
     send_file(res, *path, "application/x-tar");
   }
@@ -385,14 +292,9 @@ struct HttpApi::Impl {
   void guarded(Handler h, const Request& req, Response& res) {
     try {
       (this->*h)(req, res);
-    } catch (const ApiError& e) {
-      send_error(res, e.status(), e.field(), e.what());
-    } catch (const RequestError& e) {
-      send_error(res, 400, e.field(), e.what());
-    } catch (const DeeError& e) {
-      send_error(res, 422, "dataset", e.what());
     } catch (const std::exception& e) {
-      send_error(res, 500, "", e.what());
+      const ErrorAnswer a = error_answer(e);
+      send_error(res, a.status, a.field, a.message);
     }
   }
 
@@ -436,15 +338,14 @@ void HttpApi::Impl::install() {
 
   // Authorisation before routing: the header, ?token= or the page's cookie.
   server.set_pre_routing_handler([this](const Request& req, Response& res) {
-    if (!options.access.required) return httplib::Server::HandlerResponse::Unhandled;
+    if (!access.required()) return httplib::Server::HandlerResponse::Unhandled;
     // The page's files are the same for everyone and hold no data; the page asks for the token
     // (from its URL) when it calls the API.
     if (req.path.rfind("/api/", 0) != 0) return httplib::Server::HandlerResponse::Unhandled;
     for (const Route& r : table())
       if (r.info.public_route && req.path == r.info.path) return httplib::Server::HandlerResponse::Unhandled;
     const std::string query = req.has_param("token") ? req.get_param_value("token") : "";
-    if (options.access.allows(req.get_header_value("Authorization"), query) ||
-        options.access.allows("", cookie_token(req))) {
+    if (access.check({req.get_header_value("Authorization"), query, cookie_token(req)}) == AccessPolicy::Verdict::allowed) {
       if (!query.empty()) res.set_header("Set-Cookie", "de_token=" + query + "; Path=/; HttpOnly; SameSite=Strict");
       return httplib::Server::HandlerResponse::Unhandled;
     }
@@ -474,8 +375,9 @@ void HttpApi::Impl::install() {
   server.set_logger([this](const Request&, const Response& res) { ctx.metrics.request(res.status); });
 }
 
-HttpApi::HttpApi(HttpOptions options, ServerContext& ctx, SessionManager& sessions, JobManager& jobs, WebSocketServer& ws)
-    : impl_(std::make_unique<Impl>(std::move(options), ctx, sessions, jobs, ws)) {
+HttpApi::HttpApi(HttpOptions options, const AccessPolicy& access, ServerContext& ctx, SessionManager& sessions, JobManager& jobs,
+                 WebSocketServer& ws)
+    : impl_(std::make_unique<Impl>(std::move(options), access, ctx, sessions, jobs, ws)) {
   impl_->install();
 }
 

@@ -1,7 +1,8 @@
 // The REST API under /api/v1 (protocol/openapi.yaml), on cpp-httplib: data sets and elements,
 // rendering and picking, sessions (with the MJPEG fallback), batch jobs, metrics, and the web
 // page. Every route is one entry of routes(), which `de-server --list-routes` prints and a test
-// compares with the OpenAPI spec. Every error is a 4xx/5xx with {"error": {"field", "message"}}.
+// compares with the OpenAPI spec. Every error is a 4xx/5xx with {"error": {"field", "message"}}
+// (error_answer.h says which status).
 #pragma once
 
 #include <filesystem>
@@ -10,9 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "server/transport/access_token.h"
 #include "server/domain/job_manager.h"
+#include "server/domain/server_context.h"
 #include "server/domain/session_manager.h"
+#include "server/transport/access_policy.h"
 #include "server/transport/websocket_server.h"
 
 namespace de {
@@ -20,7 +22,6 @@ namespace de {
 struct HttpOptions {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0: any free port
-  AccessPolicy access;
   std::filesystem::path web_dir;  // served at / when it exists
 };
 
@@ -32,7 +33,8 @@ struct RouteInfo {
 
 class HttpApi {
  public:
-  HttpApi(HttpOptions options, ServerContext& ctx, SessionManager& sessions, JobManager& jobs, WebSocketServer& ws);
+  HttpApi(HttpOptions options, const AccessPolicy& access, ServerContext& ctx, SessionManager& sessions, JobManager& jobs,
+          WebSocketServer& ws);
   ~HttpApi();
 
   // Binds (throws std::runtime_error naming the address); returns the port.

@@ -9,7 +9,7 @@
 #include <mutex>
 #include <optional>
 
-#include "server/domain/session.h"
+#include "server/domain/frame_sink.h"
 
 namespace de {
 

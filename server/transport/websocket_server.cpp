@@ -12,6 +12,10 @@
 #include <iostream>
 #include <regex>
 
+#include "protocol/cpp/responses.h"
+#include "server/transport/error_answer.h"
+#include "server/transport/url_values.h"
+
 namespace de {
 
 namespace beast = boost::beast;
@@ -32,29 +36,19 @@ class Connection;
 struct WebSocketServer::Impl {
   Options options;
   SessionManager& sessions;
+  const AccessPolicy& access;
   net::io_context ioc{1};
   tcp::acceptor acceptor{ioc};
   std::thread thread;
   std::atomic<bool> stopping{false};
   mutable std::mutex lock;
-  std::set<std::string> origins;
   std::vector<std::weak_ptr<Connection>> connections;
 
-  Impl(Options o, SessionManager& s) : options(std::move(o)), sessions(s) {
-    for (const auto& origin : options.allowed_origins) origins.insert(origin);
-  }
+  Impl(Options o, SessionManager& s, const AccessPolicy& a) : options(std::move(o)), sessions(s), access(a) {}
   void accept();
-  bool origin_allowed(const std::string& origin) const {
-    std::lock_guard<std::mutex> g(lock);
-    return origins.count(origin) > 0;
-  }
 };
 
 namespace {
-
-std::string error_body(const std::string& field, const std::string& message) {
-  return nlohmann::json{{"error", {{"field", field}, {"message", message}}}}.dump();
-}
 
 class Connection : public FrameSink, public std::enable_shared_from_this<Connection> {
  public:
@@ -110,11 +104,15 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
     static const std::regex kPath(R"(^/api/v1/sessions/([0-9a-f]{32})/ws(\?.*)?$)");
     std::smatch m;
     if (!websocket::is_upgrade(request_)) return refuse(http::status::bad_request, "", "expected a WebSocket upgrade");
-    if (!server_.options.access.allows(std::string(request_[http::field::authorization]), query_parameter(target, "token")))
-      return refuse(http::status::unauthorized, "token", "missing or wrong access token");
+    const Credentials credentials{std::string(request_[http::field::authorization]), query_parameter(target, "token"), ""};
     const std::string origin(request_[http::field::origin]);
-    if (!origin.empty() && !server_.origin_allowed(origin))
-      return refuse(http::status::forbidden, "Origin", "pages from '" + origin + "' may not open sessions here");
+    switch (server_.access.check(credentials, origin)) {
+      case AccessPolicy::Verdict::allowed: break;
+      case AccessPolicy::Verdict::wrong_token:
+        return refuse(http::status::unauthorized, "token", "missing or wrong access token");
+      case AccessPolicy::Verdict::foreign_origin:
+        return refuse(http::status::forbidden, "Origin", "pages from '" + origin + "' may not open sessions here");
+    }
     if (!std::regex_match(target, m, kPath))
       return refuse(http::status::not_found, "", "the WebSocket path is /api/v1/sessions/{id}/ws");
     session_ = server_.sessions.find(m[1].str());
@@ -130,7 +128,7 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
       if (ec) return;
       self->open_ = true;
       // hello first: it is queued before the session can produce a frame.
-      self->send_text(nlohmann::json{{"type", "hello"}, {"session", self->session_->id()}}.dump());
+      self->send_text(hello_message(self->session_->id()));
       self->session_->attach(self);
       self->read();
     });
@@ -142,16 +140,15 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
       const std::string text = beast::buffers_to_string(self->in_.data());
       self->in_.consume(self->in_.size());
       if (!self->ws_.got_text()) {
-        self->send_text(nlohmann::json{{"type", "error"}, {"field", ""}, {"message", "send JSON text messages"}}.dump());
+        self->send_text(error_message("", "send JSON text messages"));
       } else {
         try {
           const ClientMessage msg = parse_client_message(text, self->session_->settings());
           self->session_->handle(msg);
           if (msg.kind == ClientMessage::Kind::close) return self->close("closed by the client");
-        } catch (const RequestError& e) {
-          self->send_text(nlohmann::json{{"type", "error"}, {"field", e.field()}, {"message", e.what()}}.dump());
         } catch (const std::exception& e) {  // nothing may escape into the I/O thread
-          self->send_text(nlohmann::json{{"type", "error"}, {"field", ""}, {"message", e.what()}}.dump());
+          const ErrorAnswer a = error_answer(e);
+          self->send_text(error_message(a.field, a.message));
         }
       }
       self->read();
@@ -240,8 +237,8 @@ void WebSocketServer::Impl::accept() {
   });
 }
 
-WebSocketServer::WebSocketServer(Options options, SessionManager& sessions)
-    : impl_(std::make_unique<Impl>(std::move(options), sessions)) {}
+WebSocketServer::WebSocketServer(Options options, SessionManager& sessions, const AccessPolicy& access)
+    : impl_(std::make_unique<Impl>(std::move(options), sessions, access)) {}
 
 WebSocketServer::~WebSocketServer() { stop("server shutting down"); }
 
@@ -262,11 +259,6 @@ void WebSocketServer::start() {
 }
 
 int WebSocketServer::port() const { return impl_->acceptor.is_open() ? impl_->acceptor.local_endpoint().port() : 0; }
-
-void WebSocketServer::allow_origin(const std::string& origin) {
-  std::lock_guard<std::mutex> g(impl_->lock);
-  impl_->origins.insert(origin);
-}
 
 std::size_t WebSocketServer::connections() const {
   std::lock_guard<std::mutex> g(impl_->lock);

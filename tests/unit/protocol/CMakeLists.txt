@@ -1,4 +1,5 @@
-# Tests of de_protocol: request parsing and session messages.
+# Tests of de_protocol: request parsing, session messages and the answers' JSON.
 target_sources(de_unit_tests PRIVATE
   request_parsing_test.cpp
+  responses_test.cpp
 )

@@ -56,7 +56,7 @@ TEST(SceneCache, BuildsOnlyTheSelectedElementsOnce) {
   EXPECT_EQ(cache.builds(), 1u);
   EXPECT_EQ(cache.get(pop, {})->scene->elements().size(), 200u);
   EXPECT_EQ(cache.builds(), 2u);
-  EXPECT_THROW(cache.get(pop, ids({123456789})), UnknownElement);
+  EXPECT_THROW(cache.get(pop, ids({123456789})), NotFound);
   EXPECT_EQ(cache.size(), 2u);  // the failed build is not kept
 }
 

@@ -1,0 +1,175 @@
+#include "protocol/cpp/responses.h"
+
+#include "protocol/cpp/render_request.h"
+
+namespace de {
+
+using json = nlohmann::json;
+
+namespace {
+
+json vec_json(const Vec3d& v) { return {v.x, v.y, v.z}; }
+
+json optional_json(const std::optional<std::string>& s) { return s ? json(*s) : json(nullptr); }
+
+}  // namespace
+
+std::string error_body(const std::string& field, const std::string& message) {
+  return json{{"error", {{"field", field}, {"message", message}}}}.dump();
+}
+
+json health_json() { return {{"status", "ok"}}; }
+
+json version_json(const std::string& version, const std::string& api) {
+  return {{"name", "de-server"}, {"version", version}, {"api", api}};
+}
+
+json config_json(int websocket_port, bool auth, const PublishedLimits& l) {
+  return {{"websocket_port", websocket_port},
+          {"websocket_path", "/api/v1/sessions/{id}/ws"},
+          {"auth", auth},
+          {"limits",
+           {{"max_pixels", l.max_pixels},
+            {"max_image_side", kMaxImageSide},
+            {"max_sessions", l.max_sessions},
+            {"max_body_bytes", l.max_body_bytes},
+            {"max_job_frames", l.max_job_frames},
+            {"max_jobs", l.max_jobs}}}};
+}
+
+json dataset_json(const DatasetDescription& d) {
+  json j{{"name", d.name}, {"file_bytes", d.file_bytes}};
+  if (d.error) {
+    j["error"] = *d.error;
+    return j;
+  }
+  j["elements"] = d.elements;
+  j["samples"] = d.samples;
+  j["cell_size"] = d.cell_size;
+  j["error"] = nullptr;
+  return j;
+}
+
+json dataset_list_json(const std::vector<DatasetDescription>& sets) {
+  json out = json::array();
+  for (const DatasetDescription& d : sets) out.push_back(dataset_json(d));
+  return {{"datasets", out}};
+}
+
+json dataset_detail_json(const DatasetDescription& d, const std::string& metadata) {
+  json j = dataset_json(d);
+  j["metadata"] = json::accept(metadata) ? json::parse(metadata) : json(metadata);
+  return j;
+}
+
+json element_stats_json(const ElementStats& s) {
+  return {{"id", s.id},
+          {"samples", s.samples},
+          {"phi_min", s.phi_min},
+          {"phi_max", s.phi_max},
+          {"scalar_difference", s.scalar_difference},
+          {"linear_length", s.linear_length},
+          {"centre_line_length", s.centre_line_length},
+          {"grid_points", s.grid_points}};
+}
+
+json element_page_json(const std::string& dataset, std::size_t total, std::int64_t offset, std::int64_t limit,
+                       const std::vector<const ElementStats*>& rows) {
+  json page = json::array();
+  for (const ElementStats* s : rows) page.push_back(element_stats_json(*s));
+  return {{"dataset", dataset}, {"total", total}, {"offset", offset}, {"limit", limit}, {"elements", page}};
+}
+
+json element_json(const ElementStats& stats, const Element& element) {
+  json samples = json::array();
+  for (const Sample& s : element.samples)
+    samples.push_back({{"c", vec_json(s.c)}, {"q1", vec_json(s.q1)}, {"q2", vec_json(s.q2)}, {"r1", s.r1}, {"r2", s.r2}, {"sigma", s.sigma}});
+  json j = element_stats_json(stats);
+  j["samples_data"] = samples;
+  return j;
+}
+
+std::vector<std::pair<std::string, std::string>> render_headers(const Camera& camera, double render_ms, double encode_ms,
+                                                                int accumulated, const RayCounts& rays) {
+  return {{"X-Camera", camera_json(camera).dump()},
+          {"X-Render-Ms", std::to_string(render_ms)},
+          {"X-Encode-Ms", std::to_string(encode_ms)},
+          {"X-Accumulated", std::to_string(accumulated)},
+          {"X-Rays", json{{"primary", rays.primary}, {"shadow", rays.shadow}, {"ao", rays.ao}}.dump()}};
+}
+
+json pick_json(const std::optional<PickResult>& hit, const Camera& camera) {
+  if (!hit) return {{"hit", false}, {"camera", camera_json(camera)}};
+  return {{"hit", true},
+          {"element", hit->element_id},
+          {"sample", hit->segment},
+          {"point", {hit->point.x, hit->point.y, hit->point.z}},
+          {"depth", hit->depth},
+          {"camera", camera_json(camera)}};
+}
+
+json session_json(const SessionDescription& s) {
+  json j{{"id", s.id},
+         {"connected", s.connected},
+         {"seq", s.seq},
+         {"frames_sent", s.frames_sent},
+         {"cameras_received", s.cameras_received},
+         {"accumulated", s.accumulated},
+         {"width", s.width},
+         {"height", s.height}};
+  j["dataset"] = optional_json(s.dataset);
+  return j;
+}
+
+json session_list_json(const std::vector<SessionDescription>& sessions) {
+  json out = json::array();
+  for (const SessionDescription& s : sessions) out.push_back(session_json(s));
+  return {{"sessions", out}};
+}
+
+json session_links_json(const std::string& id, const std::string& host, int websocket_port) {
+  const std::string base = "/api/v1/sessions/" + id;
+  return {{"id", id},
+          {"websocket_url", "ws://" + host + ":" + std::to_string(websocket_port) + base + "/ws"},
+          {"websocket_path", base + "/ws"},
+          {"mjpeg_url", base + "/mjpeg"},
+          {"camera_url", base + "/camera"},
+          {"messages_url", base + "/messages"}};
+}
+
+json accepted_json() { return {{"accepted", true}}; }
+
+std::string job_url(const std::string& id) { return "/api/v1/jobs/" + id; }
+
+namespace {
+
+json job_without_frames(const JobDescription& j) {
+  const std::string base = job_url(j.id);
+  return {{"id", j.id},
+          {"state", j.state},
+          {"dataset", j.dataset},
+          {"frames_total", j.frames_total},
+          {"frames_done", j.frames_done},
+          {"progress", double(j.frames_done) / double(j.frames_total)},
+          {"render_ms", j.render_ms},
+          {"error", j.error.empty() ? json(nullptr) : json(j.error)},
+          {"archive", j.has_archive ? json(base + "/archive") : json(nullptr)}};
+}
+
+}  // namespace
+
+json job_json(const JobDescription& j) {
+  json out = job_without_frames(j);
+  json frames = json::array();
+  for (int i = 0; i < j.frames_done; ++i) frames.push_back(job_url(j.id) + "/frames/" + std::to_string(i));
+  out["frames"] = frames;
+  return out;
+}
+
+json job_list_json(const std::vector<JobDescription>& jobs) {
+  json out = json::array();
+  for (const JobDescription& j : jobs) out.push_back(job_without_frames(j));
+  return {{"jobs", out}};
+}
+
+}  // namespace de

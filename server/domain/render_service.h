@@ -1,0 +1,53 @@
+// What sessions and jobs need of the render side, and nothing more: checks of what a request
+// names, a place in the scheduler's queues, a scene, and an image of it. ServerRenderService is
+// the one that serves; unit tests give sessions and jobs a fake one.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/render/framebuffer.h"
+#include "protocol/cpp/render_request.h"
+#include "server/domain/frame_renderer.h"
+#include "server/domain/metrics.h"
+#include "server/domain/render_scheduler.h"
+#include "server/domain/scene_cache.h"
+
+namespace de {
+
+// One image to render.
+struct ImageOrder {
+  CameraChoice camera;
+  std::optional<float> orbit_angle;  // then the camera turned about its target by this angle (radians)
+  int view_width = 0, view_height = 0;  // "fit" fits the camera to this aspect (the full view's)
+  RenderSettings settings;              // the image's own size and its shading
+  int accumulate = 1;                   // frames added to fb
+  bool reset = true;                    // start fb afresh first
+  ImageFormat format = ImageFormat::jpeg;
+  int quality = 90;
+  FrameKind kind = FrameKind::rest;     // what the metrics count it as
+};
+
+struct RenderedImage : EncodedImage {
+  Camera camera;  // the one used (the fitted one for "fit")
+};
+
+class RenderService {
+ public:
+  virtual ~RenderService() = default;
+  // Throws NotFound or InvalidField naming "dataset" unless the data set exists and can be read.
+  virtual void check_dataset(const std::string& name) = 0;
+  // Throws TooLarge naming "width" for an image over the server's pixel cap.
+  virtual void check_image_size(int width, int height) const = 0;
+  // Queues a task (RenderScheduler::post); false, and the task dropped, once stopped.
+  virtual bool schedule(Priority priority, std::uint64_t owner, std::function<void()> task) = 0;
+  // The scene a request selects (scene_for's errors). Holding it keeps it alive.
+  virtual std::shared_ptr<const CachedScene> scene(const SceneRequest& request) = 0;
+  // Renders and encodes one image of `scene` into fb, on the calling thread.
+  virtual RenderedImage render(const CachedScene& scene, const ImageOrder& order, Framebuffer& fb) = 0;
+};
+
+}  // namespace de

@@ -1,0 +1,27 @@
+#include "server/domain/server_render_service.h"
+
+namespace de {
+
+void ServerRenderService::check_dataset(const std::string& name) { find_dataset(ctx_, name); }
+
+void ServerRenderService::check_image_size(int width, int height) const { de::check_image_size(ctx_.limits, width, height); }
+
+bool ServerRenderService::schedule(Priority priority, std::uint64_t owner, std::function<void()> task) {
+  return ctx_.scheduler.post(priority, owner, std::move(task));
+}
+
+std::shared_ptr<const CachedScene> ServerRenderService::scene(const SceneRequest& request) { return scene_for(ctx_, request); }
+
+RenderedImage ServerRenderService::render(const CachedScene& cached, const ImageOrder& order, Framebuffer& fb) {
+  const RenderScene& scene = *cached.scene;
+  Camera camera = resolve_camera(order.camera, scene, order.view_width, order.view_height);
+  if (order.orbit_angle) camera = orbit(camera, *order.orbit_angle);
+  RenderedImage out;
+  static_cast<EncodedImage&>(out) =
+      render_and_encode(scene, camera, order.settings, order.accumulate, order.reset, fb, order.format, order.quality);
+  out.camera = camera;
+  ctx_.metrics.frame_rendered(order.kind, out.render_ms, out.rays);
+  return out;
+}
+
+}  // namespace de

@@ -1,0 +1,97 @@
+// The answers' JSON as the contracts write it (protocol/openapi.yaml, protocol/session.md): key
+// names, nulls where something is absent, and the URLs the server hands out.
+#include "protocol/cpp/responses.h"
+
+#include <gtest/gtest.h>
+
+#include "protocol/cpp/session_messages.h"
+
+namespace de {
+namespace {
+
+using json = nlohmann::json;
+
+TEST(Responses, DatasetWithAndWithoutItsFile) {
+  DatasetDescription ok{"helix", 1234, std::nullopt, 3, 60, 0.5};
+  EXPECT_EQ(dataset_json(ok).dump(),
+            R"({"cell_size":0.5,"elements":3,"error":null,"file_bytes":1234,"name":"helix","samples":60})");
+  DatasetDescription bad{"broken", 9, std::string("broken.dee: bad magic"), 0, 0, 0};
+  EXPECT_EQ(dataset_json(bad).dump(), R"({"error":"broken.dee: bad magic","file_bytes":9,"name":"broken"})");
+  EXPECT_EQ(dataset_detail_json(ok, R"({"source":"demo"})")["metadata"], json({{"source", "demo"}}));
+  EXPECT_EQ(dataset_detail_json(ok, "plain words")["metadata"], "plain words");
+  EXPECT_EQ(dataset_list_json({ok, bad})["datasets"].size(), 2u);
+}
+
+TEST(Responses, ElementPage) {
+  ElementStats s;
+  s.id = 7;
+  s.samples = 3;
+  const json page = element_page_json("helix", 10, 5, 1, {&s});
+  EXPECT_EQ(page["dataset"], "helix");
+  EXPECT_EQ(page["total"], 10);
+  EXPECT_EQ(page["offset"], 5);
+  EXPECT_EQ(page["limit"], 1);
+  ASSERT_EQ(page["elements"].size(), 1u);
+  EXPECT_EQ(page["elements"][0]["id"], 7);
+  for (const char* key : {"samples", "phi_min", "phi_max", "scalar_difference", "linear_length", "centre_line_length", "grid_points"})
+    EXPECT_TRUE(page["elements"][0].contains(key)) << key;
+}
+
+TEST(Responses, JobUrlsFramesAndArchive) {
+  JobDescription j{"abc", "running", "helix", 4, 2, 12.5, "", false};
+  const json running = job_json(j);
+  EXPECT_EQ(running["frames"], json({"/api/v1/jobs/abc/frames/0", "/api/v1/jobs/abc/frames/1"}));
+  EXPECT_TRUE(running["archive"].is_null());
+  EXPECT_TRUE(running["error"].is_null());
+  EXPECT_DOUBLE_EQ(running["progress"].get<double>(), 0.5);
+  j.state = "done";
+  j.frames_done = 4;
+  j.has_archive = true;
+  EXPECT_EQ(job_json(j)["archive"], "/api/v1/jobs/abc/archive");
+  const json list = job_list_json({j});
+  EXPECT_FALSE(list["jobs"][0].contains("frames"));
+  EXPECT_EQ(list["jobs"][0]["state"], "done");
+  j.error = "disk full";
+  EXPECT_EQ(job_json(j)["error"], "disk full");
+}
+
+TEST(Responses, SessionDescriptionAndLinks) {
+  SessionDescription s{"0123", true, 5, 3, 9, 2, 640, 480, std::nullopt};
+  EXPECT_EQ(session_json(s).dump(),
+            R"({"accumulated":2,"cameras_received":9,"connected":true,"dataset":null,"frames_sent":3,"height":480,"id":"0123","seq":5,"width":640})");
+  const json links = session_links_json("0123", "127.0.0.1", 8081);
+  EXPECT_EQ(links["websocket_url"], "ws://127.0.0.1:8081/api/v1/sessions/0123/ws");
+  EXPECT_EQ(links["websocket_path"], "/api/v1/sessions/0123/ws");
+  EXPECT_EQ(links["mjpeg_url"], "/api/v1/sessions/0123/mjpeg");
+  EXPECT_EQ(links["camera_url"], "/api/v1/sessions/0123/camera");
+  EXPECT_EQ(links["messages_url"], "/api/v1/sessions/0123/messages");
+}
+
+TEST(Responses, PickHitAndMissAndRenderHeaders) {
+  const Camera c;
+  const json miss = pick_json(std::nullopt, c);
+  EXPECT_EQ(miss["hit"], false);
+  EXPECT_EQ(miss["camera"], camera_json(c));
+  PickResult r;
+  r.element_id = 12;
+  r.segment = 3;
+  const json hit = pick_json(r, c);
+  EXPECT_EQ(hit["element"], 12);
+  EXPECT_EQ(hit["sample"], 3);
+  EXPECT_EQ(hit["point"].size(), 3u);
+  RayCounts rays;
+  rays.primary = 100;
+  const auto headers = render_headers(c, 1.5, 0.25, 4, rays);
+  ASSERT_EQ(headers.size(), 5u);
+  EXPECT_EQ(headers[1], (std::pair<std::string, std::string>{"X-Render-Ms", "1.500000"}));
+  EXPECT_EQ(headers[3], (std::pair<std::string, std::string>{"X-Accumulated", "4"}));
+  EXPECT_EQ(headers[4].second, R"({"ao":0,"primary":100,"shadow":0})");
+}
+
+TEST(Responses, SessionTextMessages) {
+  EXPECT_EQ(hello_message("0123"), R"({"session":"0123","type":"hello"})");
+  EXPECT_EQ(error_message("width", "width: too big"), R"({"field":"width","message":"width: too big","type":"error"})");
+}
+
+}  // namespace
+}  // namespace de
