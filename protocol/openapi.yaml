@@ -52,7 +52,7 @@ paths:
   /api/v1/metrics:
     get:
       summary: Counters in Prometheus text format
-      description: de_frames_total{kind}, de_rays_total{kind}, de_render_milliseconds (histogram), de_camera_messages_coalesced_total, de_http_requests_total{status}, and gauges de_sessions, de_websocket_connections, de_scene_cache_bytes, de_scene_cache_scenes, de_scene_builds, de_scene_evictions, de_render_queue_interactive, de_render_queue_batch.
+      description: de_frames_total{kind}, de_rays_total{kind}, de_render_milliseconds (histogram), de_camera_messages_coalesced_total, de_http_requests_total{status}, the counters de_scene_builds and de_scene_evictions, and gauges de_sessions, de_websocket_connections, de_scene_cache_bytes, de_scene_cache_scenes, de_render_queue_interactive, de_render_queue_batch.
       responses:
         "200": {description: ok, content: {text/plain: {schema: {type: string}}}}
         "401": {$ref: "#/components/responses/Error"}
@@ -98,6 +98,7 @@ paths:
                   elements: {type: array, items: {$ref: "#/components/schemas/ElementStats"}}
         "400": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
+        "422": {$ref: "#/components/responses/Error"}
   /api/v1/datasets/{name}/elements/{id}:
     parameters:
       - {$ref: "#/components/parameters/DatasetName"}
@@ -127,6 +128,7 @@ paths:
                             sigma: {type: number}
         "400": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
+        "422": {$ref: "#/components/responses/Error"}
   /api/v1/render:
     post:
       summary: Render an image
@@ -186,6 +188,7 @@ paths:
                   camera: {$ref: "#/components/schemas/Camera"}
         "400": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
+        "413": {$ref: "#/components/responses/Error"}
   /api/v1/sessions:
     get:
       summary: Open sessions
@@ -199,6 +202,7 @@ paths:
         "201": {description: created, content: {application/json: {schema: {$ref: "#/components/schemas/SessionLinks"}}}}
         "400": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
+        "413": {$ref: "#/components/responses/Error"}
         "429": {$ref: "#/components/responses/Error"}
   /api/v1/sessions/{id}:
     parameters: [{$ref: "#/components/parameters/Id"}]
@@ -281,6 +285,7 @@ paths:
       summary: One finished frame
       responses:
         "200": {description: the image, content: {image/jpeg: {}, image/png: {}, image/x-exr: {}}}
+        "400": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
   /api/v1/jobs/{id}/archive:
     parameters: [{$ref: "#/components/parameters/Id"}]

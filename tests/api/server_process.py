@@ -32,10 +32,13 @@ class Server:
         return f"ws://127.0.0.1:{self.ws_port}/api/v1/sessions/{session_id}/ws" + (f"?token={t}" if t else "")
 
 
-def start_server(build_dir: pathlib.Path, data: pathlib.Path, jobs: pathlib.Path, *extra: str):
+def start_server(build_dir: pathlib.Path, data: pathlib.Path, jobs: pathlib.Path, *extra: str, **limits: int):
+    """A de-server on free ports with the LIMITS (any of them overridden by keyword):
+    (process, HTTP port, WebSocket port)."""
+    lim = {**LIMITS, **limits}
     args = [str(build_dir / "bin" / "de-server"), "--data", str(data), "--listen", "127.0.0.1:0", "--ws-port", "0",
-            "--jobs-dir", str(jobs), "--max-pixels", str(LIMITS["max_pixels"]), "--max-sessions", str(LIMITS["max_sessions"]),
-            "--max-job-frames", str(LIMITS["max_job_frames"]), "--max-body-bytes", str(LIMITS["max_body_bytes"]),
+            "--jobs-dir", str(jobs), "--max-pixels", str(lim["max_pixels"]), "--max-sessions", str(lim["max_sessions"]),
+            "--max-job-frames", str(lim["max_job_frames"]), "--max-body-bytes", str(lim["max_body_bytes"]),
             "--threads", "2", *extra]
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 30
