@@ -21,6 +21,7 @@ debian_packages=(
   libarchive-dev                                     # batch-job frame archives (tar)
   prometheus-cpp-dev                                 # the server's metrics: registry, counters, histogram, text format
   libgtest-dev googletest                            # unit tests (ctest)
+  clang libclang-rt-14-dev                           # fuzz targets (libFuzzer, tests/fuzz)
   chromium                                           # browser tests (Playwright drives it)
   python3 python3-venv                               # API / tool tests (pytest)
 )

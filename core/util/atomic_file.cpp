@@ -88,8 +88,9 @@ void AtomicFile::commit() {
     fail("closing failed");
   }
   fd_ = -1;
-  if (::rename(tmp_path_.c_str(), path_.c_str()) != 0) fail("cannot move the finished file into place");
+  const std::string tmp = std::move(tmp_path_);
   tmp_path_.clear();
+  move_into_place(tmp, path_);  // removes tmp if it fails
 }
 
 void write_file_atomically(const std::string& path, const void* data, std::size_t bytes) {

@@ -5,12 +5,25 @@
 namespace de {
 
 nlohmann::json parse_json_body(const std::string& body) {
+  using json = nlohmann::json;
+  std::string last_key;  // the number that overflows belongs to the key read last
+  const json::parser_callback_t watch = [&](int depth, json::parse_event_t event, json& parsed) {
+    if (depth > kMaxJsonDepth) throw RequestError("", "the body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    if (event == json::parse_event_t::key) last_key = parsed.get<std::string>();
+    return true;
+  };
   try {
-    return nlohmann::json::parse(body);
-  } catch (const nlohmann::json::parse_error& e) {
+    return json::parse(body, watch);
+  } catch (const json::parse_error& e) {
     throw RequestError("", "the body is not valid JSON (at byte " + std::to_string(e.byte) + ")");
+  } catch (const json::out_of_range&) {
+    throw RequestError(last_key, "a number is beyond the range of a double");
+  } catch (const json::exception&) {
+    throw RequestError("", "the body is not valid JSON");
   }
 }
+
+std::string json_text(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
 
 JsonFields::JsonFields(const nlohmann::json& object, std::string path) : object_(object), path_(std::move(path)) {
   if (!object_.is_object()) throw RequestError(path_, "expected a JSON object");

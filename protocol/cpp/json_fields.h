@@ -25,8 +25,17 @@ class RequestError : public std::runtime_error {
   std::string field_;
 };
 
-// Parses a request body; a syntax error names the byte where it happened.
+// How deep JSON from outside may nest (request bodies, session messages, .dee metadata): deeper
+// documents are refused while parsing, before any recursive walk over them could exhaust the stack.
+inline constexpr int kMaxJsonDepth = 64;
+
+// Parses a request body. A syntax error names the byte where it happened, a number beyond the
+// range of a double names the key it belongs to, and nesting beyond kMaxJsonDepth is refused.
 nlohmann::json parse_json_body(const std::string& body);
+
+// JSON as the service sends it: compact, and with any invalid UTF-8 (a request's path, a
+// header) replaced by U+FFFD rather than thrown over.
+std::string json_text(const nlohmann::json& j);
 
 // One JSON object being read; call finish() after the last field to reject unknown ones.
 class JsonFields {

@@ -15,7 +15,7 @@ json optional_json(const std::optional<std::string>& s) { return s ? json(*s) : 
 }  // namespace
 
 std::string error_body(const std::string& field, const std::string& message) {
-  return json{{"error", {{"field", field}, {"message", message}}}}.dump();
+  return json_text(json{{"error", {{"field", field}, {"message", message}}}});
 }
 
 json health_json() { return {{"status", "ok"}}; }
@@ -58,7 +58,12 @@ json dataset_list_json(const std::vector<DatasetDescription>& sets) {
 
 json dataset_detail_json(const DatasetDescription& d, const std::string& metadata) {
   json j = dataset_json(d);
-  j["metadata"] = json::accept(metadata) ? json::parse(metadata) : json(metadata);
+  // Metadata is JSON by convention only: shown parsed when it is JSON (of bounded depth), as text otherwise.
+  try {
+    j["metadata"] = parse_json_body(metadata);
+  } catch (const RequestError&) {
+    j["metadata"] = metadata;
+  }
   return j;
 }
 
@@ -91,11 +96,11 @@ json element_json(const ElementStats& stats, const Element& element) {
 
 std::vector<std::pair<std::string, std::string>> render_headers(const Camera& camera, double render_ms, double encode_ms,
                                                                 int accumulated, const RayCounts& rays) {
-  return {{"X-Camera", camera_json(camera).dump()},
+  return {{"X-Camera", json_text(camera_json(camera))},
           {"X-Render-Ms", std::to_string(render_ms)},
           {"X-Encode-Ms", std::to_string(encode_ms)},
           {"X-Accumulated", std::to_string(accumulated)},
-          {"X-Rays", json{{"primary", rays.primary}, {"shadow", rays.shadow}, {"ao", rays.ao}}.dump()}};
+          {"X-Rays", json_text(json{{"primary", rays.primary}, {"shadow", rays.shadow}, {"ao", rays.ao}})}};
 }
 
 json pick_json(const std::optional<PickResult>& hit, const Camera& camera) {

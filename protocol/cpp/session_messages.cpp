@@ -54,7 +54,7 @@ nlohmann::json header_json(const FrameHeader& h) {
 }
 
 std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg) {
-  const std::string header = header_json(h).dump();
+  const std::string header = json_text(header_json(h));
   const auto n = std::uint32_t(header.size());
   std::string out;
   out.reserve(4 + header.size() + jpeg.size());
@@ -65,11 +65,11 @@ std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& j
 }
 
 std::string hello_message(const std::string& session_id) {
-  return nlohmann::json{{"type", "hello"}, {"session", session_id}}.dump();
+  return json_text(nlohmann::json{{"type", "hello"}, {"session", session_id}});
 }
 
 std::string error_message(const std::string& field, const std::string& message) {
-  return nlohmann::json{{"type", "error"}, {"field", field}, {"message", message}}.dump();
+  return json_text(nlohmann::json{{"type", "error"}, {"field", field}, {"message", message}});
 }
 
 }  // namespace de

@@ -3,6 +3,8 @@
 #include "core/geometry/dee_file.h"
 #include "protocol/cpp/json_fields.h"
 
+#include <iostream>
+
 namespace de {
 
 int http_status(DomainError::Kind kind) {
@@ -22,7 +24,9 @@ ErrorAnswer error_answer(const std::exception& e) {
   if (const auto* d = dynamic_cast<const DomainError*>(&e)) return {http_status(d->kind()), d->field(), e.what()};
   if (const auto* r = dynamic_cast<const RequestError*>(&e)) return {400, r->field(), e.what()};
   if (dynamic_cast<const DeeError*>(&e)) return {422, "dataset", e.what()};
-  return {500, "", e.what()};
+  // Anything else is the server's fault: its text stays in the log, out of the answer.
+  std::cerr << "de-server: internal error: " << e.what() << "\n";
+  return {500, "", "internal error"};
 }
 
 }  // namespace de

@@ -28,7 +28,7 @@ constexpr const char* kApiVersion = "v1";
 
 void send_json(Response& res, const json& body, int status = 200) {
   res.status = status;
-  res.set_content(body.dump(), "application/json");
+  res.set_content(json_text(body), "application/json");
 }
 
 void send_error(Response& res, int status, const std::string& field, const std::string& message) {
@@ -372,6 +372,11 @@ void HttpApi::Impl::install() {
     else send_error(res, res.status, "", "request failed (" + std::to_string(res.status) + ")");
     return httplib::Server::HandlerResponse::Handled;
   }));
+  // An exception that escapes a handler (none should) answers 500 without its text: cpp-httplib
+  // would otherwise copy what() into a response header.
+  server.set_exception_handler([](const Request&, Response& res, std::exception_ptr) {
+    send_error(res, 500, "", "internal error");
+  });
   server.set_logger([this](const Request&, const Response& res) { ctx.metrics.request(res.status); });
 }
 

@@ -124,4 +124,29 @@ TEST(RequestParsing, RandomBytesAndMutatedRequestsNeverCrash) {
 }
 
 }  // namespace
+TEST(RequestParsing, BodiesNestedTooDeepAreRefusedWhileParsing) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  try {
+    parse_json_body(deep);
+    FAIL() << "a body nested 100,000 deep was accepted";
+  } catch (const RequestError& e) {
+    EXPECT_NE(std::string(e.what()).find("nests deeper than 64 levels"), std::string::npos) << e.what();
+  }
+  const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_NO_THROW(parse_json_body(ok));
+  EXPECT_THROW(parse_client_message(R"({"type": "camera", "seq": 1, "camera": )" + deep + "}", SessionSettings{}), RequestError);
+}
+
+TEST(RequestParsing, NumbersBeyondDoubleRangeNameTheirField) {
+  // {"width": 1e400} used to escape as the library's out_of_range: a 500 with its text.
+  try {
+    parse_render_request(parse_json_body(R"({"dataset": "d", "width": 1e400})"));
+    FAIL() << "accepted 1e400";
+  } catch (const RequestError& e) {
+    EXPECT_EQ(e.field(), "width");
+    EXPECT_NE(std::string(e.what()).find("beyond the range of a double"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_client_message(R"({"type": "settings", "ao_distance": -1e999})", SessionSettings{}), RequestError);
+}
+
 }  // namespace de

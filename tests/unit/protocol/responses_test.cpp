@@ -94,4 +94,23 @@ TEST(Responses, SessionTextMessages) {
 }
 
 }  // namespace
+TEST(Responses, DeeplyNestedMetadataIsShownAsText) {
+  // A .dee whose metadata was 500,000 '[' then as many ']' (valid UTF-8, under 1 MiB) crashed the
+  // server when its data set was described: parsing and re-serialising recursed that deep.
+  DatasetDescription ok{"deep", 1, std::nullopt, 0, 0, 1};
+  const std::string deep = std::string(500000, '[') + std::string(500000, ']');
+  const json j = dataset_detail_json(ok, deep);
+  EXPECT_EQ(j["metadata"], deep);
+  EXPECT_EQ(json::parse(json_text(j))["metadata"], deep);
+  const std::string shallow = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+  EXPECT_TRUE(dataset_detail_json(ok, shallow)["metadata"].is_array());
+}
+
+TEST(Responses, InvalidUtf8IsReplacedNotThrownOver) {
+  // A request path "/%ff" reached the 404 answer's JSON and aborted the process.
+  const std::string body = error_body("", "no route GET /\xff");
+  EXPECT_EQ(json::parse(body)["error"]["message"], "no route GET /\xEF\xBF\xBD");
+  EXPECT_NO_THROW(error_message("origin", "http://evil\xff"));
+}
+
 }  // namespace de

@@ -36,7 +36,7 @@ TEST(ErrorAnswer, ParsingFileAndOtherErrors) {
   const ErrorAnswer o = error_answer(std::runtime_error("boom"));
   EXPECT_EQ(o.status, 500);
   EXPECT_EQ(o.field, "");
-  EXPECT_EQ(o.message, "boom");
+  EXPECT_EQ(o.message, "internal error") << "no exception text in an answer";
 }
 
 TEST(ErrorAnswer, BodyIsTheContractsShape) {

@@ -1,0 +1,95 @@
+"""Bytes an attacker would send: each of these once crashed or exposed the server. Each must get
+a 4xx answer naming what is wrong, carry no exception text, and leave the server serving."""
+import socket
+
+import requests
+
+from server_process import TOKEN
+
+
+def raw_http(server, request: bytes) -> bytes:
+    """Sends raw request bytes (paths and headers that an HTTP library would escape) and returns
+    the whole answer."""
+    with socket.create_connection(("127.0.0.1", server.port), timeout=10) as s:
+        s.sendall(request)
+        chunks = []
+        while True:
+            data = s.recv(65536)
+            if not data:
+                break
+            chunks.append(data)
+            if b"\r\n\r\n" in b"".join(chunks) and b"Content-Length: " in b"".join(chunks):
+                head, _, body = b"".join(chunks).partition(b"\r\n\r\n")
+                length = int(head.split(b"Content-Length: ")[1].split(b"\r\n")[0])
+                if len(body) >= length:
+                    break
+        return b"".join(chunks)
+
+
+def status_of(answer: bytes) -> int:
+    return int(answer.split(b" ", 2)[1])
+
+
+def assert_still_serving(server):
+    assert requests.get(f"{server.url}/api/v1/health", timeout=10).status_code == 200
+
+
+def test_invalid_utf8_in_paths_without_a_token(server):
+    # These aborted the process: the 404 answer put the raw path into JSON.
+    for method, path in (("GET", b"/%ff"), ("POST", b"/%ff"), ("DELETE", b"/x%80"), ("GET", b"/index.html%ff"),
+                         ("GET", b"/\xff\xfe")):
+        answer = raw_http(server, method.encode() + b" " + path + b" HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+                                  b"Content-Length: 0\r\n\r\n")
+        assert 400 <= status_of(answer) < 500, answer[:200]
+        assert b"EXCEPTION_WHAT" not in answer
+    assert_still_serving(server)
+
+
+def test_invalid_utf8_in_names_ids_and_queries(server):
+    h = {"Authorization": f"Bearer {TOKEN}"}
+    for path in ("/api/v1/datasets/%ff", "/api/v1/datasets/helix/elements/%ff%fe",
+                 "/api/v1/datasets/helix/elements?sort=%ff", "/api/v1/datasets/helix/elements?min_length=%ff",
+                 "/api/v1/jobs/%ff", "/api/v1/sessions/%ff"):
+        r = requests.get(server.url + path, headers=h, timeout=10)
+        assert 400 <= r.status_code < 500, (path, r.status_code, r.text)
+        assert "EXCEPTION_WHAT" not in r.headers and "json.exception" not in r.text, (path, r.headers)
+    assert_still_serving(server)
+
+
+def test_bodies_nested_deeply_are_refused(client, server):
+    # 30,000 levels (under the server's body limit) overflowed the stack when the body was
+    # re-serialised; every JSON input is now refused past 64 levels while parsing.
+    deep = "[" * 30000 + "]" * 30000
+    session = client.create_session(dataset="helix", width=64, height=48)
+    h = {"Authorization": f"Bearer {TOKEN}", "Content-Type": "application/json"}
+    for path, body in ((f"/api/v1/sessions/{session['id']}/camera", '{"seq": 1, "camera": ' + deep + "}"),
+                       (f"/api/v1/sessions/{session['id']}/messages", '{"type": "camera", "seq": 1, "camera": ' + deep + "}"),
+                       ("/api/v1/render", '{"dataset": "helix", "camera": ' + deep + "}")):
+        r = requests.post(server.url + path, data=body, headers=h, timeout=30)
+        assert r.status_code == 400, (path, r.status_code, r.text)
+        assert "deeper than 64 levels" in r.json()["error"]["message"]
+    client.close_session(session["id"])
+    assert_still_serving(server)
+
+
+def test_numbers_beyond_double_range_name_their_field(server):
+    r = requests.post(f"{server.url}/api/v1/render", data='{"dataset": "helix", "width": 1e400}',
+                      headers={"Authorization": f"Bearer {TOKEN}"}, timeout=30)
+    assert r.status_code == 400, r.text
+    assert r.json()["error"]["field"] == "width"
+    assert "json.exception" not in r.text and "EXCEPTION_WHAT" not in r.headers
+
+
+def test_websocket_origin_with_invalid_utf8_is_refused(server, client):
+    # This aborted the process on the WebSocket thread.
+    session = client.create_session(dataset="helix", width=64, height=48)
+    request = (f"GET /api/v1/sessions/{session['id']}/ws HTTP/1.1\r\nHost: 127.0.0.1:{server.ws_port}\r\n"
+               f"Upgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+               f"Sec-WebSocket-Version: 13\r\nAuthorization: Bearer {TOKEN}\r\n").encode() + \
+        b"Origin: http://evil\xff\r\n\r\n"
+    with socket.create_connection(("127.0.0.1", server.ws_port), timeout=10) as s:
+        s.sendall(request)
+        answer = s.recv(65536)
+    assert 400 <= status_of(answer) < 500, answer[:300]
+    client.close_session(session["id"])
+    assert_still_serving(server)
