@@ -166,10 +166,13 @@ TEST(TubeletIntersect, ReintersectFromAHitFindsTheFarSideNotItself) {
     const Vec3f o(target - 30.0 * d), df(d);
     TubeletHit first;
     if (!intersect_tubelet(tb, o, df, 0.0f, kInf, first)) continue;
-    // Continue from the hit point with a small relative offset, as a renderer's secondary ray does.
-    const Vec3f p = o + first.t * df;
+    // Continue from the hit point moved a little into the tube along the normal, as a renderer
+    // offsets a secondary ray along the normal. (An offset along the ray instead, tnear = 1e-4,
+    // re-entered the same wall for grazing rays: the float hit point lies up to an ulp off the
+    // surface, and at a grazing angle θ the ray meets it again after ulp / sin θ.)
+    const Vec3f p = o + first.t * df - 1e-3f * normalize(first.normal);
     TubeletHit second;
-    if (intersect_tubelet(tb, p, df, 1e-4f, kInf, second)) {
+    if (intersect_tubelet(tb, p, df, 0.0f, kInf, second)) {
       ++through;
       EXPECT_GT(second.t, 1e-3f) << "re-hit itself";
       EXPECT_GT(dot(Vec3d(second.normal), d), 0) << "the second hit leaves the tube";
