@@ -159,20 +159,13 @@ void JobManager::run_frame(const std::shared_ptr<Job>& job) {
   const RenderRequest& f = job->request.frame;
   try {
     if (!job->scene) job->scene = renders_.scene(f.scene);
-    ImageOrder order;
+    ImageOrder order = image_order(f, FrameKind::batch);
     if (job->request.orbit_frames > 0) {
       order.camera = job->request.orbit_start;
       order.orbit_angle = 2 * std::numbers::pi_v<float> * float(index) / float(job->total);
     } else {
       order.camera = job->request.cameras[std::size_t(index)];
     }
-    order.view_width = f.settings.width;
-    order.view_height = f.settings.height;
-    order.settings = f.settings;
-    order.accumulate = f.accumulate;
-    order.format = f.format;
-    order.quality = f.quality;
-    order.kind = FrameKind::batch;
     Framebuffer fb(f.settings.width, f.settings.height);
     const RenderedImage img = renders_.render(*job->scene, order, fb);
     write_file_atomically((job->dir / job_frame_name(index, f.format)).string(), img.bytes.data(), img.bytes.size());

@@ -31,6 +31,21 @@ struct ImageOrder {
   FrameKind kind = FrameKind::rest;     // what the metrics count it as
 };
 
+// The order for one image of a render request: its camera, size, shading, accumulation and
+// encoding (a job then replaces the camera by its path's).
+inline ImageOrder image_order(const RenderRequest& r, FrameKind kind) {
+  ImageOrder order;
+  order.camera = r.camera;
+  order.view_width = r.settings.width;
+  order.view_height = r.settings.height;
+  order.settings = r.settings;
+  order.accumulate = r.accumulate;
+  order.format = r.format;
+  order.quality = r.quality;
+  order.kind = kind;
+  return order;
+}
+
 struct RenderedImage : EncodedImage {
   Camera camera;  // the one used (the fitted one for "fit")
 };

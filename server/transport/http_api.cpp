@@ -133,15 +133,7 @@ struct HttpApi::Impl {
     const RenderRequest r = parse_render_request(parse_json_body(req.body));
     renders.check_image_size(r.settings.width, r.settings.height);
     const auto scene = renders.scene(r.scene);
-    ImageOrder order;
-    order.camera = r.camera;
-    order.view_width = r.settings.width;
-    order.view_height = r.settings.height;
-    order.settings = r.settings;
-    order.accumulate = r.accumulate;
-    order.format = r.format;
-    order.quality = r.quality;
-    order.kind = FrameKind::rest;
+    const ImageOrder order = image_order(r, FrameKind::rest);
     const RenderedImage img = ctx.scheduler.run(Priority::request, client_owner(req), [&] {
       Framebuffer fb(r.settings.width, r.settings.height);
       return renders.render(*scene, order, fb);
