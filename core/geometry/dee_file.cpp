@@ -150,9 +150,10 @@ std::string decode_block(const unsigned char* p, const DeeElementInfo& info, Ele
 // ---------------------------------------------------------------------------------------------
 // Reader
 
-DeeReader::DeeReader(std::string path) : path_(std::move(path)) {
+DeeReader::DeeReader(std::string path, std::string label)
+    : path_(std::move(path)), label_(label.empty() ? path_ : std::move(label)) {
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd_ < 0) throw DeeError(path_ + ": cannot open: " + errno_text());
+  if (fd_ < 0) throw DeeError(label_ + ": cannot open: " + errno_text());
   try {
     read_header_and_index();
   } catch (...) {
@@ -272,7 +273,7 @@ DeeReader::~DeeReader() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void DeeReader::fail(const std::string& what) const { throw DeeError(path_ + ": " + what); }
+void DeeReader::fail(const std::string& what) const { throw DeeError(label_ + ": " + what); }
 
 void DeeReader::fail_element(std::size_t position, const std::string& what) const {
   fail("element #" + std::to_string(position) + " (id " + std::to_string(index_[position].id) + "): " + what);

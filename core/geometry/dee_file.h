@@ -40,7 +40,9 @@ struct DeeElementInfo {
 
 class DeeReader {
  public:
-  explicit DeeReader(std::string path);
+  // `label`: how messages name the file (default: its path), e.g. a name relative to a folder
+  // whose location is nobody else's business.
+  explicit DeeReader(std::string path, std::string label = {});
   ~DeeReader();
   DeeReader(const DeeReader&) = delete;
   DeeReader& operator=(const DeeReader&) = delete;
@@ -64,7 +66,7 @@ class DeeReader {
   [[noreturn]] void fail(const std::string& what) const;
   [[noreturn]] void fail_element(std::size_t position, const std::string& what) const;
 
-  std::string path_;
+  std::string path_, label_;
   int fd_ = -1;
   std::uint64_t file_size_ = 0;
   double cell_size_ = 1;

@@ -1,6 +1,9 @@
 #include "server/domain/dataset_catalog.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -8,24 +11,30 @@ namespace de {
 
 namespace fs = std::filesystem;
 
-Dataset::Dataset(std::string name, fs::path path) : name_(std::move(name)), path_(std::move(path)) {
-  std::error_code ec;
-  file_bytes_ = fs::file_size(path_, ec);
-  if (ec) file_bytes_ = 0;
-  modified_ = fs::last_write_time(path_, ec);
+std::optional<FileIdentity> identity_of(const fs::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
+  return FileIdentity{std::uint64_t(st.st_dev), std::uint64_t(st.st_ino), std::uint64_t(st.st_size),
+                      std::int64_t(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec};
 }
 
-bool Dataset::is_current() const {
-  std::error_code ec1, ec2;
-  const auto bytes = fs::file_size(path_, ec1);
-  const auto modified = fs::last_write_time(path_, ec2);
-  return !ec1 && !ec2 && bytes == file_bytes_ && modified == modified_;
+namespace {
+
+std::atomic<std::uint64_t> next_version{1};
+
+}  // namespace
+
+Dataset::Dataset(std::string name, fs::path path, std::string label)
+    : name_(std::move(name)), path_(std::move(path)), label_(std::move(label)), version_(next_version++) {
+  identity_ = identity_of(path_).value_or(FileIdentity{});
 }
+
+bool Dataset::is_current() const { return identity_of(path_) == identity_; }
 
 const DeeReader& Dataset::reader() const {
   std::call_once(open_once_, [&] {
     try {
-      reader_ = std::make_unique<DeeReader>(path_.string());
+      reader_ = std::make_unique<DeeReader>(path_.string(), label_);
     } catch (const std::exception& e) {
       error_ = e.what();
     }
@@ -45,7 +54,7 @@ std::optional<std::string> Dataset::error() const {
 DatasetDescription Dataset::description() const {
   DatasetDescription d;
   d.name = name_;
-  d.file_bytes = file_bytes_;
+  d.file_bytes = identity_.bytes;
   d.error = error();
   if (d.error) return d;
   d.elements = reader_->index().size();
@@ -78,20 +87,35 @@ bool is_dataset_name(const std::string& name) {
 DatasetCatalog::DatasetCatalog(fs::path dir) : dir_(std::move(dir)) {
   std::error_code ec;
   if (!fs::is_directory(dir_, ec)) throw std::runtime_error("--data: '" + dir_.string() + "' is not a folder");
+  canonical_dir_ = fs::canonical(dir_, ec);
+  if (ec) throw std::runtime_error("--data: '" + dir_.string() + "': " + ec.message());
   rescan();
+}
+
+bool DatasetCatalog::may_serve(const fs::directory_entry& entry) const {
+  std::error_code ec;
+  const fs::file_status own = entry.symlink_status(ec);
+  if (ec) return false;
+  if (fs::is_regular_file(own)) return true;
+  if (!fs::is_symlink(own)) return false;
+  // A link is followed only to a regular file in the folder or below it.
+  const fs::path target = fs::canonical(entry.path(), ec);
+  if (ec || !fs::is_regular_file(target, ec)) return false;
+  const auto [dir_end, unused] = std::mismatch(canonical_dir_.begin(), canonical_dir_.end(), target.begin(), target.end());
+  return dir_end == canonical_dir_.end();
 }
 
 void DatasetCatalog::rescan() {
   std::vector<std::shared_ptr<const Dataset>> found;
   std::error_code ec;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir_, ec)) {
-    if (!entry.is_regular_file(ec) || entry.path().extension() != ".dee") continue;
+    if (entry.path().extension() != ".dee" || !may_serve(entry)) continue;
     const std::string name = entry.path().stem().string();
     if (!is_dataset_name(name)) continue;
     found.push_back(nullptr);
-    // Keep the object (and what it has loaded) of a file that is still there.
-    if (auto old = find(name); old && old->is_current()) found.back() = old;
-    else found.back() = std::make_shared<const Dataset>(name, entry.path());
+    // Keep the object (and what it has loaded) of a file that is still there, unchanged.
+    if (auto old = find_listed(name); old && old->is_current()) found.back() = old;
+    else found.back() = std::make_shared<const Dataset>(name, entry.path(), entry.path().filename().string());
   }
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a->name() < b->name(); });
   std::lock_guard<std::mutex> g(lock_);
@@ -103,11 +127,18 @@ std::vector<std::shared_ptr<const Dataset>> DatasetCatalog::list() const {
   return sets_;
 }
 
-std::shared_ptr<const Dataset> DatasetCatalog::find(const std::string& name) const {
+std::shared_ptr<const Dataset> DatasetCatalog::find_listed(const std::string& name) const {
   if (!is_dataset_name(name)) return nullptr;
   std::lock_guard<std::mutex> g(lock_);
   const auto it = std::lower_bound(sets_.begin(), sets_.end(), name, [](const auto& d, const std::string& n) { return d->name() < n; });
   return it != sets_.end() && (*it)->name() == name ? *it : nullptr;
+}
+
+std::shared_ptr<const Dataset> DatasetCatalog::find(const std::string& name) {
+  auto d = find_listed(name);
+  if (d && d->is_current()) return d;
+  rescan();  // new, replaced, rewritten or removed since the last look
+  return find_listed(name);
 }
 
 }  // namespace de

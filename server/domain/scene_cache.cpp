@@ -53,7 +53,8 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
 
 std::shared_ptr<const CachedScene> SceneCache::get(const std::shared_ptr<const Dataset>& dataset,
                                                     const ElementSelection& selection, const TubeletOptions& options) {
-  const std::string key = selection_key(dataset->name(), selection, options);
+  // Per version of the file: a changed file is built afresh, never mixed with the old one.
+  const std::string key = selection_key(dataset->name() + "@" + std::to_string(dataset->version()), selection, options);
   std::promise<std::shared_ptr<const CachedScene>> promise;
   Future future;
   std::uint64_t generation = 0;

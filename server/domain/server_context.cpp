@@ -3,11 +3,7 @@
 namespace de {
 
 std::shared_ptr<const Dataset> find_dataset(const ServerContext& ctx, const std::string& name) {
-  auto d = ctx.catalog.find(name);
-  if (!d) {
-    ctx.catalog.rescan();  // a file may have been added since the last look
-    d = ctx.catalog.find(name);
-  }
+  const auto d = ctx.catalog.find(name);
   if (!d) throw NotFound("dataset", "no data set named '" + name + "'");
   if (const auto bad = d->error()) throw InvalidField("dataset", "data set '" + name + "' cannot be read: " + *bad);
   return d;

@@ -15,6 +15,9 @@
 
 namespace de {
 
+// Compares in time independent of where the strings differ.
+bool equal_in_constant_time(const std::string& a, const std::string& b);
+
 // What a request offers as proof.
 struct Credentials {
   std::string authorization;  // the Authorization header
@@ -29,6 +32,9 @@ class AccessPolicy {
 
   bool required() const { return required_; }
   const std::string& token() const { return token_; }
+
+  // Whether `candidate` is the token (in constant time).
+  bool is_token(const std::string& candidate) const { return required_ && equal_in_constant_time(candidate, token_); }
 
   // A page origin ("http://host:port") that may open WebSockets.
   void allow_origin(const std::string& origin);
@@ -46,8 +52,5 @@ class AccessPolicy {
   mutable std::mutex lock_;
   std::set<std::string> origins_;
 };
-
-// Compares in time independent of where the strings differ.
-bool equal_in_constant_time(const std::string& a, const std::string& b);
 
 }  // namespace de

@@ -56,11 +56,14 @@ std::string route_regex(const std::string& path) {
   return std::regex_replace(path, std::regex(R"(\{[a-z_]+\})"), "([^/]+)");
 }
 
+// The host a client reached us by (for the WebSocket URL it is told), from its Host header
+// when that is a plain host name or address, else the address we listen on: the header is the
+// client's to write, and a URL built from it must not carry anything else.
 std::string host_of(const Request& req, const std::string& fallback) {
-  std::string host = req.get_header_value("Host");
-  if (host.empty()) return fallback;
-  if (host.front() == '[') return host.substr(0, host.find(']') + 1);  // IPv6 literal
-  return host.substr(0, host.find(':'));
+  const std::string host = req.get_header_value("Host");
+  static const std::regex kHost(R"(^([A-Za-z0-9.-]{1,253}|\[[0-9A-Fa-f:.]{2,45}\])(:[0-9]{1,5})?$)");
+  std::smatch m;
+  return std::regex_match(host, m, kHost) ? m[1].str() : fallback;
 }
 
 }  // namespace
@@ -338,7 +341,10 @@ void HttpApi::Impl::install() {
       if (r.info.public_route && req.path == r.info.path) return httplib::Server::HandlerResponse::Unhandled;
     const std::string query = req.has_param("token") ? req.get_param_value("token") : "";
     if (access.check({req.get_header_value("Authorization"), query, cookie_token(req)}) == AccessPolicy::Verdict::allowed) {
-      if (!query.empty()) res.set_header("Set-Cookie", "de_token=" + query + "; Path=/; HttpOnly; SameSite=Strict");
+      // Only the server's own token becomes the cookie: a request may carry the right token in
+      // its header and anything at all in ?token=.
+      if (!query.empty() && access.is_token(query))
+        res.set_header("Set-Cookie", "de_token=" + access.token() + "; Path=/; HttpOnly; SameSite=Strict");
       return httplib::Server::HandlerResponse::Unhandled;
     }
     send_error(res, 401, "token", "missing or wrong access token (Authorization: Bearer TOKEN, or ?token=TOKEN)");
