@@ -9,6 +9,15 @@ info:
     Errors are JSON: `{"error": {"field": "width", "message": "width: 9000 is outside [1, 8192]"}}`,
     where `field` names the request field at fault ("" for the request as a whole).
     Interactive sessions stream over a WebSocket described in protocol/session.md.
+
+    Limits (de-server's options; GET /api/v1/config gives the main ones): request bodies are at most
+    max_body_bytes however they are framed (413), and only the POST routes take one (any other request
+    with a body gets 400); compressed bodies (Content-Encoding) get 415. A request with a body that is
+    refused is answered and its connection closed. One client address may hold a limited number of
+    connections (--max-connections-per-address; beyond it, 503 and the connection is closed), and must
+    send each whole request within --request-seconds. An image may trace at most --max-work-rays rays,
+    counted as width x height x (1 + shadow ray + ao_samples) x accumulate (413 naming "accumulate",
+    or "ao_samples" for one frame); a render whose client goes away is abandoned.
 servers:
   - url: http://127.0.0.1:8080
 security:
@@ -151,6 +160,7 @@ paths:
         "400": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
         "413": {$ref: "#/components/responses/Error"}
+        "503": {$ref: "#/components/responses/Error"}
   /api/v1/pick:
     post:
       summary: The element under one pixel
@@ -240,6 +250,7 @@ paths:
         "202": {description: accepted}
         "400": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
+        "413": {$ref: "#/components/responses/Error"}
   /api/v1/sessions/{id}/mjpeg:
     parameters: [{$ref: "#/components/parameters/Id"}]
     get:
@@ -248,9 +259,14 @@ paths:
       responses:
         "200": {description: the stream, content: {multipart/x-mixed-replace: {schema: {type: string, format: binary}}}}
         "404": {$ref: "#/components/responses/Error"}
+        "429": {$ref: "#/components/responses/Error"}
   /api/v1/jobs:
     get:
       summary: Jobs
+      description: >-
+        Every job the server keeps, including those it restored at start from its jobs folder (--jobs-dir) written by an
+        earlier server: finished jobs as they were, jobs that were queued or running when that server was killed as
+        interrupted, with the frames they had finished.
       responses:
         "200": {description: ok, content: {application/json: {schema: {type: object, properties: {jobs: {type: array, items: {$ref: "#/components/schemas/Job"}}}}}}}
     post:
@@ -376,7 +392,12 @@ components:
       type: object
       properties:
         id: {type: string}
-        state: {type: string, enum: [queued, running, done, cancelled, failed, interrupted]}
+        state:
+          type: string
+          enum: [queued, running, done, cancelled, failed, interrupted]
+          description: >-
+            interrupted: the server stopped (or was killed) before the job finished; its finished frames are served, its
+            archive is not, and a restart does not resume it.
         dataset: {type: string}
         frames_total: {type: integer}
         frames_done: {type: integer}

@@ -97,7 +97,10 @@ std::string check_settings(const RenderSettings& s) {
   return {};
 }
 
-RayCounts render_frame(const RenderScene& scene, const Camera& camera, const RenderSettings& s, Framebuffer& fb) {
+int max_rays_per_pixel(const RenderSettings& s) { return 1 + (s.shadows ? 1 : 0) + s.ao_samples; }
+
+RayCounts render_frame(const RenderScene& scene, const Camera& camera, const RenderSettings& s, Framebuffer& fb,
+                       const RenderControl& control) {
   if (fb.width() != s.width || fb.height() != s.height)
     throw std::invalid_argument("framebuffer size does not match the render settings");
   if (const std::string bad = check_settings(s); !bad.empty()) throw std::invalid_argument(bad);
@@ -113,12 +116,22 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
   const bool first = fb.frames() == 0;
   const bool needs_random = !first || s.ao_samples > 0;  // jitter, AO directions
   const int tiles_x = (s.width + kTile - 1) / kTile, tiles_y = (s.height + kTile - 1) / kTile;
+  const int tiles = tiles_x * tiles_y;
   std::atomic<std::uint64_t> primary{0}, shadow{0}, ao{0};
+  std::atomic<bool> stop{false};
+  // Parts of whole tiles, each about control.part_rays rays.
+  const std::uint64_t tile_rays = std::uint64_t(kTile * kTile) * std::uint64_t(max_rays_per_pixel(s));
+  const int part_tiles =
+      control.part_rays > 0 ? int(std::clamp<std::uint64_t>(control.part_rays / tile_rays, 1, std::uint64_t(tiles))) : tiles;
 
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& range) {
+  const auto render_tiles = [&](const tbb::blocked_range<int>& range) {
     RayCounts counts;
     RTCIntersectContext ctx;
     for (int tile = range.begin(); tile != range.end(); ++tile) {
+      if (control.cancelled && (stop.load(std::memory_order_relaxed) || control.cancelled())) {
+        stop = true;
+        break;
+      }
       const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
       const int x1 = std::min(x0 + kTile, s.width), y1 = std::min(y0 + kTile, s.height);
       for (int y = y0; y < y1; ++y) {
@@ -188,7 +201,12 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
     primary += counts.primary;
     shadow += counts.shadow;
     ao += counts.ao;
-  });
+  };
+  for (int first = 0; first < tiles && !stop; first += part_tiles) {
+    if (first > 0 && control.between_parts) control.between_parts();
+    tbb::parallel_for(tbb::blocked_range<int>(first, std::min(first + part_tiles, tiles)), render_tiles);
+  }
+  if (stop) throw RenderCancelled();
   fb.finish_frame();
   return {primary.load(), shadow.load(), ao.load()};
 }

@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -48,8 +50,28 @@ struct RayCounts {
   }
 };
 
+// The most rays a frame of these settings traces per pixel (every primary ray hitting).
+int max_rays_per_pixel(const RenderSettings& s);
+
+// How a caller steers a long render (all optional): a server stops renders nobody waits for any
+// more, and lets more urgent frames in between parts of a long one.
+struct RenderControl {
+  // Polled before each tile, from the rendering threads; true stops the frame.
+  std::function<bool()> cancelled;
+  // Called on the calling thread between parts of the frame of about `part_rays` rays each, with
+  // no tile in flight (0: the frame is one part).
+  std::function<void()> between_parts;
+  std::uint64_t part_rays = 0;
+};
+
+// What render_frame throws when its control cancelled it; fb then holds a partial frame.
+struct RenderCancelled : std::runtime_error {
+  RenderCancelled() : std::runtime_error("render cancelled") {}
+};
+
 // Renders one more frame into fb (which must have the settings' size) and returns the rays it
 // traced. The first frame after a reset uses pixel centres; later ones jitter within the pixel.
-RayCounts render_frame(const RenderScene& scene, const Camera& camera, const RenderSettings& settings, Framebuffer& fb);
+RayCounts render_frame(const RenderScene& scene, const Camera& camera, const RenderSettings& settings, Framebuffer& fb,
+                       const RenderControl& control = {});
 
 }  // namespace de

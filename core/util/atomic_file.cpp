@@ -14,12 +14,62 @@ namespace de {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+constexpr std::size_t kMkstempSuffix = 6;  // the XXXXXX that mkstemp replaces
+
+std::string temporary_template(const std::string& file_name) {
+  return "." + file_name + std::string(kTemporaryMarker) + std::string(kMkstempSuffix, 'X');
+}
+
+// Consumes one or more decimal digits from the front of `s`.
+bool take_digits(std::string_view& s) {
+  std::size_t n = 0;
+  while (n < s.size() && s[n] >= '0' && s[n] <= '9') ++n;
+  s.remove_prefix(n);
+  return n > 0;
+}
+
+bool is_alphanumeric(char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+
+// What follows the marker in temporary_path_beside(): "PID-N" and the target's extension
+// (nothing, or a dot and no further dot, as std::filesystem splits it).
+bool is_counter_tail(std::string_view tail) {
+  if (!take_digits(tail) || tail.empty() || tail.front() != '-') return false;
+  tail.remove_prefix(1);
+  if (!take_digits(tail)) return false;
+  return tail.empty() || (tail.front() == '.' && tail.find('.', 1) == std::string_view::npos);
+}
+
+// What follows the marker in AtomicFile's name: mkstemp's six letters and digits (the
+// characters glibc and musl use).
+bool is_mkstemp_tail(std::string_view tail) {
+  if (tail.size() != kMkstempSuffix) return false;
+  for (const char c : tail)
+    if (!is_alphanumeric(c)) return false;
+  return true;
+}
+
+}  // namespace
+
 std::string temporary_path_beside(const std::string& path) {
   static std::atomic<unsigned> counter{0};
   const fs::path p(path);
-  const std::string name = "." + p.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+  const std::string name = "." + p.stem().string() + std::string(kTemporaryMarker) + std::to_string(::getpid()) + "-" +
                            std::to_string(counter++) + p.extension().string();
   return (p.has_parent_path() ? p.parent_path() / name : fs::path(name)).string();
+}
+
+bool is_temporary_name(const std::string& file_name) {
+  const std::string_view name(file_name);
+  if (name.empty() || name.front() != '.' || name.find('/') != std::string_view::npos) return false;
+  // The target's own name may contain the marker too, so every place it occurs is a candidate.
+  for (std::size_t at = name.find(kTemporaryMarker, 1); at != std::string_view::npos; at = name.find(kTemporaryMarker, at + 1)) {
+    if (at < 2) continue;  // the target's name (or stem) is never empty
+    const std::string_view tail = name.substr(at + kTemporaryMarker.size());
+    if (is_counter_tail(tail) || is_mkstemp_tail(tail)) return true;
+  }
+  return false;
 }
 
 void discard_temporary(const std::string& tmp) noexcept {
@@ -39,7 +89,7 @@ void move_into_place(const std::string& tmp, const std::string& path) {
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   const fs::path target(path_);
   const std::string dir = target.has_parent_path() ? target.parent_path().string() : ".";
-  std::string tmpl = dir + "/." + target.filename().string() + ".tmp-XXXXXX";
+  std::string tmpl = dir + "/" + temporary_template(target.filename().string());
   fd_ = ::mkstemp(tmpl.data());
   if (fd_ < 0) throw FileError(path_ + ": cannot create a temporary file in " + dir + ": " + std::strerror(errno));
   tmp_path_ = tmpl;

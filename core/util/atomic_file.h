@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace de {
 
@@ -14,9 +15,17 @@ class FileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What every temporary name carries after the target's name; the makers below and
+// is_temporary_name() share it, so a cleanup recognises exactly what a crash can leave.
+inline constexpr std::string_view kTemporaryMarker = ".tmp-";
+
 // A fresh name beside `path` (same folder, so the rename is atomic) that keeps its extension,
-// for libraries that choose a format by extension.
+// for libraries that choose a format by extension: ".STEM.tmp-PID-N.EXT".
 std::string temporary_path_beside(const std::string& path);
+
+// Whether a file name (no folder) is one that temporary_path_beside() or AtomicFile makes, so
+// that what a killed process left behind can be removed without touching anything else.
+bool is_temporary_name(const std::string& file_name);
 
 // Renames `tmp` to `path`; on failure removes `tmp` and throws FileError naming `path`.
 void move_into_place(const std::string& tmp, const std::string& path);
@@ -24,9 +33,10 @@ void move_into_place(const std::string& tmp, const std::string& path);
 // Removes `tmp` if it exists, ignoring errors (for cleanup paths).
 void discard_temporary(const std::string& tmp) noexcept;
 
-// A file being written under a temporary name beside its target. commit() flushes it to disk
-// and renames it into place; destroyed uncommitted (an error, an exception), it is removed, so
-// the target is either untouched or complete. Errors throw FileError naming the target.
+// A file being written under a temporary name beside its target (".NAME.tmp-XXXXXX", six
+// characters from mkstemp). commit() flushes it to disk and renames it into place; destroyed
+// uncommitted (an error, an exception), it is removed, so the target is either untouched or
+// complete. Errors throw FileError naming the target.
 class AtomicFile {
  public:
   explicit AtomicFile(std::string path);

@@ -33,11 +33,16 @@ std::vector<unsigned char> encode_framebuffer(const Framebuffer& fb, ImageFormat
 }
 
 EncodedImage render_and_encode(const RenderScene& scene, const Camera& camera, const RenderSettings& settings,
-                               int accumulate, bool reset, Framebuffer& fb, ImageFormat format, int quality) {
+                               int accumulate, bool reset, Framebuffer& fb, ImageFormat format, int quality,
+                               const RenderControl& control) {
   EncodedImage out;
   if (reset) fb.reset();
   const auto t0 = std::chrono::steady_clock::now();
-  for (int f = 0; f < accumulate; ++f) out.rays += render_frame(scene, camera, settings, fb);
+  for (int f = 0; f < accumulate; ++f) {
+    if (f > 0 && control.between_parts) control.between_parts();
+    if (control.cancelled && control.cancelled()) throw RenderCancelled();
+    out.rays += render_frame(scene, camera, settings, fb, control);
+  }
   out.render_ms = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   out.bytes = encode_framebuffer(fb, format, quality);

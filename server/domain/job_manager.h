@@ -2,15 +2,22 @@
 // rendered at batch priority one frame per scheduler task (so interactive frames get in between),
 // each frame written atomically to the job's folder, then all of them into one tar archive
 // (also written atomically). A crash leaves only whole frames and no half archive.
+//
+// Each job's folder also holds its manifest (job.json: what describe() and the file lookups
+// need), rewritten whenever its state or frames_done changes, so that a server started again on
+// the same folder lists the jobs it had: finished ones as they were, unfinished ones (the
+// process was killed) interrupted with the frames they had finished.
 #pragma once
 
 #include <atomic>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "protocol/cpp/render_request.h"
 #include "protocol/cpp/responses.h"
@@ -30,6 +37,8 @@ bool is_final(JobState s);
 class JobManager {
  public:
   // limits: max_job_frames and max_jobs. Throws std::runtime_error if `dir` cannot be made.
+  // Restores the jobs of an earlier server from `dir` (see restore()). Jobs are ordered by
+  // their number, which survives a restart, so the clock is not needed.
   JobManager(RenderService& renders, const Clock& clock, const ServerLimits& limits, std::filesystem::path dir);
   ~JobManager();
 
@@ -60,8 +69,22 @@ class JobManager {
   void run_frame(const std::shared_ptr<Job>& job);
   void finish(const std::shared_ptr<Job>& job, JobState state, const std::string& error = {});
 
+  // Scans `dir_` once, at construction: removes temporaries from every job folder and lists each
+  // job whose manifest is valid; anything else is left alone, with one line on stderr.
+  void restore();
+  // Keeps the newest max_jobs restored jobs (all of them finished), forgetting older ones.
+  void keep_within_limit(std::vector<std::shared_ptr<Job>>& restored);
+  // Writes the job's manifest from its current state; a failure is logged, not thrown (the job
+  // goes on, it just would not survive a restart).
+  void save_manifest(const std::shared_ptr<Job>& job) noexcept;
+  // Runs `write` on the job's folder unless the job was forgotten (its folder removed); false
+  // then. Writes and removal of one folder take turns, so no write lands in a removed folder.
+  // Takes the job's folder lock, then lock_: never call it (or remove_folder) holding lock_.
+  bool write_in_folder(Job& job, const std::function<void()>& write);
+  // Removes a forgotten job's folder, once no write into it is under way. Call without lock_.
+  static void remove_folder(Job& job);
+
   RenderService& renders_;
-  const Clock& clock_;
   const ServerLimits limits_;
   std::filesystem::path dir_;
   mutable std::mutex lock_;
@@ -72,5 +95,10 @@ class JobManager {
 
 // The file name of frame `index` of a job ("frame_00042.png").
 std::string job_frame_name(int index, ImageFormat format);
+// The names of a job's manifest and archive in its folder.
+inline constexpr const char* kJobManifestName = "job.json";
+inline constexpr const char* kJobArchiveName = "frames.tar";
+// The most bytes a manifest may have to be read at all (a real one has a few hundred).
+inline constexpr std::size_t kMaxJobManifestBytes = 64 * 1024;
 
 }  // namespace de

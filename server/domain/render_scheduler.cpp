@@ -27,8 +27,8 @@ bool RenderScheduler::post(Priority p, std::uint64_t owner, std::function<void()
   return true;
 }
 
-bool RenderScheduler::take(std::function<void()>& task) {
-  for (int p = 0; p < kPriorityCount; ++p) {
+bool RenderScheduler::take(std::function<void()>& task, int classes) {
+  for (int p = 0; p < classes; ++p) {
     auto& q = queues_[p];
     if (q.empty()) continue;
     OwnerQueue& front = q.front();
@@ -50,13 +50,29 @@ void RenderScheduler::loop() {
       wake_.wait(g, [&] { return stopping_ || take(task); });
       if (!task) return;  // stopping
     }
-    // Tasks report their own errors (REST through their futures, sessions to their client);
-    // anything that still escapes is a bug worth a line in the log, not a dead render thread.
-    try {
-      arena_.execute([&] { task(); });
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "de-server: render task failed: %s\n", e.what());
+    arena_.execute([&] { run(task); });
+  }
+}
+
+void RenderScheduler::run(const std::function<void()>& task) {
+  // Tasks report their own errors (REST through their futures, sessions to their client);
+  // anything that still escapes is a bug worth a line in the log, not a dead render thread.
+  try {
+    task();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "de-server: render task failed: %s\n", e.what());
+  }
+}
+
+void RenderScheduler::run_waiting_above(Priority p) {
+  if (std::this_thread::get_id() != worker_.get_id()) return;
+  for (;;) {
+    std::function<void()> task;
+    {
+      std::lock_guard<std::mutex> g(lock_);
+      if (stopping_ || !take(task, int(p))) return;
     }
+    run(task);  // already in the arena: the caller's task runs there
   }
 }
 
@@ -65,6 +81,7 @@ void RenderScheduler::stop() {
     std::lock_guard<std::mutex> g(lock_);
     if (stopping_ && !worker_.joinable()) return;
     stopping_ = true;
+    stop_requested_ = true;
     for (auto& q : queues_) q.clear();
     counts_.fill(0);
   }

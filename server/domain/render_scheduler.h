@@ -9,6 +9,7 @@
 #include <tbb/task_arena.h>
 
 #include <array>
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -40,13 +41,21 @@ class RenderScheduler {
   auto run(Priority p, std::uint64_t owner, F f) -> decltype(f()) {
     auto task = std::make_shared<std::packaged_task<decltype(f())()>>(std::move(f));
     auto result = task->get_future();
-    if (!post(p, owner, [task] { (*task)(); })) throw std::runtime_error("the server is shutting down");
+    // Only the queue holds the task, so that dropping it breaks the promise.
+    if (!post(p, owner, [task = std::move(task)] { (*task)(); })) throw std::runtime_error("the server is shutting down");
     return result.get();
   }
 
-  // Drains nothing more: queued tasks are dropped (their futures see broken promises), the
-  // running one finishes.
+  // Runs, on the calling thread, the tasks queued now in classes more urgent than `p`, most
+  // urgent first, until none is left: a long task calls this between its parts to let them in.
+  // Does nothing on any thread but the scheduler's own.
+  void run_waiting_above(Priority p);
+
+  // Drains nothing more: queued tasks are dropped (their futures see broken promises), and the
+  // running one is told to stop (stopping()) and waited for.
   void stop();
+  // Whether stop() was called: a long task polls this to end early.
+  bool stopping() const { return stop_requested_.load(std::memory_order_relaxed); }
   std::size_t queued(Priority p) const;
   int threads() const { return threads_; }
 
@@ -56,7 +65,8 @@ class RenderScheduler {
     std::deque<std::function<void()>> tasks;
   };
   void loop();
-  bool take(std::function<void()>& task);  // with lock_ held
+  bool take(std::function<void()>& task, int classes = kPriorityCount);  // with lock_ held; from the first `classes`
+  void run(const std::function<void()>& task);
 
   int threads_;
   tbb::task_arena arena_;
@@ -66,6 +76,7 @@ class RenderScheduler {
   std::array<std::list<OwnerQueue>, kPriorityCount> queues_;
   std::array<std::size_t, kPriorityCount> counts_{};
   bool stopping_ = false;
+  std::atomic<bool> stop_requested_{false};
   std::thread worker_;
 };
 

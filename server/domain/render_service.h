@@ -3,6 +3,7 @@
 // the one that serves; unit tests give sessions and jobs a fake one.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -29,6 +30,8 @@ struct ImageOrder {
   ImageFormat format = ImageFormat::jpeg;
   int quality = 90;
   FrameKind kind = FrameKind::rest;     // what the metrics count it as
+  Priority priority = Priority::request;  // its queue: more urgent frames waiting run between its parts
+  const std::atomic<bool>* cancel = nullptr;  // set: abandon the image (render throws RenderCancelled)
 };
 
 // The order for one image of a render request: its camera, size, shading, accumulation and
@@ -43,6 +46,7 @@ inline ImageOrder image_order(const RenderRequest& r, FrameKind kind) {
   order.format = r.format;
   order.quality = r.quality;
   order.kind = kind;
+  order.priority = kind == FrameKind::batch ? Priority::batch : kind == FrameKind::rest ? Priority::request : Priority::interactive;
   return order;
 }
 
@@ -57,11 +61,14 @@ class RenderService {
   virtual void check_dataset(const std::string& name) = 0;
   // Throws TooLarge naming "width" for an image over the server's pixel cap.
   virtual void check_image_size(int width, int height) const = 0;
+  // Throws TooLarge if `frames` frames of these settings are over the server's work limit.
+  virtual void check_work(const RenderSettings& settings, int frames) const = 0;
   // Queues a task (RenderScheduler::post); false, and the task dropped, once stopped.
   virtual bool schedule(Priority priority, std::uint64_t owner, std::function<void()> task) = 0;
   // The scene a request selects (scene_for's errors). Holding it keeps it alive.
   virtual std::shared_ptr<const CachedScene> scene(const SceneRequest& request) = 0;
-  // Renders and encodes one image of `scene` into fb, on the calling thread.
+  // Renders and encodes one image of `scene` into fb, on the calling thread (a scheduler task).
+  // Throws RenderCancelled when the order's cancel flag is set or the scheduler stops.
   virtual RenderedImage render(const CachedScene& scene, const ImageOrder& order, Framebuffer& fb) = 0;
 };
 

@@ -1,5 +1,7 @@
 #include "server/domain/server_context.h"
 
+#include <cstdio>
+
 namespace de {
 
 std::shared_ptr<const Dataset> find_dataset(const ServerContext& ctx, const std::string& name) {
@@ -23,6 +25,15 @@ void check_image_size(const ServerLimits& limits, int width, int height) {
     throw TooLarge("width", std::to_string(width) + "x" + std::to_string(height) + " is over this server's limit of " +
                                 std::to_string(limits.max_pixels) + " pixels an image");
   }
+}
+
+void check_work(const ServerLimits& limits, const RenderSettings& s, int frames) {
+  const double rays = double(s.width) * s.height * max_rays_per_pixel(s) * frames;
+  if (rays <= double(limits.max_work_rays)) return;
+  char text[200];
+  std::snprintf(text, sizeof text, "%dx%d pixels x %d rays a pixel x %d frame(s) is %.3g rays, over this server's limit of %.3g",
+                s.width, s.height, max_rays_per_pixel(s), frames, rays, double(limits.max_work_rays));
+  throw TooLarge(frames > 1 ? "accumulate" : "ao_samples", text);
 }
 
 }  // namespace de

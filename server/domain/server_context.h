@@ -32,5 +32,8 @@ std::shared_ptr<const Dataset> find_dataset(const ServerContext& ctx, const std:
 std::shared_ptr<const CachedScene> scene_for(ServerContext& ctx, const SceneRequest& r);
 // Throws TooLarge naming "width" if the image is over the pixel cap.
 void check_image_size(const ServerLimits& limits, int width, int height);
+// Throws TooLarge (naming "accumulate", or "ao_samples" for one frame) if `frames` frames of
+// these settings could trace more rays than the work limit.
+void check_work(const ServerLimits& limits, const RenderSettings& settings, int frames);
 
 }  // namespace de

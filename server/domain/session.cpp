@@ -11,12 +11,16 @@ Session::Session(std::string id, std::uint64_t number, RenderService& renders, M
       camera_(camera), settings_(settings), last_active_(clock.now()) {
   if (scene_) renders_.check_dataset(scene_->dataset);
   renders_.check_image_size(settings_.render.width, settings_.render.height);
+  renders_.check_work(settings_.render, 1);
 }
 
 void Session::handle(const ClientMessage& m) {
   using Kind = ClientMessage::Kind;
   if (m.kind == Kind::scene) renders_.check_dataset(m.scene->dataset);  // before anything changes
-  if (m.kind == Kind::settings) renders_.check_image_size(m.settings->render.width, m.settings->render.height);
+  if (m.kind == Kind::settings) {
+    renders_.check_image_size(m.settings->render.width, m.settings->render.height);
+    renders_.check_work(m.settings->render, 1);
+  }
   std::lock_guard<std::mutex> g(lock_);
   last_active_ = clock_.now();
   switch (m.kind) {
@@ -106,13 +110,18 @@ SessionDescription Session::describe() const {
 }
 
 void Session::kick() {
-  if (closed_ || scheduled_ || in_flight_ || failed_ || !sink_ || !scene_) return;
+  if (closed_ || in_flight_ || failed_ || !sink_ || !scene_) return;
   if (!dirty_ && accumulated_ >= settings_.max_accumulation) return;  // still and sharp: nothing to send
-  scheduled_ = true;
   const Priority p = dirty_ ? Priority::interactive : Priority::refine;
+  // A refinement still queued (behind a long REST render, say) is overtaken by a new camera: the
+  // new task goes to the interactive queue, and the old one finds its ticket stale.
+  if (scheduled_ && (running_ || p != Priority::interactive || queued_at_ == Priority::interactive)) return;
+  scheduled_ = true;
+  queued_at_ = p;
+  const std::uint64_t ticket = ++ticket_;
   std::weak_ptr<Session> self = weak_from_this();
-  if (!renders_.schedule(p, number_, [self] {
-        if (auto s = self.lock()) s->render_once();
+  if (!renders_.schedule(p, number_, [self, ticket] {
+        if (auto s = self.lock()) s->render_once(ticket);
       }))
     scheduled_ = false;
 }
@@ -121,19 +130,21 @@ void Session::fail(const std::string& field, const std::string& message) {
   std::shared_ptr<FrameSink> sink;
   {
     std::lock_guard<std::mutex> g(lock_);
-    scheduled_ = false;
+    scheduled_ = running_ = false;
     failed_ = true;
     sink = sink_;
   }
   if (sink) sink->send_text(error_message(field, message));
 }
 
-void Session::render_once() {
+void Session::render_once(std::uint64_t ticket) {
   std::unique_lock<std::mutex> l(lock_);
+  if (ticket != ticket_ || running_) return;  // overtaken by a more urgent task
   if (closed_ || !scene_) {
     scheduled_ = false;
     return;
   }
+  running_ = true;
   const SceneRequest scene_request = *scene_;
   const CameraChoice camera_choice = camera_;
   const SessionSettings settings = settings_;
@@ -169,6 +180,7 @@ void Session::render_once() {
     order.reset = reset;
     order.quality = moving ? settings.moving_quality : settings.quality;
     order.kind = FrameKind::interactive;
+    order.priority = moving ? Priority::interactive : Priority::refine;
     RenderedImage image = renders_.render(*scene, order, *fb);
     SessionFrame frame;
     frame.header = {seq, 0, image.render_ms, image.encode_ms, order.quality, rs.width, rs.height, image.accumulated, false,
@@ -177,7 +189,7 @@ void Session::render_once() {
 
     std::shared_ptr<FrameSink> sink;
     l.lock();
-    scheduled_ = false;
+    scheduled_ = running_ = false;
     accumulated_ = small ? 0 : image.accumulated;  // a small frame leaves the full image to do
     frame.header.still = !dirty_;
     if (sink_ && !closed_) {

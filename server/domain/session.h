@@ -47,7 +47,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
  private:
   void kick();  // with lock_ held: schedules a render if one is due
-  void render_once();
+  void render_once(std::uint64_t ticket);
   void fail(const std::string& field, const std::string& message);
 
   const std::string id_;
@@ -63,6 +63,9 @@ class Session : public std::enable_shared_from_this<Session> {
   SessionSettings settings_;
   bool dirty_ = true;        // something changed since the last frame: start a new image
   bool scheduled_ = false;   // a render is queued or running
+  bool running_ = false;     // ... and it is running
+  Priority queued_at_ = Priority::interactive;
+  std::uint64_t ticket_ = 0; // of the render task that counts: one replaced by a more urgent one does nothing
   bool in_flight_ = false;   // a frame was handed to the sink and is not written yet
   bool failed_ = false;      // the last render failed: wait for a new message
   bool closed_ = false;

@@ -9,6 +9,8 @@
 // the jobs, closes the sessions' sockets with a reason, and exits 0.
 #include <signal.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <iostream>
 #include <thread>
@@ -32,6 +34,9 @@ struct Options {
   double cache_mb = 1024;
   bool no_auth = false, list_routes = false;
   ServerLimits limits;
+  ConnectionLimits connections;
+  int max_mjpeg_streams = 16;
+  double max_work_rays = double(ServerLimits{}.max_work_rays);  // a double: "1e9" on the command line
 };
 
 void split_listen(const std::string& s, std::string& host, int& port) {
@@ -81,7 +86,7 @@ int serve(const Options& o) {
   WebSocketServer ws(wso, sessions, access);
   ws.start();
 
-  HttpOptions ho{host, port, o.web};
+  HttpOptions ho{host, port, o.web, o.connections, o.max_mjpeg_streams};
   HttpApi http(ho, access, ctx, sessions, jobs, ws);
   const int http_port = http.bind();
   // The page's own origins may open WebSockets; so may the WebSocket port's own origin, which
@@ -117,12 +122,14 @@ int serve(const Options& o) {
     sessions.expire_idle();
   }
   std::cout << "de-server: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ", shutting down\n" << std::flush;
+  // Whatever is rendering stops within a tile, and nothing queued starts: REST calls waiting for
+  // a render are answered 503, jobs are left interrupted.
   jobs.stop();
+  scheduler.stop();
   sessions.close_all("server shutting down");
   ws.stop("server shutting down");
   http.stop();
   http_thread.join();
-  scheduler.stop();
   std::cout << "de-server: stopped\n";
   return 0;
 }
@@ -149,6 +156,15 @@ int main(int argc, char** argv) {
   app.add_option("--max-jobs", o.limits.max_jobs, "most jobs kept")->check(CLI::Range(1, 100000));
   app.add_option("--idle-seconds", o.limits.idle_session_seconds, "close sessions without a client after this long")
       ->check(CLI::Range(1, 86400 * 30));
+  app.add_option("--max-work-rays", o.max_work_rays,
+                 "most rays one image may trace: pixels x (1 + shadow + AO rays) x accumulated frames")
+      ->check(CLI::Range(1e3, 1e15));
+  app.add_option("--max-connections-per-address", o.connections.per_address, "open HTTP connections one client address may hold")
+      ->check(CLI::Range(1, 10000));
+  app.add_option("--request-seconds", o.connections.request_seconds, "time a client has to send one whole HTTP request")
+      ->check(CLI::Range(1, 3600));
+  app.add_option("--max-mjpeg-streams", o.max_mjpeg_streams, "most MJPEG streams at once (each holds one of 64 HTTP threads)")
+      ->check(CLI::Range(0, 48));
   app.add_flag("--list-routes", o.list_routes, "print the REST routes and exit");
   return run_cli(app, argc, argv, "de-server --data DIR [options]", [&] {
     if (o.list_routes) {
@@ -156,7 +172,13 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (o.data.empty()) throw CLI::ValidationError("--data DIR is required");
+    o.limits.max_work_rays = std::uint64_t(o.max_work_rays);
     if (o.no_auth && !o.token.empty()) throw CLI::ValidationError("give --token or --no-auth, not both");
+    // The token goes into URLs and a cookie as it is.
+    if (!o.token.empty() && (o.token.size() > 256 || !std::all_of(o.token.begin(), o.token.end(), [](unsigned char c) {
+                               return std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~';
+                             })))
+      throw CLI::ValidationError("--token: up to 256 letters, digits, '-', '_', '.' or '~'");
     return serve(o);
   });
 }

@@ -12,7 +12,7 @@ configure_file(openapi_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp 
 
 de_library(de_server_transport
   SOURCES access_policy.cpp error_answer.cpp url_values.cpp element_query_parameters.cpp mjpeg_stream.cpp
-          websocket_server.cpp http_api.cpp
+          websocket_server.cpp guarded_http_server.cpp http_api.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp
   USES de_server_domain
   PUBLIC PkgConfig::HTTPLIB Boost::headers)

@@ -2,8 +2,12 @@
 
 #include <httplib.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <fstream>
 #include <functional>
+#include <future>
 #include <regex>
 
 #include "core/render/pick.h"
@@ -76,8 +80,9 @@ struct HttpApi::Impl {
   SessionManager& sessions;
   JobManager& jobs;
   WebSocketServer& ws;
-  httplib::Server server;
+  GuardedHttpServer server{options.connections};
   int port = 0;
+  std::atomic<int> mjpeg_streams{0};
 
   using Handler = void (Impl::*)(const Request&, Response&);
   struct Route {
@@ -135,12 +140,30 @@ struct HttpApi::Impl {
   void render(const Request& req, Response& res) {
     const RenderRequest r = parse_render_request(parse_json_body(req.body));
     renders.check_image_size(r.settings.width, r.settings.height);
+    renders.check_work(r.settings, r.accumulate);
     const auto scene = renders.scene(r.scene);
-    const ImageOrder order = image_order(r, FrameKind::rest);
-    const RenderedImage img = ctx.scheduler.run(Priority::request, client_owner(req), [&] {
-      Framebuffer fb(r.settings.width, r.settings.height);
+    // Abandoned when the client goes away: nobody would read the image.
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    ImageOrder order = image_order(r, FrameKind::rest);
+    order.cancel = cancel.get();
+    auto task = std::make_shared<std::packaged_task<RenderedImage()>>([this, scene, order, cancel] {
+      Framebuffer fb(order.settings.width, order.settings.height);
       return renders.render(*scene, order, fb);
     });
+    auto result = task->get_future();
+    // Only the queue holds the task: dropped by stop(), its future reports a broken promise.
+    if (!ctx.scheduler.post(Priority::request, client_owner(req), [task = std::move(task)] { (*task)(); }))
+      throw Unavailable("", "the server is shutting down");
+    while (result.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready)
+      if (GuardedHttpServer::client_gone()) cancel->store(true);
+    RenderedImage img;
+    try {
+      img = result.get();
+    } catch (const RenderCancelled&) {
+      throw Unavailable("", ctx.scheduler.stopping() ? "the server is shutting down" : "the client went away");
+    } catch (const std::future_error&) {  // dropped from the queue by stop()
+      throw Unavailable("", "the server is shutting down");
+    }
     for (const auto& [name, value] : render_headers(img.camera, img.render_ms, img.encode_ms, img.accumulated, img.rays))
       res.set_header(name, value);
     res.set_content(std::string(img.bytes.begin(), img.bytes.end()), format_info(r.format).mime);
@@ -212,6 +235,12 @@ struct HttpApi::Impl {
   void session_messages(const Request& req, Response& res) { session_message(req, res, false); }
   void session_mjpeg(const Request& req, Response& res) {
     const auto session = session_of(req);
+    // A stream holds its worker thread as long as it runs: some must stay for everything else.
+    if (mjpeg_streams.fetch_add(1) >= options.max_mjpeg_streams) {
+      --mjpeg_streams;
+      throw Busy("", "this server already sends its maximum of " + std::to_string(options.max_mjpeg_streams) +
+                         " MJPEG streams; use the WebSocket (websocket_url)");
+    }
     auto sink = std::make_shared<MjpegSink>();
     session->attach(sink);
     res.set_header("Cache-Control", "no-store");
@@ -242,12 +271,17 @@ struct HttpApi::Impl {
           if (done) done();
           return ok;  // false ends the stream (the client went away)
         },
-        [sink, session](bool) { session->detach(sink.get()); });
+        [this, sink, session](bool) {
+          session->detach(sink.get());
+          --mjpeg_streams;
+        });
   }
 
   // --- jobs ---
   void submit_job(const Request& req, Response& res) {
-    const std::string id = jobs.submit(parse_job_request(parse_json_body(req.body)));
+    const JobRequest job = parse_job_request(parse_json_body(req.body));
+    renders.check_work(job.frame.settings, job.frame.accumulate);  // each frame's
+    const std::string id = jobs.submit(job);
     send_json(res, job_json(*jobs.describe(id)), 202);
     res.set_header("Location", job_url(id));
   }
@@ -326,19 +360,45 @@ const std::vector<HttpApi::Impl::Route>& HttpApi::Impl::table() {
   return routes;
 }
 
+// Whether a request carries a body, however it is framed.
+bool has_body(const Request& req) {
+  const std::string length = req.get_header_value("Content-Length");
+  return req.has_header("Transfer-Encoding") || (!length.empty() && length != "0");
+}
+
 void HttpApi::Impl::install() {
   server.new_task_queue = [] { return new httplib::ThreadPool(64); };  // MJPEG streams hold a thread each
   server.set_payload_max_length(ctx.limits.max_body_bytes);
   server.set_tcp_nodelay(true);
 
-  // Authorisation before routing: the header, ?token= or the page's cookie.
-  server.set_pre_routing_handler([this](const Request& req, Response& res) {
-    if (!access.required()) return httplib::Server::HandlerResponse::Unhandled;
+  // Before routing, and so before any body is read: refusals of what no route takes, then the
+  // token (the header, ?token= or the page's cookie). A refused request's body is never read, so
+  // its connection is closed after the answer.
+  std::vector<std::regex> body_routes;
+  for (const Route& r : table())
+    if (r.info.method == "POST") body_routes.emplace_back(route_regex(r.info.path));
+  server.set_pre_routing_handler([this, body_routes](const Request& req, Response& res) {
+    using R = httplib::Server::HandlerResponse;
+    const bool body = has_body(req);
+    const auto refuse = [&](int status, const std::string& field, const std::string& message) {
+      send_error(res, status, field, message);
+      if (body) GuardedHttpServer::close_after_response();
+      return R::Handled;
+    };
+    // cpp-httplib would inflate a compressed body without bound.
+    const std::string encoding = req.get_header_value("Content-Encoding");
+    if (!encoding.empty() && encoding != "identity")
+      return refuse(415, "Content-Encoding", "request bodies are taken uncompressed");
+    if (body && (req.method != "POST" || std::none_of(body_routes.begin(), body_routes.end(), [&](const std::regex& r) {
+                   return std::regex_match(req.path, r);
+                 })))
+      return refuse(400, "", req.method + " " + req.path + " takes no request body");
+    if (!access.required()) return R::Unhandled;
     // The page's files are the same for everyone and hold no data; the page asks for the token
     // (from its URL) when it calls the API.
-    if (req.path.rfind("/api/", 0) != 0) return httplib::Server::HandlerResponse::Unhandled;
+    if (req.path.rfind("/api/", 0) != 0) return R::Unhandled;
     for (const Route& r : table())
-      if (r.info.public_route && req.path == r.info.path) return httplib::Server::HandlerResponse::Unhandled;
+      if (r.info.public_route && req.path == r.info.path) return R::Unhandled;
     const std::string query = req.has_param("token") ? req.get_param_value("token") : "";
     if (access.check({req.get_header_value("Authorization"), query, cookie_token(req)}) == AccessPolicy::Verdict::allowed) {
       // Only the server's own token becomes the cookie: a request may carry the right token in
@@ -347,16 +407,33 @@ void HttpApi::Impl::install() {
         res.set_header("Set-Cookie", "de_token=" + access.token() + "; Path=/; HttpOnly; SameSite=Strict");
       return httplib::Server::HandlerResponse::Unhandled;
     }
-    send_error(res, 401, "token", "missing or wrong access token (Authorization: Bearer TOKEN, or ?token=TOKEN)");
-    return httplib::Server::HandlerResponse::Handled;
+    return refuse(401, "token", "missing or wrong access token (Authorization: Bearer TOKEN, or ?token=TOKEN)");
   });
 
   for (const Route& r : table()) {
     const std::string pattern = route_regex(r.info.path);
     auto handler = [this, h = r.handler](const Request& req, Response& res) { guarded(h, req, res); };
     if (r.info.method == "GET") server.Get(pattern, handler);
-    else if (r.info.method == "POST") server.Post(pattern, handler);
     else if (r.info.method == "DELETE") server.Delete(pattern, handler);
+    else if (r.info.method == "POST") {
+      // The body is read here, within the limit whatever its framing (cpp-httplib checks only
+      // Content-Length), then handed on as cpp-httplib would have: in req.body.
+      server.Post(pattern, [this, h = r.handler](const Request& req, Response& res, const httplib::ContentReader& read) {
+        std::string body;
+        bool over = false;
+        if (has_body(req) && !read([&](const char* data, std::size_t n) {
+              over = body.size() + n > ctx.limits.max_body_bytes;
+              if (!over) body.append(data, n);
+              return !over;
+            })) {
+          GuardedHttpServer::close_after_response();
+          if (over || res.status == 413) return send_error(res, 413, "", "the request body is over this server's limit");
+          return send_error(res, 400, "", "the request body could not be read");
+        }
+        const_cast<Request&>(req).body = std::move(body);  // the one request object, owned by cpp-httplib
+        guarded(h, req, res);
+      });
+    }
   }
   if (!options.web_dir.empty() && std::filesystem::is_directory(options.web_dir))
     server.set_mount_point("/", options.web_dir.string());

@@ -15,6 +15,7 @@
 #include "server/domain/server_context.h"
 #include "server/domain/session_manager.h"
 #include "server/transport/access_policy.h"
+#include "server/transport/guarded_http_server.h"
 #include "server/transport/websocket_server.h"
 
 namespace de {
@@ -23,6 +24,8 @@ struct HttpOptions {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0: any free port
   std::filesystem::path web_dir;  // served at / when it exists
+  ConnectionLimits connections;
+  int max_mjpeg_streams = 16;     // each holds a worker thread of the 64
 };
 
 struct RouteInfo {

@@ -1,5 +1,6 @@
 """Bytes an attacker would send: each of these once crashed or exposed the server. Each must get
 a 4xx answer naming what is wrong, carry no exception text, and leave the server serving."""
+import json
 import socket
 
 import requests
@@ -93,3 +94,96 @@ def test_websocket_origin_with_invalid_utf8_is_refused(server, client):
     assert 400 <= status_of(answer) < 500, answer[:300]
     client.close_session(session["id"])
     assert_still_serving(server)
+
+
+def test_a_bad_host_header_creates_a_session_with_the_servers_own_host(server):
+    # An invalid Host answered 500 yet left the session behind.
+    before = len(server.client.session.get(f"{server.url}/api/v1/sessions").json()["sessions"])
+    for host in (b"evil\xff", b"a b", b"x\"y", b"[::1"):
+        body = b"{}"
+        answer = raw_http(server, b"POST /api/v1/sessions HTTP/1.1\r\nHost: " + host + b"\r\nAuthorization: Bearer "
+                          + TOKEN.encode() + b"\r\nContent-Type: application/json\r\nContent-Length: 2\r\n"
+                          b"Connection: close\r\n\r\n" + body)
+        assert status_of(answer) == 201, answer[:300]
+        links = json.loads(answer.partition(b"\r\n\r\n")[2])
+        assert links["websocket_url"].startswith("ws://127.0.0.1:"), links
+        server.client.session.delete(f"{server.url}/api/v1/sessions/{links['id']}")
+    assert len(server.client.session.get(f"{server.url}/api/v1/sessions").json()["sessions"]) == before
+
+
+def test_only_the_servers_token_becomes_the_cookie(server):
+    # ?token= was copied into Set-Cookie: attribute injection with a right Authorization header.
+    r = requests.get(f"{server.url}/api/v1/version?token=x%3B%20Domain%3Dattacker.example",
+                     headers={"Authorization": f"Bearer {TOKEN}"}, timeout=10)
+    assert r.status_code == 200
+    assert "attacker" not in r.headers.get("Set-Cookie", "")
+    assert "Set-Cookie" not in r.headers
+    r = requests.get(f"{server.url}/api/v1/version?token={TOKEN}", timeout=10)
+    assert r.headers["Set-Cookie"].startswith(f"de_token={TOKEN};")
+
+
+def test_links_out_of_the_data_folder_are_not_served(build_dir, data_dir, tmp_path):
+    from server_process import start_server, stop_server
+
+    data = tmp_path / "data"
+    data.mkdir()
+    (data / "passwd.dee").symlink_to("/etc/passwd")
+    (data / "helix.dee").write_bytes((data_dir / "helix.dee").read_bytes())
+    (data / "alias.dee").symlink_to(data / "helix.dee")
+    (data / "broken.dee").write_bytes(b"DEE\x00" + b"\x00" * 100)
+    proc, port, _ = start_server(build_dir, data, tmp_path / "jobs", "--token", TOKEN)
+    try:
+        url = f"http://127.0.0.1:{port}"
+        auth = {"Authorization": f"Bearer {TOKEN}"}
+        listed = requests.get(url + "/api/v1/datasets", headers=auth, timeout=10)
+        names = [d["name"] for d in listed.json()["datasets"]]
+        assert names == ["alias", "broken", "helix"], names
+        assert requests.get(url + "/api/v1/datasets/passwd", headers=auth, timeout=10).status_code == 404
+        # Messages name files relative to the data folder.
+        assert str(tmp_path) not in listed.text
+        r = requests.get(url + "/api/v1/datasets/broken", headers=auth, timeout=10)
+        assert r.status_code == 422 and "broken.dee" in r.text and str(tmp_path) not in r.text, r.text
+    finally:
+        assert stop_server(proc) == 0
+
+
+def test_a_data_file_replaced_while_served_is_served_as_its_new_version(build_dir, data_dir, tmp_path):
+    from server_process import start_server, stop_server
+
+    data = tmp_path / "data"
+    data.mkdir()
+    target = data / "changing.dee"
+    target.write_bytes((data_dir / "helix.dee").read_bytes())
+    proc, port, _ = start_server(build_dir, data, tmp_path / "jobs", "--token", TOKEN)
+    url = f"http://127.0.0.1:{port}"
+    auth = {"Authorization": f"Bearer {TOKEN}"}
+
+    def elements():
+        r = requests.get(url + "/api/v1/datasets/changing/elements?limit=1000", headers=auth, timeout=10)
+        assert r.status_code == 200, r.text
+        return r.json()["total"]
+
+    def render_ok():
+        r = requests.post(url + "/api/v1/render", json={"dataset": "changing", "width": 64, "height": 48}, headers=auth,
+                          timeout=30)
+        return r.status_code
+
+    try:
+        helix = elements()
+        assert render_ok() == 200
+        # Replaced by rename: once served the old content for ever.
+        (data / "new.tmp").write_bytes((data_dir / "population.dee").read_bytes())
+        (data / "new.tmp").rename(target)
+        assert elements() == 200 != helix
+        assert render_ok() == 200
+        # Rewritten in place: once answered 422 on elements while renders showed the old scene.
+        with open(target, "r+b") as f:
+            f.truncate(0)
+            f.write((data_dir / "straight.dee").read_bytes())
+        straight = elements()
+        assert straight not in (200,)
+        assert render_ok() == 200
+        r = requests.get(url + "/api/v1/datasets/changing", headers=auth, timeout=10)
+        assert r.json()["elements"] == straight
+    finally:
+        assert stop_server(proc) == 0

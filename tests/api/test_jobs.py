@@ -1,12 +1,14 @@
-"""Batch jobs: an orbit with progress, frames and archive; a camera list; cancel; delete; limits."""
+"""Batch jobs: an orbit with progress, frames and archive; a camera list; cancel; delete; limits;
+and restarts on the same --jobs-dir, after SIGTERM and after SIGKILL."""
 import io
 import tarfile
 import time
 
 import pytest
 
-from de_client import DeError
+from de_client import DeClient, DeError
 from frames import decoded
+from server_process import TOKEN, start_server, stop_server
 
 
 def test_orbit_job_frames_and_archive(client):
@@ -78,3 +80,70 @@ def test_unknown_job_and_frame(client):
     client.wait_job(job["id"])
     r = client.session.get(client.base + f"/api/v1/jobs/{job['id']}/frames/5")
     assert r.status_code == 404 and r.json()["error"]["field"] == "n"
+
+
+def listed_jobs(client) -> dict:
+    return {j["id"]: j for j in client.session.get(client.base + "/api/v1/jobs").json()["jobs"]}
+
+
+def started(build_dir, data_dir, jobs_dir, **limits):
+    proc, port, _ = start_server(build_dir, data_dir, jobs_dir, "--token", TOKEN, **limits)
+    return proc, DeClient(f"http://127.0.0.1:{port}", TOKEN, timeout=30)
+
+
+def test_a_restarted_server_lists_its_done_job_and_serves_its_archive(build_dir, data_dir, tmp_path):
+    jobs_dir = tmp_path / "jobs"
+    proc, client = started(build_dir, data_dir, jobs_dir)
+    try:
+        job = client.submit_job("helix", orbit={"frames": 3}, width=40, height=30, format="png")
+        assert client.wait_job(job["id"], timeout=60)["state"] == "done"
+        archive = client.job_archive(job["id"])
+    finally:
+        assert stop_server(proc) == 0, proc.stderr.read()
+
+    proc, client = started(build_dir, data_dir, jobs_dir)
+    try:
+        restored = listed_jobs(client)[job["id"]]
+        assert restored["state"] == "done" and restored["frames_done"] == 3 and restored["frames_total"] == 3
+        assert restored["dataset"] == "helix"
+        assert client.job_archive(job["id"]) == archive
+        assert decoded(client.job_frame(job["id"], 2), "PNG").size == (40, 30)
+    finally:
+        assert stop_server(proc) == 0, proc.stderr.read()
+
+
+def test_a_killed_servers_job_comes_back_interrupted_and_no_temporaries_stay(build_dir, data_dir, tmp_path):
+    jobs_dir = tmp_path / "jobs"
+    proc, client = started(build_dir, data_dir, jobs_dir, max_job_frames=200)
+    try:
+        job = client.submit_job("population", orbit={"frames": 200}, width=64, height=48)
+        deadline = time.monotonic() + 60
+        while client.job(job["id"])["frames_done"] < 3:
+            assert time.monotonic() < deadline, "the job did not start"
+            time.sleep(0.02)
+    finally:
+        proc.kill()  # SIGKILL: nothing is cleaned up, nothing marked interrupted
+        proc.wait(timeout=20)
+    # What a kill during a write leaves, of both temporary kinds, in case this kill missed one.
+    job_dir = jobs_dir / job["id"]
+    (job_dir / ".frame_00199.tmp-4242-7.jpg").write_bytes(b"half a frame")
+    (job_dir / ".job.json.tmp-Ab12Cd").write_bytes(b"{")
+
+    proc, client = started(build_dir, data_dir, jobs_dir, max_job_frames=200)
+    try:
+        assert not [p.name for p in jobs_dir.rglob("*") if ".tmp-" in p.name]
+        restored = listed_jobs(client)[job["id"]]
+        assert restored["state"] == "interrupted"
+        assert 3 <= restored["frames_done"] < 200 and restored["frames_total"] == 200
+        last = restored["frames_done"] - 1
+        assert decoded(client.job_frame(job["id"], last), "JPEG").size == (64, 48)
+        with pytest.raises(DeError) as e:
+            client.job_frame(job["id"], last + 1)
+        assert e.value.status == 404
+        with pytest.raises(DeError) as e:
+            client.job_archive(job["id"])
+        assert e.value.status == 409
+        assert client.cancel_job(job["id"]) is None  # an interrupted job is finished: deleted
+        assert not job_dir.exists()
+    finally:
+        assert stop_server(proc) == 0, proc.stderr.read()

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -93,6 +94,41 @@ TEST(Renderer, PacketsAndSingleRaysGiveTheSameImage) {
   render_frame(scene, cam, s, b);
   EXPECT_EQ(a.rgb8(), b.rgb8());
   EXPECT_EQ(a.element(), b.element());
+}
+
+TEST(Renderer, AFrameInPartsIsTheSameImage) {
+  const DataSet d = demo_scene("population");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small(101, 67);
+  s.ao_samples = 2;
+  s.shadows = true;
+  const Camera cam = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
+  Framebuffer whole(s.width, s.height), parts(s.width, s.height);
+  const RayCounts a = render_frame(scene, cam, s, whole);
+  int calls = 0;
+  RenderControl control;
+  control.between_parts = [&] { ++calls; };
+  control.part_rays = 16 * 16 * 4 * 3;  // three tiles a part
+  const RayCounts b = render_frame(scene, cam, s, parts, control);
+  const int tiles = ((s.width + 15) / 16) * ((s.height + 15) / 16);
+  EXPECT_EQ(calls, (tiles + 2) / 3 - 1);  // between parts, not before the first
+  EXPECT_EQ(whole.rgb8(), parts.rgb8());
+  EXPECT_EQ(a.total(), b.total());
+  EXPECT_EQ(parts.frames(), 1);
+}
+
+TEST(Renderer, ACancelledFrameStopsAndThrows) {
+  const DataSet d = demo_scene("population");
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small(256, 256);
+  const Camera cam = fit_to_bounds(scene.bounds(), 1.0f);
+  Framebuffer fb(s.width, s.height);
+  std::atomic<int> polls{0};
+  RenderControl control;
+  control.cancelled = [&] { return ++polls > 3; };
+  EXPECT_THROW(render_frame(scene, cam, s, fb, control), RenderCancelled);
+  EXPECT_EQ(fb.frames(), 0);  // not counted as a frame
+  EXPECT_LT(polls.load(), 3 + 8);  // stopped within a tile of each thread, not after all 256
 }
 
 TEST(Renderer, SceneHoldsOnlyTheRequestedElements) {

@@ -54,5 +54,35 @@ TEST(AtomicFile, ErrorsNameTheTarget) {
   EXPECT_THROW(f.append("c", 1), FileError) << "after commit";
 }
 
+// The one file in `dir` (a temporary, while an AtomicFile is open).
+std::string only_entry(const TempDir& dir) {
+  EXPECT_EQ(dir.entries(), 1u);
+  return std::filesystem::directory_iterator(dir.path())->path().filename().string();
+}
+
+TEST(AtomicFile, TemporaryNamesOfBothMakersAreRecognised) {
+  TempDir dir;
+  for (const char* target : {"frame_00001.png", "frames.tar", "job.json", "noext", ".hidden", "a.tmp-1-2.png"}) {
+    const std::string beside = std::filesystem::path(temporary_path_beside(dir.file(target))).filename().string();
+    EXPECT_TRUE(is_temporary_name(beside)) << beside;
+    AtomicFile open(dir.file(target));
+    const std::string made = only_entry(dir);
+    EXPECT_NE(made.find(kTemporaryMarker), std::string::npos) << made;
+    EXPECT_TRUE(is_temporary_name(made)) << made;
+  }
+  EXPECT_TRUE(is_temporary_name(".frame_00001.tmp-4242-17.png"));
+  EXPECT_TRUE(is_temporary_name(".frames.tmp-1-0.tar"));
+  EXPECT_TRUE(is_temporary_name(".frame_00000.png.tmp-aZ09bY"));
+}
+
+TEST(AtomicFile, OrdinaryNamesAreNotTemporaries) {
+  for (const char* name : {"frame_00001.png", "frames.tar", "job.json", ".hidden", "", ".", "..", "frames.tmp-1-2.tar",
+                           ".frames.tmp-.tar", ".frames.tmp-12.tar", ".frames.tmp-1-.tar", ".frames.tmp-x-2.tar",
+                           ".frames.tmp-1-2.tar.gz", ".tmp-1-2", ".tmp-abcdef", ".job.json.tmp-abcde",
+                           ".job.json.tmp-abcdefg", ".job.json.tmp-abc-ef", ".job.json.tmp-abcdef/x"}) {
+    EXPECT_FALSE(is_temporary_name(name)) << '"' << name << '"';
+  }
+}
+
 }  // namespace
 }  // namespace de

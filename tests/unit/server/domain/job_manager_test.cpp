@@ -1,11 +1,20 @@
 // Batch jobs' states with a fake render service: queued → running → done (frames, then the
 // archive), cancelled while queued, failed, interrupted by the server's stop; and the limits.
+// Then restarts: a new JobManager on the same folder, as a restarted server makes, lists the
+// jobs the folder's manifests describe and leaves everything else alone.
 #include "server/domain/job_manager.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <numbers>
 
+#include "core/util/atomic_file.h"
+#include "server/domain/random_id.h"
 #include "tests/unit/server/domain/test_doubles.h"
 #include "tests/unit/support/temp_dir.h"
 
@@ -190,6 +199,244 @@ TEST(JobManager, AtTheCapTheOldestFinishedJobMakesRoom) {
   EXPECT_EQ(all[0].state, "queued");
   (void)third;
   (void)fourth;
+}
+
+// --- restarts ---
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+nlohmann::json manifest_of(const fs::path& job_dir) { return nlohmann::json::parse(read_text(job_dir / "job.json")); }
+
+// The names in a folder that either temporary scheme made.
+std::vector<std::string> temporaries_in(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (is_temporary_name(e.path().filename().string())) out.push_back(e.path().filename().string());
+  return out;
+}
+
+// A manifest as this server writes it, for a finished job with no frames.
+nlohmann::json valid_manifest(const std::string& id) {
+  return {{"id", id},         {"number", 41},     {"state", "cancelled"}, {"dataset", "helix"},
+          {"format", "png"},  {"frames_total", 3}, {"frames_done", 0},    {"render_ms", 0.0},
+          {"error", ""},      {"created", 1700000000}};
+}
+
+// A job folder made by hand, as a crash, an old version or an attacker could leave it.
+fs::path plant(const fs::path& jobs_dir, const std::string& folder, const std::string& manifest) {
+  const fs::path dir = jobs_dir / folder;
+  fs::create_directories(dir);
+  write_text(dir / "job.json", manifest);
+  return dir;
+}
+
+TEST(JobManager, ADoneJobIsRestoredAsItWasByTheNextServer) {
+  JobFixture f;
+  const std::string id = f.jobs.submit(orbit_job(3));
+  const fs::path job_dir = f.dir.path() / id;
+  ASSERT_TRUE(fs::exists(job_dir / "job.json")) << "written at submit";
+  EXPECT_EQ(manifest_of(job_dir)["state"], "queued");
+  EXPECT_LT(fs::file_size(job_dir / "job.json"), 512u) << "a small file, rewritten every frame";
+  f.renders.run_all();
+  const nlohmann::json saved = manifest_of(job_dir);
+  EXPECT_EQ(saved["state"], "done");
+  EXPECT_EQ(saved["frames_done"], 3);
+  EXPECT_EQ(saved["format"], "png");
+
+  JobManager again(f.renders, f.clock, f.limits, f.dir.path());
+  const auto d = again.describe(id);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->state, "done");
+  EXPECT_EQ(d->dataset, "helix");
+  EXPECT_EQ(d->frames_total, 3);
+  EXPECT_EQ(d->frames_done, 3);
+  EXPECT_DOUBLE_EQ(d->render_ms, 3);
+  EXPECT_TRUE(d->has_archive);
+  const auto frame = again.frame_file(id, 2);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->path, job_dir / "frame_00002.png");
+  EXPECT_EQ(frame->format, ImageFormat::png);
+  EXPECT_EQ(again.archive_file(id), job_dir / "frames.tar");
+  EXPECT_EQ(again.list().size(), 1u);
+  EXPECT_EQ(read_text(job_dir / "job.json"), saved.dump()) << "a finished job's manifest is left as it was";
+}
+
+TEST(JobManager, ARunningJobComesBackInterruptedWithItsFinishedFramesAndNoTemporaries) {
+  JobFixture f;
+  const std::string id = f.jobs.submit(orbit_job(5));
+  f.renders.run_next();
+  f.renders.run_next();
+  ASSERT_EQ(f.state(id), "running");
+  const fs::path job_dir = f.dir.path() / id;
+  // What kill -9 leaves: a frame and a manifest half-written, the archive begun; and a frame
+  // after a gap, which does not count (frames are finished in order).
+  write_text(temporary_path_beside((job_dir / "frame_00002.png").string()), "half a frame");
+  write_text(temporary_path_beside((job_dir / "frames.tar").string()), "half an archive");
+  AtomicFile open_manifest((job_dir / "job.json").string());
+  open_manifest.append("{\"id\"", 5);
+  write_text(job_dir / "frame_00004.png", "stray");
+  ASSERT_EQ(temporaries_in(job_dir).size(), 3u);
+
+  // The first manager is never stopped: as if its process had been killed.
+  JobManager again(f.renders, f.clock, f.limits, f.dir.path());
+  EXPECT_TRUE(temporaries_in(job_dir).empty());
+  const auto d = again.describe(id);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->state, "interrupted");
+  EXPECT_EQ(d->frames_done, 2);
+  EXPECT_FALSE(d->has_archive);
+  EXPECT_TRUE(again.frame_file(id, 1));
+  EXPECT_FALSE(again.frame_file(id, 2));
+  EXPECT_THROW(again.archive_file(id), Conflict);
+  const nlohmann::json rewritten = manifest_of(job_dir);
+  EXPECT_EQ(rewritten["state"], "interrupted");
+  EXPECT_EQ(rewritten["frames_done"], 2);
+
+  EXPECT_EQ(again.cancel_or_delete(id), JobManager::Removal::deleted);
+  EXPECT_FALSE(fs::exists(job_dir));
+}
+
+TEST(JobManager, JobsOfAStoppedServerComeBackInterruptedAndTheNumberingContinues) {
+  TempDir dir;
+  FakeRenderService renders;
+  FakeClock clock;
+  ServerLimits limits = JobFixture::make_limits();
+  std::string queued;
+  {
+    JobManager first(renders, clock, limits, dir.path());
+    const std::string done = first.submit(orbit_job(1));
+    renders.run_all();
+    queued = first.submit(orbit_job(2));
+    EXPECT_EQ(renders.tasks.back().owner, 2u);
+    first.stop();
+    EXPECT_EQ(first.cancel_or_delete(done), JobManager::Removal::deleted);
+  }
+  renders.tasks.clear();
+  JobManager again(renders, clock, limits, dir.path());
+  EXPECT_EQ(again.describe(queued)->state, "interrupted");
+  EXPECT_EQ(again.describe(queued)->frames_done, 0);
+  again.submit(orbit_job(1));
+  EXPECT_EQ(renders.tasks.back().owner, 3u) << "numbers (the scheduler's owners) are not reused";
+}
+
+TEST(JobManager, RestoredJobsBeyondTheLimitAreForgottenOldestFirst) {
+  TempDir dir;
+  std::vector<std::string> ids;
+  for (int number : {7, 3, 5}) {
+    ids.push_back(random_hex_id());
+    nlohmann::json m = valid_manifest(ids.back());
+    m["number"] = number;
+    plant(dir.path(), ids.back(), m.dump());
+  }
+  FakeRenderService renders;
+  FakeClock clock;
+  JobManager jobs(renders, clock, JobFixture::make_limits(), dir.path());  // max_jobs 2
+  EXPECT_TRUE(jobs.describe(ids[0]));
+  EXPECT_FALSE(jobs.describe(ids[1])) << "number 3 is the oldest";
+  EXPECT_FALSE(fs::exists(dir.path() / ids[1]));
+  EXPECT_TRUE(jobs.describe(ids[2]));
+  jobs.submit(orbit_job(1));  // a restored finished job makes room, as a finished one does
+  EXPECT_EQ(renders.tasks.back().owner, 8u);
+  EXPECT_FALSE(jobs.describe(ids[2]));
+}
+
+TEST(JobManager, HostileManifestsAreSkippedAndLeftAlone) {
+  TempDir dir;
+  const auto with = [](const std::string& id, const std::string& key, const nlohmann::json& value) {
+    nlohmann::json m = valid_manifest(id);
+    if (value.is_discarded()) {
+      m.erase(key);
+    } else {
+      m[key] = value;
+    }
+    return m.dump();
+  };
+  const nlohmann::json missing = nlohmann::json::value_t::discarded;
+  // Each case gets a folder named like a job; what its job.json holds.
+  std::vector<std::pair<std::string, std::function<std::string(const std::string&)>>> cases = {
+      {"garbage", [](const std::string&) { return std::string("{\"id\": \x01\xff nonsense"); }},
+      {"empty", [](const std::string&) { return std::string(); }},
+      {"not an object", [](const std::string&) { return std::string("[1, 2, 3]"); }},
+      {"deep nesting", [](const std::string&) { return std::string(20000, '[') + std::string(20000, ']'); }},
+      {"too big", [&](const std::string& id) { return with(id, "error", std::string(kMaxJobManifestBytes, 'x')); }},
+      {"id of another folder", [&](const std::string& id) { return with(id, "id", random_hex_id()); }},
+      {"a path in the id", [&](const std::string& id) { return with(id, "id", "../" + id); }},
+      {"id missing", [&](const std::string& id) { return with(id, "id", missing); }},
+      {"id a number", [&](const std::string& id) { return with(id, "id", 42); }},
+      {"state unknown", [&](const std::string& id) { return with(id, "state", "exploded\nfake log line"); }},
+      {"state a number", [&](const std::string& id) { return with(id, "state", 2); }},
+      {"frames_total a string", [&](const std::string& id) { return with(id, "frames_total", "3"); }},
+      {"frames_total huge", [&](const std::string& id) { return with(id, "frames_total", 1e300); }},
+      {"frames_total zero", [&](const std::string& id) { return with(id, "frames_total", 0); }},
+      {"frames_done past the total", [&](const std::string& id) { return with(id, "frames_done", 4); }},
+      {"frames_done negative", [&](const std::string& id) { return with(id, "frames_done", -1); }},
+      {"number beyond 64 bits", [&](const std::string& id) { return with(id, "number", 18446744073709551615ull); }},
+      {"number zero", [&](const std::string& id) { return with(id, "number", 0); }},
+      {"number fractional", [&](const std::string& id) { return with(id, "number", 2.5); }},
+      {"render_ms negative", [&](const std::string& id) { return with(id, "render_ms", -1); }},
+      {"created negative", [&](const std::string& id) { return with(id, "created", -1); }},
+      {"format not served", [&](const std::string& id) { return with(id, "format", "tiff"); }},
+      {"format a path", [&](const std::string& id) { return with(id, "format", "../../png"); }},
+      {"dataset empty", [&](const std::string& id) { return with(id, "dataset", ""); }},
+      {"error an object", [&](const std::string& id) { return with(id, "error", nlohmann::json::object()); }},
+      {"done without frames", [&](const std::string& id) {
+         nlohmann::json m = valid_manifest(id);
+         m["state"] = "done";
+         m["frames_done"] = 3;
+         return m.dump();
+       }},
+  };
+  std::vector<std::string> folders;
+  for (const auto& [what, manifest] : cases) {
+    folders.push_back(random_hex_id());
+    plant(dir.path(), folders.back(), manifest(folders.back()));
+  }
+  // Not job folders at all: a name that is no id, a job.json that is a folder, no job.json, a
+  // link to a job folder elsewhere; and one good job among them.
+  plant(dir.path(), "notes", valid_manifest("notes").dump());
+  const std::string folder_manifest = random_hex_id();
+  fs::create_directories(dir.path() / folder_manifest / "job.json");
+  const std::string no_manifest = random_hex_id();
+  fs::create_directories(dir.path() / no_manifest);
+  const std::string stale = temporary_path_beside((dir.path() / no_manifest / "frame_00000.png").string());
+  write_text(stale, "half");
+  TempDir elsewhere;
+  const std::string real = random_hex_id();
+  plant(elsewhere.path(), real, valid_manifest(real).dump());
+  fs::create_directory_symlink(elsewhere.path() / real, dir.path() / real);
+  const std::string good = random_hex_id();
+  plant(dir.path(), good, valid_manifest(good).dump());
+
+  FakeRenderService renders;
+  FakeClock clock;
+  ServerLimits limits = JobFixture::make_limits();
+  limits.max_jobs = 100;
+  testing::internal::CaptureStderr();
+  JobManager jobs(renders, clock, limits, dir.path());
+  const std::string log = testing::internal::GetCapturedStderr();
+
+  const auto listed = jobs.list();
+  ASSERT_EQ(listed.size(), 1u) << log;
+  EXPECT_EQ(listed[0].id, good);
+  EXPECT_EQ(listed[0].state, "cancelled");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    EXPECT_TRUE(fs::exists(dir.path() / folders[i] / "job.json")) << cases[i].first << ": left alone";
+    EXPECT_NE(log.find("'" + folders[i] + "'"), std::string::npos) << cases[i].first << " is not named in:\n" << log;
+  }
+  for (const std::string& other : {std::string("notes"), folder_manifest, no_manifest, real})
+    EXPECT_NE(log.find("'" + other + "'"), std::string::npos) << other << " is not named in:\n" << log;
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), std::ptrdiff_t(cases.size() + 4)) << "one line each:\n" << log;
+  EXPECT_FALSE(fs::exists(stale)) << "a job folder loses its temporaries even without a manifest";
+  EXPECT_TRUE(fs::exists(elsewhere.path() / real / "job.json")) << "a link is not followed";
+  jobs.submit(orbit_job(1));
+  EXPECT_EQ(renders.tasks.back().owner, 42u) << "after the good job's number; the bad ones' do not count";
 }
 
 TEST(JobState, NamesAreTheContractsWords) {

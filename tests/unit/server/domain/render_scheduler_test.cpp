@@ -59,5 +59,51 @@ TEST(RenderScheduler, NothingRunsAfterStop) {
   EXPECT_FALSE(ran);
 }
 
+TEST(RenderScheduler, ALongTaskLetsMoreUrgentOnesInBetweenItsParts) {
+  RenderScheduler s(1);
+  std::mutex lock;
+  std::vector<std::string> order;
+  auto note = [&](const std::string& what) {
+    std::lock_guard<std::mutex> g(lock);
+    order.push_back(what);
+  };
+  std::promise<void> queued;
+  std::shared_future<void> ready = queued.get_future().share();
+  std::promise<void> done, started;
+  s.post(Priority::request, 1, [&, ready] {
+    note("request part 1");
+    started.set_value();
+    ready.wait();
+    s.run_waiting_above(Priority::request);  // runs the interactive one, not the batch one
+    note("request part 2");
+    done.set_value();
+  });
+  started.get_future().wait();
+  s.post(Priority::batch, 2, [&] { note("batch"); });
+  s.post(Priority::interactive, 3, [&] { note("interactive"); });
+  queued.set_value();
+  done.get_future().wait();
+  s.run(Priority::batch, 4, [] {});  // after the batch task
+  EXPECT_EQ(order, (std::vector<std::string>{"request part 1", "interactive", "request part 2", "batch"}));
+  s.run_waiting_above(Priority::batch);  // not the scheduler's thread: does nothing, returns
+}
+
+TEST(RenderScheduler, StopTellsTheRunningTaskAndDropsTheQueued) {
+  RenderScheduler s(1);
+  std::atomic<bool> saw_stop{false};
+  std::promise<void> started;
+  s.post(Priority::batch, 1, [&] {
+    started.set_value();
+    while (!s.stopping()) std::this_thread::yield();
+    saw_stop = true;
+  });
+  started.get_future().wait();
+  auto dropped = std::async(std::launch::async, [&] { return s.run(Priority::request, 2, [] { return 1; }); });
+  while (s.queued(Priority::request) == 0) std::this_thread::yield();
+  s.stop();
+  EXPECT_TRUE(saw_stop);
+  EXPECT_THROW(dropped.get(), std::future_error);
+}
+
 }  // namespace
 }  // namespace de

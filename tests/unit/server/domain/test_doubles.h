@@ -37,6 +37,7 @@ class FakeRenderService final : public RenderService {
 
   std::set<std::string> datasets{"helix"};
   std::int64_t max_pixels = 1 << 20;
+  double max_work_rays = 1e12;
   bool stopped = false;
   // When set, scene() and render() throw what it throws.
   std::function<void()> failure;
@@ -50,6 +51,9 @@ class FakeRenderService final : public RenderService {
   }
   void check_image_size(int width, int height) const override {
     if (std::int64_t(width) * height > max_pixels) throw TooLarge("width", "too many pixels");
+  }
+  void check_work(const RenderSettings& s, int frames) const override {
+    if (double(s.width) * s.height * max_rays_per_pixel(s) * frames > max_work_rays) throw TooLarge("accumulate", "too much work");
   }
   bool schedule(Priority priority, std::uint64_t owner, std::function<void()> task) override {
     if (stopped) return false;

@@ -1,0 +1,306 @@
+"""Clients that try to take more than their share: bodies beyond the limit however framed, slow
+or idle connections, MJPEG streams, renders too big or abandoned, and a stop in the middle of a
+long render. Each of these once grew the server's memory, stalled every other client, or kept
+the process alive; the server here has small limits so that each case is quick."""
+import json
+import pathlib
+import select
+import signal
+import socket
+import threading
+import time
+
+import pytest
+import requests
+
+from frames import orbit_camera
+from server_process import TOKEN, start_server, stop_server
+
+AUTH = {"Authorization": f"Bearer {TOKEN}"}
+REQUEST_SECONDS = 2
+PER_ADDRESS = 12
+MJPEG_STREAMS = 2
+WORK_RAYS = 400_000_000
+
+
+def rss_mb(pid: int) -> float:
+    for line in pathlib.Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) / 1024
+    raise AssertionError("no VmRSS")
+
+
+def start(build_dir, data_dir, jobs, *extra):
+    proc, port, ws_port = start_server(build_dir, data_dir, jobs, "--token", TOKEN, "--request-seconds", str(REQUEST_SECONDS),
+                                       "--max-connections-per-address", str(PER_ADDRESS), "--max-mjpeg-streams",
+                                       str(MJPEG_STREAMS), "--max-work-rays", str(WORK_RAYS), *extra)
+    return proc, f"http://127.0.0.1:{port}", port
+
+
+@pytest.fixture(scope="module")
+def limited(build_dir, data_dir, tmp_path_factory):
+    proc, url, port = start(build_dir, data_dir, tmp_path_factory.mktemp("jobs"))
+    yield proc, url, port
+    assert stop_server(proc) == 0, proc.stderr.read()
+
+
+def health_ms(url: str) -> float:
+    t0 = time.monotonic()
+    assert requests.get(url + "/api/v1/health", timeout=10).status_code == 200
+    return (time.monotonic() - t0) * 1000
+
+
+def answer_of(sock: socket.socket, timeout: float = 10) -> bytes:
+    sock.settimeout(timeout)
+    chunks = []
+    try:
+        while True:
+            data = sock.recv(65536)
+            if not data:
+                break
+            chunks.append(data)
+    except (ConnectionResetError, socket.timeout):
+        pass
+    return b"".join(chunks)
+
+
+def chunked(sock: socket.socket, head: bytes, total: int, chunk: int = 65536) -> None:
+    """Sends a chunked body of `total` bytes after `head`, stopping quietly when the server closes."""
+    try:
+        sock.sendall(head)
+        piece = b"%x\r\n" % chunk + b"x" * chunk + b"\r\n"
+        for _ in range(total // chunk):
+            sock.sendall(piece)
+        sock.sendall(b"0\r\n\r\n")
+    except (BrokenPipeError, ConnectionResetError):
+        pass
+
+
+@pytest.mark.parametrize("path, token", [("/", False), ("/api/v1/health", False), ("/api/v1/render", False),
+                                         ("/api/v1/render", True)])
+def test_a_chunked_body_over_the_limit_is_not_read(limited, path, token):
+    # 64 MiB chunked: this once grew the server by its size, before any token check.
+    proc, url, port = limited
+    before = rss_mb(proc.pid)
+    with socket.create_connection(("127.0.0.1", port), timeout=10) as s:
+        head = (f"POST {path} HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                + (f"Authorization: Bearer {TOKEN}\r\n" if token else "") + "Transfer-Encoding: chunked\r\n\r\n").encode()
+        sender = threading.Thread(target=chunked, args=(s, head, 64 << 20))
+        sender.start()
+        answer = answer_of(s)
+        sender.join(timeout=30)
+    status = int(answer.split(b" ", 2)[1])
+    assert status == (413 if token else 401 if path == "/api/v1/render" else 400), answer[:300]
+    assert b'"error"' in answer
+    assert rss_mb(proc.pid) - before < 32, "the body was buffered"
+    assert health_ms(url) < 2000
+
+
+def test_a_chunked_body_within_the_limit_is_taken(limited):
+    proc, url, port = limited
+    body = json.dumps({"dataset": "helix", "width": 64, "height": 48}).encode()
+    with socket.create_connection(("127.0.0.1", port), timeout=20) as s:
+        s.sendall(f"POST /api/v1/render HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer {TOKEN}\r\n"
+                  "Transfer-Encoding: chunked\r\nConnection: close\r\n\r\n".encode()
+                  + b"%x\r\n" % len(body) + body + b"\r\n0\r\n\r\n")
+        answer = answer_of(s, 30)
+    assert answer.startswith(b"HTTP/1.1 200"), answer[:300]
+    assert b"image/jpeg" in answer
+
+
+def test_a_compressed_body_is_refused(limited):
+    # cpp-httplib would inflate it without bound.
+    _, url, _ = limited
+    r = requests.post(url + "/api/v1/render", data=b"\x1f\x8b" + b"\x00" * 100, timeout=10,
+                      headers={**AUTH, "Content-Encoding": "gzip", "Content-Type": "application/json"})
+    assert r.status_code == 415
+    assert r.json()["error"]["field"] == "Content-Encoding"
+
+
+def test_a_request_sent_a_byte_at_a_time_is_cut_off(limited):
+    # Each byte restarted cpp-httplib's read timeout: the connection held a worker for ever.
+    _, url, port = limited
+    with socket.create_connection(("127.0.0.1", port), timeout=10) as s:
+        t0 = time.monotonic()
+        closed = False
+        for byte in b"GET /api/v1/health HTTP/1.1\r\nHost: x\r\nX-Padding: " + b"a" * 200:
+            try:
+                s.sendall(bytes([byte]))
+            except (BrokenPipeError, ConnectionResetError):
+                closed = True
+                break
+            time.sleep(0.1)
+            if time.monotonic() - t0 > REQUEST_SECONDS + 4:
+                break
+        if not closed:
+            s.settimeout(1)
+            try:
+                closed = s.recv(1024) is not None
+            except socket.timeout:
+                closed = False
+        assert closed, "a request dripping in is still being read"
+        assert time.monotonic() - t0 < REQUEST_SECONDS + 4
+
+
+def test_one_address_cannot_take_every_worker(limited):
+    # 150 connections sending a byte every 0.5 s made health take 5-10 s; 1,000 made it time out.
+    _, url, port = limited
+    held = []
+    try:
+        for _ in range(200):
+            s = socket.create_connection(("127.0.0.1", port), timeout=10)
+            s.sendall(b"GET /api/v1/health HTTP/1.1\r\n")
+            held.append(s)
+        # A burst beyond the listen backlog is accepted late (the kernel retries): wait a little.
+        refused, waiting, deadline = 0, list(held), time.monotonic() + 6
+        while waiting and time.monotonic() < deadline and refused < 200 - PER_ADDRESS:
+            readable, _, _ = select.select(waiting, [], [], 0.2)
+            for s in readable:
+                waiting.remove(s)
+                try:
+                    answer = s.recv(4096)
+                    refused += answer.startswith(b"HTTP/1.1 503") or answer == b""
+                except ConnectionResetError:
+                    refused += 1
+        # (connections of earlier requests may still count for a moment)
+        assert refused >= 200 - 2 * PER_ADDRESS, refused
+        # The ones kept may be slow; they do not slow anyone else: another address (127.0.0.2
+        # is one, on the loopback) is served at once.
+        ms = []
+        for _ in range(5):
+            with socket.create_connection(("127.0.0.1", port), timeout=5, source_address=("127.0.0.2", 0)) as c:
+                c.sendall(b"GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+                t0 = time.monotonic()
+                assert answer_of(c).startswith(b"HTTP/1.1 200")
+                ms.append((time.monotonic() - t0) * 1000)
+        assert sorted(ms)[2] < 500, ms
+    finally:
+        for s in held:
+            s.close()
+    time.sleep(0.3)
+    assert health_ms(url) < 2000
+
+
+def test_mjpeg_streams_leave_workers_for_the_rest(limited):
+    _, url, _ = limited
+    sessions = [requests.post(url + "/api/v1/sessions", json={"dataset": "helix", "width": 64, "height": 48},
+                              headers=AUTH, timeout=10).json() for _ in range(MJPEG_STREAMS + 1)]
+    streams = []
+    try:
+        for s in sessions[:MJPEG_STREAMS]:
+            r = requests.get(url + s["mjpeg_url"], headers=AUTH, stream=True, timeout=10)
+            assert r.status_code == 200
+            streams.append(r)
+        over = requests.get(url + sessions[-1]["mjpeg_url"], headers=AUTH, stream=True, timeout=10)
+        assert over.status_code == 429
+        assert "MJPEG" in over.json()["error"]["message"]
+        assert health_ms(url) < 2000
+    finally:
+        for r in streams:
+            r.close()
+        for s in sessions:
+            requests.delete(url + f"/api/v1/sessions/{s['id']}", headers=AUTH, timeout=10)
+    # Closed streams give their places back.
+    deadline = time.monotonic() + 15
+    s = requests.post(url + "/api/v1/sessions", json={"dataset": "helix", "width": 64, "height": 48},
+                      headers=AUTH, timeout=10).json()
+    while True:
+        r = requests.get(url + s["mjpeg_url"], headers=AUTH, stream=True, timeout=10)
+        status = r.status_code
+        r.close()
+        if status == 200 or time.monotonic() > deadline:
+            break
+        time.sleep(0.5)
+    requests.delete(url + f"/api/v1/sessions/{s['id']}", headers=AUTH, timeout=10)
+    assert status == 200
+
+
+def big_render(width=1024, height=768, ao=128, accumulate=2):
+    return {"dataset": "population", "width": width, "height": height, "shadows": True,
+            "ao_samples": ao, "accumulate": accumulate}
+
+
+def test_a_render_over_the_work_limit_is_refused(limited):
+    # "ao_samples": 256 with "accumulate": 1024 held the renderer for minutes.
+    _, url, _ = limited
+    r = requests.post(url + "/api/v1/render", json=big_render(ao=256, accumulate=1024), headers=AUTH, timeout=10)
+    assert r.status_code == 413
+    assert r.json()["error"]["field"] == "accumulate"
+    assert "rays" in r.json()["error"]["message"]
+    r = requests.post(url + "/api/v1/jobs", json={**big_render(ao=256, accumulate=64), "orbit": {"frames": 2}},
+                      headers=AUTH, timeout=10)
+    assert r.status_code == 413
+    s = requests.post(url + "/api/v1/sessions", json={"dataset": "helix", "width": 1600, "height": 1200,
+                                                      "ao_samples": 256}, headers=AUTH, timeout=10)
+    assert s.status_code == 413
+    assert s.json()["error"]["field"] == "ao_samples"
+
+
+def small_render_seconds(url: str) -> float:
+    t0 = time.monotonic()
+    r = requests.post(url + "/api/v1/render", json={"dataset": "helix", "width": 64, "height": 48},
+                      headers=AUTH, timeout=60)
+    assert r.status_code == 200
+    return time.monotonic() - t0
+
+
+def test_a_render_whose_client_went_away_is_abandoned(limited):
+    _, url, _ = limited
+    alone = small_render_seconds(url)
+    for _ in range(2):  # two abandoned renders, ~10 s of work each if they ran on
+        with pytest.raises(requests.exceptions.ReadTimeout):
+            requests.post(url + "/api/v1/render", json=big_render(accumulate=3), headers=AUTH, timeout=0.5)
+    time.sleep(0.5)
+    assert small_render_seconds(url) < alone + 2.0
+
+
+def test_session_frames_get_in_between_a_long_render(limited):
+    import websocket  # websocket-client
+
+    proc, url, port = limited
+    config = requests.get(url + "/api/v1/config", headers=AUTH, timeout=10).json()
+    s = requests.post(url + "/api/v1/sessions", json={"dataset": "helix", "width": 160, "height": 120},
+                      headers=AUTH, timeout=10).json()
+    ws = websocket.create_connection(f"ws://127.0.0.1:{config['websocket_port']}{s['websocket_path']}?token={TOKEN}",
+                                     timeout=30)
+    try:
+        def next_frame():
+            while True:
+                m = ws.recv()
+                if isinstance(m, bytes):
+                    return
+
+        ws.recv()  # hello
+        next_frame()
+        body = big_render(width=1200, height=900, accumulate=2)
+        long = threading.Thread(target=lambda: requests.post(url + "/api/v1/render", json=body, headers=AUTH, timeout=120))
+        long.start()
+        time.sleep(1.0)  # the long render is under way
+        waits = []
+        for seq in range(1, 6):
+            t0 = time.monotonic()
+            ws.send(json.dumps({"type": "camera", "seq": seq, "camera": orbit_camera(seq)}))
+            next_frame()
+            waits.append(time.monotonic() - t0)
+        assert long.is_alive(), f"the long render was not long enough to test anything (waits {waits})"
+        assert sorted(waits)[2] < 1.0, waits
+    finally:
+        ws.close()
+        requests.delete(url + f"/api/v1/sessions/{s['id']}", headers=AUTH, timeout=10)
+    long.join(timeout=120)
+
+
+def test_sigterm_ends_a_long_render_within_seconds(build_dir, data_dir, tmp_path):
+    proc, url, _ = start(build_dir, data_dir, tmp_path / "jobs")
+    answers = []
+    body = big_render(width=1400, height=1000, accumulate=2)  # about 7 s of work
+    waiter = threading.Thread(target=lambda: answers.append(requests.post(url + "/api/v1/render", json=body, headers=AUTH,
+                                                                          timeout=120)))
+    waiter.start()
+    time.sleep(1.5)
+    t0 = time.monotonic()
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=20) == 0, proc.stderr.read()
+    assert time.monotonic() - t0 < 3
+    waiter.join(timeout=10)
+    assert answers and answers[0].status_code == 503, answers
