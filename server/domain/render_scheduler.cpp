@@ -20,7 +20,7 @@ bool RenderScheduler::post(Priority p, std::uint64_t owner, std::function<void()
     auto& q = queues_[int(p)];
     auto it = std::find_if(q.begin(), q.end(), [&](const OwnerQueue& o) { return o.owner == owner; });
     if (it == q.end()) it = q.insert(q.end(), OwnerQueue{owner, {}});
-    it->tasks.push_back(std::move(task));
+    it->tasks.push_back({std::move(task), std::chrono::steady_clock::now()});
     ++counts_[int(p)];
   }
   wake_.notify_one();
@@ -28,18 +28,31 @@ bool RenderScheduler::post(Priority p, std::uint64_t owner, std::function<void()
 }
 
 bool RenderScheduler::take(std::function<void()>& task, int classes) {
+  // First a task that has waited too long (the next in turn of its class), then by priority.
+  const auto now = std::chrono::steady_clock::now();
+  for (int p = 1; p < classes; ++p) {
+    if (kMaxWait[std::size_t(p)].count() == 0 || queues_[std::size_t(p)].empty()) continue;
+    if (now - queues_[std::size_t(p)].front().tasks.front().queued > kMaxWait[std::size_t(p)]) {
+      take_from(p, task);
+      return true;
+    }
+  }
   for (int p = 0; p < classes; ++p) {
-    auto& q = queues_[p];
-    if (q.empty()) continue;
-    OwnerQueue& front = q.front();
-    task = std::move(front.tasks.front());
-    front.tasks.pop_front();
-    --counts_[p];
-    if (front.tasks.empty()) q.pop_front();
-    else q.splice(q.end(), q, q.begin());  // its turn is over
+    if (queues_[std::size_t(p)].empty()) continue;
+    take_from(p, task);
     return true;
   }
   return false;
+}
+
+void RenderScheduler::take_from(int p, std::function<void()>& task) {
+  auto& q = queues_[std::size_t(p)];
+  OwnerQueue& front = q.front();
+  task = std::move(front.tasks.front().run);
+  front.tasks.pop_front();
+  --counts_[std::size_t(p)];
+  if (front.tasks.empty()) q.pop_front();
+  else q.splice(q.end(), q, q.begin());  // its turn is over
 }
 
 void RenderScheduler::loop() {

@@ -1,7 +1,9 @@
 // One scheduler shares the cores among all render work: interactive session frames, REST
 // renders, session refinement (accumulation while the camera is still) and batch-job frames, in
 // that order of priority. Within a class, owners (sessions, jobs, REST clients) take turns, so
-// one owner with many queued tasks cannot starve the others. Tasks run one at a time on the
+// one owner with many queued tasks cannot starve the others; and a REST render or batch frame
+// that has waited past its class's bound goes before interactive frames, so that a steady
+// stream of them (16 orbiting sessions) cannot starve scripts. Tasks run one at a time on the
 // render thread, each using all cores through TBB (the renderer's tiles), so a frame finishes as
 // soon as it can and the next choice is made with the newest queue.
 #pragma once
@@ -10,6 +12,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -23,6 +26,11 @@ namespace de {
 
 enum class Priority { interactive = 0, request = 1, refine = 2, batch = 3 };
 inline constexpr int kPriorityCount = 4;
+// How long a task of each class may wait before it goes first (zero: no bound; refinement
+// waits while its own sessions move).
+inline constexpr std::array<std::chrono::milliseconds, kPriorityCount> kMaxWait{
+    std::chrono::milliseconds(0), std::chrono::milliseconds(250), std::chrono::milliseconds(0),
+    std::chrono::milliseconds(2000)};
 
 class RenderScheduler {
  public:
@@ -62,10 +70,15 @@ class RenderScheduler {
  private:
   struct OwnerQueue {
     std::uint64_t owner;
-    std::deque<std::function<void()>> tasks;
+    struct Task {
+      std::function<void()> run;
+      std::chrono::steady_clock::time_point queued;
+    };
+    std::deque<Task> tasks;
   };
   void loop();
   bool take(std::function<void()>& task, int classes = kPriorityCount);  // with lock_ held; from the first `classes`
+  void take_from(int p, std::function<void()>& task);                     // with lock_ held
   void run(const std::function<void()>& task);
 
   int threads_;

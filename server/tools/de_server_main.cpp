@@ -83,6 +83,11 @@ int serve(const Options& o) {
   WebSocketServer::Options wso;
   wso.host = host;
   wso.port = o.ws_port;
+  // The same bounds as HTTP: connections an address holds, time to send the (upgrade) request.
+  wso.max_connections_per_address = std::size_t(o.connections.per_address);
+  wso.handshake_timeout = std::chrono::seconds(o.connections.request_seconds);
+  // Room for a frame of the largest image even uncompressed (a JPEG is smaller).
+  wso.max_queued_bytes = std::max(wso.max_queued_bytes, std::size_t(3 * 2 * o.limits.max_pixels));
   WebSocketServer ws(wso, sessions, access);
   ws.start();
 
@@ -159,9 +164,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-work-rays", o.max_work_rays,
                  "most rays one image may trace: pixels x (1 + shadow + AO rays) x accumulated frames")
       ->check(CLI::Range(1e3, 1e15));
-  app.add_option("--max-connections-per-address", o.connections.per_address, "open HTTP connections one client address may hold")
+  app.add_option("--max-connections-per-address", o.connections.per_address,
+                 "open connections one client address may hold (HTTP and WebSocket each)")
       ->check(CLI::Range(1, 10000));
-  app.add_option("--request-seconds", o.connections.request_seconds, "time a client has to send one whole HTTP request")
+  app.add_option("--request-seconds", o.connections.request_seconds,
+                 "time a client has to send one whole HTTP request (or WebSocket upgrade)")
       ->check(CLI::Range(1, 3600));
   app.add_option("--max-mjpeg-streams", o.max_mjpeg_streams, "most MJPEG streams at once (each holds one of 64 HTTP threads)")
       ->check(CLI::Range(0, 48));

@@ -145,25 +145,28 @@ def test_a_request_sent_a_byte_at_a_time_is_cut_off(limited):
 def test_one_address_cannot_take_every_worker(limited):
     # 150 connections sending a byte every 0.5 s made health take 5-10 s; 1,000 made it time out.
     _, url, port = limited
-    held = []
+    held, count = [], 100
     try:
-        for _ in range(200):
+        for _ in range(count):
             s = socket.create_connection(("127.0.0.1", port), timeout=10)
             s.sendall(b"GET /api/v1/health HTTP/1.1\r\n")
             held.append(s)
-        # A burst beyond the listen backlog is accepted late (the kernel retries): wait a little.
-        refused, waiting, deadline = 0, list(held), time.monotonic() + 6
-        while waiting and time.monotonic() < deadline and refused < 200 - PER_ADDRESS:
+            time.sleep(0.005)  # within the listen backlog
+        # Over the cap: 503 at once. Within it: held until the request deadline, then closed.
+        refused = closed = 0
+        waiting, deadline = list(held), time.monotonic() + REQUEST_SECONDS + 4
+        while waiting and time.monotonic() < deadline:
             readable, _, _ = select.select(waiting, [], [], 0.2)
             for s in readable:
                 waiting.remove(s)
                 try:
                     answer = s.recv(4096)
-                    refused += answer.startswith(b"HTTP/1.1 503") or answer == b""
                 except ConnectionResetError:
-                    refused += 1
-        # (connections of earlier requests may still count for a moment)
-        assert refused >= 200 - 2 * PER_ADDRESS, refused
+                    answer = b""
+                refused += answer.startswith(b"HTTP/1.1 503")
+                closed += not answer.startswith(b"HTTP/1.1 503")  # cut off at the deadline
+        assert refused >= count - 2 * PER_ADDRESS, (refused, closed)
+        assert refused + closed == count, (refused, closed)
         # The ones kept may be slow; they do not slow anyone else: another address (127.0.0.2
         # is one, on the loopback) is served at once.
         ms = []

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <future>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace de {
@@ -86,6 +87,32 @@ TEST(RenderScheduler, ALongTaskLetsMoreUrgentOnesInBetweenItsParts) {
   s.run(Priority::batch, 4, [] {});  // after the batch task
   EXPECT_EQ(order, (std::vector<std::string>{"request part 1", "interactive", "request part 2", "batch"}));
   s.run_waiting_above(Priority::batch);  // not the scheduler's thread: does nothing, returns
+}
+
+TEST(RenderScheduler, ARequestThatWaitedTooLongGoesBeforeInteractiveFrames) {
+  RenderScheduler s(1);
+  std::promise<void> gate, started;
+  std::shared_future<void> open = gate.get_future().share();
+  s.post(Priority::batch, 99, [open, &started] {
+    started.set_value();
+    open.wait();
+  });
+  started.get_future().wait();
+  std::mutex lock;
+  std::vector<std::string> order;
+  auto note = [&](std::string what) {
+    return [&, what] {
+      std::lock_guard<std::mutex> g(lock);
+      order.push_back(what);
+    };
+  };
+  s.post(Priority::request, 1, note("request"));
+  s.post(Priority::batch, 2, note("batch"));
+  std::this_thread::sleep_for(kMaxWait[int(Priority::request)] + std::chrono::milliseconds(50));
+  s.post(Priority::interactive, 3, note("interactive"));
+  gate.set_value();
+  s.run(Priority::batch, 2, [] {});
+  EXPECT_EQ(order, (std::vector<std::string>{"request", "interactive", "batch"}));
 }
 
 TEST(RenderScheduler, StopTellsTheRunningTaskAndDropsTheQueued) {
