@@ -214,8 +214,14 @@ void JobManager::run_frame(const std::shared_ptr<Job>& job) {
       write_in_folder(*job, [&] { write_archive(job->dir / kJobArchiveName, job->dir, job->total, f.format); });
       return finish(job, JobState::done);
     }
+  } catch (const RenderCancelled&) {
+    return finish(job, JobState::interrupted);  // the server is stopping
+  } catch (const DomainError& e) {
+    return finish(job, JobState::failed, e.what());  // about the request or its data: the client's to read
   } catch (const std::exception& e) {
-    return finish(job, JobState::failed, e.what());
+    // A file that could not be written: its message names server paths, which stay in the log.
+    std::fprintf(stderr, "de-server: job %s failed: %s\n", job->id.c_str(), e.what());
+    return finish(job, JobState::failed, "the job's files could not be written (see the server's log)");
   }
   if (!renders_.schedule(Priority::batch, job->number, [this, job] { run_frame(job); })) finish(job, JobState::interrupted);
 }
