@@ -127,12 +127,31 @@ TEST(JobManager, CancelledWhileRunningKeepsItsFinishedFrames) {
 TEST(JobManager, AFailedFrameFailsTheJobWithItsError) {
   JobFixture f;
   const std::string id = f.jobs.submit(orbit_job(3));
-  f.renders.failure = [] { throw std::runtime_error("disk on fire"); };
+  f.renders.failure = [] { throw InvalidField("dataset", "data set 'helix' cannot be read: helix.dee: bad CRC"); };
   f.renders.run_all();
   const JobDescription d = *f.jobs.describe(id);
   EXPECT_EQ(d.state, "failed");
-  EXPECT_EQ(d.error, "disk on fire");
+  EXPECT_EQ(d.error, "dataset: data set 'helix' cannot be read: helix.dee: bad CRC");  // what() names the field
   EXPECT_TRUE(f.renders.tasks.empty());
+}
+
+TEST(JobManager, AFailureOfItsOwnFilesNamesNoServerPath) {
+  JobFixture f;
+  const std::string id = f.jobs.submit(orbit_job(3));
+  f.renders.failure = [] { throw std::runtime_error("/srv/secret/jobs/frame_00000.png: disk on fire"); };
+  f.renders.run_all();
+  const JobDescription d = *f.jobs.describe(id);
+  EXPECT_EQ(d.state, "failed");
+  EXPECT_EQ(d.error.find("/srv"), std::string::npos) << d.error;
+  EXPECT_NE(d.error.find("server's log"), std::string::npos) << d.error;
+}
+
+TEST(JobManager, AFrameCancelledByShutdownLeavesTheJobInterrupted) {
+  JobFixture f;
+  const std::string id = f.jobs.submit(orbit_job(3));
+  f.renders.failure = [] { throw RenderCancelled(); };
+  f.renders.run_all();
+  EXPECT_EQ(f.state(id), "interrupted");
 }
 
 TEST(JobManager, StopInterruptsUnfinishedJobsAndRefusesNewOnes) {
