@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
 #include <future>
 #include <string>
 #include <thread>
@@ -13,35 +14,46 @@
 namespace de {
 namespace {
 
-TEST(RenderScheduler, InteractiveBeforeBatchAndOwnersTakeTurns) {
-  RenderScheduler s(1);
-  std::promise<void> gate, started;
-  std::shared_future<void> open = gate.get_future().share();
-  s.post(Priority::batch, 99, [open, &started] {  // holds the render thread while we queue
-    started.set_value();
-    open.wait();
-  });
-  started.get_future().wait();
+// Holds the scheduler's render thread (a batch task of owner 99) until release(), so that tasks
+// can be queued first; note(name) makes a task that records its name when it runs.
+struct HeldScheduler {
+  RenderScheduler s{1};
+  std::promise<void> gate;
   std::mutex lock;
   std::vector<std::string> order;
-  auto note = [&](std::string what) {
-    return [&, what] {
+  HeldScheduler() {
+    std::promise<void> started;
+    std::shared_future<void> open = gate.get_future().share();
+    s.post(Priority::batch, 99, [open, &started] {
+      started.set_value();
+      open.wait();
+    });
+    started.get_future().wait();
+  }
+  std::function<void()> note(std::string what) {
+    return [this, what] {
       std::lock_guard<std::mutex> g(lock);
       order.push_back(what);
     };
-  };
-  for (int i = 0; i < 3; ++i) s.post(Priority::batch, 1, note("b1"));
-  s.post(Priority::batch, 2, note("b2"));
-  s.post(Priority::refine, 5, note("r5"));
-  s.post(Priority::interactive, 7, note("i7"));
-  s.post(Priority::interactive, 7, note("i7"));
-  s.post(Priority::interactive, 8, note("i8"));
-  s.post(Priority::request, 3, note("q3"));
-  gate.set_value();
+  }
+  void release() { gate.set_value(); }
+};
+
+TEST(RenderScheduler, InteractiveBeforeBatchAndOwnersTakeTurns) {
+  HeldScheduler held;
+  RenderScheduler& s = held.s;
+  for (int i = 0; i < 3; ++i) s.post(Priority::batch, 1, held.note("b1"));
+  s.post(Priority::batch, 2, held.note("b2"));
+  s.post(Priority::refine, 5, held.note("r5"));
+  s.post(Priority::interactive, 7, held.note("i7"));
+  s.post(Priority::interactive, 7, held.note("i7"));
+  s.post(Priority::interactive, 8, held.note("i8"));
+  s.post(Priority::request, 3, held.note("q3"));
+  held.release();
   // Behind owner 1's own tasks, so everything above has run when it returns.
   s.run(Priority::batch, 1, [] { return 0; });
   const std::vector<std::string> want = {"i7", "i8", "i7", "q3", "r5", "b1", "b2", "b1", "b1"};
-  EXPECT_EQ(order, want);
+  EXPECT_EQ(held.order, want);
 }
 
 TEST(RenderScheduler, RunReturnsResultsAndRethrows) {
@@ -90,29 +102,15 @@ TEST(RenderScheduler, ALongTaskLetsMoreUrgentOnesInBetweenItsParts) {
 }
 
 TEST(RenderScheduler, ARequestThatWaitedTooLongGoesBeforeInteractiveFrames) {
-  RenderScheduler s(1);
-  std::promise<void> gate, started;
-  std::shared_future<void> open = gate.get_future().share();
-  s.post(Priority::batch, 99, [open, &started] {
-    started.set_value();
-    open.wait();
-  });
-  started.get_future().wait();
-  std::mutex lock;
-  std::vector<std::string> order;
-  auto note = [&](std::string what) {
-    return [&, what] {
-      std::lock_guard<std::mutex> g(lock);
-      order.push_back(what);
-    };
-  };
-  s.post(Priority::request, 1, note("request"));
-  s.post(Priority::batch, 2, note("batch"));
+  HeldScheduler held;
+  RenderScheduler& s = held.s;
+  s.post(Priority::request, 1, held.note("request"));
+  s.post(Priority::batch, 2, held.note("batch"));
   std::this_thread::sleep_for(kMaxWait[int(Priority::request)] + std::chrono::milliseconds(50));
-  s.post(Priority::interactive, 3, note("interactive"));
-  gate.set_value();
+  s.post(Priority::interactive, 3, held.note("interactive"));
+  held.release();
   s.run(Priority::batch, 2, [] {});
-  EXPECT_EQ(order, (std::vector<std::string>{"request", "interactive", "batch"}));
+  EXPECT_EQ(held.order, (std::vector<std::string>{"request", "interactive", "batch"}));
 }
 
 TEST(RenderScheduler, StopTellsTheRunningTaskAndDropsTheQueued) {
