@@ -23,11 +23,17 @@ MJPEG_STREAMS = 2
 WORK_RAYS = 400_000_000
 
 
-def rss_mb(pid: int) -> float:
+def rss_mb(pid: int, field: str = "VmRSS") -> float:
     for line in pathlib.Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
+        if line.startswith(field + ":"):
             return int(line.split()[1]) / 1024
-    raise AssertionError("no VmRSS")
+    raise AssertionError(f"no {field}")
+
+
+def reset_peak_rss(pid: int) -> None:
+    """Starts VmHWM (the peak resident memory) afresh, so that a buffer freed before we look
+    still shows."""
+    pathlib.Path(f"/proc/{pid}/clear_refs").write_text("5")
 
 
 def start(build_dir, data_dir, jobs, *extra):
@@ -81,6 +87,7 @@ def chunked(sock: socket.socket, head: bytes, total: int, chunk: int = 65536) ->
 def test_a_chunked_body_over_the_limit_is_not_read(limited, path, token):
     # 64 MiB chunked: this once grew the server by its size, before any token check.
     proc, url, port = limited
+    reset_peak_rss(proc.pid)
     before = rss_mb(proc.pid)
     with socket.create_connection(("127.0.0.1", port), timeout=10) as s:
         head = (f"POST {path} HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
@@ -92,7 +99,7 @@ def test_a_chunked_body_over_the_limit_is_not_read(limited, path, token):
     status = int(answer.split(b" ", 2)[1])
     assert status == (413 if token else 401 if path == "/api/v1/render" else 400), answer[:300]
     assert b'"error"' in answer
-    assert rss_mb(proc.pid) - before < 32, "the body was buffered"
+    assert rss_mb(proc.pid, "VmHWM") - before < 32, "the body was buffered"
     assert health_ms(url) < 2000
 
 
