@@ -144,29 +144,14 @@ void GuardedHttpServer::close_after_response() { current.close_after_response = 
 bool GuardedHttpServer::admit(const std::string& address) {
   std::lock_guard<std::mutex> g(lock_);
   int& n = open_[address];
-  if (n >= limits_.per_address) {
-    ++refused_;
-    return false;
-  }
+  if (n >= limits_.per_address) return false;
   ++n;
-  ++open_total_;
   return true;
 }
 
 void GuardedHttpServer::release(const std::string& address) {
   std::lock_guard<std::mutex> g(lock_);
   if (--open_[address] <= 0) open_.erase(address);
-  --open_total_;
-}
-
-int GuardedHttpServer::open_connections() const {
-  std::lock_guard<std::mutex> g(lock_);
-  return open_total_;
-}
-
-std::uint64_t GuardedHttpServer::refused_connections() const {
-  std::lock_guard<std::mutex> g(lock_);
-  return refused_;
 }
 
 // cpp-httplib's keep-alive loop (process_server_socket_core), with the cap and the deadline.

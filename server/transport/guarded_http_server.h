@@ -33,20 +33,14 @@ class GuardedHttpServer : public httplib::Server {
   // that the connection is closed after this answer (the rest of the request is not read).
   static void close_after_response();
 
-  // Connections open now (all addresses), and how many were refused over the per-address cap.
-  int open_connections() const;
-  std::uint64_t refused_connections() const;
-
  private:
   bool process_and_close_socket(socket_t sock) override;
   bool admit(const std::string& address);
   void release(const std::string& address);
 
   const ConnectionLimits limits_;
-  mutable std::mutex lock_;
+  std::mutex lock_;
   std::map<std::string, int> open_;  // by address
-  int open_total_ = 0;
-  std::uint64_t refused_ = 0;
 };
 
 }  // namespace de
