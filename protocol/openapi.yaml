@@ -175,8 +175,8 @@ paths:
               properties:
                 dataset: {type: string}
                 elements: {$ref: "#/components/schemas/ElementSelection"}
-                shorten: {type: boolean, default: true}
-                caps: {type: boolean, default: false}
+                joints: {$ref: "#/components/schemas/Joints"}
+                ends: {$ref: "#/components/schemas/Ends"}
                 camera: {$ref: "#/components/schemas/CameraChoice"}
                 width: {type: integer, default: 1024}
                 height: {type: integer, default: 768}
@@ -348,6 +348,22 @@ components:
       oneOf:
         - {type: string, enum: [all]}
         - {type: array, items: {type: integer, minimum: 0}, minItems: 1}
+    Joints:
+      type: string
+      enum: [gap, miter, round]
+      default: miter
+      description: >-
+        How consecutive tubelets of an element meet. gap: the paper's scheme, every segment shortened by ε = 0.1 of
+        its length at both ends, leaving gaps at the samples. miter: each tubelet is clipped by the plane bisecting the
+        tangents at the joint and extended to it, a closed tube (bends sharper than 90° fall back to round). round: the
+        tubelets end flat at each sample and a spheroid fills each bend, as round curves put a sphere at each vertex.
+    Ends:
+      type: string
+      enum: [closed, open]
+      default: closed
+      description: >-
+        closed: an element's two ends are closed by flat faces (with joints gap, every separated segment is closed at
+        both ends); open: they are left open.
     Shading:
       type: object
       properties:
@@ -366,8 +382,8 @@ components:
           properties:
             dataset: {type: string}
             elements: {$ref: "#/components/schemas/ElementSelection"}
-            shorten: {type: boolean, default: true, description: "tubelets shortened by ε = 0.1 at both ends (false: ε = 0)"}
-            caps: {type: boolean, default: false, description: close tubelet ends with flat discs}
+            joints: {$ref: "#/components/schemas/Joints"}
+            ends: {$ref: "#/components/schemas/Ends"}
             camera: {$ref: "#/components/schemas/CameraChoice"}
             accumulate: {type: integer, minimum: 1, maximum: 1024, default: 1}
             format: {type: string, enum: [jpeg, png, exr], default: jpeg}
@@ -381,8 +397,8 @@ components:
           properties:
             dataset: {type: string}
             elements: {$ref: "#/components/schemas/ElementSelection"}
-            shorten: {type: boolean, default: true, description: "tubelets shortened by ε = 0.1 at both ends (false: ε = 0)"}
-            caps: {type: boolean, default: false, description: close tubelet ends with flat discs}
+            joints: {$ref: "#/components/schemas/Joints"}
+            ends: {$ref: "#/components/schemas/Ends"}
             accumulate: {type: integer, minimum: 1, maximum: 1024, default: 1}
             format: {type: string, enum: [jpeg, png, exr], default: jpeg}
             quality: {type: integer, minimum: 1, maximum: 100, default: 90}
@@ -413,8 +429,8 @@ components:
           properties:
             dataset: {type: string}
             elements: {$ref: "#/components/schemas/ElementSelection"}
-            shorten: {type: boolean, default: true, description: "tubelets shortened by ε = 0.1 at both ends (false: ε = 0)"}
-            caps: {type: boolean, default: false, description: close tubelet ends with flat discs}
+            joints: {$ref: "#/components/schemas/Joints"}
+            ends: {$ref: "#/components/schemas/Ends"}
             camera: {$ref: "#/components/schemas/CameraChoice"}
             quality: {type: integer, minimum: 1, maximum: 100, default: 85}
             moving_quality: {type: integer, minimum: 1, maximum: 100, default: 60}

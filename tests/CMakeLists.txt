@@ -14,4 +14,10 @@ target_link_libraries(de_stability PUBLIC de_geometry Threads::Threads)
 add_executable(de-bench-stability bench/stability_bench.cpp)
 target_link_libraries(de-bench-stability PRIVATE de_stability nlohmann_json::nlohmann_json)
 
+# Watertightness at the joints: needs Embree scenes (de_render).
+add_library(de_joint_rays STATIC stability/joint_rays.cpp)
+target_link_libraries(de_joint_rays PUBLIC de_render)
+add_executable(de-bench-joints bench/joint_quality.cpp)
+target_link_libraries(de-bench-joints PRIVATE de_joint_rays nlohmann_json::nlohmann_json)
+
 add_subdirectory(unit)

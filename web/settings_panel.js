@@ -16,7 +16,8 @@ export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fi
     };
   }
   function sceneFields() {
-    return { dataset: shared.dataset, elements: shared.elements, shorten: $("shorten").checked, caps: $("caps").checked };
+    return { dataset: shared.dataset, elements: shared.elements, joints: $("joints").value,
+      ends: $("open-ends").checked ? "open" : "closed" };
   }
   function sendScene() {
     send({ type: "scene", ...sceneFields() });
@@ -43,7 +44,7 @@ export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fi
   }
 
   for (const id of ["shadows", "ao", "color-by", "quality"]) $(id).addEventListener("change", sendSettings);
-  for (const id of ["shorten", "caps"]) $(id).addEventListener("change", sendScene);
+  for (const id of ["joints", "open-ends"]) $(id).addEventListener("change", sendScene);
   $("fit").addEventListener("click", () => fit());
   $("save").addEventListener("click", save);
 

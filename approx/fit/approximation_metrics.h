@@ -29,9 +29,16 @@ struct ElementMetrics {
 // The approximation's centre at level σ: linear between the samples that bracket σ.
 Vec3d approximated_centre(const Element& e, double sigma);
 
-// The tube is built with `tubes` (shortening off by default here: coverage and distances are
-// about the shape, not the rendering gaps).
+// The paper's tube without its shortening: tubelets from sample to sample, flat ends. Coverage
+// and distances are about the shape, not about how a renderer joins the pieces.
+inline TubeletSettings unshortened_tubes() {
+  TubeletSettings s;
+  s.joints = JointMode::gap;
+  s.gap_shorten = 0;
+  return s;
+}
+
 ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, const Element& approximation,
-                               const TubeletSettings& tubes = TubeletSettings{0.0});
+                               const TubeletSettings& tubes = unshortened_tubes());
 
 }  // namespace de

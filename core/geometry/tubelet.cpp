@@ -6,6 +6,21 @@
 
 namespace de {
 
+std::string_view joint_mode_name(JointMode m) {
+  switch (m) {
+    case JointMode::gap: return "gap";
+    case JointMode::miter: return "miter";
+    case JointMode::round: return "round";
+  }
+  return "miter";
+}
+
+std::optional<JointMode> parse_joint_mode(std::string_view name) {
+  for (const JointMode m : {JointMode::gap, JointMode::miter, JointMode::round})
+    if (name == joint_mode_name(m)) return m;
+  return std::nullopt;
+}
+
 Sym2<double> ellipse_form(double theta, double r1, double r2) {
   const double c = std::cos(theta), s = std::sin(theta);
   const double k1 = 1 / (r1 * r1), k2 = 1 / (r2 * r2);
@@ -35,16 +50,6 @@ Vec3d section_half_extent(const Tubelet& tb, const Sym2<double>& m) {
 struct Section {
   double theta, r1, r2;
 };
-
-// The in-plane angle of an ellipse given in 3D by (q1, q2), projected onto the plane ⊥ t of a
-// frame (u1, u2, t). Uses whichever axis projects better, so a section plane that is steep
-// against the next one still gives a well-defined angle.
-double projected_angle(const Vec3d& q1, const Vec3d& q2, const Vec3d& u1, const Vec3d& u2, const Vec3d& t) {
-  const Vec3d p1 = q1 - dot(q1, t) * t;
-  const Vec3d p2 = q2 - dot(q2, t) * t;
-  if (dot(p1, p1) >= dot(p2, p2)) return std::atan2(dot(p1, u2), dot(p1, u1));
-  return std::atan2(dot(p2, u2), dot(p2, u1)) - std::numbers::pi / 2;  // q1 = q2 turned back by 90°
-}
 
 // Reduces an end section relative to a start one to its least-turning equivalent: ellipse axes
 // have no sign (θ ≡ θ + π), and swapping the axes with their radii is the same ellipse
@@ -78,6 +83,157 @@ Sym2<float> positive_definite_float(const Sym2<double>& m) {
   return f;
 }
 
+
+// The rotation about t_from × t_to that takes unit t_from to unit t_to (the minimal one; about
+// any axis ⊥ t_from when they are opposite), applied to x. This is how a section is carried from
+// one sample's plane into the next: it keeps the ellipse's shape and its angle to the bend.
+Vec3d transport(const Vec3d& t_from, const Vec3d& t_to, const Vec3d& x) {
+  const Vec3d k = cross(t_from, t_to);
+  const double c = dot(t_from, t_to), s = length(k);
+  if (s < 1e-12 && c > 0) return x;
+  const Vec3d axis = s < 1e-12 ? any_perpendicular(t_from) : k / s;
+  // Rodrigues: x cos φ + (axis × x) sin φ + axis (axis·x)(1 − cos φ).
+  return c * x + s * cross(axis, x) + ((1 - c) * dot(axis, x)) * axis;
+}
+
+// max {tilt·w : wᵀ M w ≤ 1} = sqrt(tiltᵀ M⁻¹ tilt): how far a tilted plane reaches along the
+// axis over a section.
+double plane_reach(double tilt_x, double tilt_y, const Sym2<double>& m) {
+  const double det = m.a * m.c - m.b * m.b;
+  const Sym2<double> inv{m.c / det, -m.b / det, m.a / det};
+  return std::sqrt(std::max(0.0, inv.quad(tilt_x, tilt_y)));
+}
+
+// A plane through the axis point v = offset with unit normal n (pointing along +t), in a frame.
+ClipPlane clip_plane(const Vec3d& n, const Vec3d& u1, const Vec3d& u2, const Vec3d& t, double offset) {
+  const double nt = dot(n, t);
+  return {float(offset), float(-dot(n, u1) / nt), float(-dot(n, u2) / nt)};
+}
+
+// The spheroid about axis b (in the section plane) holding every turn of the section m about b:
+// the revolution of the smallest ellipse aligned with (b, p = t × b) around m. With m written in
+// (b, p) coordinates as [[q11, q12], [q12, q22]], the aligned form diag(d1, d2) ⪯ m of largest
+// d1·d2 (smallest area) has d1 = q11 − |q12|·√(q11/q22), d2 = q22 − |q12|·√(q22/q11).
+JointSpheroid bend_spheroid(const Sym2<double>& m, double bx, double by) {
+  const double px = -by, py = bx;
+  const double q11 = m.quad(bx, by), q22 = m.quad(px, py), q12 = std::fabs(m.bilinear(bx, by, px, py));
+  const double d1 = q11 - q12 * std::sqrt(q11 / q22), d2 = q22 - q12 * std::sqrt(q22 / q11);
+  // Rounding may leave d ≤ 0 only for forms at the edge of positive definiteness: fall back to
+  // the circle around the largest radius.
+  const double rmax = 1 / std::sqrt(std::max(eigen(m).small, 1e-300));
+  const double a = d1 > 0 ? 1 / std::sqrt(d1) : rmax, c = d2 > 0 ? 1 / std::sqrt(d2) : rmax;
+  const float grow = 1 + 1e-6f;
+  return {float(bx), float(by), float(a) * grow, float(c) * grow};
+}
+
+// How far the interpolated section at a piece's middle strays from the ellipse that turns with
+// it (the "candy wrapper": eccentric sections that turn pinch in between). The reference is the
+// ellipse at the middle angle with the radii the interpolation gives when nothing turns, so that
+// this measures the turning alone; how the radii change along a piece is bounded by the radius
+// ratio (the paper's 1.5 gives at most 5.8% at the middle).
+double turning_pinch(const Section& a, const Section& b) {
+  auto mean_radius = [](double ra, double rb) { return 1 / std::sqrt(0.5 * (1 / (ra * ra) + 1 / (rb * rb))); };
+  return section_deviation(ellipse_form(a.theta, a.r1, a.r2), ellipse_form(b.theta, b.r1, b.r2),
+                           ellipse_form(0.5 * (a.theta + b.theta), mean_radius(a.r1, b.r1), mean_radius(a.r2, b.r2)));
+}
+
+// Everything of one segment (sample pair k, k+1) the pieces need.
+struct Segment {
+  std::size_t k = 0;
+  Vec3d c;              // start, relative to the scene origin
+  Vec3d t, u1, u2;      // axis and the start ellipse's frame
+  double length = 0;
+  Section start, end;   // end: the next sample's ellipse carried into this frame, least turning
+  // The joints at its ends: mitred (a tilted plane with unit normal n), round (a spheroid at the
+  // end) or flat.
+  bool start_mitred = false, end_mitred = false, end_round = false;
+  Vec3d start_normal, end_normal, bend_axis;
+};
+
+enum class Joint { flat, miter, round };
+
+// Bend angle between unit tangents.
+double bend(const Vec3d& a, const Vec3d& b) { return std::atan2(length(cross(a, b)), dot(a, b)); }
+
+std::vector<Segment> segments_of(const Element& e, const TubeletSettings& s, const Vec3d& origin) {
+  // Floors: the radius floor, and a thickness of at least 1/max_eccentricity of the width.
+  auto floor_r = [&](double r, double other) { return std::max({r, s.min_radius, other / s.max_eccentricity}); };
+  std::vector<Segment> out;
+  for (std::size_t k = 0; k + 1 < e.samples.size(); ++k) {
+    const Sample& a = e.samples[k];
+    const Sample& b = e.samples[k + 1];
+    const Vec3d axis = b.c - a.c;
+    const double length = de::length(axis);
+    if (!(length > 0)) continue;
+    Segment g;
+    g.k = k;
+    g.c = a.c - origin;
+    g.t = axis / length;
+    g.length = length;
+    // The start frame: q1 made exactly ⊥ t (the data model allows a small tolerance).
+    g.u1 = normalize(a.q1 - dot(a.q1, g.t) * g.t);
+    g.u2 = cross(g.t, g.u1);
+    g.start = {0.0, floor_r(a.r1, a.r2), floor_r(a.r2, a.r1)};
+    // The next sample's q1 lies ⊥ its own tangent; carry it into this segment's plane.
+    const Vec3d t_next = sample_tangent(e, k + 1);
+    Vec3d q1 = transport(t_next, g.t, b.q1);
+    q1 = q1 - dot(q1, g.t) * g.t;
+    g.end = least_turning(g.start, {std::atan2(dot(q1, g.u2), dot(q1, g.u1)), floor_r(b.r1, b.r2), floor_r(b.r2, b.r1)});
+    out.push_back(g);
+  }
+  return out;
+}
+
+double largest_radius(const Segment& g) { return std::max({g.start.r1, g.start.r2, g.end.r1, g.end.r2}); }
+
+// Decides each interior joint: gap mode joins none; round mode fills every bend; miter mode
+// mitres bends up to max_miter_bend and then, wherever a segment is too short for the planes at
+// both its ends (they would cross inside its section, leaving no tube between them), joins its
+// sharper joint round instead.
+void plan_joints(std::vector<Segment>& segs, const TubeletSettings& s) {
+  if (s.joints == JointMode::gap || segs.size() < 2) return;
+  std::vector<Joint> joint(segs.size() - 1, Joint::flat);
+  std::vector<double> angle(joint.size());
+  for (std::size_t j = 0; j < joint.size(); ++j) {
+    angle[j] = bend(segs[j].t, segs[j + 1].t);
+    if (!(angle[j] > 1e-9)) continue;
+    joint[j] = (s.joints == JointMode::miter && angle[j] <= s.max_miter_bend) ? Joint::miter : Joint::round;
+  }
+  auto normal = [&](std::size_t j) { return normalize(segs[j].t + segs[j + 1].t); };
+  auto reach = [&](const Segment& g, const Vec3d& n) {
+    const double nt = dot(n, g.t);
+    return std::hypot(dot(n, g.u1), dot(n, g.u2)) / nt * largest_radius(g);
+  };
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const bool at_start = i > 0 && joint[i - 1] == Joint::miter;
+      const bool at_end = i + 1 < segs.size() && joint[i] == Joint::miter;
+      const double used = (at_start ? reach(segs[i], normal(i - 1)) : 0) + (at_end ? reach(segs[i], normal(i)) : 0);
+      if (used <= 0.9 * segs[i].length) continue;
+      const std::size_t sharper = (at_start && (!at_end || angle[i - 1] >= angle[i])) ? i - 1 : i;
+      joint[sharper] = Joint::round;
+      changed = true;
+    }
+  }
+  for (std::size_t j = 0; j < joint.size(); ++j) {
+    if (joint[j] == Joint::miter) {
+      segs[j].end_mitred = segs[j + 1].start_mitred = true;
+      segs[j].end_normal = segs[j + 1].start_normal = normal(j);
+    } else if (joint[j] == Joint::round) {
+      segs[j].end_round = true;
+      segs[j].bend_axis = normalize(cross(segs[j].t, segs[j + 1].t));
+    }
+  }
+}
+
+// Rounds the radius bound and the slab outwards, so float rounding never cuts the tubelet.
+Tubelet finish(Tubelet tb) {
+  const double bound = std::max(largest_semi_axis(tb, tb.vmin), largest_semi_axis(tb, tb.vmax));
+  tb.radius_bound = std::nextafter(float(bound * (1 + 1e-6)), std::numeric_limits<float>::infinity());
+  return tb;
+}
+
 }  // namespace
 
 Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1_in, double length, double r1,
@@ -93,64 +249,95 @@ Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1_in, dou
   tb.length = float(length);
   tb.vmin = float(vmin);
   tb.vmax = float(vmax);
+  tb.start = {tb.vmin, 0, 0};
+  tb.end = {tb.vmax, 0, 0};
   const Sym2<double> m0{1 / (r1 * r1), 0, 1 / (r2 * r2)};
   tb.m0 = positive_definite_float(m0);
   tb.m1 = positive_definite_float(m_end);
   tb.caps = caps;
-  // The largest semi-axis over [vmin, vmax] is at an end (the section is inside their union).
-  const double bound = std::max(largest_semi_axis(tb, tb.vmin), largest_semi_axis(tb, tb.vmax));
-  tb.radius_bound = std::nextafter(float(bound * (1 + 1e-6)), std::numeric_limits<float>::infinity());
-  return tb;
+  return finish(tb);
+}
+
+double section_deviation(const Sym2<double>& m_a, const Sym2<double>& m_b, const Sym2<double>& m_mid) {
+  // The radius ratio ρ_lin/ρ_mid in direction d is sqrt(dᵀ m_mid d / dᵀ m_lin d); its extremes are
+  // the square roots of the generalised eigenvalues λ of det(m_mid − λ·m_lin) = 0.
+  const Sym2<double> lin = 0.5 * (m_a + m_b);
+  const double qa = lin.a * lin.c - lin.b * lin.b;
+  const double qb = -(m_mid.a * lin.c + m_mid.c * lin.a - 2 * m_mid.b * lin.b);
+  const double qc = m_mid.a * m_mid.c - m_mid.b * m_mid.b;
+  if (!(qa > 0)) return std::numeric_limits<double>::infinity();
+  const double disc = std::max(0.0, qb * qb - 4 * qa * qc);
+  const double q = -0.5 * (qb - std::sqrt(disc));  // qb < 0: no cancellation
+  const double l_hi = q / qa, l_lo = q > 0 ? qc / q : 0;
+  return std::max(std::fabs(std::sqrt(l_hi) - 1), std::fabs(std::sqrt(std::max(l_lo, 0.0)) - 1));
 }
 
 void append_tubelets(const Element& e, std::uint32_t element_index, const TubeletSettings& s,
-                     std::vector<Tubelet>& out) {
-  const double eps = std::clamp(s.shorten, 0.0, 0.5);
-  auto floor_r = [&](double r) { return std::max(r, s.min_radius); };
-  for (std::size_t k = 0; k + 1 < e.samples.size(); ++k) {
-    const Sample& a = e.samples[k];
-    const Sample& b = e.samples[k + 1];
-    const Vec3d axis = b.c - a.c;
-    const double length = de::length(axis);
-    if (!(length > 0)) continue;
-    const Vec3d t = axis / length;
-    // The start frame: q1 made exactly ⊥ t (the data model allows a small tolerance).
-    const Vec3d u1 = normalize(a.q1 - dot(a.q1, t) * t);
-    const Vec3d u2 = cross(t, u1);
-    const Section start{0.0, floor_r(a.r1), floor_r(a.r2)};
-    const Section end = least_turning(start, {projected_angle(b.q1, b.q2, u1, u2, t), floor_r(b.r1), floor_r(b.r2)});
-
-    // Pieces in the segment's own parameter u ∈ [0, 1]; the rendered part is [ε, 1 − ε].
+                     std::vector<Tubelet>& out, const Vec3d& origin) {
+  std::vector<Segment> segs = segments_of(e, s, origin);
+  plan_joints(segs, s);
+  const bool gap = s.joints == JointMode::gap;
+  const double eps = gap ? std::clamp(s.gap_shorten, 0.0, 0.5) : 0.0;
+  const std::uint8_t both = Tubelet::kCapAtMin | Tubelet::kCapAtMax;
+  for (std::size_t i = 0; i < segs.size(); ++i) {
+    const Segment& g = segs[i];
+    // Pieces in the segment's own parameter u ∈ [0, 1]; gap mode renders [ε, 1 − ε].
     auto emit = [&](double ua, const Section& sa, double ub, const Section& sb) {
       const double lo = std::max(ua, eps), hi = std::min(ub, 1 - eps);
       if (!(hi > lo)) return;
-      const double piece = (ub - ua) * length;
-      std::uint8_t caps = 0;
-      if (s.caps && ua <= eps) caps |= Tubelet::kCapAtMin;
-      if (s.caps && ub >= 1 - eps) caps |= Tubelet::kCapAtMax;
-      const Vec3d piece_u1 = std::cos(sa.theta) * u1 + std::sin(sa.theta) * u2;
-      Tubelet tb = make_tubelet(a.c + (ua * length) * t, t, piece_u1, piece, sa.r1, sa.r2,
-                                ellipse_form(sb.theta - sa.theta, sb.r1, sb.r2), (lo - ua) * length,
-                                (hi - ua) * length, caps);
+      const double L = (ub - ua) * g.length;
+      const Vec3d u1 = std::cos(sa.theta) * g.u1 + std::sin(sa.theta) * g.u2;
+      const Vec3d u2 = cross(g.t, u1);
+      Tubelet tb;
+      tb.c0 = Vec3f(g.c + (ua * g.length) * g.t);
+      tb.u1 = Vec3f(u1);
+      tb.u2 = Vec3f(u2);
+      tb.t = Vec3f(g.t);
+      tb.length = float(L);
+      const Sym2<double> m0{1 / (sa.r1 * sa.r1), 0, 1 / (sa.r2 * sa.r2)};
+      const Sym2<double> m1 = ellipse_form(sb.theta - sa.theta, sb.r1, sb.r2);
+      tb.m0 = positive_definite_float(m0);
+      tb.m1 = positive_definite_float(m1);
+      double vmin = (lo - ua) * g.length, vmax = (hi - ua) * g.length;
+      // The joint planes hold for every piece of the segment (a short first piece may not reach
+      // across the whole of a tilted plane); the slab of the first and last piece reaches as far
+      // beyond its end as the plane does over the end section.
+      const double seg_start = -ua * g.length, seg_end = (1 - ua) * g.length;
+      if (g.start_mitred) {
+        tb.start = clip_plane(g.start_normal, u1, u2, g.t, seg_start);
+        if (ua == 0) vmin = -plane_reach(tb.start.tilt_x, tb.start.tilt_y, m0) * (1 + 1e-5);
+      }
+      if (g.end_mitred) {
+        tb.end = clip_plane(g.end_normal, u1, u2, g.t, seg_end);
+        if (ub == 1) vmax = L + plane_reach(tb.end.tilt_x, tb.end.tilt_y, m1) * (1 + 1e-5);
+      }
+      tb.vmin = float(vmin);
+      tb.vmax = float(vmax);
+      if (!g.start_mitred) tb.start = {tb.vmin, 0, 0};
+      if (!g.end_mitred) tb.end = {tb.vmax, 0, 0};
+      if (g.end_round && ub == 1) tb.joint = bend_spheroid(m1, dot(g.bend_axis, u1), dot(g.bend_axis, u2));
+      // Closed ends close every face: inner ones close any crack between neighbours. Open, the
+      // inside of the tube shows through the element's ends (and, in gap mode, the gaps).
+      tb.caps = s.closed_ends ? both : 0;
       tb.element = element_index;
-      tb.segment = std::uint32_t(k);
-      out.push_back(tb);
+      tb.segment = std::uint32_t(g.k);
+      out.push_back(finish(tb));
     };
     auto split = [&](auto&& self, double ua, const Section& sa, double ub, const Section& sb, int depth) -> void {
-      const bool too_different = ratio(sa.r1, sb.r1) > s.max_radius_ratio ||
-                                 ratio(sa.r2, sb.r2) > s.max_radius_ratio ||
-                                 std::fabs(sb.theta - sa.theta) > s.max_rotation;
+      // The paper's midpoint: interpolated orientation and radii at the piece's centre.
+      const Section sm{0.5 * (sa.theta + sb.theta), 0.5 * (sa.r1 + sb.r1), 0.5 * (sa.r2 + sb.r2)};
+      const bool too_different =
+          ratio(sa.r1, sb.r1) > s.max_radius_ratio || ratio(sa.r2, sb.r2) > s.max_radius_ratio ||
+          std::fabs(sb.theta - sa.theta) > s.max_rotation || turning_pinch(sa, sb) > s.max_section_deviation;
       if (!s.subdivide || depth >= s.max_subdivision_depth || !too_different) {
         emit(ua, sa, ub, sb);
         return;
       }
-      // The paper's midpoint: interpolated orientation and radii at the piece's centre.
       const double um = 0.5 * (ua + ub);
-      const Section sm{0.5 * (sa.theta + sb.theta), 0.5 * (sa.r1 + sb.r1), 0.5 * (sa.r2 + sb.r2)};
       self(self, ua, sa, um, sm, depth + 1);
       self(self, um, sm, ub, sb, depth + 1);
     };
-    split(split, 0.0, start, 1.0, end, 0);
+    split(split, 0.0, g.start, 1.0, g.end, 0);
   }
 }
 
@@ -161,6 +348,16 @@ Box3f tubelet_bounds(const Tubelet& tb) {
   const Vec3d c0(tb.c0), t(tb.t);
   const Vec3d e0 = c0 + double(tb.vmin) * t, e1 = c0 + double(tb.vmax) * t;
   Vec3d lo = vmin(e0, e1) - h, hi = vmax(e0, e1) + h;
+  if (tb.joint.present()) {
+    // Half extent of the spheroid along world axis e: sqrt(c² + (a² − c²)(b·e)²).
+    const Vec3d b = double(tb.joint.axis_x) * Vec3d(tb.u1) + double(tb.joint.axis_y) * Vec3d(tb.u2);
+    const double a2 = double(tb.joint.a) * tb.joint.a, c2 = double(tb.joint.c) * tb.joint.c;
+    const Vec3d centre = c0 + double(tb.length) * t;
+    const Vec3d hs{std::sqrt(c2 + (a2 - c2) * b.x * b.x), std::sqrt(c2 + (a2 - c2) * b.y * b.y),
+                   std::sqrt(c2 + (a2 - c2) * b.z * b.z)};
+    lo = vmin(lo, centre - hs);
+    hi = vmax(hi, centre + hs);
+  }
   // Pad for the float rounding of the kernels: relative to the coordinates' magnitude.
   const double scale = std::max({std::fabs(lo.x), std::fabs(lo.y), std::fabs(lo.z), std::fabs(hi.x),
                                  std::fabs(hi.y), std::fabs(hi.z), double(tb.radius_bound)});
@@ -175,9 +372,15 @@ Box3f tubelet_bounds(const Tubelet& tb) {
 
 bool tubelet_contains(const Tubelet& tb, const Vec3d& p) {
   const Vec3d r = p - Vec3d(tb.c0);
-  const double v = dot(r, Vec3d(tb.t));
+  const double wx = dot(r, Vec3d(tb.u1)), wy = dot(r, Vec3d(tb.u2)), v = dot(r, Vec3d(tb.t));
+  if (tb.joint.present()) {
+    const double zb = v - tb.length, along = wx * tb.joint.axis_x + wy * tb.joint.axis_y;
+    const double across2 = wx * wx + wy * wy + zb * zb - along * along;
+    if (along * along / (double(tb.joint.a) * tb.joint.a) + across2 / (double(tb.joint.c) * tb.joint.c) <= 1) return true;
+  }
   if (!(v >= tb.vmin && v <= tb.vmax)) return false;
-  return tb.section(v).quad(dot(r, Vec3d(tb.u1)), dot(r, Vec3d(tb.u2))) <= 1;
+  if (!(v >= tb.start.v_at(wx, wy) && v <= tb.end.v_at(wx, wy))) return false;
+  return tb.section(v).quad(wx, wy) <= 1;
 }
 
 }  // namespace de

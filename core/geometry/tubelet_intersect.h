@@ -14,12 +14,18 @@
 // (dm = 0) or a ray ⊥ the axis (e = 0) gives B = 0, a quadratic; a ray along the axis (g = 0)
 // leaves only a1 t + a0, a linear equation.
 //
+// The tubelet's clip region (slab and joint planes, tubelet.h) bounds t linearly; beyond
+// v ∈ [0, L] (at a mitred joint) the section is constant, so F there is a quadratic of the same
+// form with dm = 0. A closed face is hit where the ray crosses it inside the section. A round
+// joint's spheroid is a quadric of its own.
+//
 // Robustness, step by step:
-// 1. Clip t to where v ∈ [vmin, vmax], to the bounding cylinder |w| ≤ radius_bound and to the
+// 1. Clip t to the clip region, to the bounding cylinder |w| ≤ radius_bound and to the
 //    elliptic cylinders of the two end sections. Roots are accepted only there, and the interval
 //    is finite, which step 2 needs.
-// 2. Re-centre the ray at the middle of that interval before forming the coefficients, so that
-//    |h| ≤ radius_bound: a camera 10³ cells away no longer costs hᵀCh − 1 its digits.
+// 2. Split that interval where v crosses 0 and L; in each part re-centre the ray at the middle
+//    before forming the coefficients, so that |h| ≤ radius_bound: a camera 10³ cells away no
+//    longer costs hᵀCh − 1 its digits.
 // 3. Solve in Real (double by default; float is kept for comparison in the benchmark). Two
 //    solvers (cubic_solver.h): Blinn's closed form as in the paper, each root polished by one
 //    Newton step, or the first root bracketed in the interval. Both meet the same accuracy in
@@ -48,134 +54,230 @@ struct TubeletHit {
   bool cap = false;
 };
 
-template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
-bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                       TubeletHit& hit) {
-  using V = Vec3<Real>;
-  const V ro = V(org) - V(tb.c0);
-  const V rd(dir), u1(tb.u1), u2(tb.u2), ax(tb.t);
-  const Real hx = dot(ro, u1), hy = dot(ro, u2), f = dot(ro, ax);
-  const Real gx = dot(rd, u1), gy = dot(rd, u2), e = dot(rd, ax);
-  const Real vmin = tb.vmin, vmax = tb.vmax;
+namespace tubelet_detail {
 
-  // Step 1a: the slab vmin ≤ f + t·e ≤ vmax.
-  Real lo = tnear, hi = tfar;
-  if (e != 0) {
-    const Real inv_e = Real(1) / e;
-    Real ta = (vmin - f) * inv_e, tb_ = (vmax - f) * inv_e;
-    if (ta > tb_) std::swap(ta, tb_);
-    lo = std::max(lo, ta);
-    hi = std::min(hi, tb_);
-  } else if (!(f >= vmin && f <= vmax)) {
-    return false;
-  }
-  // Step 1b: the bounding cylinder |h + t·g| ≤ R, and where the ray comes closest to the axis.
-  const Real R = tb.radius_bound;
-  const Real gg = gx * gx + gy * gy;
-  const Sym2<Real> m0 = sym2_cast<Real>(tb.m0);
-  const Sym2<Real> dm = tb.template slope<Real>();
-  if (gg > 0) {
-    const Real inv_gg = Real(1) / gg;
-    const Real tc = -(hx * gx + hy * gy) * inv_gg;
-    const Real px = hx + tc * gx, py = hy + tc * gy;  // closest approach to the axis
-    const Real miss2 = R * R - (px * px + py * py);
-    if (miss2 < 0) return false;
-    const Real half = std::sqrt(miss2 * inv_gg);
-    lo = std::max(lo, tc - half);
-    hi = std::min(hi, tc + half);
-    if (!(lo <= hi)) return false;
-    // Step 1c: the elliptic cylinders of the two end sections, whose union holds every section
-    // (tubelet.h): tighter than the circle for eccentric sections. Solved about tc, where the
-    // offset from the axis is at most R, so the quadratics are well conditioned.
-    Real elo = std::numeric_limits<Real>::infinity(), ehi = -elo;
-    for (const Real v : {vmin, vmax}) {
-      const Sym2<Real> M = m0 + v * dm;
-      const Real A = M.quad(gx, gy), B = M.bilinear(gx, gy, px, py), C = M.quad(px, py) - Real(1);
-      const Real disc = difference_of_products(B, B, A, C);
-      if (disc < 0) continue;
-      const Real q = -(B + std::copysign(std::sqrt(disc), B));
-      Real r0 = q / A, r1 = (q != 0) ? C / q : r0;
-      if (r0 > r1) std::swap(r0, r1);
-      elo = std::min(elo, r0);
-      ehi = std::max(ehi, r1);
-    }
-    if (!(elo <= ehi)) return false;
-    const Real pad = Real(1e-9) * (ehi - elo) + Real(4) * std::numeric_limits<Real>::epsilon() * std::fabs(tc);
-    lo = std::max(lo, tc + elo - pad);
-    hi = std::min(hi, tc + ehi + pad);
-  } else if (hx * hx + hy * hy > R * R) {
-    return false;
-  }
-  if (!(lo <= hi)) return false;
-
-  // Step 2: re-centre at t0, solve for s = t − t0 in [lo − t0, hi − t0].
-  const Real t0 = Real(0.5) * (lo + hi);
-  const Real Hx = hx + t0 * gx, Hy = hy + t0 * gy, F0 = f + t0 * e;
-  const Sym2<Real> Cm = m0 + F0 * dm;
-  const Sym2<Real> Bm = e * dm;
+// The first root in [slo, shi] of (s·g + H)ᵀ (s·B + C) (s·g + H) = 1 (ray re-centred, step 2).
+template <class Real, CubicMethod Method>
+bool first_wall_root(Real gx, Real gy, Real Hx, Real Hy, const Sym2<Real>& Cm, const Sym2<Real>& Bm, Real slo,
+                     Real shi, Real t0, Real& root) {
   const Real a3 = Bm.quad(gx, gy);
   const Real a2 = Real(2) * Bm.bilinear(gx, gy, Hx, Hy) + Cm.quad(gx, gy);
   const Real a1 = Bm.quad(Hx, Hy) + Real(2) * Cm.bilinear(gx, gy, Hx, Hy);
   const Real a0 = Cm.quad(Hx, Hy) - Real(1);
-  const Real slo = lo - t0, shi = hi - t0;
-
-  // Step 3: the nearest root of the hull in range.
-  Real best = std::numeric_limits<Real>::infinity();
   if constexpr (Method == CubicMethod::blinn) {
     Real roots[3];
     const int n = solve_cubic_blinn(a3, a2, a1, a0, roots);
+    Real best = std::numeric_limits<Real>::infinity();
     for (int i = 0; i < n; ++i) {
       const Real s = polish_cubic_root(a3, a2, a1, a0, roots[i]);
       if (s >= slo && s <= shi && s < best) best = s;
     }
+    root = best;
+    return best < std::numeric_limits<Real>::infinity();
   } else {
     // t is returned as float: a tolerance of 1e-9 of t (and 1e-12 of the interval) is far below
     // its rounding.
     const Real tol = Real(1e-9) * (std::fabs(t0) + (shi - slo)) + Real(1e-12) * (shi - slo);
-    Real s;
-    if (first_root_bracketed(a3, a2, a1, a0, slo, shi, tol, s)) best = s;
+    return first_root_bracketed(a3, a2, a1, a0, slo, shi, tol, root);
   }
-  bool cap = false;
-  Real v_hit = 0;
-  if (best < std::numeric_limits<Real>::infinity()) v_hit = F0 + best * e;
+}
 
-  // End caps: flat ellipses in the planes v = vmin and v = vmax.
-  if (tb.caps != 0 && e != 0) {
-    for (int end = 0; end < 2; ++end) {
-      if (!(tb.caps & (end == 0 ? Tubelet::kCapAtMin : Tubelet::kCapAtMax))) continue;
-      const Real vc = end == 0 ? vmin : vmax;
-      const Real tcap = (vc - f) / e;
-      const Real s = tcap - t0;
-      if (!(tcap > Real(tnear) && tcap < Real(tfar) && s < best)) continue;
-      const Real wx = hx + tcap * gx, wy = hy + tcap * gy;
-      const Sym2<Real> Mc = m0 + vc * dm;
-      if (Mc.quad(wx, wy) <= Real(1)) {
-        best = s;
-        v_hit = vc;
-        cap = true;
+// The nearer crossing with the round joint's spheroid (centre v = L on the axis) in (tnear, tfar).
+template <class Real>
+bool spheroid_hit(const Tubelet& tb, Real hx, Real hy, Real f, Real gx, Real gy, Real e, Real tnear, Real tfar,
+                  Real& t_hit, Real n[3]) {
+  const Real bx = tb.joint.axis_x, by = tb.joint.axis_y;
+  const Real ic2 = Real(1) / (Real(tb.joint.c) * tb.joint.c);
+  const Real kappa = Real(1) / (Real(tb.joint.a) * tb.joint.a) - ic2;
+  const Real hz = f - Real(tb.length);
+  // Q(X) = |X|²/c² + κ·(X·b)², X = H + t·G; re-centred at the closest approach to the centre.
+  const Real gg = gx * gx + gy * gy + e * e;
+  if (!(gg > 0)) return false;
+  const Real tc = -(hx * gx + hy * gy + hz * e) / gg;
+  const Real Hx = hx + tc * gx, Hy = hy + tc * gy, Hz = hz + tc * e;
+  const Real gb = gx * bx + gy * by, Hb = Hx * bx + Hy * by;
+  const Real A = gg * ic2 + kappa * gb * gb;
+  const Real B = (gx * Hx + gy * Hy + e * Hz) * ic2 + kappa * gb * Hb;
+  const Real C = (Hx * Hx + Hy * Hy + Hz * Hz) * ic2 + kappa * Hb * Hb - Real(1);
+  const Real disc = difference_of_products(B, B, A, C);
+  if (disc < 0 || !(A > 0)) return false;
+  const Real q = -(B + std::copysign(std::sqrt(disc), B));
+  Real s0 = q / A, s1 = q != 0 ? C / q : s0;
+  if (s0 > s1) std::swap(s0, s1);
+  Real s = s0;
+  if (!(tc + s > tnear)) s = s1;
+  if (!(tc + s > tnear && tc + s < tfar)) return false;
+  t_hit = tc + s;
+  const Real Xx = Hx + s * gx, Xy = Hy + s * gy, Xz = Hz + s * e, Xb = Xx * bx + Xy * by;
+  n[0] = Xx * ic2 + kappa * Xb * bx;
+  n[1] = Xy * ic2 + kappa * Xb * by;
+  n[2] = Xz * ic2;
+  return true;
+}
+
+}  // namespace tubelet_detail
+
+template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
+bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
+                       TubeletHit& hit) {
+  using V = Vec3<Real>;
+  constexpr Real kInf = std::numeric_limits<Real>::infinity();
+  const V ro = V(org) - V(tb.c0);
+  const V rd(dir), u1(tb.u1), u2(tb.u2), ax(tb.t);
+  const Real hx = dot(ro, u1), hy = dot(ro, u2), f = dot(ro, ax);
+  const Real gx = dot(rd, u1), gy = dot(rd, u2), e = dot(rd, ax);
+  const Real vmin = tb.vmin, vmax = tb.vmax, L = tb.length;
+
+  Real best = kInf;   // the nearest hit so far
+  Real nb[3] = {0, 0, 0};  // its normal in the frame
+  Real v_best = 0;
+  bool cap = false;
+  if (tb.joint.present()) {
+    Real ts, n[3];
+    if (tubelet_detail::spheroid_hit<Real>(tb, hx, hy, f, gx, gy, e, Real(tnear), Real(tfar), ts, n)) {
+      best = ts;
+      nb[0] = n[0]; nb[1] = n[1]; nb[2] = n[2];
+      v_best = L;
+    }
+  }
+
+  // Step 1a: the clip region, four half-spaces α + t·β ≥ 0: the slab's two faces and the two
+  // joint planes (tested only when tilted; a flat one is the slab's face). Faces 0 and 1 close
+  // the start, 2 and 3 the end.
+  Real lo = tnear, hi = tfar;
+  int lo_face = -1, hi_face = -1;
+  const Real ks[2] = {tb.start.tilt_x, tb.start.tilt_y}, ke[2] = {tb.end.tilt_x, tb.end.tilt_y};
+  const bool start_tilted = ks[0] != 0 || ks[1] != 0, end_tilted = ke[0] != 0 || ke[1] != 0;
+  bool empty = false;
+  auto clip = [&](Real alpha, Real beta, int face) {
+    if (beta > 0) {
+      const Real t = -alpha / beta;
+      if (t > lo) { lo = t; lo_face = face; }
+    } else if (beta < 0) {
+      const Real t = -alpha / beta;
+      if (t < hi) { hi = t; hi_face = face; }
+    } else if (alpha < 0) {
+      empty = true;
+    }
+  };
+  clip(f - vmin, e, 0);
+  if (start_tilted) clip(f - Real(tb.start.offset) - ks[0] * hx - ks[1] * hy, e - ks[0] * gx - ks[1] * gy, 1);
+  clip(vmax - f, -e, 2);
+  if (end_tilted) clip(Real(tb.end.offset) + ke[0] * hx + ke[1] * hy - f, ke[0] * gx + ke[1] * gy - e, 3);
+  const Real clip_lo = lo, clip_hi = hi;
+  const Sym2<Real> m0 = sym2_cast<Real>(tb.m0);
+  const Sym2<Real> dm = tb.template slope<Real>();
+  auto section_at = [&](Real v) {
+    return v <= 0 ? m0 : (v >= L ? sym2_cast<Real>(tb.m1) : m0 + v * dm);
+  };
+  const Real v_lo = std::clamp(vmin, Real(0), L), v_hi = std::clamp(vmax, Real(0), L);
+
+  // Step 1b: the bounding cylinder |h + t·g| ≤ R, and where the ray comes closest to the axis.
+  const Real R = tb.radius_bound;
+  const Real gg = gx * gx + gy * gy;
+  bool wall = !empty && lo <= hi;
+  if (wall && gg > 0) {
+    const Real inv_gg = Real(1) / gg;
+    const Real tc = -(hx * gx + hy * gy) * inv_gg;
+    const Real px = hx + tc * gx, py = hy + tc * gy;  // closest approach to the axis
+    const Real miss2 = R * R - (px * px + py * py);
+    if (miss2 < 0) {
+      wall = false;
+    } else {
+      const Real half = std::sqrt(miss2 * inv_gg);
+      lo = std::max(lo, tc - half);
+      hi = std::min(hi, tc + half);
+      // Step 1c: the elliptic cylinders of the two end sections, whose union holds every
+      // section (tubelet.h): tighter than the circle for eccentric sections. Solved about tc,
+      // where the offset from the axis is at most R, so the quadratics are well conditioned.
+      Real elo = kInf, ehi = -kInf;
+      for (const Real v : {v_lo, v_hi}) {
+        const Sym2<Real> M = section_at(v);
+        const Real A = M.quad(gx, gy), B = M.bilinear(gx, gy, px, py), C = M.quad(px, py) - Real(1);
+        const Real disc = difference_of_products(B, B, A, C);
+        if (disc < 0) continue;
+        const Real q = -(B + std::copysign(std::sqrt(disc), B));
+        Real r0 = q / A, r1 = (q != 0) ? C / q : r0;
+        if (r0 > r1) std::swap(r0, r1);
+        elo = std::min(elo, r0);
+        ehi = std::max(ehi, r1);
+      }
+      if (!(elo <= ehi)) {
+        wall = false;
+      } else {
+        const Real pad = Real(1e-9) * (ehi - elo) + Real(4) * std::numeric_limits<Real>::epsilon() * std::fabs(tc);
+        lo = std::max(lo, tc + elo - pad);
+        hi = std::min(hi, tc + ehi + pad);
+      }
+    }
+  } else if (wall && hx * hx + hy * hy > R * R) {
+    wall = false;
+  }
+  wall = wall && lo <= hi && lo < best;
+
+  // Steps 2 and 3: the nearest root of the hull, part by part in the order the ray meets them
+  // (v < 0 and v > L only at mitred ends, with the end sections held constant).
+  if (wall) {
+    Real cuts[4] = {lo, hi, hi, hi};
+    int n = 1;
+    if (e != 0) {
+      for (const Real vk : {Real(0), L}) {
+        const Real tk = (vk - f) / e;
+        if (tk > lo && tk < hi) cuts[n++] = tk;
+      }
+      if (n == 3 && cuts[2] < cuts[1]) std::swap(cuts[1], cuts[2]);
+    }
+    cuts[n] = hi;
+    const Sym2<Real> zero{0, 0, 0};
+    for (int i = 0; i < n && cuts[i] < best; ++i) {
+      const Real a = cuts[i], b = std::min(cuts[i + 1], best);
+      if (!(b >= a)) continue;
+      const Real t0 = Real(0.5) * (a + b);
+      const Real Hx = hx + t0 * gx, Hy = hy + t0 * gy, F0 = f + t0 * e;
+      const bool interpolated = F0 > 0 && F0 < L;
+      const Sym2<Real> slope = interpolated ? dm : zero;
+      const Sym2<Real> Cm = section_at(F0);
+      Real s;
+      if (!tubelet_detail::first_wall_root<Real, Method>(gx, gy, Hx, Hy, Cm, e * slope, a - t0, b - t0, t0, s)) continue;
+      best = t0 + s;
+      const Real wx = Hx + s * gx, wy = Hy + s * gy;
+      v_best = F0 + s * e;
+      const Sym2<Real> M = Cm + (s * e) * slope;
+      nb[0] = Real(2) * (M.a * wx + M.b * wy);
+      nb[1] = Real(2) * (M.b * wx + M.c * wy);
+      nb[2] = slope.quad(wx, wy);
+      cap = false;
+      break;
+    }
+  }
+
+  // Closed faces: hit where the ray enters or leaves the clip region inside the section.
+  if (tb.caps != 0 && !empty && clip_lo <= clip_hi) {
+    for (const auto& [tc, face] : {std::pair{clip_lo, lo_face}, std::pair{clip_hi, hi_face}}) {
+      if (face < 0 || !(tc > Real(tnear) && tc < Real(tfar) && tc < best)) continue;
+      if (!(tb.caps & (face < 2 ? Tubelet::kCapAtMin : Tubelet::kCapAtMax))) continue;
+      const Real wx = hx + tc * gx, wy = hy + tc * gy, vc = f + tc * e;
+      if (section_at(vc).quad(wx, wy) > Real(1)) continue;
+      best = tc;
+      v_best = vc;
+      cap = true;
+      switch (face) {
+        case 0: nb[0] = 0; nb[1] = 0; nb[2] = -1; break;
+        case 1: nb[0] = ks[0]; nb[1] = ks[1]; nb[2] = -1; break;
+        case 2: nb[0] = 0; nb[1] = 0; nb[2] = 1; break;
+        default: nb[0] = -ke[0]; nb[1] = -ke[1]; nb[2] = 1; break;
       }
     }
   }
-  if (!(best < std::numeric_limits<Real>::infinity())) return false;
-  const Real t_hit = t0 + best;
-  if (!(t_hit > Real(tnear) && t_hit < Real(tfar))) return false;
+  if (!(best < kInf)) return false;
+  if (!(best > Real(tnear) && best < Real(tfar))) return false;
 
-  // Step 4: the normal.
-  V n_world;
-  if (cap) {
-    n_world = (v_hit <= Real(0.5) * (vmin + vmax)) ? -ax : ax;
-  } else {
-    const Real wx = Hx + best * gx, wy = Hy + best * gy;
-    const Sym2<Real> M = m0 + v_hit * dm;
-    const Real nx = Real(2) * (M.a * wx + M.b * wy);
-    const Real ny = Real(2) * (M.b * wx + M.c * wy);
-    const Real nz = dm.quad(wx, wy);
-    n_world = nx * u1 + ny * u2 + nz * ax;
-  }
-  hit.t = float(t_hit);
+  // Step 4: the normal, back in world space.
+  const V n_world = nb[0] * u1 + nb[1] * u2 + nb[2] * ax;
+  hit.t = float(best);
   if (!(hit.t > tnear && hit.t < tfar)) return false;  // rounding to float may reach an end
   hit.normal = Vec3f(n_world);
-  hit.v = float(v_hit);
+  hit.v = float(v_best);
   hit.cap = cap;
   return true;
 }

@@ -13,7 +13,7 @@ namespace de {
 struct PickResult {
   std::uint64_t element_id = 0;
   std::uint32_t segment = 0;  // sample pair (k, k+1)
-  Vec3f point;                // the hit, world space
+  Vec3d point;                // the hit, world space (the local hit moved back in double)
   float depth = 0;            // distance from the camera position
 };
 

@@ -7,9 +7,26 @@
 
 namespace de {
 
+namespace {
+
+// The centre of the box around every sample centre, rounded to a float so that local
+// coordinates are exact differences.
+Vec3d frame_origin(const std::vector<const Element*>& elements) {
+  Vec3d lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi = -lo;
+  for (const Element* e : elements)
+    for (const Sample& s : e->samples) {
+      lo = vmin(lo, s.c);
+      hi = vmax(hi, s.c);
+    }
+  if (!(lo.x <= hi.x)) return {0, 0, 0};
+  return Vec3d(Vec3f(0.5 * (lo + hi)));
+}
+
+}  // namespace
+
 RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Element*>& elements,
                          const TubeletSettings& settings, GeometryKind kind, RTCSceneFlags flags)
-    : kind_(kind) {
+    : kind_(kind), origin_(frame_origin(elements)) {
   elements_.reserve(elements.size());
   for (const Element* e : elements)
     elements_.push_back({e->id, linear_length(*e), scalar_difference(*e)});
@@ -20,13 +37,13 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
   if (kind == GeometryKind::tubelets) {
     std::vector<Tubelet> tubelets;
-    for (std::size_t i = 0; i < elements.size(); ++i) append_tubelets(*elements[i], std::uint32_t(i), settings, tubelets);
+    for (std::size_t i = 0; i < elements.size(); ++i) append_tubelets(*elements[i], std::uint32_t(i), settings, tubelets, origin_);
     if (!tubelets.empty()) {
       tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets));
       rtcAttachGeometry(scene_, tubelets_->handle());
     }
   } else if (!elements.empty()) {
-    curves_ = std::make_unique<RoundCurveGeometry>(device, elements, settings.min_radius);
+    curves_ = std::make_unique<RoundCurveGeometry>(device, elements, settings.min_radius, origin_);
     rtcAttachGeometry(scene_, curves_->handle());
   }
   rtcCommitScene(scene_);
@@ -43,6 +60,8 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
 }
 
 RenderScene::~RenderScene() { rtcReleaseScene(scene_); }
+
+Box3d RenderScene::bounds() const { return {origin_ + Vec3d(bounds_.lo), origin_ + Vec3d(bounds_.hi)}; }
 
 HitSource RenderScene::source(unsigned primID) const {
   if (tubelets_) {

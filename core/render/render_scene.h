@@ -1,6 +1,10 @@
 // A renderable scene: the chosen elements only, as tubelets (or, for comparison, as Embree's
 // native round curves), in one Embree BVH. Elements the scene was not asked for are never
 // turned into geometry.
+//
+// The geometry lives in a local frame centred on the elements' bounding box (origin()), so that
+// float keeps its digits for elements far from the world origin; cameras and pick rays are
+// moved into it in double (CameraRays), and world positions come back as origin() + local.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -9,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/render/camera.h"
 #include "core/render/embree_device.h"
 #include "core/render/round_curve_geometry.h"
 #include "core/geometry/tubelet.h"
@@ -44,7 +49,11 @@ class RenderScene {
   GeometryKind kind() const { return kind_; }
   const std::vector<SceneElement>& elements() const { return elements_; }
   HitSource source(unsigned primID) const;
-  Box3f bounds() const { return bounds_; }
+  // The local frame's origin in world coordinates.
+  const Vec3d& origin() const { return origin_; }
+  // The BVH's box, in the local frame and in world coordinates.
+  Box3f local_bounds() const { return bounds_; }
+  Box3d bounds() const;
   std::size_t primitive_count() const;
   // Offset for rays leaving a surface (shadow and AO rays): relative to the scene's size.
   float ray_epsilon() const { return epsilon_; }
@@ -57,6 +66,7 @@ class RenderScene {
   std::unique_ptr<TubeletGeometry> tubelets_;
   std::unique_ptr<RoundCurveGeometry> curves_;
   std::vector<SceneElement> elements_;
+  Vec3d origin_{0, 0, 0};
   Box3f bounds_;
   float epsilon_ = 0;
 };

@@ -105,10 +105,10 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
     throw std::invalid_argument("framebuffer size does not match the render settings");
   if (const std::string bad = check_settings(s); !bad.empty()) throw std::invalid_argument(bad);
   if (const std::string bad = check_camera(camera); !bad.empty()) throw std::invalid_argument(bad);
-  const Box3f b = scene.bounds();
+  const Box3f b = scene.local_bounds();
   const FrameContext fc{scene,
                         s,
-                        CameraRays(camera, s.width, s.height),
+                        CameraRays(camera, s.width, s.height, scene.origin()),
                         element_colors(scene, s.color_by),
                         normalize(s.light_direction),
                         s.ao_distance > 0 ? s.ao_distance : 0.1f * length(b.hi - b.lo),

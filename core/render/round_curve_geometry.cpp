@@ -6,7 +6,7 @@
 namespace de {
 
 RoundCurveGeometry::RoundCurveGeometry(const EmbreeDevice& device, const std::vector<const Element*>& elements,
-                                       double min_radius) {
+                                       double min_radius, const Vec3d& origin) {
   std::size_t vertices = 0, segments = 0;
   for (const Element* e : elements) {
     vertices += e->samples.size();
@@ -28,9 +28,10 @@ RoundCurveGeometry::RoundCurveGeometry(const EmbreeDevice& device, const std::ve
     const auto& samples = elements[e]->samples;
     const std::size_t first = vi;
     for (const Sample& s : samples) {
-      v[4 * vi + 0] = float(s.c.x);
-      v[4 * vi + 1] = float(s.c.y);
-      v[4 * vi + 2] = float(s.c.z);
+      const Vec3d c = s.c - origin;
+      v[4 * vi + 0] = float(c.x);
+      v[4 * vi + 1] = float(c.y);
+      v[4 * vi + 2] = float(c.z);
       v[4 * vi + 3] = float(std::sqrt(std::max(s.r1, min_radius) * std::max(s.r2, min_radius)));
       ++vi;
     }

@@ -15,7 +15,9 @@ namespace de {
 class RoundCurveGeometry {
  public:
   // One curve per element; radii below min_radius are raised to it, as the tubelet builder does.
-  RoundCurveGeometry(const EmbreeDevice& device, const std::vector<const Element*>& elements, double min_radius);
+  // Vertices relative to `origin` (the scene's local frame).
+  RoundCurveGeometry(const EmbreeDevice& device, const std::vector<const Element*>& elements, double min_radius,
+                     const Vec3d& origin);
   ~RoundCurveGeometry();
   RoundCurveGeometry(const RoundCurveGeometry&) = delete;
   RoundCurveGeometry& operator=(const RoundCurveGeometry&) = delete;

@@ -3,15 +3,16 @@
 //
 //   de-render FILE.dee -o out.jpg [--elements 1,5,9|all] [--size 1024x768]
 //             [--camera fit|px,py,pz,tx,ty,tz,ux,uy,uz,fovy] [--shadows] [--ao N] [--accumulate N]
-//             [--no-shorten] [--caps] [--color-by id|length|scalar] [--depth out.exr] [--ids out.exr]
+//             [--joints gap|miter|round] [--open-ends] [--color-by id|length|scalar] [--depth out.exr] [--ids out.exr]
 //   de-render --demo helix|torus|straight|population -o out.png ...
-//   de-render --bench [FILE.dee | --demo NAME] [--warmup N] [--frames N] [--repeats N] [--json]
+//   de-render --bench [FILE.dee | --demo NAME] [--joints MODE|all] [--warmup N] [--frames N] [--repeats N] [--json]
 #include <tbb/info.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <nlohmann/json.hpp>
@@ -33,8 +34,8 @@ using namespace de;
 
 struct Options {
   std::string file, demo, output, depth, ids, elements = "all", size = "1024x768", camera = "fit";
-  std::string color_by = "id", geometry = "tubelets", subsampling = "420";
-  bool shadows = false, no_shorten = false, caps = false, bench = false, json = false, no_packets = false;
+  std::string color_by = "id", geometry = "tubelets", subsampling = "420", joints{joint_mode_name(kDefaultJoints)};
+  bool shadows = false, open_ends = false, bench = false, json = false, no_packets = false;
   int ao = 0, accumulate = 1, quality = 90, warmup = 100, frames = 100, repeats = 10;
   std::uint64_t seed = 0, demo_seed = 1;
 };
@@ -70,12 +71,12 @@ void parse_size(const std::string& s, RenderSettings& r) {
   r.height = int(h);
 }
 
-Camera parse_camera(const std::string& s, const Box3f& bounds, float aspect) {
+Camera parse_camera(const std::string& s, const Box3d& bounds, double aspect) {
   if (s == "fit") return fit_to_bounds(bounds, aspect);
   const auto parts = split(s, ',');
   if (parts.size() != 10) usage_error("--camera: expected 'fit' or px,py,pz,tx,ty,tz,ux,uy,uz,fovy (10 numbers)");
-  float v[10];
-  for (int i = 0; i < 10; ++i) v[i] = float(parse_number(parts[i], "--camera"));
+  double v[10];
+  for (int i = 0; i < 10; ++i) v[i] = parse_number(parts[i], "--camera");
   Camera c{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}, v[9]};
   if (const std::string bad = check_camera(c); !bad.empty()) usage_error("--camera: " + bad);
   return c;
@@ -116,11 +117,19 @@ std::vector<const Element*> pointers(const std::vector<Element>& v) {
   return p;
 }
 
-TubeletSettings tubelet_settings(const Options& o) {
+TubeletSettings tubelet_settings(const Options& o, JointMode joints) {
   TubeletSettings t;
-  if (o.no_shorten) t.shorten = 0;
-  t.caps = o.caps;
+  t.joints = joints;
+  t.closed_ends = !o.open_ends;
   return t;
+}
+
+// The joint modes --joints names: one, or all of them (the benchmark compares them).
+std::vector<JointMode> joint_modes(const Options& o) {
+  if (o.joints == "all") return {JointMode::gap, JointMode::miter, JointMode::round};
+  const auto m = parse_joint_mode(o.joints);
+  if (!m) usage_error("--joints: '" + o.joints + "' is not " + std::string(kJointModeNames) + (o.bench ? " or all" : ""));
+  return {*m};
 }
 
 RenderSettings render_settings(const Options& o) {
@@ -148,9 +157,11 @@ int render(const Options& o) {
   const RenderSettings settings = render_settings(o);
   const std::vector<Element> elements = load_elements(o);
   EmbreeDevice device;
-  const RenderScene scene(device, pointers(elements), tubelet_settings(o),
+  const std::vector<JointMode> modes = joint_modes(o);
+  if (modes.size() != 1) usage_error("--joints all is for --bench; name one of " + std::string(kJointModeNames));
+  const RenderScene scene(device, pointers(elements), tubelet_settings(o, modes.front()),
                           o.geometry == "curves" ? GeometryKind::round_curves : GeometryKind::tubelets);
-  const Camera camera = parse_camera(o.camera, scene.bounds(), float(settings.width) / float(settings.height));
+  const Camera camera = parse_camera(o.camera, scene.bounds(), double(settings.width) / double(settings.height));
   Framebuffer fb(settings.width, settings.height);
   RayCounts total;
   const auto t0 = std::chrono::steady_clock::now();
@@ -189,7 +200,7 @@ double orbit_ms_per_frame(const RenderScene& scene, const Camera& start, const R
   const auto t0 = std::chrono::steady_clock::now();
   for (int f = 0; f < frames; ++f) {
     fb.reset();  // no accumulation: every frame is a first frame
-    counts += render_frame(scene, orbit(start, 2 * std::numbers::pi_v<float> * float(f) / float(frames)), s, fb);
+    counts += render_frame(scene, orbit(start, 2 * std::numbers::pi * double(f) / double(frames)), s, fb);
   }
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
 }
@@ -201,30 +212,46 @@ int bench(const Options& o) {
   p.ao = 1;
   const RenderSettings settings = render_settings(p);
   const std::vector<Element> elements = load_elements(o);
+  const std::vector<JointMode> modes = joint_modes(o);
   EmbreeDevice device;
-  const TubeletSettings ts = tubelet_settings(o);
-  const RenderScene tubes(device, pointers(elements), ts, GeometryKind::tubelets);
-  const RenderScene curves(device, pointers(elements), ts, GeometryKind::round_curves);
-  const float aspect = float(settings.width) / float(settings.height);
-  // Both scenes are seen by the same camera (fitted to the tubelets' bounds) and the same rays.
-  const Camera start = fit_to_bounds(tubes.bounds(), aspect);
-  Framebuffer fb(settings.width, settings.height);
-  RayCounts tube_rays, curve_rays, scratch;
-  for (int i = 0; i < o.warmup; ++i) {
-    orbit_ms_per_frame(tubes, orbit(start, float(i)), settings, 1, fb, scratch);
-    orbit_ms_per_frame(curves, orbit(start, float(i)), settings, 1, fb, scratch);
-  }
-  std::vector<double> tube_ms, curve_ms;
-  for (int r = 0; r < o.repeats; ++r) {  // interleaved, so both see the same machine state
-    tube_ms.push_back(orbit_ms_per_frame(tubes, start, settings, o.frames, fb, tube_rays));
-    curve_ms.push_back(orbit_ms_per_frame(curves, start, settings, o.frames, fb, curve_rays));
-  }
-  const int cores = tbb::info::default_concurrency();
-  const double tm = median(tube_ms), cm = median(curve_ms);
-  const std::string scene_name = o.demo.empty() ? o.file : o.demo;
-  auto per_frame = [&](const RayCounts& c) {
-    return nlohmann::json{{"primary", c.primary / o.frames}, {"shadow", c.shadow / o.frames}, {"ao", c.ao / o.frames}};
+  // One tubelet scene per joint mode, then the native curves (which share only the radius floor).
+  struct Contender {
+    std::string name;
+    std::unique_ptr<RenderScene> scene;
+    std::vector<double> ms;
+    RayCounts rays;
   };
+  std::vector<Contender> all;
+  for (const JointMode m : modes)
+    all.push_back({std::string(joint_mode_name(m)),
+                   std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), GeometryKind::tubelets),
+                   {}, {}});
+  all.push_back({"round_curves",
+                 std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, modes.front()),
+                                               GeometryKind::round_curves),
+                 {}, {}});
+  const double aspect = double(settings.width) / double(settings.height);
+  // Every scene is seen by the same camera (fitted to the first tubelet scene's bounds) and the same rays.
+  const Camera start = fit_to_bounds(all.front().scene->bounds(), aspect);
+  Framebuffer fb(settings.width, settings.height);
+  RayCounts scratch;
+  for (int i = 0; i < o.warmup; ++i)
+    for (Contender& c : all) orbit_ms_per_frame(*c.scene, orbit(start, double(i)), settings, 1, fb, scratch);
+  for (int r = 0; r < o.repeats; ++r)  // interleaved, so all see the same machine state
+    for (Contender& c : all) c.ms.push_back(orbit_ms_per_frame(*c.scene, start, settings, o.frames, fb, c.rays));
+  const int cores = tbb::info::default_concurrency();
+  const std::string scene_name = o.demo.empty() ? o.file : o.demo;
+  auto entry = [&](const Contender& c) {
+    const double m = median(c.ms);
+    return nlohmann::json{{"primitives", c.scene->primitive_count()},
+                          {"ms_per_frame_median", m},
+                          {"ms_per_frame_repeats", c.ms},
+                          {"core_ms_per_frame", m * cores},
+                          {"rays_per_frame",
+                           {{"primary", c.rays.primary / o.frames}, {"shadow", c.rays.shadow / o.frames}, {"ao", c.rays.ao / o.frames}}}};
+  };
+  const Contender& tubes = all.front();
+  const double cm = median(all.back().ms);
   nlohmann::json out{{"scene", scene_name},
                      {"elements", elements.size()},
                      {"size", {settings.width, settings.height}},
@@ -234,27 +261,33 @@ int bench(const Options& o) {
                      {"frames", o.frames},
                      {"repeats", o.repeats},
                      {"cores", cores},
-                     {"tubelets",
-                      {{"primitives", tubes.primitive_count()},
-                       {"ms_per_frame_median", tm},
-                       {"ms_per_frame_repeats", tube_ms},
-                       {"core_ms_per_frame", tm * cores},
-                       {"rays_per_frame", per_frame(tube_rays)}}},
-                     {"round_curves",
-                      {{"primitives", curves.primitive_count()},
-                       {"ms_per_frame_median", cm},
-                       {"ms_per_frame_repeats", curve_ms},
-                       {"core_ms_per_frame", cm * cores},
-                       {"rays_per_frame", per_frame(curve_rays)}}},
-                     {"ratio_tubelets_to_curves", tm / cm}};
+                     {"joints", tubes.name},
+                     {"tubelets", entry(tubes)},
+                     {"round_curves", entry(all.back())},
+                     {"ratio_tubelets_to_curves", median(tubes.ms) / cm}};
+  if (modes.size() > 1) {
+    // Each joint mode beside the others (first entry: gap, the paper's), same run, same rays.
+    nlohmann::json by_mode = nlohmann::json::object();
+    const double first_ms = median(all.front().ms);
+    for (std::size_t i = 0; i + 1 < all.size(); ++i) {
+      nlohmann::json e = entry(all[i]);
+      e["ratio_to_" + all.front().name] = median(all[i].ms) / first_ms;
+      e["ratio_to_curves"] = median(all[i].ms) / cm;
+      by_mode[all[i].name] = e;
+    }
+    out["joint_modes"] = by_mode;
+  }
   if (o.json) {
     std::cout << out.dump(2) << "\n";
   } else {
     std::printf("de-render --bench: %s, %zu elements, %dx%d, shadows, 1 AO sample, %d warm-up, %d-frame orbit x %d, %d cores\n",
                 scene_name.c_str(), elements.size(), settings.width, settings.height, o.warmup, o.frames, o.repeats, cores);
-    std::printf("  tubelets     (%7zu prims): median %8.2f ms/frame = %8.1f core-ms\n", tubes.primitive_count(), tm, tm * cores);
-    std::printf("  round curves (%7zu prims): median %8.2f ms/frame = %8.1f core-ms\n", curves.primitive_count(), cm, cm * cores);
-    std::printf("  ratio tubelets / round curves: %.2f\n", tm / cm);
+    for (const Contender& c : all) {
+      const double m = median(c.ms);
+      const std::string label = c.name == "round_curves" ? "round curves" : "tubelets " + c.name;
+      std::printf("  %-16s (%7zu prims): median %8.2f ms/frame = %8.1f core-ms, ratio to curves %.2f\n", label.c_str(),
+                  c.scene->primitive_count(), m, m * cores, m / cm);
+    }
   }
   return 0;
 }
@@ -274,8 +307,8 @@ int main(int argc, char** argv) {
   app.add_flag("--shadows", o.shadows, "hard shadows from the directional light");
   app.add_option("--ao", o.ao, "ambient-occlusion samples per pixel and frame");
   app.add_option("--accumulate", o.accumulate, "frames to accumulate");
-  app.add_flag("--no-shorten", o.no_shorten, "do not shorten tubelets (epsilon = 0)");
-  app.add_flag("--caps", o.caps, "close tubelet ends with caps");
+  app.add_option("--joints", o.joints, "how tubelets join: gap (the paper's), miter or round; --bench: also all");
+  app.add_flag("--open-ends", o.open_ends, "leave element ends (gap: every segment's ends) open");
   app.add_option("--color-by", o.color_by, "id, length or scalar");
   app.add_option("--depth", o.depth, "write the depth buffer (.exr)");
   app.add_option("--ids", o.ids, "write the element-id buffer (.exr)");

@@ -2,7 +2,7 @@
 // element and builds its tubelets (de-render draws them).
 //
 //   de-scene make NAME -o OUT.dee [--seed S]
-//   de-scene inspect FILE.dee [--no-shorten] [--caps]
+//   de-scene inspect FILE.dee [--joints gap|miter|round] [--open-ends]
 #include <chrono>
 #include <iostream>
 #include <string>
@@ -19,7 +19,7 @@ using namespace de;
 
 constexpr const char* kUsage =
     "de-scene make NAME -o OUT.dee [--seed S]     NAME: straight, helix, torus, population\n"
-    "       de-scene inspect FILE.dee [--no-shorten] [--caps]";
+    "       de-scene inspect FILE.dee [--joints gap|miter|round] [--open-ends]";
 
 int make(const std::string& name, const std::string& out, std::uint64_t seed) {
   const DataSet d = demo_scene(name, seed);
@@ -41,8 +41,12 @@ int inspect(const std::string& file, const TubeletSettings& settings) {
     append_tubelets(e, std::uint32_t(i), settings, tubelets);
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::size_t segments = 0, round_joints = 0;
+  for (std::size_t i = 0; i < reader.index().size(); ++i) segments += reader.index()[i].sample_count - 1;
+  for (const Tubelet& tb : tubelets) round_joints += tb.joint.present();
   std::cout << file << ": valid, " << reader.index().size() << " elements, " << samples << " samples, "
-            << tubelets.size() << " tubelets after subdivision (" << ms << " ms to read and build)\n";
+            << tubelets.size() << " tubelets after subdivision (" << double(tubelets.size()) / double(segments)
+            << " per segment), " << round_joints << " round joints (" << ms << " ms to read and build)\n";
   return 0;
 }
 
@@ -61,17 +65,18 @@ int main(int argc, char** argv) {
   make_cmd->add_option("--seed", seed, "seed of the random population");
 
   std::string file;
-  bool no_shorten = false, caps = false;
+  std::string joints{joint_mode_name(kDefaultJoints)};
+  bool open_ends = false;
   CLI::App* inspect_cmd = app.add_subcommand("inspect", "validate a .dee file and build its tubelets");
   inspect_cmd->add_option("file", file, "a .dee file")->required();
-  inspect_cmd->add_flag("--no-shorten", no_shorten, "do not shorten tubelets (epsilon = 0)");
-  inspect_cmd->add_flag("--caps", caps, "close tubelet ends with caps");
+  inspect_cmd->add_option("--joints", joints, "how tubelets join")->check(CLI::IsMember({"gap", "miter", "round"}));
+  inspect_cmd->add_flag("--open-ends", open_ends, "leave element ends open");
 
   return run_cli(app, argc, argv, kUsage, [&] {
     if (make_cmd->parsed()) return make(name, out, seed);
     TubeletSettings settings;
-    if (no_shorten) settings.shorten = 0;
-    settings.caps = caps;
+    settings.joints = *parse_joint_mode(joints);
+    settings.closed_ends = !open_ends;
     return inspect(file, settings);
   });
 }

@@ -6,10 +6,10 @@ namespace de {
 
 namespace {
 
-Vec3f parse_vec3(const nlohmann::json& v, const std::string& path) {
+Vec3d parse_vec3(const nlohmann::json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 3) throw RequestError(path, "expected an array of 3 numbers");
-  float c[3];
-  for (int i = 0; i < 3; ++i) c[i] = float(json_number(v[i], path + "[" + std::to_string(i) + "]", -1e30, 1e30));
+  double c[3];
+  for (int i = 0; i < 3; ++i) c[i] = json_number(v[i], path + "[" + std::to_string(i) + "]", -1e30, 1e30);
   return {c[0], c[1], c[2]};
 }
 
@@ -37,7 +37,7 @@ Camera parse_camera(const nlohmann::json& v, const std::string& path) {
   c.position = parse_vec3(f.raw("position"), f.path_of("position"));
   c.target = parse_vec3(f.raw("target"), f.path_of("target"));
   if (f.has("up")) c.up = parse_vec3(f.raw("up"), f.path_of("up"));
-  c.fovy_degrees = float(f.number("fovy", 1e-3, 179.999, 45.0));
+  c.fovy_degrees = f.number("fovy", 1e-3, 179.999, 45.0);
   f.finish();
   if (const std::string bad = check_camera(c); !bad.empty()) throw RequestError(path, bad);
   return c;
@@ -74,8 +74,9 @@ SceneRequest parse_scene_fields(JsonFields& f) {
   s.dataset = f.string("dataset");
   if (s.dataset.empty()) throw RequestError(f.path_of("dataset"), "is empty");
   if (f.has("elements")) s.elements = parse_element_selection(f.raw("elements"), f.path_of("elements"));
-  s.tubelets.shorten = f.boolean("shorten", true);
-  s.tubelets.caps = f.boolean("caps", false);
+  const std::string joints = f.choice("joints", {"gap", "miter", "round"}, std::string(joint_mode_name(kDefaultJoints)));
+  s.tubelets.joints = parse_joint_mode(joints).value_or(kDefaultJoints);
+  s.tubelets.closed_ends = f.choice("ends", {"closed", "open"}, "closed") == "closed";
   return s;
 }
 

@@ -36,10 +36,10 @@ struct CameraChoice {
   Camera camera;
 };
 
-// How elements become tubelets (protocol/openapi.yaml: shortened by ε = 0.1, open ends, by default).
+// How elements become tubelets (protocol/openapi.yaml: `joints` and `ends`; core/geometry/tubelet.h).
 struct TubeletOptions {
-  bool shorten = true;  // false: ε = 0, tubelets meet at the samples
-  bool caps = false;    // close each tubelet's ends with flat discs
+  JointMode joints = kDefaultJoints;
+  bool closed_ends = true;  // "ends": "closed" or "open"
   bool operator==(const TubeletOptions&) const = default;
 };
 

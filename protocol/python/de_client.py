@@ -220,7 +220,8 @@ class Session:
         return self.seq
 
     def send_scene(self, dataset: str, **fields) -> None:
-        """What to show: the data set and any of elements, shorten, caps."""
+        """What to show: the data set and any of elements, joints ("gap", "miter", "round"),
+        ends ("closed", "open")."""
         self.send({"type": "scene", "dataset": dataset, **fields})
 
     def send_settings(self, **fields) -> None:

@@ -6,7 +6,7 @@
 namespace de {
 
 std::string selection_key(const std::string& dataset, const ElementSelection& s, const TubeletOptions& o) {
-  const std::string geometry = std::string(o.shorten ? "|s" : "|-") + (o.caps ? "c" : "-");
+  const std::string geometry = "|" + std::string(joint_mode_name(o.joints)) + (o.closed_ends ? "|closed" : "|open");
   if (s.all) return dataset + geometry + "|all";
   // Long lists are keyed by a hash of the ids plus their count (a collision would need the same
   // count too; the key also holds the first and last id).
@@ -41,8 +41,8 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
   auto out = std::make_shared<CachedScene>();
   out->dataset = dataset;
   TubeletSettings settings = tubelets_;
-  if (!options.shorten) settings.shorten = 0;
-  settings.caps = options.caps;
+  settings.joints = options.joints;
+  settings.closed_ends = options.closed_ends;
   out->scene = std::make_unique<RenderScene>(device_, ptrs, settings);
   // Tubelets are stored once in our array and once as a BVH leaf; Embree's BVH costs about
   // one node (≈ 64 bytes) per primitive.

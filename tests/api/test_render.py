@@ -90,15 +90,47 @@ def test_pick_rejects_pixels_outside_the_image(server, client):
     assert r.status_code == 400 and r.json()["error"]["field"] == "x"
 
 
-def test_shortening_and_caps_change_the_geometry(client):
-    # Seen along its axis, the straight tube shows its sections: open, shortened tubelets let the
-    # view through the gaps between them; caps close them.
-    cam = {"position": [-30, 0, 0], "target": [20, 0, 0], "up": [0, 0, 1], "fovy": 20}
+def test_joint_modes_and_ends_change_the_geometry(client):
+    # The straight tube runs along x from 0 to 40 (8 segments of 5, an ellipse 3 by 1.5).
+    def image(dataset, camera, width=64, height=64, **fields):
+        png = client.render(dataset, camera=camera, width=width, height=height, format="png", **fields).image
+        return decoded(png, "PNG").convert("RGB")
 
-    def pixels(**fields):
-        return decoded(client.render("straight", camera=cam, width=64, height=64, format="png", **fields).image, "PNG").tobytes()
+    # Seen along its axis, gap joints with open ends let the view through the shortened segments;
+    # closed ends close each of them (ε·5 = 0.5 from the samples), mitred joints make one tube
+    # closed at x = 0; open ends let the view into it.
+    axial = {"position": [-30, 0, 0], "target": [20, 0, 0], "up": [0, 0, 1], "fovy": 20}
+    views = {(j, e): image("straight", axial, joints=j, ends=e).tobytes()
+             for j, e in [("gap", "open"), ("gap", "closed"), ("miter", "closed"), ("miter", "open")]}
+    assert len(set(views.values())) == len(views)
+    assert image("straight", axial).tobytes() == views["miter", "closed"]  # the defaults
+    centre = {"camera": axial, "width": 64, "height": 64}
+    assert client.pick("straight", 32.5, 32.5, joints="gap", ends="open", **centre)["hit"] is False
+    assert client.pick("straight", 32.5, 32.5, joints="gap", **centre)["point"][0] == pytest.approx(0.5, abs=1e-3)
+    assert client.pick("straight", 32.5, 32.5, **centre)["point"][0] == pytest.approx(0, abs=1e-3)
 
-    plain = pixels()
-    assert plain != pixels(caps=True) and plain != pixels(shorten=False)
-    r = client.session.post(client.base + "/api/v1/render", json={"dataset": "straight", "caps": "yes"})
-    assert r.status_code == 400 and r.json()["error"]["field"] == "caps"
+    # From above (nearly parallel rays), gap joints show the background between the segments
+    # along the axis; mitred and round joints close the tube there.
+    above = {"position": [20, 0, 200], "target": [20, 0, 0], "up": [0, 1, 0], "fovy": 7.2}
+
+    def background_across_the_tube(**fields) -> int:
+        im = image("straight", above, width=128, height=64, **fields)
+        row = [im.getpixel((x, 32)) != im.getpixel((0, 0)) for x in range(128)]
+        first, last = row.index(True), len(row) - 1 - row[::-1].index(True)
+        return row[first:last + 1].count(False)
+
+    assert background_across_the_tube(joints="gap") >= 7  # at least one pixel in each of the 7 gaps
+    assert background_across_the_tube(joints="miter") == 0 and background_across_the_tube(joints="round") == 0
+    # At the helix's bends, round joints (a spheroid at each) differ from mitred ones.
+    helix = {j: image("helix", "fit", 96, 96, joints=j).tobytes() for j in ("gap", "miter", "round")}
+    assert len(set(helix.values())) == 3
+
+    # Bad values, and the old fields, in every request that builds tubelets.
+    bad = [({"joints": "bevel"}, "joints"), ({"joints": True}, "joints"), ({"ends": True}, "ends"),
+           ({"ends": "capped"}, "ends"), ({"shorten": False}, "shorten"), ({"caps": True}, "caps")]
+    requests = [("/api/v1/render", {}), ("/api/v1/pick", {"x": 1, "y": 1}), ("/api/v1/jobs", {"orbit": {"frames": 1}})]
+    for path, required in requests:
+        for body, field in bad:
+            r = client.session.post(client.base + path, json={"dataset": "straight", **required, **body})
+            assert r.status_code == 400, (path, body, r.text)
+            assert r.json()["error"]["field"] == field and r.json()["error"]["message"], (path, body)

@@ -122,6 +122,26 @@ def test_scene_and_settings_messages_and_errors(server, client):
     assert client.session.get(server.url + f"/api/v1/sessions/{s.id}").status_code == 404
 
 
+def test_scene_messages_choose_the_joints_and_ends(client):
+    # The straight tube seen along its axis: round joints close it, open gaps show through.
+    axial = {"position": [-30, 0, 0], "target": [20, 0, 0], "up": [0, 0, 1], "fovy": 20}
+    with open_session(client, width=64, height=64, max_accumulation=1) as s:
+        s.send_camera(axial, seq=1)
+        s.send_scene("straight", joints="round")
+        closed = next_frame(s)
+        s.send_scene("straight", joints="gap", ends="open")
+        open_gaps = next_frame(s)
+        assert closed.header["seq"] == open_gaps.header["seq"] == 1
+        assert closed.image.tobytes() != open_gaps.image.tobytes()
+        for fields, field in (({"joints": "bevel"}, "joints"), ({"joints": 1}, "joints"), ({"ends": False}, "ends"),
+                              ({"shorten": False}, "shorten"), ({"caps": True}, "caps")):
+            s.send_scene("straight", **fields)
+            error = next_error(s)
+            assert error["field"] == field and error["message"], error
+        with pytest.raises(TimeoutError):  # a bad scene message changes nothing: no new frame
+            s.receive(timeout=0.5)
+
+
 def test_delete_closes_the_websocket_with_a_reason(client):
     with open_session(client, dataset="straight", width=32, height=24, max_accumulation=1) as s:
         next_frame(s)
@@ -188,10 +208,11 @@ def test_mjpeg_fallback_with_camera_posts(server, client):
 def test_the_schema_accepts_what_the_server_accepts_and_rejects_the_rest():
     good = [{"type": "camera", "seq": 3, "camera": orbit_camera(1)}, {"type": "camera", "seq": 0, "camera": "fit"},
             {"type": "scene", "dataset": "helix", "elements": [1, 2]}, {"type": "settings", "width": 10, "color_by": "length"},
-            {"type": "close"}]
+            {"type": "scene", "dataset": "helix", "joints": "gap", "ends": "open"}, {"type": "close"}]
     for m in good:
         check("client_message", m)
     bad = [{"type": "camera", "seq": -1, "camera": "fit"}, {"type": "camera", "seq": 1}, {"type": "scene", "dataset": ""},
+           {"type": "scene", "dataset": "helix", "joints": "bevel"}, {"type": "scene", "dataset": "helix", "shorten": True},
            {"type": "settings", "width": 0}, {"type": "settings", "colour": "id"}, {"type": "dance"}]
     for m in bad:
         with pytest.raises(jsonschema.ValidationError):
@@ -201,6 +222,7 @@ def test_the_schema_accepts_what_the_server_accepts_and_rejects_the_rest():
 def test_schema_rejected_messages_are_rejected_by_the_server_too(client):
     with open_session(client, width=32, height=24) as s:
         for m in ({"type": "camera", "seq": -1, "camera": "fit"}, {"type": "camera", "seq": 1}, {"type": "scene", "dataset": ""},
+                  {"type": "scene", "dataset": "helix", "joints": "bevel"}, {"type": "scene", "dataset": "helix", "shorten": True},
                   {"type": "settings", "width": 0}, {"type": "settings", "colour": "id"}, {"type": "dance"}):
             s.send(m)
             next_error(s)

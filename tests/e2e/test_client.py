@@ -1,5 +1,6 @@
 """The web client end to end: frames, orbiting, keys, selection, sorting, filters, settings,
 picking, saving, restarts, a wrong token, and the MJPEG fallback."""
+import json
 import re
 
 from PIL import Image
@@ -225,3 +226,27 @@ def test_settings_reach_the_server(page, server):
     wait_frames(page, n)
     page.wait_for_timeout(800)
     assert canvas_digest(page) != before
+
+
+def test_joints_and_open_ends_reach_the_server(page, server):
+    created, sent = [], []
+    page.on("request", lambda r: created.append(r.post_data_json)
+            if r.method == "POST" and r.url.endswith("/api/v1/sessions") else None)
+    page.on("websocket", lambda ws: ws.on("framesent", lambda payload: sent.append(payload)))
+    open_view(page, server, "#ds=straight")
+    assert created[-1]["joints"] == "miter" and created[-1]["ends"] == "closed"  # the session starts with the defaults
+    scenes = lambda: [m for m in map(json.loads, (p for p in sent if isinstance(p, str))) if m["type"] == "scene"]
+    page.wait_for_timeout(800)
+    before, n = canvas_digest(page), frames(page)
+    page.select_option("#joints", "gap")
+    wait_frames(page, n)
+    page.wait_for_timeout(800)
+    assert scenes()[-1]["joints"] == "gap" and scenes()[-1]["ends"] == "closed"
+    gaps = canvas_digest(page)
+    assert gaps != before
+    n = frames(page)
+    page.check("#open-ends")
+    wait_frames(page, n)
+    page.wait_for_timeout(800)
+    assert scenes()[-1]["joints"] == "gap" and scenes()[-1]["ends"] == "open"
+    assert canvas_digest(page) != gaps

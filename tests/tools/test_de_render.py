@@ -33,7 +33,7 @@ def test_file_with_element_selection_depth_and_ids(run, tmp_path):
     assert run("de-scene", "make", "population", "-o", dee).returncode == 0
     out, depth, ids = tmp_path / "sel.png", tmp_path / "depth.exr", tmp_path / "ids.exr"
     res = run("de-render", dee, "-o", out, "--elements", "1003,1007", "--size", "64x48", "--depth", depth,
-              "--ids", ids, "--caps", "--no-shorten", "--color-by", "length")
+              "--ids", ids, "--joints", "gap", "--open-ends", "--color-by", "length")
     assert res.returncode == 0, res.stderr
     assert "2 elements" in res.stdout
     assert opened(out, "PNG").size == (64, 48)
@@ -63,6 +63,20 @@ def test_bench_json_compares_with_round_curves(run):
         out["tubelets"]["ms_per_frame_median"] / out["round_curves"]["ms_per_frame_median"])
 
 
+def test_bench_json_compares_the_joint_modes(run):
+    res = run("de-render", "--bench", "--demo", "helix", "--size", "32x24", "--warmup", 1, "--frames", 2,
+              "--repeats", 1, "--json", "--joints", "all")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["joints"] == "gap" and set(out["joint_modes"]) == {"gap", "miter", "round"}
+    for mode in out["joint_modes"].values():
+        assert mode["ms_per_frame_median"] > 0 and mode["rays_per_frame"]["primary"] == 32 * 24
+    assert out["joint_modes"]["gap"]["ratio_to_gap"] == pytest.approx(1)
+    one = json.loads(run("de-render", "--bench", "--demo", "helix", "--size", "32x24", "--warmup", 1, "--frames", 2,
+                         "--repeats", 1, "--json", "--joints", "round").stdout)
+    assert one["joints"] == "round" and "joint_modes" not in one
+
+
 @pytest.mark.parametrize("args, message", [
     ([], "either a .dee FILE or --demo"),
     (["--demo", "nope", "-o", "x.png"], "nope"),
@@ -79,6 +93,9 @@ def test_bench_json_compares_with_round_curves(run):
     (["--demo", "helix", "-o", "x.png", "--elements", "42"], "no element with id 42"),
     (["--demo", "helix", "-o", "x.png", "--quality", "0"], "quality"),
     (["--demo", "helix", "-o", "x.png", "--bogus"], "bogus"),
+    (["--demo", "helix", "-o", "x.png", "--joints", "bevel"], "--joints"),
+    (["--demo", "helix", "-o", "x.png", "--joints", "all"], "--joints"),
+    (["--demo", "helix", "-o", "x.png", "--caps"], "--caps"),
 ])
 def test_bad_arguments_are_usage_errors(run, tmp_path, args, message):
     res = run("de-render", *args)

@@ -15,8 +15,9 @@ def test_make_then_inspect(run, tmp_path, scene):
     assert "valid" in seen.stdout and "tubelets" in seen.stdout
     tubelets = int(seen.stdout.split(" samples, ")[1].split(" tubelets")[0])
     assert tubelets > 0
-    unshortened = run("de-scene", "inspect", dee, "--no-shorten", "--caps")
-    assert unshortened.returncode == 0 and "valid" in unshortened.stdout
+    for joints in ("gap", "miter", "round"):
+        other = run("de-scene", "inspect", dee, "--joints", joints, "--open-ends")
+        assert other.returncode == 0 and "valid" in other.stdout, other.stderr
 
 
 def test_population_is_deterministic_for_a_seed(run, tmp_path):
@@ -62,6 +63,8 @@ def test_failed_make_leaves_existing_file(run, tmp_path):
     (["make", "helix", "-o", "x.dee", "--seed", "abc"], "--seed"),
     (["inspect"], "file is required"),
     (["inspect", "x.dee", "--bogus"], "not expected: --bogus"),
+    (["inspect", "x.dee", "--joints", "bevel"], "--joints"),
+    (["inspect", "x.dee", "--no-shorten"], "not expected: --no-shorten"),
 ])
 def test_bad_arguments_get_usage_errors(run, tmp_path, args, message):
     res = run("de-scene", *args)

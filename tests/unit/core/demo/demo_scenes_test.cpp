@@ -69,9 +69,7 @@ TEST(DemoScenes, PopulationIsDeterministicAndDeLike) {
 
 TEST(DemoScenes, StraightTubeTubeletsAreTheTube) {
   std::vector<Tubelet> t;
-  TubeletSettings s;
-  s.shorten = 0;
-  append_tubelets(straight_tube(1, 40, 3, 1.5, 9), 0, s, t);
+  append_tubelets(straight_tube(1, 40, 3, 1.5, 9), 0, TubeletSettings{}, t);
   ASSERT_EQ(t.size(), 8u);
   EXPECT_TRUE(tubelet_contains(t[3], {17.5, 2.9, 0}));
   EXPECT_FALSE(tubelet_contains(t[3], {17.5, 0, 1.6}));

@@ -52,11 +52,12 @@ TEST(Tubelet, ConstantSectionHasExactlyZeroSlope) {
   }
 }
 
-TEST(Tubelet, EndSectionIsTheNextSampleProjected) {
+TEST(Tubelet, EndSectionIsTheNextSampleTurnedWithTheBend) {
   TubeletSettings s;
-  s.shorten = 0;
   s.subdivide = false;
-  // The second sample's section plane is tilted against the tubelet's: its axes are projected.
+  // The second sample's section plane is tilted against the tubelet's: its axes are carried over
+  // by the rotation that takes the next tangent to this one (for a joint: what makes the two
+  // tubelets cut the miter plane in the same ellipse).
   Element e = two_samples(5, 2, 1, 0.3, 3, 0.5);
   e.samples.push_back(e.samples[1]);
   e.samples[2].c = {5, 5, 0};  // a right-angle bend: sample 1's plane is ⊥ y, the tubelet's ⊥ x
@@ -70,8 +71,8 @@ TEST(Tubelet, EndSectionIsTheNextSampleProjected) {
   const Vec3d t(tb.t);
   const Sym2<double> end = tb.section(tb.length);
   const Sample& next = e.samples[1];
-  // Paper §4.2: q1' = q1 projected into the plane ⊥ t, q2' = t × q1', radii kept.
-  const Vec3d q1p = normalize(next.q1 - dot(next.q1, t) * t);
+  // The bend turns y into x about z, by −90°: (x, y, z) → (y, −x, z); radii kept.
+  const Vec3d q1p{next.q1.y, -next.q1.x, next.q1.z};
   const Vec3d q2p = cross(t, q1p);
   for (int k = 0; k < 16; ++k) {
     const double a = 2 * kPi * k / 16;
@@ -83,7 +84,6 @@ TEST(Tubelet, EndSectionIsTheNextSampleProjected) {
 
 TEST(Tubelet, SubdivisionMeetsRatioAndRotationThresholds) {
   TubeletSettings s;
-  s.shorten = 0;
   std::vector<Tubelet> out;
   append_tubelets(two_samples(10, 3, 1, 1.2, 12, 0.8), 0, s, out);
   ASSERT_GT(out.size(), 4u);
@@ -122,15 +122,15 @@ TEST(Tubelet, SubdivisionCanBeTurnedOff) {
 TEST(Tubelet, NearCircularSectionsTurnTheShortWay) {
   // A circle-like section "turned" by 80° is the same ellipse turned by −10° with swapped axes.
   TubeletSettings s;
-  s.shorten = 0;
   std::vector<Tubelet> out;
   append_tubelets(two_samples(10, 1.0, 1.01, 80 * kPi / 180, 1.01, 1.0), 0, s, out);
   EXPECT_LE(out.size(), 2u);
 }
 
-TEST(Tubelet, ShorteningKeepsTheMiddleOfEachSegment) {
+TEST(Tubelet, GapJointsKeepTheMiddleOfEachSegment) {
   TubeletSettings s;
-  s.shorten = 0.1;
+  s.joints = JointMode::gap;
+  s.gap_shorten = 0.1;
   std::vector<Tubelet> out;
   append_tubelets(two_samples(10, 3, 1, 1.2, 12, 0.8), 0, s, out);
   double lo = 1e9, hi = -1e9, rendered = 0;
@@ -146,18 +146,27 @@ TEST(Tubelet, ShorteningKeepsTheMiddleOfEachSegment) {
   EXPECT_NEAR(rendered, 8.0, 1e-5);
 }
 
-TEST(Tubelet, CapsOnlyAtTheShortenedEndsOfEachSegment) {
-  TubeletSettings s;
-  s.caps = true;
-  std::vector<Tubelet> out;
-  append_tubelets(two_samples(10, 3, 1, 1.2, 12, 0.8), 0, s, out);
-  int at_min = 0, at_max = 0;
-  for (const Tubelet& tb : out) {
-    at_min += (tb.caps & Tubelet::kCapAtMin) != 0;
-    at_max += (tb.caps & Tubelet::kCapAtMax) != 0;
+TEST(Tubelet, ElementEndsAreClosedUnlessAskedOpen) {
+  Element e = two_samples(10, 3, 1, 1.2, 12, 0.8);
+  e.samples.push_back(e.samples[1]);
+  e.samples[2].c = {20, 0, 0};
+  for (const JointMode m : {JointMode::gap, JointMode::miter, JointMode::round}) {
+    for (const bool closed : {true, false}) {
+      TubeletSettings s;
+      s.joints = m;
+      s.closed_ends = closed;
+      std::vector<Tubelet> out;
+      append_tubelets(e, 0, s, out);
+      ASSERT_GT(out.size(), 2u);
+      const std::uint8_t both = Tubelet::kCapAtMin | Tubelet::kCapAtMax;
+      EXPECT_EQ((out.front().caps & Tubelet::kCapAtMin) != 0, closed) << joint_mode_name(m);
+      EXPECT_EQ((out.back().caps & Tubelet::kCapAtMax) != 0, closed) << joint_mode_name(m);
+      // Inner faces likewise: closed, they close any crack between neighbours; open, the inside
+      // of the tube shows through an open end.
+      for (std::size_t i = 1; i + 1 < out.size(); ++i)
+        EXPECT_EQ(out[i].caps, closed ? both : 0) << joint_mode_name(m) << " piece " << i;
+    }
   }
-  EXPECT_EQ(at_min, 1);
-  EXPECT_EQ(at_max, 1);
 }
 
 TEST(Tubelet, RadiusFloorKeepsZeroRadiiFinite) {
@@ -206,9 +215,7 @@ TEST(Tubelet, BoundsContainEverySurfacePointOnFreshRandomTubelets) {
 
 TEST(Tubelet, ContainsAgreesWithTheImplicitFunction) {
   std::vector<Tubelet> out;
-  TubeletSettings s;
-  s.shorten = 0;
-  append_tubelets(two_samples(10, 3, 1, 0.1, 3, 1), 0, s, out);
+  append_tubelets(two_samples(10, 3, 1, 0.1, 3, 1), 0, TubeletSettings{}, out);
   ASSERT_EQ(out.size(), 1u);
   const Tubelet& tb = out[0];
   EXPECT_TRUE(tubelet_contains(tb, {5, 0, 0}));

@@ -13,14 +13,14 @@ namespace {
 constexpr float kPi = std::numbers::pi_v<float>;
 
 // Where a world point lands in the image (pixel coordinates, (0,0) top-left corner).
-bool project(const Camera& c, int w, int h, const Vec3f& p, float& x, float& y) {
-  const Vec3f f = normalize(c.target - c.position), r = normalize(cross(f, c.up)), u = cross(r, f);
-  const Vec3f d = p - c.position;
-  const float z = dot(d, f);
+bool project(const Camera& c, int w, int h, const Vec3d& p, float& x, float& y) {
+  const Vec3d f = normalize(c.target - c.position), r = normalize(cross(f, c.up)), u = cross(r, f);
+  const Vec3d d = p - c.position;
+  const double z = dot(d, f);
   if (z <= 0) return false;
-  const float th = std::tan(0.5f * c.fovy_degrees * kPi / 180), tw = th * float(w) / float(h);
-  x = (dot(d, r) / (z * tw) + 1) * 0.5f * float(w);
-  y = (1 - dot(d, u) / (z * th)) * 0.5f * float(h);
+  const double th = std::tan(0.5 * c.fovy_degrees * kPi / 180), tw = th * double(w) / double(h);
+  x = float((dot(d, r) / (z * tw) + 1) * 0.5 * double(w));
+  y = float((1 - dot(d, u) / (z * th)) * 0.5 * double(h));
   return true;
 }
 
@@ -43,18 +43,18 @@ TEST(Camera, VerticalFieldOfViewAndRowsTopDown) {
   EXPECT_NEAR(std::atan2(right.x, right.y), std::atan(2.0f), 1e-6f);  // aspect 2: tan(half width) = 2
   // Pixel (0, 0) is sampled at its centre (0.5, 0.5).
   float x, y;
-  ASSERT_TRUE(project(c, 200, 100, c.position + rays.direction(0.5f, 0.5f), x, y));
+  ASSERT_TRUE(project(c, 200, 100, c.position + Vec3d(rays.direction(0.5f, 0.5f)), x, y));
   EXPECT_NEAR(x, 0.5f, 1e-4f);
   EXPECT_NEAR(y, 0.5f, 1e-4f);
 }
 
 TEST(Camera, FitToBoundsKeepsEveryCornerInsideAndTouchesAnEdge) {
-  const Box3f box{{-3, 10, 2}, {5, 14, 30}};
-  for (const Vec3f view : {Vec3f{-1, -0.75f, -0.6f}, Vec3f{0, 1, 0}, Vec3f{1, 0, -0.2f}}) {
-    const Camera c = fit_to_bounds(box, 4.0f / 3, 45, view);
+  const Box3d box{{-3, 10, 2}, {5, 14, 30}};
+  for (const Vec3d view : {Vec3d{-1, -0.75, -0.6}, Vec3d{0, 1, 0}, Vec3d{1, 0, -0.2}}) {
+    const Camera c = fit_to_bounds(box, 4.0 / 3, 45, view);
     float min_margin = 1e9f;
     for (int i = 0; i < 8; ++i) {
-      const Vec3f p{(i & 1) ? box.hi.x : box.lo.x, (i & 2) ? box.hi.y : box.lo.y, (i & 4) ? box.hi.z : box.lo.z};
+      const Vec3d p{(i & 1) ? box.hi.x : box.lo.x, (i & 2) ? box.hi.y : box.lo.y, (i & 4) ? box.hi.z : box.lo.z};
       float x, y;
       ASSERT_TRUE(project(c, 1024, 768, p, x, y));
       EXPECT_GE(x, -0.01f);
@@ -69,7 +69,7 @@ TEST(Camera, FitToBoundsKeepsEveryCornerInsideAndTouchesAnEdge) {
 
 TEST(Camera, OrbitKeepsDistanceAndComesBack) {
   const Camera c{{10, 3, 4}, {1, 2, 3}, {0, 0, 1}, 45};
-  const float d0 = length(c.position - c.target);
+  const double d0 = length(c.position - c.target);
   Camera o = c;
   for (int i = 0; i < 100; ++i) {
     o = orbit(c, 2 * kPi * float(i) / 100);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <tuple>
 
 #include "core/render/image_io.h"
 #include "core/demo/demo_scenes.h"
@@ -154,13 +155,14 @@ TEST(Renderer, ConstantCircularTubeAgreesWithEmbreeRoundCurve) {
   // the view: the tubelets and Embree's round curve (radius √(r1·r2) = r) are the same cylinder.
   std::vector<Element> tube = {straight_tube(1, 400, 2.5, 2.5, 41)};
   TubeletSettings ts;
-  ts.shorten = 0;
-  ts.caps = false;
+  ts.joints = JointMode::gap;
+  ts.gap_shorten = 0;
+  ts.closed_ends = false;
   const RenderScene tubes(test_device(), pointers(tube), ts, GeometryKind::tubelets);
   const RenderScene curves(test_device(), pointers(tube), ts, GeometryKind::round_curves);
   RenderSettings s = small(320, 240);
   std::size_t agree = 0, total = 0, hits = 0;
-  for (const Vec3f eye : {Vec3f{200, -30, 5}, Vec3f{210, 20, 25}, Vec3f{190, 8, -30}}) {
+  for (const Vec3d eye : {Vec3d{200, -30, 5}, Vec3d{210, 20, 25}, Vec3d{190, 8, -30}}) {
     const Camera cam{eye, {200, 0, 0}, {0, 0, 1}, 40};
     Framebuffer a(s.width, s.height), b(s.width, s.height);
     render_frame(tubes, cam, s, a);
@@ -177,23 +179,27 @@ TEST(Renderer, ConstantCircularTubeAgreesWithEmbreeRoundCurve) {
   RecordProperty("agreement", std::to_string(double(agree) / double(total)));
 }
 
-// Reference images: the built-in scenes rendered with fixed settings and committed as PNG.
-// DE_UPDATE_REFERENCE=1 rewrites them (after a deliberate change of the renderer's output).
-class ReferenceImage : public ::testing::TestWithParam<std::string> {};
+// Reference images: the built-in scenes rendered with fixed settings, in each joint mode, and
+// committed as PNG (tests/unit/reference/SCENE-MODE.png). DE_UPDATE_REFERENCE=1 rewrites them
+// (after a deliberate change of the renderer's output).
+class ReferenceImage : public ::testing::TestWithParam<std::tuple<std::string, JointMode>> {};
 
 TEST_P(ReferenceImage, MatchesWithinOneLevelMeanAbsoluteError) {
-  const std::string name = GetParam();
+  const auto& [name, joints] = GetParam();
   const DataSet d = demo_scene(name, 1);
-  const RenderScene scene(test_device(), pointers(d.elements), {});
+  TubeletSettings ts;
+  ts.joints = joints;
+  const RenderScene scene(test_device(), pointers(d.elements), ts);
   RenderSettings s = small(160, 120);
   s.shadows = true;
   s.ao_samples = 2;
   s.seed = 1;
-  const Camera cam = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
+  const Camera cam = fit_to_bounds(scene.bounds(), double(s.width) / double(s.height));
   Framebuffer fb(s.width, s.height);
   for (int i = 0; i < 2; ++i) render_frame(scene, cam, s, fb);
   const Rgb8Image got{s.width, s.height, fb.rgb8()};
-  const std::string path = std::string(DE_SOURCE_DIR) + "/tests/unit/reference/" + name + ".png";
+  const std::string path =
+      std::string(DE_SOURCE_DIR) + "/tests/unit/reference/" + name + "-" + std::string(joint_mode_name(joints)) + ".png";
   if (std::getenv("DE_UPDATE_REFERENCE")) write_image(path, got);
   ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing (DE_UPDATE_REFERENCE=1 writes it)";
   const Rgb8Image want = read_image_rgb8(path);
@@ -206,7 +212,12 @@ TEST_P(ReferenceImage, MatchesWithinOneLevelMeanAbsoluteError) {
   EXPECT_LE(mae, 1.0) << "mean absolute error per channel, in 8-bit levels";
 }
 
-INSTANTIATE_TEST_SUITE_P(BuiltInScenes, ReferenceImage, ::testing::Values("straight", "helix", "torus", "population"));
+INSTANTIATE_TEST_SUITE_P(BuiltInScenes, ReferenceImage,
+                         ::testing::Combine(::testing::Values("straight", "helix", "torus", "population"),
+                                            ::testing::Values(JointMode::gap, JointMode::miter, JointMode::round)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + std::string(joint_mode_name(std::get<1>(info.param)));
+                         });
 
 TEST(Renderer, ElementColoursAreStableAcrossSelections) {
   const DataSet d = demo_scene("population");

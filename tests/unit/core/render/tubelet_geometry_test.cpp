@@ -21,6 +21,11 @@ struct Probe {
   Vec3f org, dir;
 };
 
+// A ray given in world coordinates, moved into the scene's local frame.
+Probe local(const RenderScene& scene, const Vec3d& world_org, const Vec3f& dir) {
+  return {Vec3f(world_org - scene.origin()), dir};
+}
+
 std::vector<Probe> random_probes(const Box3f& box, std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<float> u(0, 1);
@@ -83,7 +88,7 @@ void check_packets(const RenderScene& scene, const std::vector<Probe>& probes, F
 TEST(TubeletGeometry, PacketsAgreeWithSingleRaysAndHonourTheValidMask) {
   const DataSet d = demo_scene("population");
   const RenderScene scene(test_device(), pointers(d.elements), {});
-  const auto probes = random_probes(scene.bounds(), 4096, test_seed());
+  const auto probes = random_probes(scene.local_bounds(), 4096, test_seed());
   std::mt19937_64 rng(test_seed());
   // Embree keeps a packet (and its valid mask) intact only for the widths the CPU runs natively;
   // otherwise it re-packs the rays and may trace masked-off lanes (rtcIntersect4/8/16 docs: "may
@@ -101,7 +106,7 @@ TEST(TubeletGeometry, PacketsAgreeWithSingleRaysAndHonourTheValidMask) {
 TEST(TubeletGeometry, OccludedPacketsAgreeWithSingleRays) {
   const DataSet d = demo_scene("population");
   const RenderScene scene(test_device(), pointers(d.elements), {});
-  const auto probes = random_probes(scene.bounds(), 2048, test_seed() + 1);
+  const auto probes = random_probes(scene.local_bounds(), 2048, test_seed() + 1);
   for (std::size_t base = 0; base + 8 <= probes.size(); base += 8) {
     alignas(32) int valid[8];
     alignas(32) RTCRay8 r;
@@ -149,7 +154,7 @@ TEST(TubeletGeometry, FilterFunctionsSeeCandidatesAndCanRejectThem) {
   std::vector<Element> tubes = {straight_tube(1, 20, 1, 1, 5), straight_tube(2, 20, 1, 1, 5)};
   for (Sample& s : tubes[1].samples) s.c.y += 10;
   const RenderScene scene(test_device(), pointers(tubes), {}, GeometryKind::tubelets, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
-  const Probe ray{{12.5f, -20, 0}, {0, 1, 0}};  // mid-segment, away from the shortening gaps
+  const Probe ray = local(scene, {12.5, -20, 0}, {0, 1, 0});  // mid-segment
   const RTCRayHit plain = single(scene, ray);
   ASSERT_NE(plain.hit.geomID, RTC_INVALID_GEOMETRY_ID);
   ASSERT_EQ(scene.source(plain.hit.primID).element, 0u);
@@ -185,10 +190,8 @@ TEST(TubeletGeometry, FilterFunctionsSeeCandidatesAndCanRejectThem) {
 
 TEST(TubeletGeometry, HitAttributesLocateTheHit) {
   std::vector<Element> tube = {straight_tube(7, 40, 2, 2, 9)};
-  TubeletSettings ts;
-  ts.shorten = 0;
-  const RenderScene scene(test_device(), pointers(tube), ts);
-  const RTCRayHit h = single(scene, {{12.5f, -10, 0}, {0, 1, 0}});
+  const RenderScene scene(test_device(), pointers(tube), TubeletSettings{});
+  const RTCRayHit h = single(scene, local(scene, {12.5, -10, 0}, {0, 1, 0}));
   ASSERT_NE(h.hit.geomID, RTC_INVALID_GEOMETRY_ID);
   const HitSource src = scene.source(h.hit.primID);
   EXPECT_EQ(scene.elements()[src.element].id, 7u);

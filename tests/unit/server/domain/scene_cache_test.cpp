@@ -124,14 +124,19 @@ TEST(SceneCache, TubeletOptionsMakeTheirOwnScenes) {
   SceneCache cache(test_device(), {}, 1ull << 30);
   const auto helix = c.find("helix");
   const auto plain = cache.get(helix, {});
-  const auto capped = cache.get(helix, {}, {true, true});
-  const auto unshortened = cache.get(helix, {}, {false, false});
-  EXPECT_EQ(cache.builds(), 3u);
-  EXPECT_NE(plain.get(), capped.get());
-  EXPECT_EQ(plain->scene->tubelets().front().caps, 0);
-  EXPECT_NE(capped->scene->tubelets().front().caps, 0);
-  EXPECT_EQ(unshortened->scene->tubelets().front().vmin, 0.0f);  // ε = 0: each tubelet starts at its sample
-  EXPECT_GT(plain->scene->tubelets().front().vmin, 0.0f);
+  const auto open = cache.get(helix, {}, {JointMode::miter, false});
+  const auto gap = cache.get(helix, {}, {JointMode::gap, true});
+  const auto round = cache.get(helix, {}, {JointMode::round, true});
+  EXPECT_EQ(cache.builds(), 4u);
+  EXPECT_NE(plain.get(), open.get());
+  EXPECT_EQ(cache.get(helix, {}, {JointMode::miter, true}).get(), plain.get()) << "the defaults are miter, closed";
+  EXPECT_NE(plain->scene->tubelets().front().caps & Tubelet::kCapAtMin, 0);
+  EXPECT_EQ(open->scene->tubelets().front().caps & Tubelet::kCapAtMin, 0);
+  EXPECT_EQ(plain->scene->tubelets().front().vmin, 0.0f);  // joined: the first tubelet starts at its sample
+  EXPECT_GT(gap->scene->tubelets().front().vmin, 0.0f);    // gap: shortened by ε
+  std::size_t spheroids = 0;
+  for (const Tubelet& tb : round->scene->tubelets()) spheroids += tb.joint.present();
+  EXPECT_GT(spheroids, 0u);
 }
 
 TEST(SceneCache, EvictsLeastRecentlyUsedOverTheBound) {
