@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 
+#include "core/demo/demo_scenes.h"
 #include "tests/unit/support/test_seed.h"
 
 namespace de {
@@ -179,6 +181,91 @@ TEST(TubeletIntersect, ReintersectFromAHitFindsTheFarSideNotItself) {
     }
   }
   EXPECT_GT(through, 500);
+}
+
+
+// Joined tubelets (mitred planes, sections held beyond [0, L], caps on the planes, round-joint
+// spheroids) against a dense scan of the point-in-tubelet test in double along each ray, on
+// fresh random bent elements with eccentric sections: the first point inside, bisected to
+// 1e-12, is where the kernel must hit.
+TEST(TubeletIntersect, JoinedTubeletsAgreeWithADenseScanOfTheSolid) {
+  std::mt19937_64 rng(test_seed());
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> g(0, 1);
+  int compared = 0, grazing = 0, misses = 0, slivers = 0;
+  double worst = 0;
+  for (const JointMode mode : {JointMode::miter, JointMode::round}) {
+    TubeletSettings s;
+    s.joints = mode;
+    for (int n = 0; n < 25; ++n) {
+      const double bend = (150 * u(rng)) * std::numbers::pi / 180, r1 = 0.5 + 2 * u(rng), r2 = r1 / (1 + 19 * u(rng));
+      const double L = (3 + 5 * u(rng)) * r1;
+      const Element e = element_along(1, {{-L, 0, 0}, {0, 0, 0}, {L * std::cos(bend), L * std::sin(bend), 0}},
+                                      {std::numbers::pi * u(rng), 0.1, 0.15}, {r1, 1.3 * r1, r1}, {r2, r2, 1.2 * r2});
+      std::vector<Tubelet> tubes;
+      append_tubelets(e, 0, s, tubes);
+      for (const Tubelet& tb : tubes) {
+        const Box3f box = tubelet_bounds(tb);
+        const Vec3d lo(box.lo), hi(box.hi), ext = hi - lo;
+        const double size = length(ext);
+        for (int r = 0; r < 40; ++r) {
+          const Vec3d aim{lo.x + u(rng) * ext.x, lo.y + u(rng) * ext.y, lo.z + u(rng) * ext.z};
+          const Vec3d d = normalize(Vec3d{g(rng), g(rng), g(rng)});
+          const Vec3f org(aim - 2 * size * d), dir(d);
+          const Vec3d o(org), dd(dir);
+          // The scan: the ray crosses the box within t ∈ [size, 3·size].
+          const int steps = 4000;
+          double first = -1, inside_run = 0;
+          for (int k = 0; k <= steps; ++k) {
+            const double t = size + 2 * size * k / steps;
+            if (tubelet_contains(tb, o + t * dd)) {
+              if (first < 0) first = t;
+              inside_run += 2 * size / steps;
+            } else if (first >= 0) {
+              break;
+            }
+          }
+          TubeletHit h;
+          const bool hit = intersect_tubelet(tb, org, dir, 0.0f, kInf, h);
+          if (first >= 0) {
+            double a = first - 2 * size / steps, b = first;  // outside at a, inside at b
+            for (int it = 0; it < 80 && b - a > 1e-12 * size; ++it) {
+              const double m = 0.5 * (a + b);
+              (tubelet_contains(tb, o + m * dd) ? b : a) = m;
+            }
+            if (!hit) {
+              // Only a sliver thinner than the scan's steps may be missed.
+              EXPECT_LE(inside_run, 4 * size / steps) << joint_mode_name(mode) << " bend " << bend;
+              ++misses;
+              continue;
+            }
+            if (double(h.t) < b - 1e-5 * size) {
+              // An earlier sliver, thinner than the scan's steps: genuine if the kernel's hit is
+              // an entry (just past it the ray is inside).
+              EXPECT_TRUE(tubelet_contains(tb, o + (double(h.t) + 1e-7 * size) * dd))
+                  << joint_mode_name(mode) << " bend " << bend << " t " << h.t << " scan " << b;
+              ++slivers;
+              continue;
+            }
+            const double err = std::fabs(double(h.t) - b) / size;
+            worst = std::max(worst, err);
+            EXPECT_LT(err, 1e-5) << joint_mode_name(mode) << " bend " << bend << " t " << h.t << " scan " << b;
+            ++compared;
+          } else if (hit) {
+            // A hit the scan did not see is a graze: points just past it are not inside.
+            ++grazing;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_LT(grazing, compared / 100);
+  RecordProperty("compared", std::to_string(compared));
+  RecordProperty("worst_relative_error", std::to_string(worst));
+  RecordProperty("grazing_hits_unseen_by_the_scan", std::to_string(grazing));
+  RecordProperty("slivers_the_kernel_missed", std::to_string(misses));
+  RecordProperty("slivers_the_scan_missed", std::to_string(slivers));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -225,6 +226,214 @@ TEST(Tubelet, ContainsAgreesWithTheImplicitFunction) {
   EXPECT_FALSE(tubelet_contains(tb, local_to_world(tb, 0, 1.01, 0.5)));
   EXPECT_FALSE(tubelet_contains(tb, {-0.01, 0, 0}));
   EXPECT_FALSE(tubelet_contains(tb, {10.01, 0, 0}));
+}
+
+
+// The generalised-eigenvalue form of section_deviation against the radius ratio sampled over
+// 7200 directions, on fresh random forms.
+TEST(Tubelet, SectionDeviationIsTheLargestRadiusRatioError) {
+  std::mt19937_64 rng(test_seed());
+  std::uniform_real_distribution<double> u(0, 1);
+  auto random_form = [&] {
+    return ellipse_form(kPi * u(rng), std::exp(4 * u(rng) - 2), std::exp(4 * u(rng) - 2));
+  };
+  double worst = 0;
+  for (int n = 0; n < 300; ++n) {
+    const Sym2<double> a = random_form(), b = random_form(), mid = random_form();
+    const Sym2<double> lin = 0.5 * (a + b);
+    double sampled = 0;
+    for (int k = 0; k < 7200; ++k) {
+      const double phi = kPi * k / 7200;
+      const double dx = std::cos(phi), dy = std::sin(phi);
+      sampled = std::max(sampled, std::fabs(std::sqrt(mid.quad(dx, dy) / lin.quad(dx, dy)) - 1));
+    }
+    const double closed = section_deviation(a, b, mid);
+    EXPECT_GE(closed, sampled * (1 - 1e-9));
+    worst = std::max(worst, (closed - sampled) / std::max(sampled, 1e-12));
+  }
+  EXPECT_LT(worst, 1e-4) << "the sampled maximum misses the closed form by more than the sampling can";
+  RecordProperty("worst_relative_excess_over_sampling", std::to_string(worst));
+}
+
+// The width of the section in direction d: 1/sqrt(dᵀ M d).
+double radius_along(const Sym2<double>& m, double angle) { return 1 / std::sqrt(m.quad(std::cos(angle), std::sin(angle))); }
+
+// The "candy wrapper": a 200:1 ribbon turning 8° per sample (under the π/16 rotation limit)
+// along a straight line. Interpolating the forms linearly pinches its width to about 7% between
+// samples; subdivision must keep every section within 5% of the ellipse that turns with it.
+TEST(Tubelet, TurningRibbonsKeepTheirWidth) {
+  const double turn = 8 * kPi / 180, r1 = 2, r2 = 0.01;
+  std::vector<Vec3d> centres;
+  std::vector<double> angles, ra, rb;
+  for (int k = 0; k < 5; ++k) {
+    centres.push_back({5.0 * k, 0, 0});
+    angles.push_back(turn * k);
+    ra.push_back(r1);
+    rb.push_back(r2);
+  }
+  const Element e = element_along(1, centres, angles, ra, rb);
+  auto worst_width = [&](const TubeletSettings& s, std::size_t& count) {
+    std::vector<Tubelet> out;
+    append_tubelets(e, 0, s, out);
+    count = out.size();
+    double worst = 1;
+    for (const Tubelet& tb : out) {
+      for (const double f : {0.25, 0.5, 0.75}) {
+        const double v = f * tb.length;
+        // The section that turns with the samples: angle linear along x (the tubelet frame's u1
+        // is the ribbon's wide axis at v = 0), radii constant.
+        const double x = dot(Vec3d(tb.c0) + v * Vec3d(tb.t), Vec3d{1, 0, 0});
+        const Vec3d wide_world = element_along(1, {{0, 0, 0}, {1, 0, 0}}, {0, 0}, {1, 1}, {1, 1}).samples[0].q1;
+        (void)wide_world;
+        const double want_angle = turn * x / 5;
+        // In the tubelet's frame the wide axis is at (want_angle − angle of u1).
+        const double u1_angle = turn * dot(Vec3d(tb.c0), Vec3d{1, 0, 0}) / 5;
+        const double a = want_angle - u1_angle;
+        worst = std::min(worst, radius_along(tb.section(v), a) / r1);
+      }
+    }
+    return worst;
+  };
+  TubeletSettings plain;
+  plain.max_section_deviation = std::numeric_limits<double>::infinity();  // the paper's rules only
+  std::size_t before = 0, after = 0;
+  const double pinched = worst_width(plain, before);
+  const double kept = worst_width(TubeletSettings{}, after);
+  EXPECT_LT(pinched, 0.2) << "the paper's rules alone let the ribbon pinch";
+  EXPECT_GE(kept, 0.95 - 1e-3) << "width kept at the worst point of any piece";
+  RecordProperty("width_kept_paper_rules", std::to_string(pinched));
+  RecordProperty("width_kept", std::to_string(kept));
+  RecordProperty("tubelets_per_segment_paper_rules", std::to_string(double(before) / 4));
+  RecordProperty("tubelets_per_segment", std::to_string(double(after) / 4));
+}
+
+// An element bent at sample 1 by `bend` (in the xy plane), sections turned by `turn` there.
+Element bent(double bend, double L, double r1, double r2, double turn) {
+  return element_along(1, {{-L, 0, 0}, {0, 0, 0}, {L * std::cos(bend), L * std::sin(bend), 0}}, {0.3, 0.3 + turn, 0.3 + turn},
+                       {r1, r1, r1}, {r2, r2, r2});
+}
+
+Vec3d on_plane_point(const Tubelet& tb, const ClipPlane& p, double wx, double wy) {
+  return local_to_world(tb, wx, wy, p.v_at(wx, wy));
+}
+
+// On the outer side of a bend both neighbours reach the plane with their end sections, which
+// are one ellipse (the next sample's carried along the bend): there they meet exactly. On the
+// inner side each is cut inside its own interpolation, so their outlines differ by what the
+// section changes over that stretch (the closed faces cover the difference).
+TEST(Tubelet, MitredNeighboursCutTheirSharedPlaneInTheSameEllipse) {
+  for (const double bend_deg : {5.0, 30.0, 60.0, 89.0}) {
+    TubeletSettings s;
+    s.subdivide = false;
+    std::vector<Tubelet> out;
+    append_tubelets(bent(bend_deg * kPi / 180, 8, 2, 0.5, 0.1), 0, s, out);
+    ASSERT_EQ(out.size(), 2u);
+    const Tubelet &a = out[0], &b = out[1];
+    ASSERT_TRUE(a.end.tilt_x != 0 || a.end.tilt_y != 0) << bend_deg;
+    EXPECT_FALSE(a.joint.present());
+    double worst_plane = 0, worst_outer = 0, worst_inner = 0;
+    int outer = 0;
+    for (int k = 0; k < 256; ++k) {
+      // A point of b's cut outline: on b's start plane, on b's wall (b's frame has m0 diagonal).
+      const double phi = 2 * kPi * k / 256;
+      double wx = std::cos(phi) / std::sqrt(double(b.m0.a)), wy = std::sin(phi) / std::sqrt(double(b.m0.c));
+      const double vb = b.start.v_at(wx, wy);
+      if (vb > 0) {  // inner side: b's section at vb, found by scaling w onto it
+        const double f = 1 / std::sqrt(b.section(vb).quad(wx, wy));
+        wx *= f;
+        wy *= f;
+      }
+      const Vec3d p = on_plane_point(b, b.start, wx, wy);
+      const Vec3d r = p - Vec3d(a.c0);
+      const double ax = dot(r, Vec3d(a.u1)), ay = dot(r, Vec3d(a.u2)), av = dot(r, Vec3d(a.t));
+      worst_plane = std::max(worst_plane, std::fabs(av - a.end.v_at(ax, ay)));
+      const double wall = std::fabs(a.section(av).quad(ax, ay) - 1);
+      if (av > a.length && vb < 0) {
+        worst_outer = std::max(worst_outer, wall);
+        ++outer;
+      } else {
+        worst_inner = std::max(worst_inner, wall);
+      }
+    }
+    EXPECT_GT(outer, 0);
+    EXPECT_LT(worst_plane, 1e-4) << bend_deg << "°: the planes differ";
+    EXPECT_LT(worst_outer, 1e-4) << bend_deg << "°: the cut ellipses differ on the outer side";
+    EXPECT_LT(worst_inner, 0.2) << bend_deg << "°: the inner outlines differ more than the section changes";
+    RecordProperty("inner_mismatch_" + std::to_string(int(bend_deg)), std::to_string(worst_inner));
+  }
+}
+
+TEST(Tubelet, SharpOrCrowdedBendsAreJoinedRound) {
+  TubeletSettings s;
+  s.subdivide = false;
+  // Past max_miter_bend (90°): round.
+  std::vector<Tubelet> out;
+  append_tubelets(bent(120 * kPi / 180, 8, 2, 1, 0), 0, s, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_TRUE(out[0].joint.present());
+  EXPECT_EQ(out[0].end.tilt_x, 0.0f);
+  EXPECT_EQ(out[0].end.tilt_y, 0.0f);
+  EXPECT_EQ(out[1].start.tilt_x, 0.0f);
+  // A segment of length 2 between two 80° bends of a tube of radius 2: both mitre planes would
+  // need tan(40°)·2 ≈ 1.7 each, more than the segment has. The sharper joint goes round and what
+  // stays mitred leaves the segment room (its planes do not cross within the section).
+  out.clear();
+  const Element zig = element_along(1, {{-8, 0, 0}, {0, 0, 0}, {2 * std::cos(1.4), 2 * std::sin(1.4), 0},
+                                        {2 * std::cos(1.4) + 8, 2 * std::sin(1.4) + 1, 0}},
+                                    {0, 0, 0, 0}, {2, 2, 2, 2}, {2, 2, 2, 2});
+  append_tubelets(zig, 0, s, out);
+  ASSERT_EQ(out.size(), 3u);
+  int round = 0;
+  for (const Tubelet& tb : out) round += tb.joint.present();
+  EXPECT_GE(round, 1);
+  const Tubelet& mid = out[1];
+  for (int k = 0; k < 64; ++k) {
+    const double phi = 2 * kPi * k / 64;
+    const double wx = 2 * std::cos(phi), wy = 2 * std::sin(phi);
+    EXPECT_LT(mid.start.v_at(wx, wy), mid.end.v_at(wx, wy)) << "the middle segment's planes cross inside it";
+  }
+}
+
+// A round joint's spheroid holds the section at every angle of the bend: the end section
+// turned about the bend axis through the joint, from one tangent to the other.
+TEST(Tubelet, RoundJointsHoldTheSectionSweptThroughTheBend) {
+  std::mt19937_64 rng(test_seed());
+  std::uniform_real_distribution<double> u(0, 1);
+  TubeletSettings s;
+  s.joints = JointMode::round;
+  s.subdivide = false;
+  int checked = 0;
+  for (int n = 0; n < 200; ++n) {
+    const double bend = (5 + 150 * u(rng)) * kPi / 180, r1 = 0.5 + 2 * u(rng), r2 = r1 / (1 + 19 * u(rng));
+    const Element e = element_along(1, {{-8, 0, 0}, {0, 0, 0}, {8 * std::cos(bend), 8 * std::sin(bend), 0}},
+                                    {kPi * u(rng), 0, 0}, {r1, r1, r1}, {r2, r2, r2});
+    std::vector<Tubelet> out;
+    append_tubelets(e, 0, s, out);
+    ASSERT_EQ(out.size(), 2u);
+    const Tubelet& a = out[0];
+    ASSERT_TRUE(a.joint.present());
+    const Vec3d t0(a.t), t1(out[1].t), b = normalize(cross(t0, t1));
+    const Sym2<double> m = sym2_cast<double>(a.m1);
+    const Eigen2 ea = eigen(m);
+    for (int k = 0; k < 32; ++k) {
+      // A point on the end section boundary (slightly inside), in a's frame at v = L.
+      const double phi = 2 * kPi * k / 32;
+      const double c = std::cos(ea.theta), sn = std::sin(ea.theta);
+      const double ra = 1 / std::sqrt(ea.large), rb = 1 / std::sqrt(ea.small);
+      const double px = ra * std::cos(phi), py = rb * std::sin(phi);
+      const double wx = 0.999 * (c * px - sn * py), wy = 0.999 * (sn * px + c * py);
+      const Vec3d offset = wx * Vec3d(a.u1) + wy * Vec3d(a.u2);
+      for (int j = 0; j <= 8; ++j) {
+        const double angle = bend * j / 8;
+        const Vec3d turned = std::cos(angle) * offset + std::sin(angle) * cross(b, offset) +
+                             ((1 - std::cos(angle)) * dot(b, offset)) * b;
+        const Vec3d p = Vec3d(a.c0) + double(a.length) * t0 + turned;
+        ASSERT_TRUE(tubelet_contains(a, p)) << "bend " << bend << " point " << k << " angle " << angle;
+        ++checked;
+      }
+    }
+  }
+  RecordProperty("points_checked", std::to_string(checked));
 }
 
 }  // namespace
