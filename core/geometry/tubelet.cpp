@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace de {
 
@@ -303,14 +304,8 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
       // across the whole of a tilted plane); the slab of the first and last piece reaches as far
       // beyond its end as the plane does over the end section.
       const double seg_start = -ua * g.length, seg_end = (1 - ua) * g.length;
-      if (g.start_mitred) {
-        tb.start = clip_plane(g.start_normal, u1, u2, g.t, seg_start);
-        if (ua == 0) vmin = -plane_reach(tb.start.tilt_x, tb.start.tilt_y, m0) * (1 + 1e-5);
-      }
-      if (g.end_mitred) {
-        tb.end = clip_plane(g.end_normal, u1, u2, g.t, seg_end);
-        if (ub == 1) vmax = L + plane_reach(tb.end.tilt_x, tb.end.tilt_y, m1) * (1 + 1e-5);
-      }
+      if (g.start_mitred) tb.start = clip_plane(g.start_normal, u1, u2, g.t, seg_start);
+      if (g.end_mitred) tb.end = clip_plane(g.end_normal, u1, u2, g.t, seg_end);
       tb.vmin = float(vmin);
       tb.vmax = float(vmax);
       if (!g.start_mitred) tb.start = {tb.vmin, 0, 0};
@@ -321,6 +316,8 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
       tb.caps = s.closed_ends ? both : 0;
       tb.element = element_index;
       tb.segment = std::uint32_t(g.k);
+      if (g.start_mitred && ua == 0) tb.vmin = float(-plane_reach(tb.start.tilt_x, tb.start.tilt_y, m0) * (1 + 1e-5));
+      if (g.end_mitred && ub == 1) tb.vmax = float(L + plane_reach(tb.end.tilt_x, tb.end.tilt_y, m1) * (1 + 1e-5));
       out.push_back(finish(tb));
     };
     auto split = [&](auto&& self, double ua, const Section& sa, double ub, const Section& sb, int depth) -> void {
@@ -341,13 +338,64 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
   }
 }
 
+namespace {
+
+// max {c·w : wᵀ M w ≤ 1, side·(k·w) ≥ 0}: a linear function over half an ellipse cut through its
+// centre. At the ellipse's own maximiser if that lies in the half, else at an end of the chord.
+double half_ellipse_max(const Sym2<double>& m, double cx, double cy, double kx, double ky, double side) {
+  const double det = m.a * m.c - m.b * m.b;
+  const Sym2<double> inv{m.c / det, -m.b / det, m.a / det};
+  const double norm = std::sqrt(std::max(0.0, inv.quad(cx, cy)));
+  if (norm > 0) {
+    const double wx = (inv.a * cx + inv.b * cy) / norm, wy = (inv.b * cx + inv.c * cy) / norm;
+    if (side * (kx * wx + ky * wy) >= 0) return norm;
+  }
+  const double dx = -ky, dy = kx, len = std::sqrt(m.quad(dx, dy));
+  return std::fabs(cx * dx + cy * dy) / len;
+}
+
+// The box of a wedge: the part of a tubelet beyond v = 0 (at_start) or v = L, where its end
+// section is held constant up to a tilted plane through the axis there. It lies on the side of
+// the bend where that plane is beyond the end: between the half of the end ellipse in the plane
+// v = 0 (or L) and the same half projected along the axis onto the tilted plane.
+void wedge_box(const Tubelet& tb, bool at_start, Vec3d& lo, Vec3d& hi) {
+  const ClipPlane& p = at_start ? tb.start : tb.end;
+  const Sym2<double> m = sym2_cast<double>(at_start ? tb.m0 : tb.m1);
+  const double face = at_start ? 0.0 : double(tb.length);
+  const double side = at_start ? -1 : 1;  // the half where the plane lies beyond the face
+  const Vec3d c0(tb.c0), u1(tb.u1), u2(tb.u2), t(tb.t);
+  for (int j = 0; j < 3; ++j) {
+    double l = HUGE_VAL, h = -HUGE_VAL;
+    // The flat half at v = face, and the tilted half at v = offset + k·w.
+    const double flat_x = u1[j], flat_y = u2[j];
+    const double tilt_x = u1[j] + t[j] * p.tilt_x, tilt_y = u2[j] + t[j] * p.tilt_y;
+    for (const auto& [cx, cy, base] : {std::tuple{flat_x, flat_y, face * t[j]}, std::tuple{tilt_x, tilt_y, double(p.offset) * t[j]}}) {
+      h = std::max(h, base + half_ellipse_max(m, cx, cy, p.tilt_x, p.tilt_y, side));
+      l = std::min(l, base - half_ellipse_max(m, -cx, -cy, p.tilt_x, p.tilt_y, side));
+    }
+    lo = {j == 0 ? c0.x + l : lo.x, j == 1 ? c0.y + l : lo.y, j == 2 ? c0.z + l : lo.z};
+    hi = {j == 0 ? c0.x + h : hi.x, j == 1 ? c0.y + h : hi.y, j == 2 ? c0.z + h : hi.z};
+  }
+}
+
+}  // namespace
+
 Box3f tubelet_bounds(const Tubelet& tb) {
-  const Vec3d h0 = section_half_extent(tb, tb.section(tb.vmin));
-  const Vec3d h1 = section_half_extent(tb, tb.section(tb.vmax));
-  const Vec3d h = vmax(h0, h1);
   const Vec3d c0(tb.c0), t(tb.t);
-  const Vec3d e0 = c0 + double(tb.vmin) * t, e1 = c0 + double(tb.vmax) * t;
+  // The part within [0, L] (clipped to the slab): the end ellipses swept along the axis; the
+  // parts beyond it at a mitred end: their wedges.
+  const double va = std::max(double(tb.vmin), 0.0), vb = std::min(double(tb.vmax), double(tb.length));
+  const Vec3d h = vmax(section_half_extent(tb, tb.section(va)), section_half_extent(tb, tb.section(vb)));
+  const Vec3d e0 = c0 + va * t, e1 = c0 + vb * t;
   Vec3d lo = vmin(e0, e1) - h, hi = vmax(e0, e1) + h;
+  for (const bool at_start : {true, false}) {
+    const bool beyond = at_start ? tb.vmin < 0 : tb.vmax > tb.length;
+    if (!beyond) continue;
+    Vec3d wl, wh;
+    wedge_box(tb, at_start, wl, wh);
+    lo = vmin(lo, wl);
+    hi = vmax(hi, wh);
+  }
   if (tb.joint.present()) {
     // Half extent of the spheroid along world axis e: sqrt(c² + (a² − c²)(b·e)²).
     const Vec3d b = double(tb.joint.axis_x) * Vec3d(tb.u1) + double(tb.joint.axis_y) * Vec3d(tb.u2);

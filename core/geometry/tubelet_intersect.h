@@ -176,9 +176,12 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
   const Real R = tb.radius_bound;
   const Real gg = gx * gx + gy * gy;
   bool wall = !empty && lo <= hi;
+  // The crossings of the end sections' elliptic cylinders (relative to tc): beyond [0, L] they
+  // are the wall itself.
+  Real tc = 0, cyl[2][2] = {{kInf, -kInf}, {kInf, -kInf}};
   if (wall && gg > 0) {
     const Real inv_gg = Real(1) / gg;
-    const Real tc = -(hx * gx + hy * gy) * inv_gg;
+    tc = -(hx * gx + hy * gy) * inv_gg;
     const Real px = hx + tc * gx, py = hy + tc * gy;  // closest approach to the axis
     const Real miss2 = R * R - (px * px + py * py);
     if (miss2 < 0) {
@@ -191,14 +194,16 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
       // section (tubelet.h): tighter than the circle for eccentric sections. Solved about tc,
       // where the offset from the axis is at most R, so the quadratics are well conditioned.
       Real elo = kInf, ehi = -kInf;
-      for (const Real v : {v_lo, v_hi}) {
-        const Sym2<Real> M = section_at(v);
+      for (int end = 0; end < 2; ++end) {
+        const Sym2<Real> M = section_at(end == 0 ? v_lo : v_hi);
         const Real A = M.quad(gx, gy), B = M.bilinear(gx, gy, px, py), C = M.quad(px, py) - Real(1);
         const Real disc = difference_of_products(B, B, A, C);
         if (disc < 0) continue;
         const Real q = -(B + std::copysign(std::sqrt(disc), B));
         Real r0 = q / A, r1 = (q != 0) ? C / q : r0;
         if (r0 > r1) std::swap(r0, r1);
+        cyl[end][0] = r0;
+        cyl[end][1] = r1;
         elo = std::min(elo, r0);
         ehi = std::max(ehi, r1);
       }
@@ -238,7 +243,17 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
       const Sym2<Real> slope = interpolated ? dm : zero;
       const Sym2<Real> Cm = section_at(F0);
       Real s;
-      if (!tubelet_detail::first_wall_root<Real, Method>(gx, gy, Hx, Hy, Cm, e * slope, a - t0, b - t0, t0, s)) continue;
+      if (interpolated || gg == 0) {
+        if (!tubelet_detail::first_wall_root<Real, Method>(gx, gy, Hx, Hy, Cm, e * slope, a - t0, b - t0, t0, s)) continue;
+      } else {
+        // Beyond [0, L] the wall is the end section's elliptic cylinder, already crossed in
+        // step 1c: its first crossing in [a, b].
+        const Real* r = cyl[F0 <= 0 ? 0 : 1];
+        const Real c0 = tc + r[0], c1 = tc + r[1];
+        if (c0 >= a && c0 <= b) s = c0 - t0;
+        else if (c1 >= a && c1 <= b) s = c1 - t0;
+        else continue;
+      }
       best = t0 + s;
       const Real wx = Hx + s * gx, wy = Hy + s * gy;
       v_best = F0 + s * e;

@@ -436,5 +436,41 @@ TEST(Tubelet, RoundJointsHoldTheSectionSweptThroughTheBend) {
   RecordProperty("points_checked", std::to_string(checked));
 }
 
+
+// Clipped and extended tubelets (mitred ends) and round joints keep conservative boxes: every
+// point inside them, found by rejection sampling around each, lies in its box.
+TEST(Tubelet, BoundsHoldMitredAndRoundTubelets) {
+  std::mt19937_64 rng(test_seed());
+  std::uniform_real_distribution<double> u(0, 1);
+  std::size_t inside = 0;
+  for (const JointMode mode : {JointMode::miter, JointMode::round}) {
+    TubeletSettings s;
+    s.joints = mode;
+    for (int n = 0; n < 60; ++n) {
+      const double bend = 150 * u(rng) * kPi / 180, r1 = 0.5 + 2 * u(rng), r2 = r1 / (1 + 19 * u(rng));
+      const double L = (3 + 5 * u(rng)) * r1;
+      std::vector<Tubelet> out;
+      append_tubelets(element_along(1, {{-L, 0, 0}, {0, 0, 0}, {L * std::cos(bend), L * std::sin(bend), 0}},
+                                    {kPi * u(rng), 0.1, 0.2}, {r1, 1.2 * r1, r1}, {r2, r2, 1.3 * r2}),
+                      0, s, out);
+      for (const Tubelet& tb : out) {
+        const Box3f box = tubelet_bounds(tb);
+        const double R = 1.5 * std::max<double>(tb.radius_bound, tb.joint.a + tb.joint.c);
+        for (int k = 0; k < 400; ++k) {
+          const double v = tb.vmin - R + (tb.vmax - tb.vmin + 2 * R) * u(rng);
+          const Vec3d p = local_to_world(tb, R * (2 * u(rng) - 1), R * (2 * u(rng) - 1), v);
+          if (!tubelet_contains(tb, p)) continue;
+          ++inside;
+          for (int i = 0; i < 3; ++i) {
+            ASSERT_GE(p[i], box.lo[i]) << joint_mode_name(mode) << " axis " << i;
+            ASSERT_LE(p[i], box.hi[i]) << joint_mode_name(mode) << " axis " << i;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(inside, 2000u);
+}
+
 }  // namespace
 }  // namespace de
