@@ -23,9 +23,10 @@
 // 1. Clip t to the clip region, to the bounding cylinder |w| ≤ radius_bound and to the
 //    elliptic cylinders of the two end sections. Roots are accepted only there, and the interval
 //    is finite, which step 2 needs.
-// 2. Split that interval where v crosses 0 and L; in each part re-centre the ray at the middle
-//    before forming the coefficients, so that |h| ≤ radius_bound: a camera 10³ cells away no
-//    longer costs hᵀCh − 1 its digits.
+// 2. Split that interval where v crosses 0 and L. Within [0, L] re-centre the ray at the middle
+//    of its part before forming the coefficients, so that |h| ≤ radius_bound: a camera 10³ cells
+//    away no longer costs hᵀCh − 1 its digits. Beyond it the wall is an end section's elliptic
+//    cylinder, whose crossings step 1c has already found.
 // 3. Solve in Real (double by default; float is kept for comparison in the benchmark). Two
 //    solvers (cubic_solver.h): Blinn's closed form as in the paper, each root polished by one
 //    Newton step, or the first root bracketed in the interval. Both meet the same accuracy in
@@ -268,12 +269,12 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
 
   // Closed faces: hit where the ray enters or leaves the clip region inside the section.
   if (tb.caps != 0 && !empty && clip_lo <= clip_hi) {
-    for (const auto& [tc, face] : {std::pair{clip_lo, lo_face}, std::pair{clip_hi, hi_face}}) {
-      if (face < 0 || !(tc > Real(tnear) && tc < Real(tfar) && tc < best)) continue;
+    for (const auto& [t_face, face] : {std::pair{clip_lo, lo_face}, std::pair{clip_hi, hi_face}}) {
+      if (face < 0 || !(t_face > Real(tnear) && t_face < Real(tfar) && t_face < best)) continue;
       if (!(tb.caps & (face < 2 ? Tubelet::kCapAtMin : Tubelet::kCapAtMax))) continue;
-      const Real wx = hx + tc * gx, wy = hy + tc * gy, vc = f + tc * e;
+      const Real wx = hx + t_face * gx, wy = hy + t_face * gy, vc = f + t_face * e;
       if (section_at(vc).quad(wx, wy) > Real(1)) continue;
-      best = tc;
+      best = t_face;
       v_best = vc;
       cap = true;
       switch (face) {

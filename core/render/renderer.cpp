@@ -202,9 +202,9 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
     shadow += counts.shadow;
     ao += counts.ao;
   };
-  for (int first = 0; first < tiles && !stop; first += part_tiles) {
-    if (first > 0 && control.between_parts) control.between_parts();
-    tbb::parallel_for(tbb::blocked_range<int>(first, std::min(first + part_tiles, tiles)), render_tiles);
+  for (int part = 0; part < tiles && !stop; part += part_tiles) {
+    if (part > 0 && control.between_parts) control.between_parts();
+    tbb::parallel_for(tbb::blocked_range<int>(part, std::min(part + part_tiles, tiles)), render_tiles);
   }
   if (stop) throw RenderCancelled();
   fb.finish_frame();
