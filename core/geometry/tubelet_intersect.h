@@ -129,6 +129,16 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
   const Real gx = dot(rd, u1), gy = dot(rd, u2), e = dot(rd, ax);
   const Real vmin = tb.vmin, vmax = tb.vmax, L = tb.length;
 
+  // Most calls are misses: reject a ray that passes the axis farther than the radius bound
+  // before anything else (walls and faces lie within it; a round joint's spheroid may not).
+  {
+    const Real R = tb.radius_bound, gg = gx * gx + gy * gy;
+    const Real hg = hx * gx + hy * gy, hh = hx * hx + hy * hy;
+    // Squared closest distance to the axis: |h|² − (h·g)²/|g|² (or |h|² for rays along it).
+    const bool outside = gg > 0 ? (hh * gg - hg * hg > R * R * gg) : (hh > R * R);
+    if (outside && !tb.joint.present()) return false;
+  }
+
   Real best = kInf;   // the nearest hit so far
   Real nb[3] = {0, 0, 0};  // its normal in the frame
   Real v_best = 0;
@@ -226,9 +236,10 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
   if (wall) {
     Real cuts[4] = {lo, hi, hi, hi};
     int n = 1;
-    if (e != 0) {
+    if (e != 0 && (vmin < 0 || vmax > L)) {  // only a mitred end reaches beyond [0, L]
+      const Real inv_e = Real(1) / e;
       for (const Real vk : {Real(0), L}) {
-        const Real tk = (vk - f) / e;
+        const Real tk = (vk - f) * inv_e;
         if (tk > lo && tk < hi) cuts[n++] = tk;
       }
       if (n == 3 && cuts[2] < cuts[1]) std::swap(cuts[1], cuts[2]);
