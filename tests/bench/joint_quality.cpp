@@ -1,5 +1,5 @@
 // de-bench-joints: how watertight each joint mode is (tests/stability/joint_rays.h). For bends
-// from 0° to 150° and sections from circular to 20:1, rays at points well inside the tube near
+// from 0° to 175° and sections from circular to 20:1, rays at points well inside the tube near
 // a joint: see-through rays (no hit before the point) and back-face-first hits per million, per
 // joint mode (and for the paper's own scheme: gap joints, open ends). Fresh random inputs every
 // run unless --seed is given.
@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
       return usage("unknown argument '" + a + "'");
     }
   }
-  const double bends[] = {0, 10, 20, 30, 45, 60, 75, 90, 105, 120, 135, 150};
+  const double bends[] = {0, 10, 20, 30, 45, 60, 75, 90, 105, 120, 135, 150, 165, 175};
   const double eccentricities[] = {1, 4, 20};
   nlohmann::json out{{"seed", seed}, {"elements_per_case", elements}, {"rays_per_element", rays},
                      {"default_joints", std::string(joint_mode_name(kDefaultJoints))}};
