@@ -41,29 +41,37 @@ Vec3d GradientField::fold(const Vec3d& p) const {
 }
 
 GradientField::Cell GradientField::locate(const Vec3d& p) const {
-  const Vec3d q = fold(p);
+  // The same cell and weights as folding first (fold()), without its division and the integer
+  // remainders for positions already inside the box, which trajectories nearly always are: this
+  // runs for every gradient a trajectory step takes.
   Cell c;
   int* lo[3] = {&c.i0, &c.j0, &c.k0};
   int* hi[3] = {&c.i1, &c.j1, &c.k1};
   double* fr[3] = {&c.fx, &c.fy, &c.fz};
   for (int a = 0; a < 3; ++a) {
     const int n = f_.dims[a];
-    const double x = q[a];
-    int i = int(std::floor(x));
-    double t = x - i;
+    const double dn = n;
+    double x = p[a];
     if (f_.periodic) {
-      i = ((i % n) + n) % n;
+      if (!(x >= 0 && x < dn)) x -= dn * std::floor(x / dn);
+      int i = int(x);
+      const double t = x - i;
+      if (i >= n) i -= n;  // x rounded up to n
       *lo[a] = i;
-      *hi[a] = (i + 1) % n;
+      *hi[a] = i + 1 == n ? 0 : i + 1;
+      *fr[a] = t;
     } else {
+      x = std::clamp(x, 0.0, dn - 1);
+      int i = int(x);
+      double t = x - i;
       if (i >= n - 1) {
         i = n - 2;
         t = 1;
       }
       *lo[a] = i;
       *hi[a] = i + 1;
+      *fr[a] = t;
     }
-    *fr[a] = t;
   }
   return c;
 }
