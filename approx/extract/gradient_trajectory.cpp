@@ -113,10 +113,16 @@ TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int di
   double step = h0;
   int run = 0;
   if (path) path->push_back(p);
+  // The flow at an accepted step's end, checked there for overshoot, is the next step's first
+  // stage: kept rather than evaluated again (a fifth of the gradient lookups).
+  Vec3d k1_next;
+  bool have_k1 = false;
   for (; end.steps < s.max_steps; ++end.steps) {
     Vec3d k1, k2, k3, k4;
     bool converged = false;
-    if (!velocity(p, k1)) {
+    const bool moving = have_k1 ? (k1 = k1_next, true) : velocity(p, k1);
+    have_k1 = false;
+    if (!moving) {
       converged = true;  // exactly critical (or a plateau)
     } else if (!velocity(p + (0.5 * step) * k1, k2) || !velocity(p + (0.5 * step) * k2, k3) ||
                !velocity(p + step * k3, k4)) {
@@ -131,6 +137,8 @@ TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int di
       const bool forward = dot(k2, k1) > 0 && dot(k3, k1) > 0 && dot(k4, k1) > 0;  // no stage past it
       if (forward && velocity(q, kq) && dot(kq, k1) > 0) {
         p = q;
+        k1_next = kq;
+        have_k1 = true;
         if (path && length(p - path->back()) >= spacing) path->push_back(p);
         if (++run >= 4 && step < h0) {  // grow back after a run of accepted steps
           step = std::min(2 * step, h0);
