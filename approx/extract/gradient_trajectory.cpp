@@ -102,7 +102,9 @@ TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int di
         const double hi = f.dims[a] - 1.0;
         if ((p[a] <= 0 && u[a] < 0) || (p[a] >= hi && u[a] > 0)) (a == 0 ? u.x : a == 1 ? u.y : u.z) = 0;
       }
-    const double len = std::hypot(u.x, u.y, u.z);  // no overflow for steep fields
+    // The gradient is stored in float, so its squares cannot overflow or underflow a double:
+    // a plain square root, several times faster than the three-argument hypot.
+    const double len = std::sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
     if (!(len > 0)) return false;
     v = {u.x / len / h.x, u.y / len / h.y, u.z / len / h.z};
     return true;
