@@ -83,6 +83,7 @@ TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int di
   const ScalarField& f = g.field();
   const Vec3d h{f.spacing.x, f.spacing.y, f.spacing.z};
   const double cell = std::min({h.x, h.y, h.z});
+  const Vec3d inv_h{1 / h.x, 1 / h.y, 1 / h.z};
   // A non-periodic field ends at its faces: positions are kept inside the box, and on a face the
   // flow loses its outward component (projected gradient flow), so a trajectory that meets the
   // boundary slides along it to a constrained extremum instead of pushing into it in place.
@@ -106,7 +107,8 @@ TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int di
     // a plain square root, several times faster than the three-argument hypot.
     const double len = std::sqrt(u.x * u.x + u.y * u.y + u.z * u.z);
     if (!(len > 0)) return false;
-    v = {u.x / len / h.x, u.y / len / h.y, u.z / len / h.z};
+    const double inv = 1 / len;
+    v = {u.x * inv * inv_h.x, u.y * inv * inv_h.y, u.z * inv * inv_h.z};
     return true;
   };
   const double h0 = s.step * cell, hmin = s.min_step * cell;
