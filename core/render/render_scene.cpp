@@ -9,8 +9,9 @@ namespace de {
 
 namespace {
 
-// The centre of the box around every sample centre, rounded to a float so that local
-// coordinates are exact differences.
+// The centre of the box around every sample centre. Kept in double: local coordinates are then
+// the same floats wherever in the world the elements are (a float origin 10⁵ cells out would be
+// off by up to 4·10⁻³ cells, and the local coordinates rounded differently).
 Vec3d frame_origin(const std::vector<const Element*>& elements) {
   Vec3d lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi = -lo;
   for (const Element* e : elements)
@@ -19,7 +20,7 @@ Vec3d frame_origin(const std::vector<const Element*>& elements) {
       hi = vmax(hi, s.c);
     }
   if (!(lo.x <= hi.x)) return {0, 0, 0};
-  return Vec3d(Vec3f(0.5 * (lo + hi)));
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace

@@ -2,9 +2,8 @@
 // double (camera.h) keep an element 10⁵ cells away as precise as the same element at the origin.
 // Both are measured against a long-double reference: the first hit of each pixel's ray over the
 // origin scene's tubelets, evaluated by intersect_tubelet<long double>. The far copy has the same
-// shape (its local frame's origin moves by the float rounding of the bounding box's centre, and
-// its camera with it; its tubelets are the origin scene's up to the float rounding of their local
-// coordinates), so the same reference applies to it.
+// shape and, its frame's origin being kept in double, the same local coordinates, so the same
+// reference applies to it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -216,8 +215,8 @@ void expect_far_copy_as_precise(const std::string& label, const CloseUp& cu, con
   const Camera far_camera = shifted(cu.camera, d);
   const RenderScene near(test_device(), {&cu.element}, settings);
   const RenderScene far(test_device(), {&far_element}, settings);
-  // The far scene's frame sits at the far element (within float's rounding of its box centre).
-  EXPECT_LT(length(far.origin() - d - near.origin()), 0.01);
+  // The far scene's frame sits at the far element, as the near one at the near element.
+  EXPECT_LT(length(far.origin() - d - near.origin()), 1e-9);
   ASSERT_EQ(near.tubelets().size(), far.tubelets().size());
 
   const std::vector<ReferenceHit> ref = reference_image(near.tubelets(), cu.camera, kWidth, kHeight, near.origin());
@@ -276,27 +275,15 @@ void expect_far_copy_as_precise(const std::string& label, const CloseUp& cu, con
   EXPECT_LE(near_figures.segment_differs, grazing);
   EXPECT_LE(far_figures.segment_differs, grazing);
   EXPECT_LE(far_vs_near_segment, grazing);
-  // Depth. The float kernels are within ~2e-7 of a reference on their own tubelets (median
-  // ~3e-8). The far scene's tubelets are the origin scene's only up to the float rounding of their
-  // local coordinates (half a float spacing at the element's extent: up to 1e-6 cells for these
-  // elements), which the origin scene does not show against a reference evaluated on its own
-  // tubelets. That moves the surface by no more than itself, but a hit at incidence θ by that over
-  // cos θ along the ray: measured over 61 seeds (183 random elements), the far scene's largest
-  // relative depth error is 1.2e-5 where the origin scene's is 2.1e-7 (up to 73× in one case; on
-  // steep hits 2.1e-6), at pixels that graze the surface; its median is up to 4.7× the origin's
-  // (1.4e-7), its surface offset up to 3.3×, its error against its own reference up to 1.6×. So
-  // against the common reference the maxima are compared on the surface offset and only bounded
-  // on the depth; the far scene's arithmetic is compared with the origin scene's against its own
-  // reference. Floors of about one float epsilon keep the ratios meaningful if near happens to be
-  // nearly exact.
+  // The frame's origin is kept in double, so the far scene's local coordinates are the origin
+  // scene's floats (measured: the same depth errors to the last digit, median 3.3e-8, max 1.5e-7
+  // on the helix). A float origin 10⁵ cells out rounded them differently: up to 73× the origin's
+  // largest depth error at grazing pixels. So the far scene must match the origin scene.
   EXPECT_LT(near_figures.max_error(), 1e-5);
-  EXPECT_LT(far_figures.max_steep_error(), 1e-5);
-  EXPECT_LT(far_figures.max_error(), 1e-4);
-  EXPECT_LE(far_figures.median_error(), 10 * std::max(near_figures.median_error(), 3e-8));
-  EXPECT_LE(far_figures.max_offset(), 10 * std::max(near_figures.max_offset(), 1e-7));
-  EXPECT_LT(far_own.max_error(), 1e-5);
-  EXPECT_LE(far_own.max_error(), 10 * std::max(near_figures.max_error(), 1e-7));
-  EXPECT_LE(far_own.median_error(), 10 * std::max(near_figures.median_error(), 3e-8));
+  EXPECT_LE(far_figures.max_error(), 1.01 * near_figures.max_error() + 1e-12);
+  EXPECT_LE(far_figures.median_error(), 1.01 * near_figures.median_error() + 1e-12);
+  EXPECT_LE(far_figures.max_offset(), 1.01 * near_figures.max_offset() + 1e-12);
+  EXPECT_LE(far_own.max_error(), 1.01 * near_figures.max_error() + 1e-12);
   // World points come back in double: the far hit minus d is the near one, and where the two
   // depths differ (at grazing hits) the points differ by no more than that.
   EXPECT_LT(worst_point, 1e-4);
