@@ -283,8 +283,6 @@ TEST(Tubelet, TurningRibbonsKeepTheirWidth) {
         // The section that turns with the samples: angle linear along x (the tubelet frame's u1
         // is the ribbon's wide axis at v = 0), radii constant.
         const double x = dot(Vec3d(tb.c0) + v * Vec3d(tb.t), Vec3d{1, 0, 0});
-        const Vec3d wide_world = element_along(1, {{0, 0, 0}, {1, 0, 0}}, {0, 0}, {1, 1}, {1, 1}).samples[0].q1;
-        (void)wide_world;
         const double want_angle = turn * x / 5;
         // In the tubelet's frame the wide axis is at (want_angle − angle of u1).
         const double u1_angle = turn * dot(Vec3d(tb.c0), Vec3d{1, 0, 0}) / 5;
