@@ -3,7 +3,7 @@
 # May depend on: de_field, de_util, TBB.
 find_package(TBB REQUIRED)
 de_library(de_extract
-  SOURCES gradient_field.cpp gradient_trajectory.cpp known_end_cells.cpp de_extraction.cpp extraction_statistics.cpp trajectory_file.cpp
+  SOURCES gradient_field.cpp gradient_trajectory.cpp known_end_cells.cpp extremum_registry.cpp de_extraction.cpp extraction_statistics.cpp trajectory_file.cpp
           trajectory_store.cpp
   USES de_field
   PUBLIC TBB::tbb)

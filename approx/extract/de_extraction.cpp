@@ -1,5 +1,6 @@
 #include "approx/extract/de_extraction.h"
 
+#include "approx/extract/extremum_registry.h"
 #include "approx/extract/known_end_cells.h"
 
 #include "core/util/random.h"
@@ -18,125 +19,6 @@
 namespace de {
 
 namespace {
-
-// The extrema found so far: end points within merge_radius (cells, minimal image on a periodic
-// grid) of a known extremum are that extremum. Which end points merge depends on the order they
-// come in (a chain of points each within the radius of the next), so the registry is filled in
-// seed order, after the parallel trajectories: the result does not depend on the threads. This
-// runs on one thread for every end point, so the lookup is a dense grid of bins, each with a
-// list of its extrema.
-class ExtremumRegistry {
- public:
-  ExtremumRegistry(const GradientField& g, double radius)
-      : g_(g), radius_(radius), bin_size_(std::max(4.0, 2 * radius)) {
-    std::size_t count = 1;
-    for (int a = 0; a < 3; ++a) {
-      bins_[a] = int(g.field().dims[a] / bin_size_) + 1;
-      count *= std::size_t(bins_[a]);
-    }
-    head_.assign(count, -1);
-  }
-
-  // The extremum's id, and its folded position: that of the first end point that reached it.
-  std::int32_t find_or_add(const Vec3d& end, bool is_max, Vec3d& canonical) {
-    const Vec3d w = g_.fold(end);
-    // A bin is at least twice the radius wide: the ball around w meets one or two on each axis.
-    int near[3][2], count[3];
-    for (int a = 0; a < 3; ++a) {
-      near[a][0] = bin(w[a] - radius_, a);
-      near[a][1] = bin(w[a] + radius_, a);
-      count[a] = near[a][1] == near[a][0] ? 1 : 2;
-    }
-    std::int32_t found = -1;
-    for (int z = 0; z < count[2]; ++z)
-      for (int y = 0; y < count[1]; ++y)
-        for (int x = 0; x < count[0]; ++x)
-          for (std::int32_t id = head_[index(near[0][x], near[1][y], near[2][z])]; id >= 0; id = list_[std::size_t(id)].next) {
-            const Entry& e = list_[std::size_t(id)];
-            if (e.is_max == is_max && distance(e.position, w) < radius_ && (found < 0 || comes_first(id, found, w))) found = id;
-          }
-    if (found >= 0) {
-      canonical = list_[std::size_t(found)].position;
-      return found;
-    }
-    const auto id = std::int32_t(list_.size());
-    std::int32_t& head = head_[index(bin(w.x, 0), bin(w.y, 1), bin(w.z, 2))];
-    list_.push_back({w, is_max, head});
-    head = id;
-    canonical = w;
-    return id;
-  }
-
-  // The extrema in a canonical order (minima, then maxima, each by position), and for every id
-  // handed out its place in that order.
-  std::vector<Extremum> take(std::vector<std::int32_t>& renumber) const {
-    std::vector<std::int32_t> order(list_.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = std::int32_t(i);
-    std::sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) {
-      const Entry &x = list_[std::size_t(a)], &y = list_[std::size_t(b)];
-      if (x.is_max != y.is_max) return y.is_max;
-      if (x.position.z != y.position.z) return x.position.z < y.position.z;
-      if (x.position.y != y.position.y) return x.position.y < y.position.y;
-      return x.position.x < y.position.x;
-    });
-    renumber.assign(list_.size(), -1);
-    std::vector<Extremum> out;
-    for (std::int32_t id : order) {
-      renumber[std::size_t(id)] = std::int32_t(out.size());
-      const Entry& x = list_[std::size_t(id)];
-      out.push_back({x.position, g_.value(x.position), x.is_max});
-    }
-    return out;
-  }
-
- private:
-  // The bin of coordinate x on an axis: wrapped on a periodic grid, clamped otherwise.
-  int bin(double x, int axis) const {
-    const double n = g_.field().dims[axis];
-    if (g_.field().periodic) x -= n * std::floor(x / n);
-    else x = std::clamp(x, 0.0, n - 1);
-    return std::min(int(x / bin_size_), bins_[axis] - 1);
-  }
-  std::size_t index(int x, int y, int z) const { return (std::size_t(z) * bins_[1] + y) * bins_[0] + x; }
-  // Should two extrema be within the radius of w, the one an earlier version took: the first in
-  // a scan of the unit cells around w's (z, then y, then x from −1 to +1), and within a cell the
-  // earlier. Kept so that results did not change with the lookup.
-  bool comes_first(std::int32_t a, std::int32_t b, const Vec3d& w) const {
-    const int ra = scan_rank(list_[std::size_t(a)].position, w), rb = scan_rank(list_[std::size_t(b)].position, w);
-    return ra != rb ? ra < rb : a < b;
-  }
-  int scan_rank(const Vec3d& at, const Vec3d& w) const {
-    int rank = 0;
-    for (int axis = 2; axis >= 0; --axis) {
-      const int n = g_.field().dims[axis], from = int(std::floor(w[axis])), cell = int(std::floor(at[axis]));
-      int offset = -1;  // the first of −1, 0, +1 that reaches the cell (wrapped on a periodic grid)
-      while (offset < 1 && (g_.field().periodic ? ((from + offset) % n + n) % n != cell : from + offset != cell)) ++offset;
-      rank = 3 * rank + offset + 1;
-    }
-    return rank;
-  }
-  double distance(const Vec3d& a, const Vec3d& b) const {
-    Vec3d d = a - b;
-    if (g_.field().periodic) {
-      const auto& n = g_.field().dims;
-      d.x -= n[0] * std::round(d.x / n[0]);
-      d.y -= n[1] * std::round(d.y / n[1]);
-      d.z -= n[2] * std::round(d.z / n[2]);
-    }
-    return length(d);
-  }
-
-  const GradientField& g_;
-  double radius_, bin_size_;
-  int bins_[3];
-  struct Entry {
-    Vec3d position;
-    bool is_max;
-    std::int32_t next;  // the entry before it in its bin, −1
-  };
-  std::vector<std::int32_t> head_;  // per bin, x fastest: its latest entry, −1
-  std::vector<Entry> list_;
-};
 
 // Whole periods between an unwrapped end point and the extremum's folded position.
 std::array<int, 3> periods_of(const ScalarField& f, const Vec3d& end, const Vec3d& canonical) {

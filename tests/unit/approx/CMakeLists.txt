@@ -6,6 +6,7 @@ target_sources(de_unit_tests PRIVATE
   field/dns_run_test.cpp
   extract/extraction_test.cpp
   extract/extraction_statistics_test.cpp
+  extract/extremum_registry_test.cpp
   fit/approximation_test.cpp
   fit/approximation_batch_test.cpp
 )
