@@ -4,6 +4,7 @@
 //   de-synth grf --n 128 [--eta E] [--k0 K] [--seed S] -o field.h5
 //   de-synth cosine --n 64 [--a 1 --b 1 --c 1] [--scale sx,sy,sz] -o field.h5
 //   de-synth dns --n 64 [--seed S] [--turnovers T] [--resume] [--with-chi] [--json] -o field.h5
+//   de-synth dns --n 64 [options] --print-parameters   (the resolved parameters as JSON; no run)
 // The output format follows the extension: .h5/.hdf5 is HDF5 (dataset "phi"); anything else is
 // raw binary with a JSON sidecar (--dtype float32|float64). DNS fields are HDF5 only.
 #include <unistd.h>
@@ -118,6 +119,28 @@ int run_dns_command(const DnsParameters& params, DnsRunSettings run, const std::
   return 0;
 }
 
+// Everything that decides the field a run makes, defaults resolved (the viscosity from k_max·η):
+// what a cache of DNS fields keys on, and what a user checks before a long run.
+nlohmann::json resolved_parameters(const DnsParameters& p, const DnsRunSettings& run) {
+  return {{"n", p.n},
+          {"seed", p.seed},
+          {"power", p.power},
+          {"forcing_k", p.forcing_k},
+          {"viscosity", p.nu()},
+          {"kappa", p.kappa()},
+          {"schmidt", p.schmidt},
+          {"mean_gradient", p.mean_gradient},
+          {"cfl", p.cfl},
+          {"initial_energy", p.initial_energy},
+          {"initial_peak_k", p.initial_peak_k},
+          {"initial_scalar_variance", p.initial_scalar_variance},
+          {"turnovers", run.turnovers ? nlohmann::json(*run.turnovers) : nlohmann::json("until stationary")},
+          {"min_turnovers", run.min_turnovers},
+          {"window_turnovers", run.window_turnovers},
+          {"stationarity_tolerance", run.tolerance},
+          {"max_turnovers", run.max_turnovers}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -148,7 +171,7 @@ int main(int argc, char** argv) {
   DnsRunSettings run;
   double turnovers = 0, viscosity = 0, checkpoint_minutes = 5;
   long long stop_after = 0;
-  bool with_chi = false, json = false;
+  bool with_chi = false, json = false, print_parameters = false;
   auto* d = app.add_subcommand("dns", "DNS of forced isotropic turbulence with a passive scalar under a mean gradient; writes the scalar's fluctuation");
   d->add_option("--n", dns.n, "grid points per side (even)")->check(CLI::Range(16, 512));
   d->add_option("--seed", dns.seed, "random seed of the initial velocity");
@@ -166,7 +189,8 @@ int main(int argc, char** argv) {
   d->add_option("--stop-after-steps", stop_after, "stop after this many steps, leaving a checkpoint")->check(CLI::Range(1LL, 1LL << 40));
   d->add_flag("--with-chi", with_chi, "also write the scalar dissipation 2κ|∇θ|² (dataset chi)");
   d->add_flag("--json", json, "print the run's statistics and spectra as one JSON object");
-  d->add_option("-o,--output", out, "output field (.h5)")->required();
+  d->add_flag("--print-parameters", print_parameters, "print the resolved parameters as JSON and exit (no run, no output)");
+  d->add_option("-o,--output", out, "output field (.h5)");
 
   return run_cli(app, argc, argv, "de-synth grf|cosine|dns [options] -o OUT", [&] {
     if (d->parsed()) {
@@ -175,6 +199,11 @@ int main(int argc, char** argv) {
       if (stop_after) run.stop_after_steps = stop_after;
       run.checkpoint_seconds = 60 * checkpoint_minutes;
       if (std::string bad = check_dns_parameters(dns); !bad.empty()) throw CLI::ValidationError("dns", bad);
+      if (print_parameters) {
+        std::cout << resolved_parameters(dns, run).dump() << "\n";
+        return 0;
+      }
+      if (out.empty()) throw CLI::RequiredError("--output");
       return run_dns_command(dns, run, out, with_chi, json);
     }
     const ScalarField f = g->parsed() ? gaussian_random_field(grf) : cosine_field(cos_n, a, b, c, {scale[0], scale[1], scale[2]});

@@ -1,6 +1,8 @@
 """DNS fields for the benchmarks and reports, made on demand with de-synth dns and cached in
-BUILD_DIR/bench/ (dns{N}-s{SEED}.h5 with the run's summary beside it as .json), so the 128³ and
-256³ runs are paid once per build folder."""
+BUILD_DIR/bench/ (dns{N}-s{SEED}-{KEY}.h5 with the run's summary beside it as .json), so the 128³
+and 256³ runs are paid once per build folder. KEY is a hash of the run's resolved parameters
+(`de-synth dns --print-parameters`), so a field made with other defaults is never reused."""
+import hashlib
 import json
 import pathlib
 import subprocess
@@ -8,11 +10,20 @@ import sys
 import time
 
 
+def cache_stem(build: pathlib.Path, n: int, seed: int, extra=()) -> str:
+    """dns{N}-s{SEED}-{KEY}: KEY the first 10 hex digits of the SHA-1 of the resolved parameters."""
+    res = subprocess.run([str(build / "bin" / "de-synth"), "dns", "--n", str(n), "--seed", str(seed), *map(str, extra),
+                          "--print-parameters"], stdout=subprocess.PIPE, text=True, check=True)
+    canonical = json.dumps(json.loads(res.stdout), sort_keys=True)
+    return f"dns{n}-s{seed}-{hashlib.sha1(canonical.encode()).hexdigest()[:10]}"
+
+
 def dns_field(build: pathlib.Path, n: int, seed: int = 1, fresh: bool = False, extra=()):
     """(path, summary) of a stationary DNS field of n³; made if missing (or if fresh)."""
     out_dir = build / "bench"
     out_dir.mkdir(parents=True, exist_ok=True)
-    field, summary_path = out_dir / f"dns{n}-s{seed}.h5", out_dir / f"dns{n}-s{seed}.json"
+    stem = cache_stem(build, n, seed, extra)
+    field, summary_path = out_dir / f"{stem}.h5", out_dir / f"{stem}.json"
     if fresh or not (field.exists() and summary_path.exists()):
         print(f"making a {n}³ DNS field (seed {seed}) with de-synth dns ...", file=sys.stderr, flush=True)
         t0 = time.monotonic()
@@ -31,10 +42,11 @@ def dns_field(build: pathlib.Path, n: int, seed: int = 1, fresh: bool = False, e
 
 def dns_population(build: pathlib.Path, n: int, seed: int = 1, delta: float = 5):
     """The approximation (.dee) of every DE of the n³ DNS field at δ_e = delta, cached beside the
-    field as dns{N}-s{SEED}-d{DELTA}.dee: the paper-scale population the render benchmark loads."""
+    field as dns{N}-s{SEED}-{KEY}-d{DELTA}.dee: the paper-scale population the render benchmark
+    loads."""
     field, _ = dns_field(build, n, seed)
     out_dir = build / "bench"
-    des, dee = out_dir / f"dns{n}-s{seed}-des.h5", out_dir / f"dns{n}-s{seed}-d{delta:g}.dee"
+    des, dee = field.with_name(field.stem + "-des.h5"), field.with_name(field.stem + f"-d{delta:g}.dee")
     if not dee.exists():
         if not des.exists():
             subprocess.run([str(build / "bin" / "de-extract"), str(field), "-o", str(des)], check=True, stdout=subprocess.DEVNULL)
@@ -51,6 +63,13 @@ if __name__ == "__main__":
     ap.add_argument("--n", type=int, default=128)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--population", action="store_true", help="the .dee of its DEs at δ_e = 5, not the field")
+    ap.add_argument("--cached-only", action="store_true", help="print the path only if it is already made; never run")
     args = ap.parse_args()
     build = pathlib.Path(os.environ.get("BUILD_DIR", pathlib.Path(__file__).resolve().parents[2] / "build"))
-    print(dns_population(build, args.n, args.seed) if args.population else dns_field(build, args.n, args.seed)[0])
+    if args.cached_only:
+        stem = build / "bench" / cache_stem(build, args.n, args.seed)
+        path = stem.with_name(stem.name + ("-d5.dee" if args.population else ".h5"))
+        if path.exists():
+            print(path)
+    else:
+        print(dns_population(build, args.n, args.seed) if args.population else dns_field(build, args.n, args.seed)[0])

@@ -20,7 +20,8 @@ for demo in grf64-d5 dns64-d5; do
 done
 # The paper-scale population (every DE of the 128³ DNS), once made by
 # `python3 tests/bench/dns_data.py --n 128 --population` (about 15 minutes on 2 cores).
-[ -f "$build_dir/bench/dns128-s1-d5.dee" ] && scenes+=("$build_dir/bench/dns128-s1-d5.dee")
+population=$(BUILD_DIR="$build_dir" python3 tests/bench/dns_data.py --n 128 --population --cached-only)
+[ -n "$population" ] && scenes+=("$population")
 for scene in "${scenes[@]}"; do
   if [ -f "$scene" ]; then source=("$scene"); name=$(basename "$scene" .dee); else source=(--demo "$scene"); name=$scene; fi
   "$build_dir/bin/de-render" --bench "${source[@]}" --joints all --json "$@" > "$out/render-$name.json.tmp"

@@ -57,6 +57,24 @@ def test_bad_dns_arguments_are_named(run, tmp_path):
     assert not any(tmp_path.iterdir())
 
 
+def test_print_parameters_resolves_the_defaults_without_running(run, tmp_path):
+    def params(*args):
+        res = run("de-synth", "dns", *args, "--print-parameters")
+        assert res.returncode == 0, res.stderr
+        return json.loads(res.stdout)
+
+    p64, p128 = params("--n", 64), params("--n", 128)
+    assert p64["n"] == 64 and p64["turnovers"] == "until stationary" and p64["kappa"] == p64["viscosity"]
+    assert 0 < p128["viscosity"] < p64["viscosity"]  # a finer grid resolves a higher Reynolds number
+    assert params("--n", 64, "--kmax-eta", 2)["viscosity"] > p64["viscosity"]
+    assert params("--n", 64, "--viscosity", 0.05, "--schmidt", 2)["kappa"] == 0.025
+    assert params("--n", 64, "--turnovers", 3)["turnovers"] == 3
+    assert params("--n", 64) == p64  # the same request, the same parameters: what caches key on
+    missing = run("de-synth", "dns", "--n", 16)
+    assert missing.returncode == 2 and "--output" in missing.stderr
+    assert not any(tmp_path.iterdir())
+
+
 def test_the_step_benchmark_reports_the_solver_beside_fftw(run):
     res = run("de-bench-dns", "--sizes", "16,24", "--steps", 2, "--json")
     assert res.returncode == 0, res.stderr
