@@ -20,6 +20,9 @@
 // joint's spheroid is a quadric of its own.
 //
 // Robustness, step by step:
+// 0. Most calls are for rays through the box of a neighbour of the tubelet they hit (boxes of
+//    consecutive tubelets overlap): a float test rejects the rays that miss the slab within the
+//    bounding cylinder, with a margin far wider than its own rounding, before the double set-up.
 // 1. Clip t to the clip region, to the bounding cylinder |w| ≤ radius_bound and to the
 //    elliptic cylinders of the two end sections. Roots are accepted only there, and the interval
 //    is finite, which step 2 needs.
@@ -96,6 +99,9 @@ bool spheroid_hit(const Tubelet& tb, Real hx, Real hy, Real f, Real gx, Real gy,
   if (!(gg > 0)) return false;
   const Real tc = -(hx * gx + hy * gy + hz * e) / gg;
   const Real Hx = hx + tc * gx, Hy = hy + tc * gy, Hz = hz + tc * e;
+  // Most rays pass outside the spheroid's bounding sphere (radius max(a, c)).
+  const Real rs = std::max(Real(tb.joint.a), Real(tb.joint.c)) * Real(1 + 1e-6);
+  if (Hx * Hx + Hy * Hy + Hz * Hz > rs * rs) return false;
   const Real gb = gx * bx + gy * by, Hb = Hx * bx + Hy * by;
   const Real A = gg * ic2 + kappa * gb * gb;
   const Real B = (gx * Hx + gy * Hy + e * Hz) * ic2 + kappa * gb * Hb;
@@ -116,11 +122,50 @@ bool spheroid_hit(const Tubelet& tb, Real hx, Real hy, Real f, Real gx, Real gy,
   return true;
 }
 
+// Step 0: true only if the ray surely misses the part of the slab (and of the span) that lies
+// within the bounding cylinder, in (tnear, tfar). Computed in float with a margin of 10⁻⁵ of
+// the magnitudes involved (about 170 float ulps): it never rejects a ray the double kernel
+// would hit (tests/unit: TubeletIntersect.FloatRejectNeverDropsAHit). Rays nearly along the
+// axis are left to the rest, and so are rays that pass a round joint's bounding sphere.
+inline bool surely_missed(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
+                          const TubeletSpan& span) {
+  const Vec3f ro = org - tb.c0;
+  const float hx = dot(ro, tb.u1), hy = dot(ro, tb.u2), f = dot(ro, tb.t);
+  const float gx = dot(dir, tb.u1), gy = dot(dir, tb.u2), e = dot(dir, tb.t);
+  const float gg = gx * gx + gy * gy, dd = gg + e * e;
+  auto big = [](const Vec3f& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
+  const float m = 1e-5f * (big(org) + big(tb.c0) + big(ro) + tb.length + std::fabs(tb.vmin) + std::fabs(tb.vmax) + tb.radius_bound +
+                           tb.joint.a + tb.joint.c);
+  if (tb.joint.present() && span.last) {
+    // A round joint's spheroid (centre v = L on the axis) lies in a sphere of radius max(a, c):
+    // a ray that passes it may still hit the slab part below.
+    const float hz = f - tb.length, tj = -(hx * gx + hy * gy + hz * e) / dd;
+    const float qx = hx + tj * gx, qy = hy + tj * gy, qz = hz + tj * e, rs = std::max(tb.joint.a, tb.joint.c) + m;
+    if (!(qx * qx + qy * qy + qz * qz > rs * rs)) return false;
+  }
+  if (!(gg > 1e-4f * dd)) return false;
+  const float R = tb.radius_bound + m;
+  const float tc = -(hx * gx + hy * gy) / gg;
+  const float px = hx + tc * gx, py = hy + tc * gy;
+  const float miss2 = R * R - (px * px + py * py);
+  if (miss2 < 0) return true;
+  const float half = std::sqrt(miss2 / gg), pad = m / std::sqrt(dd);
+  const float t0 = std::max(tc - half - pad, tnear - pad), t1 = std::min(tc + half + pad, tfar + pad);
+  if (!(t0 <= t1)) return true;
+  float vlo = tb.vmin, vhi = tb.vmax;
+  const float overlap = float(kSpanOverlap) * (span.v_hi - span.v_lo);
+  if (!span.first) vlo = std::max(vlo, span.v_lo - overlap);
+  if (!span.last) vhi = std::min(vhi, span.v_hi + overlap);
+  const float va = f + t0 * e, vb = f + t1 * e;
+  return std::max(va, vb) < vlo - m || std::min(va, vb) > vhi + m;
+}
+
 }  // namespace tubelet_detail
 
+// Steps 1–4 (no float pre-test): what intersect_tubelet does once step 0 lets a ray through.
 template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
-bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                       TubeletHit& hit) {
+bool intersect_tubelet_exact(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
+                             TubeletHit& hit, const TubeletSpan& span = TubeletSpan::whole()) {
   using V = Vec3<Real>;
   constexpr Real kInf = std::numeric_limits<Real>::infinity();
   const V ro = V(org) - V(tb.c0);
@@ -136,14 +181,14 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
     const Real hg = hx * gx + hy * gy, hh = hx * hx + hy * hy;
     // Squared closest distance to the axis: |h|² − (h·g)²/|g|² (or |h|² for rays along it).
     const bool outside = gg > 0 ? (hh * gg - hg * hg > R * R * gg) : (hh > R * R);
-    if (outside && !tb.joint.present()) return false;
+    if (outside && !(tb.joint.present() && span.last)) return false;
   }
 
   Real best = kInf;   // the nearest hit so far
   Real nb[3] = {0, 0, 0};  // its normal in the frame
   Real v_best = 0;
   bool cap = false;
-  if (tb.joint.present()) {
+  if (tb.joint.present() && span.last) {
     Real ts, n[3];
     if (tubelet_detail::spheroid_hit<Real>(tb, hx, hy, f, gx, gy, e, Real(tnear), Real(tfar), ts, n)) {
       best = ts;
@@ -175,13 +220,20 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
   if (start_tilted) clip(f - Real(tb.start.offset) - ks[0] * hx - ks[1] * hy, e - ks[0] * gx - ks[1] * gy, 1);
   clip(vmax - f, -e, 2);
   if (end_tilted) clip(Real(tb.end.offset) + ke[0] * hx + ke[1] * hy - f, ke[0] * gx + ke[1] * gy - e, 3);
+  // A span's inner ends are no faces (face −1: no cap there), and overlap their neighbours'.
+  Real span_lo = vmin, span_hi = vmax;
+  if (!span.first || !span.last) {
+    const Real overlap = Real(kSpanOverlap) * (Real(span.v_hi) - Real(span.v_lo));
+    if (!span.first) clip(f - (span_lo = Real(span.v_lo) - overlap), e, -1);
+    if (!span.last) clip((span_hi = Real(span.v_hi) + overlap) - f, -e, -1);
+  }
   const Real clip_lo = lo, clip_hi = hi;
   const Sym2<Real> m0 = sym2_cast<Real>(tb.m0);
   const Sym2<Real> dm = tb.template slope<Real>();
   auto section_at = [&](Real v) {
     return v <= 0 ? m0 : (v >= L ? sym2_cast<Real>(tb.m1) : m0 + v * dm);
   };
-  const Real v_lo = std::clamp(vmin, Real(0), L), v_hi = std::clamp(vmax, Real(0), L);
+  const Real v_lo = std::clamp(span_lo, Real(0), L), v_hi = std::clamp(span_hi, Real(0), L);
 
   // Step 1b: the bounding cylinder |h + t·g| ≤ R, and where the ray comes closest to the axis.
   const Real R = tb.radius_bound;
@@ -195,12 +247,14 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
     tc = -(hx * gx + hy * gy) * inv_gg;
     const Real px = hx + tc * gx, py = hy + tc * gy;  // closest approach to the axis
     const Real miss2 = R * R - (px * px + py * py);
-    if (miss2 < 0) {
+    const Real half = miss2 < 0 ? Real(0) : std::sqrt(miss2 * inv_gg);
+    lo = std::max(lo, tc - half);
+    hi = std::min(hi, tc + half);
+    // Most rays that reach this far pass a neighbour of the tubelet they hit: through its
+    // cylinder but outside its slab. They end here, before the end sections' quadratics.
+    if (miss2 < 0 || lo > hi) {
       wall = false;
     } else {
-      const Real half = std::sqrt(miss2 * inv_gg);
-      lo = std::max(lo, tc - half);
-      hi = std::min(hi, tc + half);
       // Step 1c: the elliptic cylinders of the two end sections, whose union holds every
       // section (tubelet.h): tighter than the circle for eccentric sections. Solved about tc,
       // where the offset from the axis is at most R, so the quadratics are well conditioned.
@@ -307,6 +361,14 @@ bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, fl
   hit.v = float(v_best);
   hit.cap = cap;
   return true;
+}
+
+// The nearest hit in (tnear, tfar); with a span (tubelet.h), the nearest within that part.
+template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
+bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
+                       TubeletHit& hit, const TubeletSpan& span = TubeletSpan::whole()) {
+  if (tubelet_detail::surely_missed(tb, org, dir, tnear, tfar, span)) return false;
+  return intersect_tubelet_exact<Real, Method>(tb, org, dir, tnear, tfar, hit, span);
 }
 
 }  // namespace de

@@ -21,6 +21,12 @@ const char* error_name(RTCError e) {
 EmbreeDevice::EmbreeDevice(const std::string& config) {
   device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
   if (!device_) throw EmbreeError("Embree: cannot create a device: " + std::string(error_name(rtcGetDeviceError(nullptr))));
+  rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeDevice::monitor, this);
+}
+
+bool EmbreeDevice::monitor(void* self, ssize_t bytes, bool) {
+  static_cast<EmbreeDevice*>(self)->bytes_.fetch_add(std::int64_t(bytes), std::memory_order_relaxed);
+  return true;  // never refuses an allocation
 }
 
 EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }

@@ -4,6 +4,8 @@
 
 #include <embree3/rtcore.h>
 
+#include <atomic>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -25,9 +27,13 @@ class EmbreeDevice {
   RTCDevice get() const { return device_; }
   // Throws EmbreeError naming `what` if Embree reported an error since the last check.
   void check(const char* what) const;
+  // Bytes Embree holds now (its memory monitor): BVHs and the buffers it allocated.
+  std::int64_t bytes_in_use() const { return bytes_.load(std::memory_order_relaxed); }
 
  private:
+  static bool monitor(void* self, ssize_t bytes, bool post);
   RTCDevice device_ = nullptr;
+  std::atomic<std::int64_t> bytes_{0};
 };
 
 }  // namespace de

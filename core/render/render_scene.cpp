@@ -26,7 +26,7 @@ Vec3d frame_origin(const std::vector<const Element*>& elements) {
 }  // namespace
 
 RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Element*>& elements,
-                         const TubeletSettings& settings, GeometryKind kind, RTCSceneFlags flags)
+                         const TubeletSettings& settings, GeometryKind kind, RTCSceneFlags flags, const SceneBuild& build)
     : kind_(kind), origin_(frame_origin(elements)) {
   elements_.reserve(elements.size());
   for (const Element* e : elements)
@@ -35,12 +35,12 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
   scene_ = rtcNewScene(device.get());
   device.check("creating a scene");
   rtcSetSceneFlags(scene_, flags);
-  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneBuildQuality(scene_, build.quality);
   if (kind == GeometryKind::tubelets) {
     std::vector<Tubelet> tubelets;
     for (std::size_t i = 0; i < elements.size(); ++i) append_tubelets(*elements[i], std::uint32_t(i), settings, tubelets, origin_);
     if (!tubelets.empty()) {
-      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets));
+      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets), build.spans_area_ratio);
       rtcAttachGeometry(scene_, tubelets_->handle());
     }
   } else if (!elements.empty()) {
@@ -75,6 +75,18 @@ HitSource RenderScene::source(unsigned primID) const {
 std::size_t RenderScene::primitive_count() const {
   if (tubelets_) return tubelets_->tubelets().size();
   return curves_ ? curves_->segment_count() : 0;
+}
+
+std::size_t RenderScene::span_count() const { return tubelets_ ? tubelets_->span_count() : 0; }
+
+void RenderScene::count_kernel_calls(bool on) const {
+  if (tubelets_) tubelets_->count_kernel_calls(on);
+}
+
+std::uint64_t RenderScene::kernel_calls() const { return tubelets_ ? tubelets_->kernel_calls() : 0; }
+
+void RenderScene::reset_kernel_calls() const {
+  if (tubelets_) tubelets_->reset_kernel_calls();
 }
 
 const std::vector<Tubelet>& RenderScene::tubelets() const {

@@ -36,11 +36,20 @@ struct HitSource {
   std::uint32_t segment = 0;
 };
 
+// How the BVH is built: Embree's build quality (HIGH: a better tree for long renders, slower to
+// build; MEDIUM/LOW: faster builds for interactive scene changes), and the criterion by which
+// tubelets are cut into spans with boxes of their own (TubeletGeometry; ≥ 1: never cut).
+struct SceneBuild {
+  RTCBuildQuality quality = RTC_BUILD_QUALITY_HIGH;
+  double spans_area_ratio = TubeletGeometry::kDefaultSpansAreaRatio;
+};
+
 class RenderScene {
  public:
   // `elements` are borrowed only during construction.
   RenderScene(const EmbreeDevice& device, const std::vector<const Element*>& elements, const TubeletSettings& settings,
-              GeometryKind kind = GeometryKind::tubelets, RTCSceneFlags flags = RTC_SCENE_FLAG_NONE);
+              GeometryKind kind = GeometryKind::tubelets, RTCSceneFlags flags = RTC_SCENE_FLAG_NONE,
+              const SceneBuild& build = {});
   ~RenderScene();
   RenderScene(const RenderScene&) = delete;
   RenderScene& operator=(const RenderScene&) = delete;
@@ -59,6 +68,12 @@ class RenderScene {
   float ray_epsilon() const { return epsilon_; }
   // The tubelets, when kind() is tubelets (empty otherwise).
   const std::vector<Tubelet>& tubelets() const;
+  // Embree's primitives of the tubelets (tubelet spans), 0 for curves.
+  std::size_t span_count() const;
+  // Kernel calls of the tubelets (the benchmark's counter; 0 for curves or unless switched on).
+  void count_kernel_calls(bool on) const;
+  std::uint64_t kernel_calls() const;
+  void reset_kernel_calls() const;
 
  private:
   GeometryKind kind_;

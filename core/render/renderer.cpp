@@ -47,6 +47,10 @@ bool occluded(const FrameContext& fc, const Vec3f& o, const Vec3f& d, float tfar
 }
 
 // Shades one primary hit (scivis: albedo × (ambient × AO visibility + diffuse × N·L × shadow)).
+// Shadow and AO rays go one by one: traced as packets of 8 (rtcOccluded8) they cost more, since
+// Embree calls a user geometry for every active lane of a packet that reaches a leaf, whether
+// or not that lane's ray meets the box (GRF population: 18 → 30 kernel calls per hit pixel,
+// 119 → 161 ms a frame; shadow rays alone: 20 calls, 123 ms).
 Vec3f shade(const FrameContext& fc, const Vec3f& org, const Vec3f& dir, float t, const Vec3f& ng, std::uint32_t element,
             CounterRandom& rng, RayCounts& counts) {
   Vec3f n = normalize(ng);
@@ -117,7 +121,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
   const bool needs_random = !first || s.ao_samples > 0;  // jitter, AO directions
   const int tiles_x = (s.width + kTile - 1) / kTile, tiles_y = (s.height + kTile - 1) / kTile;
   const int tiles = tiles_x * tiles_y;
-  std::atomic<std::uint64_t> primary{0}, shadow{0}, ao{0};
+  std::atomic<std::uint64_t> primary{0}, shadow{0}, ao{0}, hits{0};
   std::atomic<bool> stop{false};
   // Parts of whole tiles, each about control.part_rays rays.
   const std::uint64_t tile_rays = std::uint64_t(kTile * kTile) * std::uint64_t(max_rays_per_pixel(s));
@@ -190,6 +194,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             HitSource src{kNoElement, 0};
             if (geom[i] != RTC_INVALID_GEOMETRY_ID) {
               src = scene.source(prim[i]);
+              ++counts.hits;
               c = shade(fc, fc.rays.origin(), dirs[i], t[i], ng[i], src.element, rng[i], counts);
             }
             fb.add(pixel, c);
@@ -201,6 +206,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
     primary += counts.primary;
     shadow += counts.shadow;
     ao += counts.ao;
+    hits += counts.hits;
   };
   for (int part = 0; part < tiles && !stop; part += part_tiles) {
     if (part > 0 && control.between_parts) control.between_parts();
@@ -208,7 +214,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
   }
   if (stop) throw RenderCancelled();
   fb.finish_frame();
-  return {primary.load(), shadow.load(), ao.load()};
+  return {primary.load(), shadow.load(), ao.load(), hits.load()};
 }
 
 }  // namespace de

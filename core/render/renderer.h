@@ -41,11 +41,13 @@ std::string check_settings(const RenderSettings& s);
 
 struct RayCounts {
   std::uint64_t primary = 0, shadow = 0, ao = 0;
+  std::uint64_t hits = 0;  // primary rays that hit an element
   std::uint64_t total() const { return primary + shadow + ao; }
   RayCounts& operator+=(const RayCounts& o) {
     primary += o.primary;
     shadow += o.shadow;
     ao += o.ao;
+    hits += o.hits;
     return *this;
   }
 };

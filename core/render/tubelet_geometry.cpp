@@ -45,11 +45,19 @@ void copy_hit_lane(RTCHitN* to, RTCHitN* from, unsigned N, unsigned i) {
 
 }  // namespace
 
-TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets)
+TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, double spans_area_ratio)
     : tubelets_(std::move(tubelets)) {
+  spans_.reserve(tubelets_.size());
+  for (std::size_t i = 0; i < tubelets_.size(); ++i) {
+    if (spans_area_ratio >= 1) {
+      spans_.push_back({std::uint32_t(i), TubeletSpan::whole()});
+      continue;
+    }
+    for (const TubeletSpan& s : tubelet_spans(tubelets_[i], spans_area_ratio, kMaxSpanDepth)) spans_.push_back({std::uint32_t(i), s});
+  }
   geometry_ = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
   device.check("creating the tubelet geometry");
-  rtcSetGeometryUserPrimitiveCount(geometry_, unsigned(tubelets_.size()));
+  rtcSetGeometryUserPrimitiveCount(geometry_, unsigned(spans_.size()));
   rtcSetGeometryUserData(geometry_, this);
   rtcSetGeometryBoundsFunction(geometry_, &TubeletGeometry::bounds, this);
   rtcSetGeometryIntersectFunction(geometry_, &TubeletGeometry::intersect);
@@ -62,7 +70,8 @@ TubeletGeometry::~TubeletGeometry() { rtcReleaseGeometry(geometry_); }
 
 void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
   const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
-  const Box3f b = tubelet_bounds(self->tubelets_[args->primID]);
+  const Span& s = self->spans_[args->primID];
+  const Box3f b = tubelet_bounds(self->tubelets_[s.tubelet], s.span);
   *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0.0f, b.hi.x, b.hi.y, b.hi.z, 0.0f};
 }
 
@@ -70,24 +79,38 @@ void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
 // tfar set to the hit, as filters expect); returns whether any lane hit.
 template <class Args>
 bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, HitPacket& candidate, Lanes& lanes) const {
-  const Tubelet& tb = tubelets_[args->primID];
+  const Span& s = spans_[args->primID];
+  const Tubelet& tb = tubelets_[s.tubelet];
   const unsigned N = args->N;
   bool any = false;
+  unsigned tested = 0;
   for (unsigned i = 0; i < N; ++i) {
     lanes.filter_valid[i] = 0;
     lanes.had_candidate[i] = false;
     if (args->valid[i] != -1) continue;
+    ++tested;
     const RayLane r = read_lane(rays, N, i);
     TubeletHit h;
-    if (!intersect_tubelet(tb, r.org, r.dir, r.tnear, r.tfar, h)) continue;
-    write_hit(candidate.get(), N, i, h, tb, args->primID, args->geomID, args->context);
+    if (!intersect_tubelet(tb, r.org, r.dir, r.tnear, r.tfar, h, s.span)) continue;
+    write_hit(candidate.get(), N, i, h, tb, s.tubelet, args->geomID, args->context);
     lanes.old_tfar[i] = r.tfar;
     RTCRayN_tfar(rays, N, i) = h.t;
     lanes.filter_valid[i] = -1;
     lanes.had_candidate[i] = true;
     any = true;
   }
+  if (counting_) calls_.local() += tested;
   return any;
+}
+
+std::uint64_t TubeletGeometry::kernel_calls() const {
+  std::uint64_t sum = 0;
+  for (const std::uint64_t c : calls_) sum += c;
+  return sum;
+}
+
+void TubeletGeometry::reset_kernel_calls() {
+  for (std::uint64_t& c : calls_) c = 0;
 }
 
 void TubeletGeometry::intersect(const RTCIntersectFunctionNArguments* args) {

@@ -6,12 +6,17 @@
 // valid mask is not −1 untouched, and pass every candidate hit through the geometry's and the
 // context's filter functions before committing it.
 //
+// Embree's primitives are spans of tubelets (tubelet.h): a tubelet whose box is loose is cut
+// into several, each with its own tighter box, so fewer rays call the kernel for nothing.
+//
 // Hit attributes: Ng is the outward normal, u the position along the tubelet (0 at its start,
-// 1 at its end), v is 1 on a cap and 0 on the wall; primID indexes tubelets().
+// 1 at its end), v is 1 on a cap and 0 on the wall; primID indexes tubelets() (not the spans).
 #pragma once
 
 #include <embree3/rtcore.h>
+#include <tbb/enumerable_thread_specific.h>
 
+#include <cstdint>
 #include <vector>
 
 #include "core/render/embree_device.h"
@@ -22,13 +27,24 @@ namespace de {
 class TubeletGeometry {
  public:
   // Creates and commits the geometry. The tubelets are kept here: Embree calls back into them.
-  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets);
+  // spans_area_ratio: tubelet_spans's criterion (≥ 1: one span a tubelet, the whole).
+  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, double spans_area_ratio = kDefaultSpansAreaRatio);
   ~TubeletGeometry();
   TubeletGeometry(const TubeletGeometry&) = delete;
   TubeletGeometry& operator=(const TubeletGeometry&) = delete;
 
   RTCGeometry handle() const { return geometry_; }
   const std::vector<Tubelet>& tubelets() const { return tubelets_; }
+  std::size_t span_count() const { return spans_.size(); }
+
+  // Counting kernel calls (ray–span tests) for the benchmark; off unless switched on.
+  void count_kernel_calls(bool on) { counting_ = on; }
+  std::uint64_t kernel_calls() const;
+  void reset_kernel_calls();
+
+  // Off by default: measured, the cut boxes did not pay (see ARCHITECTURE.md, "Tubelets").
+  static constexpr double kDefaultSpansAreaRatio = 1.0;
+  static constexpr int kMaxSpanDepth = 3;  // at most 8 spans a tubelet
 
  private:
   // Embree hands packets of at most 16 rays to user geometry callbacks.
@@ -50,7 +66,14 @@ class TubeletGeometry {
   static void intersect(const RTCIntersectFunctionNArguments* args);
   static void occluded(const RTCOccludedFunctionNArguments* args);
 
+  struct Span {
+    std::uint32_t tubelet;
+    TubeletSpan span;
+  };
   std::vector<Tubelet> tubelets_;
+  std::vector<Span> spans_;  // Embree's primitives
+  bool counting_ = false;
+  mutable tbb::enumerable_thread_specific<std::uint64_t> calls_{0};
   RTCGeometry geometry_ = nullptr;
 };
 

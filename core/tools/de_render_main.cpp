@@ -37,6 +37,8 @@ struct Options {
   std::string color_by = "id", geometry = "tubelets", subsampling = "420", joints{joint_mode_name(kDefaultJoints)};
   bool shadows = false, open_ends = false, bench = false, json = false, no_packets = false;
   int ao = 0, accumulate = 1, quality = 90, warmup = 100, frames = 100, repeats = 10;
+  std::string build_quality = "high";
+  double spans_ratio = TubeletGeometry::kDefaultSpansAreaRatio;
   std::uint64_t seed = 0, demo_seed = 1;
 };
 
@@ -117,6 +119,13 @@ std::vector<const Element*> pointers(const std::vector<Element>& v) {
   return p;
 }
 
+SceneBuild scene_build(const Options& o) {
+  SceneBuild b;
+  b.quality = o.build_quality == "low" ? RTC_BUILD_QUALITY_LOW : o.build_quality == "medium" ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_HIGH;
+  b.spans_area_ratio = o.spans_ratio;
+  return b;
+}
+
 TubeletSettings tubelet_settings(const Options& o, JointMode joints) {
   TubeletSettings t;
   t.joints = joints;
@@ -160,7 +169,8 @@ int render(const Options& o) {
   const std::vector<JointMode> modes = joint_modes(o);
   if (modes.size() != 1) usage_error("--joints all is for --bench; name one of " + std::string(kJointModeNames));
   const RenderScene scene(device, pointers(elements), tubelet_settings(o, modes.front()),
-                          o.geometry == "curves" ? GeometryKind::round_curves : GeometryKind::tubelets);
+                          o.geometry == "curves" ? GeometryKind::round_curves : GeometryKind::tubelets, RTC_SCENE_FLAG_NONE,
+                          scene_build(o));
   const Camera camera = parse_camera(o.camera, scene.bounds(), double(settings.width) / double(settings.height));
   Framebuffer fb(settings.width, settings.height);
   RayCounts total;
@@ -218,18 +228,25 @@ int bench(const Options& o) {
   struct Contender {
     std::string name;
     std::unique_ptr<RenderScene> scene;
+    double build_ms = 0;
+    std::int64_t bytes = 0;  // Embree's (BVH, buffers) and ours (tubelets, spans)
     std::vector<double> ms;
     RayCounts rays;
+    double kernel_calls_per_hit = 0;
   };
   std::vector<Contender> all;
-  for (const JointMode m : modes)
-    all.push_back({std::string(joint_mode_name(m)),
-                   std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), GeometryKind::tubelets),
-                   {}, {}});
-  all.push_back({"round_curves",
-                 std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, modes.front()),
-                                               GeometryKind::round_curves),
-                 {}, {}});
+  const SceneBuild build = scene_build(o);
+  auto add = [&](std::string name, JointMode m, GeometryKind kind) {
+    const std::int64_t before = device.bytes_in_use();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto scene = std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), kind, RTC_SCENE_FLAG_NONE, build);
+    const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const std::int64_t bytes = device.bytes_in_use() - before +
+                               std::int64_t(scene->tubelets().size() * sizeof(Tubelet) + scene->span_count() * (sizeof(std::uint32_t) + sizeof(TubeletSpan)));
+    all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, 0});
+  };
+  for (const JointMode m : modes) add(std::string(joint_mode_name(m)), m, GeometryKind::tubelets);
+  add("round_curves", modes.front(), GeometryKind::round_curves);
   const double aspect = double(settings.width) / double(settings.height);
   // Every scene is seen by the same camera (fitted to the first tubelet scene's bounds) and the same rays.
   const Camera start = fit_to_bounds(all.front().scene->bounds(), aspect);
@@ -239,16 +256,36 @@ int bench(const Options& o) {
     for (Contender& c : all) orbit_ms_per_frame(*c.scene, orbit(start, double(i)), settings, 1, fb, scratch);
   for (int r = 0; r < o.repeats; ++r)  // interleaved, so all see the same machine state
     for (Contender& c : all) c.ms.push_back(orbit_ms_per_frame(*c.scene, start, settings, o.frames, fb, c.rays));
+  // Kernel calls per primary hit, counted in one more orbit outside the timed ones (all rays:
+  // primary, shadow and AO).
+  for (Contender& c : all) {
+    if (c.scene->kind() != GeometryKind::tubelets) continue;
+    c.scene->reset_kernel_calls();
+    c.scene->count_kernel_calls(true);
+    RayCounts counted;
+    orbit_ms_per_frame(*c.scene, start, settings, o.frames, fb, counted);
+    c.scene->count_kernel_calls(false);
+    c.kernel_calls_per_hit = counted.hits ? double(c.scene->kernel_calls()) / double(counted.hits) : 0;
+  }
   const int cores = tbb::info::default_concurrency();
   const std::string scene_name = o.demo.empty() ? o.file : o.demo;
   auto entry = [&](const Contender& c) {
     const double m = median(c.ms);
-    return nlohmann::json{{"primitives", c.scene->primitive_count()},
+    nlohmann::json j{{"primitives", c.scene->primitive_count()},
+                          {"build_ms", c.build_ms},
+                          {"bytes", c.bytes},
+                          {"bytes_per_primitive", c.scene->primitive_count() ? double(c.bytes) / double(c.scene->primitive_count()) : 0.0},
                           {"ms_per_frame_median", m},
                           {"ms_per_frame_repeats", c.ms},
                           {"core_ms_per_frame", m * cores},
                           {"rays_per_frame",
-                           {{"primary", c.rays.primary / o.frames}, {"shadow", c.rays.shadow / o.frames}, {"ao", c.rays.ao / o.frames}}}};
+                           {{"primary", c.rays.primary / o.frames}, {"primary_hits", c.rays.hits / o.frames},
+                            {"shadow", c.rays.shadow / o.frames}, {"ao", c.rays.ao / o.frames}}}};
+    if (c.scene->kind() == GeometryKind::tubelets) {
+      j["spans"] = c.scene->span_count();
+      j["kernel_calls_per_hit_pixel"] = c.kernel_calls_per_hit;
+    }
+    return j;
   };
   const Contender& tubes = all.front();
   const double cm = median(all.back().ms);
@@ -261,6 +298,8 @@ int bench(const Options& o) {
                      {"frames", o.frames},
                      {"repeats", o.repeats},
                      {"cores", cores},
+                     {"build_quality", o.build_quality},
+                     {"spans_area_ratio", o.spans_ratio},
                      {"joints", tubes.name},
                      {"tubelets", entry(tubes)},
                      {"round_curves", entry(all.back())},
@@ -285,8 +324,12 @@ int bench(const Options& o) {
     for (const Contender& c : all) {
       const double m = median(c.ms);
       const std::string label = c.name == "round_curves" ? "round curves" : "tubelets " + c.name;
-      std::printf("  %-16s (%7zu prims): median %8.2f ms/frame = %8.1f core-ms, ratio to curves %.2f\n", label.c_str(),
-                  c.scene->primitive_count(), m, m * cores, m / cm);
+      std::printf("  %-16s (%7zu prims): median %8.2f ms/frame = %8.1f core-ms, ratio to curves %.2f; build %.1f ms, %.0f B/prim",
+                  label.c_str(), c.scene->primitive_count(), m, m * cores, m / cm, c.build_ms,
+                  double(c.bytes) / double(std::max<std::size_t>(1, c.scene->primitive_count())));
+      if (c.scene->kind() == GeometryKind::tubelets)
+        std::printf(", %zu spans, %.2f kernel calls per hit pixel", c.scene->span_count(), c.kernel_calls_per_hit);
+      std::printf("\n");
     }
   }
   return 0;
@@ -318,6 +361,10 @@ int main(int argc, char** argv) {
   app.add_option("--geometry", o.geometry, "tubelets, or Embree's round curves for comparison")
       ->check(CLI::IsMember({"tubelets", "curves"}));
   app.add_flag("--no-packets", o.no_packets, "trace primary rays one by one");
+  app.add_option("--build-quality", o.build_quality, "BVH build: high (better tree), medium or low (faster build)")
+      ->check(CLI::IsMember({"low", "medium", "high"}));
+  app.add_option("--spans-ratio", o.spans_ratio, "cut a tubelet's box while the halves' area falls below this share (1: never)")
+      ->check(CLI::Range(0.05, 1.0));  // 1 (the default): never
   app.add_flag("--bench", o.bench, "benchmark with the paper's protocol against Embree's round curves");
   app.add_option("--warmup", o.warmup, "bench: warm-up frames");
   app.add_option("--frames", o.frames, "bench: frames per orbit");

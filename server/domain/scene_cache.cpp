@@ -44,9 +44,10 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
   settings.joints = options.joints;
   settings.closed_ends = options.closed_ends;
   out->scene = std::make_unique<RenderScene>(device_, ptrs, settings);
-  // Tubelets are stored once in our array and once as a BVH leaf; Embree's BVH costs about
-  // one node (≈ 64 bytes) per primitive.
-  out->bytes = out->scene->primitive_count() * (sizeof(Tubelet) + 64) + sizeof(SceneElement) * elements.size();
+  // Tubelets are stored once in our array; Embree's primitives are their spans, each a leaf
+  // reference and about one BVH node (≈ 64 bytes).
+  out->bytes = out->scene->primitive_count() * sizeof(Tubelet) + out->scene->span_count() * (sizeof(TubeletSpan) + 4 + 64) +
+               sizeof(SceneElement) * elements.size();
   out->build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

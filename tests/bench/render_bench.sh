@@ -7,7 +7,12 @@
 # JSON report per scene to BUILD_DIR/bench/ and prints the medians and ratios. Reports, never
 # fails on time.
 #
-# Usage: tests/bench/render_bench.sh [--warmup N --frames N --repeats N]   (BUILD_DIR=build)
+# Each report also gives the scene's build time (tubelets + BVH) and bytes (Embree's memory
+# monitor plus the tubelets and spans), and the kernel calls per primary hit (all rays), counted
+# in an extra orbit outside the timed ones.
+#
+# Usage: tests/bench/render_bench.sh [--warmup N --frames N --repeats N] [--build-quality low|medium|high]
+#                                    [--spans-ratio R]   (BUILD_DIR=build)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build_dir=${BUILD_DIR:-build}
@@ -31,9 +36,12 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 c = r["round_curves"]
 print(f"{r['scene']}: round curves {c['ms_per_frame_median']:.2f} ms/frame ({c['core_ms_per_frame']:.1f} core-ms, "
-      f"{c['primitives']} prims), {r['cores']} cores")
+      f"{c['primitives']} prims, build {c['build_ms']:.1f} ms, {c['bytes_per_primitive']:.0f} B/prim), {r['cores']} cores, "
+      f"BVH {r['build_quality']}")
 for mode, t in r["joint_modes"].items():
     print(f"  tubelets {mode:>5}: {t['ms_per_frame_median']:.2f} ms/frame ({t['core_ms_per_frame']:.1f} core-ms, "
-          f"{t['primitives']} prims), ratio to gap {t['ratio_to_gap']:.2f}, to curves {t['ratio_to_curves']:.2f}")
+          f"{t['primitives']} prims in {t['spans']} spans, build {t['build_ms']:.1f} ms, {t['bytes_per_primitive']:.0f} B/tubelet, "
+          f"{t['kernel_calls_per_hit_pixel']:.2f} kernel calls per hit pixel), ratio to gap {t['ratio_to_gap']:.2f}, "
+          f"to curves {t['ratio_to_curves']:.2f}")
 PY
 done

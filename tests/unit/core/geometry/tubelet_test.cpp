@@ -470,5 +470,63 @@ TEST(Tubelet, BoundsHoldMitredAndRoundTubelets) {
   EXPECT_GT(inside, 2000u);
 }
 
+// A long tubelet lying along the box diagonal has a box mostly empty: it is cut into spans.
+// One along an axis has a tight box already: it stays whole.
+TEST(TubeletSpans, CutWhereTheBoxIsLooseOnly) {
+  const Vec3d diagonal = normalize(Vec3d{1, 1, 1});
+  const Tubelet slanted = make_tubelet({0, 0, 0}, diagonal, normalize(cross(diagonal, Vec3d{0, 0, 1})), 20, 1, 0.5,
+                                       ellipse_form(0, 1, 0.5), 0, 20, 0);
+  const Tubelet aligned = make_tubelet({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 20, 1, 0.5, ellipse_form(0, 1, 0.5), 0, 20, 0);
+  const auto cut = tubelet_spans(slanted, 0.8, 3);
+  EXPECT_GE(cut.size(), 4u);
+  EXPECT_TRUE(cut.front().first && !cut.front().last && cut.back().last && !cut.back().first);
+  for (std::size_t i = 1; i < cut.size(); ++i) EXPECT_EQ(cut[i].v_lo, cut[i - 1].v_hi);
+  EXPECT_EQ(tubelet_spans(aligned, 0.8, 3).size(), 1u);
+  EXPECT_EQ(tubelet_spans(slanted, 0.8, 0).size(), 1u);  // no cuts allowed
+}
+
+// Every point of a tubelet lies in the box of the span that holds its axis position (the first
+// and last spans also hold what lies beyond their ends: wedges and round joints), on mitred,
+// round and gap tubelets of fresh random bent elements, cut as finely as allowed.
+TEST(TubeletSpans, EachSpansBoxHoldsItsPartOfTheTubelet) {
+  std::mt19937_64 rng(test_seed());
+  std::uniform_real_distribution<double> u(0, 1);
+  std::size_t inside = 0, cut = 0;
+  for (const JointMode mode : {JointMode::miter, JointMode::round, JointMode::gap}) {
+    TubeletSettings s;
+    s.joints = mode;
+    for (int n = 0; n < 40; ++n) {
+      const double bend = 150 * u(rng) * kPi / 180, r1 = 0.5 + 2 * u(rng), r2 = r1 / (1 + 19 * u(rng));
+      const double L = (3 + 20 * u(rng)) * r1;
+      std::vector<Tubelet> out;
+      append_tubelets(element_along(1, {{-L, 0.3 * L, 0.2 * L}, {0, 0, 0}, {L * std::cos(bend), L * std::sin(bend), 0.5 * L}},
+                                    {kPi * u(rng), 0.1, 0.2}, {r1, 1.2 * r1, r1}, {r2, r2, 1.3 * r2}),
+                      0, s, out);
+      for (const Tubelet& tb : out) {
+        const std::vector<TubeletSpan> spans = tubelet_spans(tb, 0.99, 3);
+        cut += spans.size() > 1;
+        std::vector<Box3f> boxes;
+        for (const TubeletSpan& sp : spans) boxes.push_back(tubelet_bounds(tb, sp));
+        const double R = 1.5 * std::max<double>(tb.radius_bound, tb.joint.a + tb.joint.c);
+        for (int k = 0; k < 400; ++k) {
+          const double v = tb.vmin - R + (tb.vmax - tb.vmin + 2 * R) * u(rng);
+          const Vec3d p = local_to_world(tb, R * (2 * u(rng) - 1), R * (2 * u(rng) - 1), v);
+          if (!tubelet_contains(tb, p)) continue;
+          ++inside;
+          const double pv = dot(p - Vec3d(tb.c0), Vec3d(tb.t));
+          std::size_t j = 0;
+          while (j + 1 < spans.size() && pv > spans[j].v_hi) ++j;
+          for (int i = 0; i < 3; ++i) {
+            ASSERT_GE(p[i], boxes[j].lo[i]) << joint_mode_name(mode) << " span " << j << " of " << spans.size() << " axis " << i;
+            ASSERT_LE(p[i], boxes[j].hi[i]) << joint_mode_name(mode) << " span " << j << " of " << spans.size() << " axis " << i;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(inside, 5000u);
+  EXPECT_GT(cut, 20u);
+}
+
 }  // namespace
 }  // namespace de

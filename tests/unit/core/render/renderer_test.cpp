@@ -97,6 +97,33 @@ TEST(Renderer, PacketsAndSingleRaysGiveTheSameImage) {
   EXPECT_EQ(a.element(), b.element());
 }
 
+// Tubelets cut into spans with boxes of their own (SceneBuild::spans_area_ratio) are the same
+// surfaces: the first frame shows the same element at every pixel at the same depth, with
+// shadows and AO; and the counters see the kernel calls and the primary hits.
+TEST(Renderer, TubeletsCutIntoSpansGiveTheSameImage) {
+  const DataSet d = demo_scene("population");
+  SceneBuild cut;
+  cut.spans_area_ratio = 0.9;
+  const RenderScene whole(test_device(), pointers(d.elements), {});
+  const RenderScene spans(test_device(), pointers(d.elements), {}, GeometryKind::tubelets, RTC_SCENE_FLAG_NONE, cut);
+  ASSERT_EQ(whole.span_count(), whole.primitive_count());
+  ASSERT_GT(spans.span_count(), spans.primitive_count());
+  RenderSettings s = small(120, 90);
+  s.ao_samples = 1;
+  s.shadows = true;
+  const Camera cam = fit_to_bounds(whole.bounds(), float(s.width) / float(s.height));
+  Framebuffer a(s.width, s.height), b(s.width, s.height);
+  spans.count_kernel_calls(true);
+  const RayCounts rays = render_frame(whole, cam, s, a);
+  render_frame(spans, cam, s, b);
+  EXPECT_EQ(a.element(), b.element());
+  EXPECT_EQ(rays.hits, hit_pixels(a));
+  EXPECT_GT(spans.kernel_calls(), rays.hits);
+  EXPECT_EQ(whole.kernel_calls(), 0u);  // not counting
+  for (std::size_t i = 0; i < a.depth().size(); ++i)
+    if (a.element()[i] != kNoElement) ASSERT_NEAR(a.depth()[i], b.depth()[i], 1e-5f * a.depth()[i]) << "pixel " << i;
+}
+
 TEST(Renderer, AFrameInPartsIsTheSameImage) {
   const DataSet d = demo_scene("population");
   const RenderScene scene(test_device(), pointers(d.elements), {});
