@@ -2,6 +2,8 @@
 
 #include "core/geometry/element_stats.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -23,6 +25,28 @@ Vec3d frame_origin(const std::vector<const Element*>& elements) {
   return 0.5 * (lo + hi);
 }
 
+// Every element's tubelets, in element order (the same array as one element after another on
+// one thread), built in parallel over blocks of elements.
+std::vector<Tubelet> build_tubelets(const std::vector<const Element*>& elements, const TubeletSettings& settings,
+                                    const Vec3d& origin) {
+  constexpr std::size_t kBlock = 64;
+  const std::size_t blocks = (elements.size() + kBlock - 1) / kBlock;
+  std::vector<std::vector<Tubelet>> parts(blocks);
+  tbb::parallel_for(std::size_t(0), blocks, [&](std::size_t b) {
+    for (std::size_t i = b * kBlock; i < std::min(elements.size(), (b + 1) * kBlock); ++i)
+      append_tubelets(*elements[i], std::uint32_t(i), settings, parts[b], origin);
+  });
+  std::size_t total = 0;
+  for (const auto& p : parts) total += p.size();
+  std::vector<Tubelet> out;
+  out.reserve(total);
+  for (auto& p : parts) {
+    out.insert(out.end(), p.begin(), p.end());
+    std::vector<Tubelet>().swap(p);
+  }
+  return out;
+}
+
 }  // namespace
 
 RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Element*>& elements,
@@ -37,8 +61,7 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
   rtcSetSceneFlags(scene_, flags);
   rtcSetSceneBuildQuality(scene_, build.quality);
   if (kind == GeometryKind::tubelets) {
-    std::vector<Tubelet> tubelets;
-    for (std::size_t i = 0; i < elements.size(); ++i) append_tubelets(*elements[i], std::uint32_t(i), settings, tubelets, origin_);
+    std::vector<Tubelet> tubelets = build_tubelets(elements, settings, origin_);
     if (!tubelets.empty()) {
       tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets), build.spans_area_ratio);
       rtcAttachGeometry(scene_, tubelets_->handle());

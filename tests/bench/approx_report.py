@@ -17,6 +17,9 @@ default share; under "calibrated" in each δ_e's JSON).
 synthesizing the GRF; --label names the data set in the report and its files (report-LABEL.md,
 .json, .png; without it the names are the GRF's, as before).
 
+--render-only re-times the rendering rows of an existing report (after a renderer change) and
+keeps its extraction and approximation.
+
 --full renders with the paper's protocol (100 warm-up frames, 100-frame orbit x 10); the default
 is a shorter one (5 warm-up, 30 frames x 3) so the report takes minutes, not an hour.
 """
@@ -52,6 +55,8 @@ def main():
     ap.add_argument("--deltas", type=deltas_list, default=DELTAS, help="comma separated δ_e")
     ap.add_argument("--full", action="store_true")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--render-only", action="store_true",
+                    help="re-time only the rendering rows of an existing report (same --label), keeping its approximation")
     args = ap.parse_args()
     build = pathlib.Path(os.environ.get("BUILD_DIR", REPO / "build"))
     out = build / "report"
@@ -62,6 +67,24 @@ def main():
     stem = args.label or (args.field.stem if args.field else f"grf{args.n}")
     dee_stem = args.label or (args.field.stem if args.field else "grf")
     report_name = f"report-{args.label}" if args.label else "report"
+
+    if args.render_only:
+        path = out / f"{report_name}.json"
+        if not path.exists():
+            sys.exit(f"--render-only: {path} is missing; run the report first")
+        report = json.loads(path.read_text())
+        for r in report["deltas"]:
+            r["render_population"] = json.loads(run([tool("de-render"), "--bench", r["file"], "--json", *protocol]))
+            r["render_few"] = json.loads(run([tool("de-render"), "--bench", r["file"], "--elements",
+                                              ",".join(map(str, report["largest_elements"])), "--json", *protocol]))
+        report["full_protocol"] = args.full
+        tmp = path.with_suffix(".json.tmp")
+        tmp.write_text(json.dumps(report, indent=2))
+        tmp.replace(path)
+        write_markdown(out / f"{report_name}.md", report, png=f"{report_name}.png")
+        plot(out / f"{report_name}.png", report)
+        print(json.dumps(report, indent=2) if args.json else (out / f"{report_name}.md").read_text())
+        return
 
     if args.field:
         field = args.field.resolve()
