@@ -280,6 +280,10 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
   const bool gap = s.joints == JointMode::gap;
   const double eps = gap ? std::clamp(s.gap_shorten, 0.0, 0.5) : 0.0;
   const std::uint8_t both = Tubelet::kCapAtMin | Tubelet::kCapAtMax;
+  double largest = 0;
+  for (const Segment& g : segs) largest = std::max({largest, g.start.r1, g.start.r2, g.end.r1, g.end.r2});
+  const double least_change = s.min_radius_change * largest;
+  auto grows = [&](double a, double b) { return ratio(a, b) > s.max_radius_ratio && std::fabs(a - b) > least_change; };
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const Segment& g = segs[i];
     // Pieces in the segment's own parameter u ∈ [0, 1]; gap mode renders [ε, 1 − ε].
@@ -324,7 +328,7 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
       // The paper's midpoint: interpolated orientation and radii at the piece's centre.
       const Section sm{0.5 * (sa.theta + sb.theta), 0.5 * (sa.r1 + sb.r1), 0.5 * (sa.r2 + sb.r2)};
       const bool too_different =
-          ratio(sa.r1, sb.r1) > s.max_radius_ratio || ratio(sa.r2, sb.r2) > s.max_radius_ratio ||
+          grows(sa.r1, sb.r1) || grows(sa.r2, sb.r2) ||
           std::fabs(sb.theta - sa.theta) > s.max_rotation || turning_pinch(sa, sb) > s.max_section_deviation;
       if (!s.subdivide || depth >= s.max_subdivision_depth || !too_different) {
         emit(ua, sa, ub, sb);

@@ -102,7 +102,11 @@ struct TubeletSettings {
   // thickness no one can see.
   double max_eccentricity = 200;
   bool subdivide = true;                // split where the section changes too much
-  double max_radius_ratio = 1.5;        // ... where a radius changes by more than this factor
+  double max_radius_ratio = 1.5;        // ... where a radius changes by more than this factor,
+  // unless the change is below this share of the element's largest radius: radii run to zero at
+  // the extrema, and the ratio rule alone cut each tip into a dozen pieces too thin to see
+  // (half the tubelets of a DNS population).
+  double min_radius_change = 0.02;
   double max_rotation = std::numbers::pi / 16;  // ... or the ellipse turns by more than this
   double max_section_deviation = 0.05;  // ... or the interpolated section strays from the turning ellipse
   int max_subdivision_depth = 16;       // each level halves a piece

@@ -112,6 +112,41 @@ TEST(Tubelet, SubdivisionMeetsRatioAndRotationThresholds) {
   }
 }
 
+// A tip that thins to the radius floor at an extremum: the ratio rule alone cuts it ever
+// closer to the tip; changes below 2% of the element's largest radius no longer split. The
+// section radius along the tube then differs from the finely cut one by less than 2% of the
+// largest radius (sampled densely along the axis, in both axes of the section).
+TEST(Tubelet, ThinTipsAreNotCutIntoInvisiblePieces) {
+  const Element tip = two_samples(6, 1e-4, 1e-4, 0, 1.5, 0.6);
+  TubeletSettings coarse, fine;
+  fine.min_radius_change = 0;
+  std::vector<Tubelet> a, b;
+  append_tubelets(tip, 0, coarse, a);
+  append_tubelets(tip, 0, fine, b);
+  EXPECT_GE(b.size(), 12u);
+  EXPECT_LE(a.size(), b.size() / 2);
+  auto radii_at = [](const std::vector<Tubelet>& pieces, double x) {
+    for (const Tubelet& tb : pieces) {
+      const double v = x - tb.c0.x;
+      if (v < 0 || v > tb.length) continue;
+      const Sym2<double> m = tb.section(v);  // no turn: the axes stay those of the frame
+      return std::pair{1 / std::sqrt(m.a), 1 / std::sqrt(m.c)};
+    }
+    return std::pair{-1.0, -1.0};
+  };
+  double worst = 0;
+  for (int k = 0; k <= 6000; ++k) {
+    const double x = 6.0 * k / 6000;
+    const auto [ca1, ca2] = radii_at(a, x);
+    const auto [fa1, fa2] = radii_at(b, x);
+    ASSERT_GE(ca1, 0);
+    ASSERT_GE(fa1, 0);
+    worst = std::max({worst, std::fabs(ca1 - fa1), std::fabs(ca2 - fa2)});
+  }
+  EXPECT_LT(worst, 0.02 * 1.5);
+  RecordProperty("largest_radius_difference", std::to_string(worst));
+}
+
 TEST(Tubelet, SubdivisionCanBeTurnedOff) {
   TubeletSettings s;
   s.subdivide = false;
