@@ -18,11 +18,13 @@ namespace {
 using namespace de;
 
 constexpr const char* kUsage =
-    "de-scene make NAME -o OUT.dee [--seed S]     NAME: straight, helix, torus, population\n"
+    "de-scene make NAME -o OUT.dee [--seed S] [--count N]     NAME: straight, helix, torus, population\n"
     "       de-scene inspect FILE.dee [--joints gap|miter|round] [--open-ends]";
 
-int make(const std::string& name, const std::string& out, std::uint64_t seed) {
-  const DataSet d = demo_scene(name, seed);
+// count: the population's size (0: the demo's 200), in a 128³ box as a 128³ DNS's are.
+int make(const std::string& name, const std::string& out, std::uint64_t seed, int count) {
+  if (count > 0 && name != "population") throw CLI::ValidationError("--count", "only the population has a count");
+  const DataSet d = count > 0 ? random_population(count, seed) : demo_scene(name, seed);
   write_dee(out, d);
   std::size_t samples = 0;
   for (const Element& e : d.elements) samples += e.samples.size();
@@ -63,6 +65,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(demo_scene_names()));
   make_cmd->add_option("-o,--output", out, "the .dee file to write")->required();
   make_cmd->add_option("--seed", seed, "seed of the random population");
+  int count = 0;
+  make_cmd->add_option("--count", count, "elements of the random population (default 200)")->check(CLI::Range(1, 1000000));
 
   std::string file;
   std::string joints{joint_mode_name(kDefaultJoints)};
@@ -73,7 +77,7 @@ int main(int argc, char** argv) {
   inspect_cmd->add_flag("--open-ends", open_ends, "leave element ends open");
 
   return run_cli(app, argc, argv, kUsage, [&] {
-    if (make_cmd->parsed()) return make(name, out, seed);
+    if (make_cmd->parsed()) return make(name, out, seed, count);
     TubeletSettings settings;
     settings.joints = *parse_joint_mode(joints);
     settings.closed_ends = !open_ends;

@@ -2,7 +2,8 @@
 # The rendering benchmark: de-render --bench with the paper's protocol (camera fitted
 # to the bounds, 1024x768, shadows, 1 AO sample, no accumulation, 100 warm-up frames, then a
 # 100-frame 360° orbit repeated 10 times) on the helix and the population demo scenes, and on the
-# demo fields' approximations (GRF and DNS) when deploy/run.sh has made them. Tubelets in each
+# demo fields' approximations (GRF and DNS) when deploy/run.sh has made them, the 128³ DNS
+# population when dns_data.py has made it, and a population of 20,000 elements. Tubelets in each
 # joint mode (gap, miter, round) and Embree's native round curves run side by side in one process. Writes one
 # JSON report per scene to BUILD_DIR/bench/ and prints the medians and ratios. Reports, never
 # fails on time.
@@ -27,6 +28,11 @@ done
 # `python3 tests/bench/dns_data.py --n 128 --population` (about 15 minutes on 2 cores).
 population=$(BUILD_DIR="$build_dir" python3 tests/bench/dns_data.py --n 128 --population --cached-only)
 [ -n "$population" ] && scenes+=("$population")
+# A population of 20,000 DE-like elements (13 samples each on average: 260,000 ellipses), the
+# paper-scale scene in the number of ellipses, which our DNS populations do not reach.
+mkdir -p "$out"
+[ -f "$out/population20000.dee" ] || "$build_dir/bin/de-scene" make population --count 20000 -o "$out/population20000.dee" > /dev/null
+scenes+=("$out/population20000.dee")
 for scene in "${scenes[@]}"; do
   if [ -f "$scene" ]; then source=("$scene"); name=$(basename "$scene" .dee); else source=(--demo "$scene"); name=$scene; fi
   "$build_dir/bin/de-render" --bench "${source[@]}" --joints all --json "$@" > "$out/render-$name.json.tmp"

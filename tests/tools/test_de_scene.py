@@ -29,6 +29,20 @@ def test_population_is_deterministic_for_a_seed(run, tmp_path):
     assert a.read_bytes() != c.read_bytes()
 
 
+def test_population_count_sets_its_size(run, tmp_path):
+    big, two_hundred, demo = tmp_path / "big.dee", tmp_path / "200.dee", tmp_path / "demo.dee"
+    made = run("de-scene", "make", "population", "--count", 1000, "-o", big)
+    assert made.returncode == 0, made.stderr
+    assert made.stdout.split(": ")[1].startswith("1000 elements")
+    assert run("de-scene", "make", "population", "--count", 200, "-o", two_hundred).returncode == 0
+    assert run("de-scene", "make", "population", "-o", demo).returncode == 0
+    assert two_hundred.read_bytes() == demo.read_bytes()  # the demo is the population of 200
+    for bad in (["population", "--count", 0], ["population", "--count", 2000000], ["helix", "--count", 5]):
+        res = run("de-scene", "make", *bad, "-o", tmp_path / "x.dee")
+        assert res.returncode == 2 and "--count" in res.stderr, bad
+    assert not (tmp_path / "x.dee").exists()
+
+
 def test_truncated_file_is_rejected_with_its_name(run, tmp_path):
     dee = tmp_path / "helix.dee"
     assert run("de-scene", "make", "helix", "-o", dee).returncode == 0
