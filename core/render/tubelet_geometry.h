@@ -6,8 +6,9 @@
 // valid mask is not −1 untouched, and pass every candidate hit through the geometry's and the
 // context's filter functions before committing it.
 //
-// Embree's primitives are spans of tubelets (tubelet.h): a tubelet whose box is loose is cut
-// into several, each with its own tighter box, so fewer rays call the kernel for nothing.
+// Embree's primitives are spans of tubelets (tubelet.h): one whole tubelet each by default;
+// with a spans ratio below 1, a tubelet whose box is loose is cut into several with tighter
+// boxes of their own (measured, that did not pay on our scenes; kept for the benchmark).
 //
 // Hit attributes: Ng is the outward normal, u the position along the tubelet (0 at its start,
 // 1 at its end), v is 1 on a cap and 0 on the wall; primID indexes tubelets() (not the spans).
