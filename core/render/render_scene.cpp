@@ -106,7 +106,7 @@ void RenderScene::count_kernel_calls(bool on) const {
   if (tubelets_) tubelets_->count_kernel_calls(on);
 }
 
-std::uint64_t RenderScene::kernel_calls() const { return tubelets_ ? tubelets_->kernel_calls() : 0; }
+TubeletGeometry::KernelCalls RenderScene::kernel_calls() const { return tubelets_ ? tubelets_->kernel_calls() : TubeletGeometry::KernelCalls{}; }
 
 void RenderScene::reset_kernel_calls() const {
   if (tubelets_) tubelets_->reset_kernel_calls();

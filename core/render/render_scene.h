@@ -72,7 +72,7 @@ class RenderScene {
   std::size_t span_count() const;
   // Kernel calls of the tubelets (the benchmark's counter; 0 for curves or unless switched on).
   void count_kernel_calls(bool on) const;
-  std::uint64_t kernel_calls() const;
+  TubeletGeometry::KernelCalls kernel_calls() const;
   void reset_kernel_calls() const;
 
  private:

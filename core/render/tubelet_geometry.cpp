@@ -83,15 +83,18 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, HitPacket& can
   const Tubelet& tb = tubelets_[s.tubelet];
   const unsigned N = args->N;
   bool any = false;
-  unsigned tested = 0;
+  unsigned tested = 0, exact = 0;
   for (unsigned i = 0; i < N; ++i) {
     lanes.filter_valid[i] = 0;
     lanes.had_candidate[i] = false;
     if (args->valid[i] != -1) continue;
     ++tested;
     const RayLane r = read_lane(rays, N, i);
+    // Step 0 (float) first; the double kernel only for the rays it cannot reject.
+    if (tubelet_detail::surely_missed(tb, r.org, r.dir, r.tnear, r.tfar, s.span)) continue;
+    ++exact;
     TubeletHit h;
-    if (!intersect_tubelet(tb, r.org, r.dir, r.tnear, r.tfar, h, s.span)) continue;
+    if (!intersect_tubelet_exact(tb, r.org, r.dir, r.tnear, r.tfar, h, s.span)) continue;
     write_hit(candidate.get(), N, i, h, tb, s.tubelet, args->geomID, args->context);
     lanes.old_tfar[i] = r.tfar;
     RTCRayN_tfar(rays, N, i) = h.t;
@@ -99,18 +102,25 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, HitPacket& can
     lanes.had_candidate[i] = true;
     any = true;
   }
-  if (counting_) calls_.local() += tested;
+  if (counting_) {
+    KernelCalls& c = calls_.local();
+    c.tested += tested;
+    c.exact += exact;
+  }
   return any;
 }
 
-std::uint64_t TubeletGeometry::kernel_calls() const {
-  std::uint64_t sum = 0;
-  for (const std::uint64_t c : calls_) sum += c;
+TubeletGeometry::KernelCalls TubeletGeometry::kernel_calls() const {
+  KernelCalls sum;
+  for (const KernelCalls& c : calls_) {
+    sum.tested += c.tested;
+    sum.exact += c.exact;
+  }
   return sum;
 }
 
 void TubeletGeometry::reset_kernel_calls() {
-  for (std::uint64_t& c : calls_) c = 0;
+  for (KernelCalls& c : calls_) c = {};
 }
 
 void TubeletGeometry::intersect(const RTCIntersectFunctionNArguments* args) {

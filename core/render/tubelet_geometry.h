@@ -38,9 +38,13 @@ class TubeletGeometry {
   const std::vector<Tubelet>& tubelets() const { return tubelets_; }
   std::size_t span_count() const { return spans_.size(); }
 
-  // Counting kernel calls (ray–span tests) for the benchmark; off unless switched on.
+  // Counting kernel calls (ray–span tests) for the benchmark; off unless switched on. `exact`
+  // counts the calls that the float step 0 could not decide and left to the double kernel.
+  struct KernelCalls {
+    std::uint64_t tested = 0, exact = 0;
+  };
   void count_kernel_calls(bool on) { counting_ = on; }
-  std::uint64_t kernel_calls() const;
+  KernelCalls kernel_calls() const;
   void reset_kernel_calls();
 
   // Off by default: measured, the cut boxes did not pay (see ARCHITECTURE.md, "Tubelets").
@@ -74,7 +78,7 @@ class TubeletGeometry {
   std::vector<Tubelet> tubelets_;
   std::vector<Span> spans_;  // Embree's primitives
   bool counting_ = false;
-  mutable tbb::enumerable_thread_specific<std::uint64_t> calls_{0};
+  mutable tbb::enumerable_thread_specific<KernelCalls> calls_;
   RTCGeometry geometry_ = nullptr;
 };
 

@@ -233,6 +233,7 @@ int bench(const Options& o) {
     std::vector<double> ms;
     RayCounts rays;
     double kernel_calls_per_hit = 0;
+    double exact_share = 0;  // of the kernel calls, those step 0's float test left to the double kernel
   };
   std::vector<Contender> all;
   const SceneBuild build = scene_build(o);
@@ -243,7 +244,7 @@ int bench(const Options& o) {
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t bytes = device.bytes_in_use() - before +
                                std::int64_t(scene->tubelets().size() * sizeof(Tubelet) + scene->span_count() * (sizeof(std::uint32_t) + sizeof(TubeletSpan)));
-    all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, 0});
+    all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, 0, 0});
   };
   for (const JointMode m : modes) add(std::string(joint_mode_name(m)), m, GeometryKind::tubelets);
   add("round_curves", modes.front(), GeometryKind::round_curves);
@@ -265,7 +266,9 @@ int bench(const Options& o) {
     RayCounts counted;
     orbit_ms_per_frame(*c.scene, start, settings, o.frames, fb, counted);
     c.scene->count_kernel_calls(false);
-    c.kernel_calls_per_hit = counted.hits ? double(c.scene->kernel_calls()) / double(counted.hits) : 0;
+    const TubeletGeometry::KernelCalls calls = c.scene->kernel_calls();
+    c.kernel_calls_per_hit = counted.hits ? double(calls.tested) / double(counted.hits) : 0;
+    c.exact_share = calls.tested ? double(calls.exact) / double(calls.tested) : 0;
   }
   const int cores = tbb::info::default_concurrency();
   const std::string scene_name = o.demo.empty() ? o.file : o.demo;
@@ -284,6 +287,7 @@ int bench(const Options& o) {
     if (c.scene->kind() == GeometryKind::tubelets) {
       j["spans"] = c.scene->span_count();
       j["kernel_calls_per_hit_pixel"] = c.kernel_calls_per_hit;
+      j["float_fallback_share"] = c.exact_share;
     }
     return j;
   };
@@ -328,7 +332,8 @@ int bench(const Options& o) {
                   label.c_str(), c.scene->primitive_count(), m, m * cores, m / cm, c.build_ms,
                   double(c.bytes) / double(std::max<std::size_t>(1, c.scene->primitive_count())));
       if (c.scene->kind() == GeometryKind::tubelets)
-        std::printf(", %zu spans, %.2f kernel calls per hit pixel", c.scene->span_count(), c.kernel_calls_per_hit);
+        std::printf(", %zu spans, %.2f kernel calls per hit pixel (%.0f%% past the float test)", c.scene->span_count(), c.kernel_calls_per_hit,
+                  100 * c.exact_share);
       std::printf("\n");
     }
   }

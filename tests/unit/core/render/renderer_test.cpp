@@ -118,8 +118,11 @@ TEST(Renderer, TubeletsCutIntoSpansGiveTheSameImage) {
   render_frame(spans, cam, s, b);
   EXPECT_EQ(a.element(), b.element());
   EXPECT_EQ(rays.hits, hit_pixels(a));
-  EXPECT_GT(spans.kernel_calls(), rays.hits);
-  EXPECT_EQ(whole.kernel_calls(), 0u);  // not counting
+  const TubeletGeometry::KernelCalls calls = spans.kernel_calls();
+  EXPECT_GT(calls.tested, rays.hits);
+  EXPECT_GT(calls.exact, rays.hits / 2);      // at least the primary hits pass the float test ...
+  EXPECT_LT(calls.exact, calls.tested);       // ... and it rejects some calls
+  EXPECT_EQ(whole.kernel_calls().tested, 0u);  // not counting
   for (std::size_t i = 0; i < a.depth().size(); ++i)
     if (a.element()[i] != kNoElement) ASSERT_NEAR(a.depth()[i], b.depth()[i], 1e-5f * a.depth()[i]) << "pixel " << i;
 }
