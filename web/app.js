@@ -56,7 +56,7 @@ const stream = new FrameStream(api, {
       camera.adopt(header.camera);
       writeHash();
     }
-    view.draw(bitmap);
+    view.draw(header, bitmap);
     showError("");
   },
   onState: statusLine.setConnection,
@@ -68,6 +68,7 @@ const send = (message) => stream.send(message);
 // in the callbacks of one created earlier.
 const settings = createSettingsPanel({
   shared, api, camera, send, showError,
+  canReproject: () => view.canReproject(),
   onSceneSent: writeHash,
   fit: () => view.fit(),
 });
@@ -87,6 +88,7 @@ const view = createLiveView({
   sceneFields: settings.sceneFields,
   onPicked: data.showPicked,
   shortcuts: { a: () => data.showElements("all"), p: settings.save },
+  reprojecting: settings.reprojecting,
 });
 
 async function main() {

@@ -5,11 +5,21 @@
 // new session from what the app says the view should be.
 const BACKOFF_MS = [250, 500, 1000, 2000, 4000, 8000];
 
+// header length, header JSON, JPEG (jpeg_bytes; to the end from older servers), and the depth
+// section when the header has one: its values go to header.depth.values.
 function parseFrame(buffer) {
   const view = new DataView(buffer);
   const n = view.getUint32(0, true);
   const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, n)));
-  return { header, jpeg: new Blob([new Uint8Array(buffer, 4 + n)], { type: "image/jpeg" }) };
+  const jpegBytes = header.jpeg_bytes ?? buffer.byteLength - 4 - n;
+  const depth = header.depth;
+  if (depth && 4 + n + jpegBytes + depth.bytes <= buffer.byteLength && depth.bytes === 2 * depth.width * depth.height) {
+    const values = new Uint16Array(depth.width * depth.height);
+    const at = 4 + n + jpegBytes;
+    for (let i = 0; i < values.length; i++) values[i] = view.getUint16(at + 2 * i, true);
+    depth.values = values;
+  }
+  return { header, jpeg: new Blob([new Uint8Array(buffer, 4 + n, jpegBytes)], { type: "image/jpeg" }) };
 }
 
 export class FrameStream {

@@ -1,21 +1,33 @@
 // The live view's canvas: pointer, touch, wheel and keys steer the camera, a click picks, the
-// canvas follows the window, and arriving frames are drawn into it.
+// canvas follows the window, and arriving frames are drawn into it. Between frames, while the
+// camera moves, the newest frame is re-projected to it (reprojection.js) in a canvas laid over
+// the view. Every camera message is announced with a "camerasent" event on the view canvas,
+// detail { seq }, and every drawing with a "viewdrawn" event, detail { kind: "frame" |
+// "reprojected", seq (the camera message it shows), render_ms (frames) }: benchmarks time them.
+import { Reprojector, sameCamera } from "./reprojection.js";
+
 const $ = (id) => document.getElementById(id);
 
 // shared.size is the rendered size in pixels; send(message) goes to the live session;
 // cameraSent(seq) is told of every camera message before it goes; onCameraMoved() follows each
 // steered camera; maxPixels() is the server's limit, if known yet; sceneFields() is what a pick
-// looks at and onPicked(hit) shows its answer; shortcuts maps further keys to other panels' actions.
+// looks at and onPicked(hit) shows its answer; shortcuts maps further keys to other panels' actions;
+// reprojecting() says whether the user wants the view re-projected between frames.
 export function createLiveView({ shared, api, camera, send, cameraSent, onCameraMoved, sendSettings, maxPixels,
-  sceneFields, onPicked, showError, shortcuts }) {
+  sceneFields, onPicked, showError, shortcuts, reprojecting }) {
   const canvas = $("view");
   const ctx2d = canvas.getContext("2d");
+  const overlay = $("reprojected");
+  const reprojector = Reprojector.create(overlay);
+  const announce = (kind, seq, more = {}) => canvas.dispatchEvent(new CustomEvent("viewdrawn", { detail: { kind, seq, ...more } }));
 
   // Camera messages: at most one per animation frame, each with the next sequence number.
   let seq = 0;
   function postCamera(cam) {
     seq++;
+    canvas.dataset.cameraSeq = String(seq);
     cameraSent(seq);
+    canvas.dispatchEvent(new CustomEvent("camerasent", { detail: { seq } }));
     send({ type: "camera", seq, camera: cam });
   }
   // While a fit is asked for, only a frame answering that camera message (or a later one)
@@ -35,18 +47,40 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
     cameraQueued = true;
     requestAnimationFrame(() => {
       cameraQueued = false;
-      postCamera(camera.toJSON());
+      const cam = camera.toJSON();
+      postCamera(cam);
+      reproject(cam, seq);
       onCameraMoved();
     });
   }
   const fit = () => sendCamera(true);
 
-  function draw(bitmap) {
+  // The newest frame seen from `cam` (the camera message `camSeq`), over the view; hidden
+  // when there is nothing to re-project or the view shows that camera already.
+  let shown = null;  // the camera of the frame in the view
+  function reproject(cam, camSeq) {
+    const on = reprojector && reprojecting() && camera.known && !sameCamera(cam, shown);
+    if (on && reprojector.draw(cam)) {
+      overlay.hidden = false;
+      announce("reprojected", camSeq);
+    } else {
+      overlay.hidden = true;
+    }
+  }
+
+  // header: the frame's (protocol/session.md), bitmap its image.
+  function draw(header, bitmap) {
+    if (reprojector) reprojector.setFrame(header, bitmap);
     ctx2d.imageSmoothingEnabled = true;
     ctx2d.drawImage(bitmap, 0, 0, canvas.width, canvas.height);
     bitmap.close();
+    shown = header.camera;
     canvas.dataset.frames = String(Number(canvas.dataset.frames || 0) + 1);
+    // The camera may have moved on since this frame's camera was sent: show it from there.
+    reproject(camera.toJSON(), seq);
+    announce("frame", header.seq, { render_ms: header.render_ms, width: header.width });
   }
+  const canReproject = () => reprojector !== null;
 
   // Size: the canvas follows the window (throttled), at a device pixel ratio of at most 1.5 and
   // within the server's pixel limit.
@@ -65,8 +99,8 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
       }
       if (w === shared.size[0] && h === shared.size[1]) return;
       shared.size = [w, h];
-      canvas.width = w;
-      canvas.height = h;
+      canvas.width = overlay.width = w;
+      canvas.height = overlay.height = h;
       sendSettings();
     }, 120);
   }
@@ -150,5 +184,5 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
     }
   });
 
-  return { sendCamera, fit, draw, answersFit, forgetFit };
+  return { sendCamera, fit, draw, answersFit, forgetFit, canReproject };
 }

@@ -3,8 +3,10 @@
 const $ = (id) => document.getElementById(id);
 
 // shared: { dataset, elements, size }; send(message) goes to the live session; onSceneSent()
-// follows every scene message; fit() refits the camera.
-export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fit, showError }) {
+// follows every scene message; fit() refits the camera; canReproject() says whether the view can
+// re-project frames (WebGL 2): then frames ask for their depth section.
+export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fit, showError, canReproject }) {
+  const reprojecting = () => $("reproject").checked && canReproject();
   function settingsFields() {
     return {
       width: shared.size[0], height: shared.size[1],
@@ -13,6 +15,7 @@ export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fi
       color_by: $("color-by").value,
       quality: Number($("quality").value),
       moving_quality: Math.min(Number($("quality").value), 60),
+      depth: reprojecting(),
     };
   }
   function sceneFields() {
@@ -43,10 +46,10 @@ export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fi
     }
   }
 
-  for (const id of ["shadows", "ao", "color-by", "quality"]) $(id).addEventListener("change", sendSettings);
+  for (const id of ["shadows", "ao", "color-by", "quality", "reproject"]) $(id).addEventListener("change", sendSettings);
   for (const id of ["joints", "open-ends"]) $(id).addEventListener("change", sendScene);
   $("fit").addEventListener("click", () => fit());
   $("save").addEventListener("click", save);
 
-  return { settingsFields, sceneFields, sendScene, sendSettings, save };
+  return { settingsFields, sceneFields, sendScene, sendSettings, save, reprojecting };
 }

@@ -10,6 +10,8 @@ void parse_session_settings(JsonFields& f, SessionSettings& s) {
   s.moving_quality = int(f.integer("moving_quality", 1, 100, s.moving_quality));
   s.max_accumulation = int(f.integer("max_accumulation", 1, kMaxAccumulation, s.max_accumulation));
   s.moving_scale = f.number("moving_scale", 0.05, 1.0, s.moving_scale);
+  s.moving_budget_ms = f.number("moving_budget_ms", 0, SessionSettings::kMaxMovingBudgetMs, s.moving_budget_ms);
+  s.depth = f.boolean("depth", s.depth);
 }
 
 }  // namespace
@@ -53,14 +55,24 @@ nlohmann::json header_json(const FrameHeader& h) {
           {"still", h.still},      {"camera", camera_json(h.camera)}};
 }
 
-std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg) {
-  const std::string header = json_text(header_json(h));
+std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg, const FrameDepth* depth) {
+  nlohmann::json j = header_json(h);
+  j["jpeg_bytes"] = jpeg.size();
+  if (depth)
+    j["depth"] = {{"width", depth->width}, {"height", depth->height}, {"block", kDepthBlock},
+                  {"near", depth->near}, {"far", depth->far}, {"bytes", 2 * depth->values.size()}};
+  const std::string header = json_text(j);
   const auto n = std::uint32_t(header.size());
   std::string out;
-  out.reserve(4 + header.size() + jpeg.size());
+  out.reserve(4 + header.size() + jpeg.size() + (depth ? 2 * depth->values.size() : 0));
   for (int i = 0; i < 4; ++i) out.push_back(char((n >> (8 * i)) & 0xFF));
   out += header;
   out.append(reinterpret_cast<const char*>(jpeg.data()), jpeg.size());
+  if (depth)
+    for (const std::uint16_t v : depth->values) {
+      out.push_back(char(v & 0xFF));
+      out.push_back(char(v >> 8));
+    }
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "protocol/cpp/frame_depth.h"
 #include "protocol/cpp/render_request.h"
 
 namespace de {
@@ -19,7 +20,12 @@ struct SessionSettings {
   int quality = 85;            // JPEG quality of a still (sharpened) frame
   int moving_quality = 60;     // JPEG quality while the camera moves
   int max_accumulation = 16;   // frames accumulated once the camera is still, then none are sent
-  double moving_scale = 1.0;   // moving frames are rendered at this fraction of width and height
+  double moving_scale = 1.0;   // moving frames are rendered at this fraction of width and height, at most
+  // A moving frame's time budget (render and encoding): the session lowers the moving frame's
+  // scale (down to a quarter) and JPEG quality to fit it (moving_quality.h). 0: always moving_scale.
+  double moving_budget_ms = kDefaultMovingBudgetMs;
+  bool depth = false;          // frames carry a depth section (frame_depth.h), for reprojection
+  static constexpr double kDefaultMovingBudgetMs = 33, kMaxMovingBudgetMs = 10000;
 };
 
 struct ClientMessage {
@@ -48,8 +54,10 @@ struct FrameHeader {
 };
 nlohmann::json header_json(const FrameHeader& h);
 
-// The binary WebSocket frame: 4-byte little-endian header length, header JSON, JPEG bytes.
-std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg);
+// The binary WebSocket frame: 4-byte little-endian header length, header JSON (with
+// "jpeg_bytes", and "depth" when there is one), the JPEG, then the depth section's values as
+// 16-bit little-endian.
+std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg, const FrameDepth* depth = nullptr);
 
 // The text messages the server sends: {"type": "hello", "session"} once connected, and
 // {"type": "error", "field", "message"} for a message (or a render) that could not be used.

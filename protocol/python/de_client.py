@@ -21,11 +21,13 @@ a SessionClosed.
 """
 from __future__ import annotations
 
+import array
 import dataclasses
 import io
 import json
+import sys
 import time
-from typing import Any, Callable, Iterator, NamedTuple, Optional, Union
+from typing import Any, Callable, Iterator, Optional, Union
 
 import requests
 import websocket
@@ -161,17 +163,38 @@ class DeClient:
         return self._call("GET", f"/api/v1/jobs/{job_id}/archive").content
 
 
-class Frame(NamedTuple):
-    """One frame of a session: its header (protocol/session.md) and its JPEG opened with Pillow
-    (size and mode known at once, pixels decoded on first use)."""
-    header: dict
-    image: Image.Image
+class Frame:
+    """One frame of a session: its header (protocol/session.md), its JPEG opened with Pillow
+    (size and mode known at once, pixels decoded on first use), and its depth section's values
+    (16-bit, row-major: an array of header["depth"]["width"] x ["height"]) when it has one.
+    Unpacks as (header, image)."""
+    __slots__ = ("header", "image", "depth")
+
+    def __init__(self, header: dict, image: Image.Image, depth: Optional[array.array] = None):
+        self.header, self.image, self.depth = header, image, depth
+
+    def __iter__(self):
+        return iter((self.header, self.image))
 
 
 def parse_frame(data: bytes) -> Frame:
-    """A binary session message: a 4-byte little-endian header length, the header JSON, the JPEG."""
+    """A binary session message: a 4-byte little-endian header length, the header JSON, the JPEG
+    (its `jpeg_bytes`, or to the end from older servers), then the depth section when the header
+    has `depth`."""
     n = int.from_bytes(data[:4], "little")
-    return Frame(json.loads(data[4:4 + n]), Image.open(io.BytesIO(data[4 + n:])))
+    header = json.loads(data[4:4 + n])
+    jpeg_end = 4 + n + header.get("jpeg_bytes", len(data) - 4 - n)
+    image = Image.open(io.BytesIO(data[4 + n:jpeg_end]))
+    layout, depth = header.get("depth"), None
+    if layout:
+        section = data[jpeg_end:jpeg_end + layout["bytes"]]
+        if len(section) != 2 * layout["width"] * layout["height"] or layout["bytes"] != len(section):
+            raise ValueError(f"frame {header.get('frame')}: depth section of {len(section)} bytes for "
+                             f"{layout['width']}x{layout['height']} texels")
+        depth = array.array("H", section)
+        if sys.byteorder == "big":
+            depth.byteswap()
+    return Frame(header, image, depth)
 
 
 class SessionError(Exception):
@@ -225,7 +248,7 @@ class Session:
         self.send({"type": "scene", "dataset": dataset, **fields})
 
     def send_settings(self, **fields) -> None:
-        """Any of width, height, shadows, ao_samples, ..., moving_scale; the rest keep their values."""
+        """Any of width, height, shadows, ao_samples, ..., moving_scale, moving_budget_ms; the rest keep their values."""
         self.send({"type": "settings", **fields})
 
     def receive(self, timeout: Optional[float] = None) -> Union[Frame, dict]:

@@ -13,6 +13,7 @@ namespace de {
 struct SessionFrame {
   FrameHeader header;
   std::shared_ptr<const std::vector<unsigned char>> jpeg;
+  std::shared_ptr<const FrameDepth> depth;  // when the session's settings ask for it (WebSocket only)
 };
 
 class FrameSink {

@@ -56,6 +56,11 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()), readin
                     .Help("Camera messages replaced by a newer one before being rendered.")
                     .Register(*registry_)
                     .Add({});
+  preempted_ = &prometheus::BuildCounter()
+                    .Name("de_moving_frames_preempted_total")
+                    .Help("Moving frames stopped before half done because a newer camera arrived.")
+                    .Register(*registry_)
+                    .Add({});
   render_ms_ = &prometheus::BuildHistogram()
                     .Name("de_render_milliseconds")
                     .Help("Time to render one frame (all kinds).")
@@ -76,6 +81,8 @@ void Metrics::frame_rendered(FrameKind kind, double render_ms, const RayCounts& 
 
 void Metrics::camera_coalesced(std::uint64_t n) { coalesced_->Increment(double(n)); }
 
+void Metrics::moving_frame_preempted() { preempted_->Increment(); }
+
 void Metrics::request(int status) { requests_->Add({{"status", std::to_string(status)}}).Increment(); }
 
 void Metrics::add_reading(Reading r) { readings_->add(std::move(r)); }
@@ -89,5 +96,7 @@ std::string Metrics::prometheus_text() const {
 std::uint64_t Metrics::frames(FrameKind kind) const { return std::uint64_t(frames_[std::size_t(kind)]->Value()); }
 
 std::uint64_t Metrics::cameras_coalesced() const { return std::uint64_t(coalesced_->Value()); }
+
+std::uint64_t Metrics::moving_frames_preempted() const { return std::uint64_t(preempted_->Value()); }
 
 }  // namespace de

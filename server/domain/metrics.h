@@ -39,6 +39,7 @@ class Metrics {
 
   void frame_rendered(FrameKind kind, double render_ms, const RayCounts& rays);
   void camera_coalesced(std::uint64_t n = 1);
+  void moving_frame_preempted();
   void request(int status);
 
   // A value read from its owner at each scrape: a gauge, or a count that only grows (a counter).
@@ -53,6 +54,7 @@ class Metrics {
   std::string prometheus_text() const;
   std::uint64_t frames(FrameKind kind) const;
   std::uint64_t cameras_coalesced() const;
+  std::uint64_t moving_frames_preempted() const;
 
   class Readings;
 
@@ -61,6 +63,7 @@ class Metrics {
   std::array<prometheus::Counter*, 3> frames_{};
   std::array<prometheus::Counter*, 3> rays_{};  // primary, shadow, ao
   prometheus::Counter* coalesced_ = nullptr;
+  prometheus::Counter* preempted_ = nullptr;
   prometheus::Histogram* render_ms_ = nullptr;
   prometheus::Family<prometheus::Counter>* requests_ = nullptr;  // by status
   std::unique_ptr<Readings> readings_;

@@ -33,9 +33,16 @@ void Session::handle(const ClientMessage& m) {
       if (dirty_ && (scheduled_ || in_flight_)) metrics_.camera_coalesced();  // replaces one not yet rendered
       seq_ = m.seq;
       camera_ = m.camera;
+      preempt();
       break;
-    case Kind::scene: scene_ = m.scene; break;
-    case Kind::settings: settings_ = *m.settings; break;
+    case Kind::scene:
+      scene_ = m.scene;
+      moving_quality_.forget();
+      break;
+    case Kind::settings:
+      settings_ = *m.settings;
+      moving_quality_.forget();
+      break;
     case Kind::close: closed_ = true; break;
   }
   dirty_ = true;
@@ -109,6 +116,16 @@ SessionDescription Session::describe() const {
   return d;
 }
 
+void Session::preempt() {
+  if (!running_ || !running_moving_ || !(expected_ms_ > 0) || cancel_.load() || preempted_last_) return;
+  const double elapsed = std::chrono::duration<double, std::milli>(clock_.now() - started_).count();
+  if (elapsed >= 0.5 * expected_ms_) return;  // nearly done: sooner to finish it
+  cancel_ = true;
+  preempted_last_ = true;
+  metrics_.moving_frame_preempted();
+  metrics_.camera_coalesced();  // the stopped frame's camera is never answered
+}
+
 void Session::kick() {
   if (closed_ || in_flight_ || failed_ || !sink_ || !scene_) return;
   if (!dirty_ && accumulated_ >= settings_.max_accumulation) return;  // still and sharp: nothing to send
@@ -152,17 +169,22 @@ void Session::render_once(std::uint64_t ticket) {
   bool reset = dirty_;
   const bool moving = dirty_;
   dirty_ = false;
+  const MovingQuality::Choice choice = moving ? moving_quality_.choose(settings) : MovingQuality::Choice{1, settings.quality};
+  running_moving_ = moving;
+  started_ = clock_.now();
+  expected_ms_ = moving ? moving_quality_.expected_ms(choice.scale) : 0;
+  cancel_ = false;
   l.unlock();
 
   try {
     const std::shared_ptr<const CachedScene> scene = renders_.scene(scene_request);
-    // A moving frame may be rendered smaller (moving_scale); the full-size image then starts
-    // afresh with the first still frame.
-    const bool small = moving && settings.moving_scale < 1;
+    // A moving frame may be rendered smaller (its chosen scale); the full-size image then
+    // starts afresh with the first still frame.
+    const bool small = choice.scale < 1;
     RenderSettings rs = settings.render;
     if (small) {
-      rs.width = std::max(1, int(std::lround(rs.width * settings.moving_scale)));
-      rs.height = std::max(1, int(std::lround(rs.height * settings.moving_scale)));
+      rs.width = std::max(1, int(std::lround(rs.width * choice.scale)));
+      rs.height = std::max(1, int(std::lround(rs.height * choice.scale)));
     }
     std::unique_ptr<Framebuffer>& fb = small ? small_fb_ : fb_;
     if (!fb || fb->width() != rs.width || fb->height() != rs.height) {
@@ -178,18 +200,22 @@ void Session::render_once(std::uint64_t ticket) {
     order.view_height = settings.render.height;
     order.settings = rs;
     order.reset = reset;
-    order.quality = moving ? settings.moving_quality : settings.quality;
+    order.quality = choice.quality;
     order.kind = FrameKind::interactive;
     order.priority = moving ? Priority::interactive : Priority::refine;
+    if (moving) order.cancel = &cancel_;
     RenderedImage image = renders_.render(*scene, order, *fb);
     SessionFrame frame;
     frame.header = {seq, 0, image.render_ms, image.encode_ms, order.quality, rs.width, rs.height, image.accumulated, false,
                     image.camera};
     frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
+    if (settings.depth) frame.depth = std::make_shared<const FrameDepth>(encode_frame_depth(fb->depth().data(), fb->width(), fb->height()));
 
     std::shared_ptr<FrameSink> sink;
     l.lock();
     scheduled_ = running_ = false;
+    moving_quality_.measured(choice.scale, image.render_ms + image.encode_ms);
+    preempted_last_ = false;
     accumulated_ = small ? 0 : image.accumulated;  // a small frame leaves the full image to do
     frame.header.still = !dirty_;
     if (sink_ && !closed_) {
@@ -209,6 +235,11 @@ void Session::render_once(std::uint64_t ticket) {
       s->in_flight_ = false;
       s->kick();
     });
+  } catch (const RenderCancelled&) {
+    // Preempted by a newer camera (or the server stops): nothing to send; the newer camera is
+    // rendered next, into a framebuffer started afresh (a moving frame always resets).
+    std::lock_guard<std::mutex> g(lock_);
+    scheduled_ = running_ = false;
   } catch (const DomainError& e) {
     fail(e.field(), e.what());
   } catch (const RequestError& e) {

@@ -2,10 +2,13 @@
 // settings, and a framebuffer that accumulates while the camera is still. The session renders
 // only when it has something new to show and its previous frame has left (one frame in flight):
 // cameras that arrive meanwhile replace each other, so a fast client gets fewer frames, never
-// stale ones, and the next frame always answers the newest camera. Once still, it sends sharper
-// frames (accumulated, higher JPEG quality) up to its limit, then stops sending.
+// stale ones, and the next frame always answers the newest camera. While the camera moves,
+// frames are made to fit a time budget (moving_quality.h), and a newer camera stops a moving
+// frame that is not yet half done. Once still, it sends sharper frames (accumulated, higher
+// JPEG quality) up to its limit, then stops sending.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -19,6 +22,7 @@
 #include "server/domain/clock.h"
 #include "server/domain/frame_sink.h"
 #include "server/domain/metrics.h"
+#include "server/domain/moving_quality.h"
 #include "server/domain/render_service.h"
 
 namespace de {
@@ -46,7 +50,8 @@ class Session : public std::enable_shared_from_this<Session> {
   Clock::time_point last_active() const;
 
  private:
-  void kick();  // with lock_ held: schedules a render if one is due
+  void kick();     // with lock_ held: schedules a render if one is due
+  void preempt();  // with lock_ held: stops the moving frame in progress if not yet half done
   void render_once(std::uint64_t ticket);
   void fail(const std::string& field, const std::string& message);
 
@@ -73,8 +78,18 @@ class Session : public std::enable_shared_from_this<Session> {
   std::uint64_t frames_sent_ = 0, cameras_received_ = 0;
   std::shared_ptr<FrameSink> sink_;
   Clock::time_point last_active_;
+  MovingQuality moving_quality_;   // what frames cost: the moving frame's scale and quality
+  // The frame being rendered, when it is a moving one: since when, how long it should take (0:
+  // unknown), and the flag that stops it.
+  bool running_moving_ = false;
+  Clock::time_point started_;
+  double expected_ms_ = 0;
+  std::atomic<bool> cancel_{false};
+  // The last moving frame was stopped: the next one runs to its end, so that cameras arriving
+  // faster than frames (60 a second against 40 ms frames) cannot stop every frame.
+  bool preempted_last_ = false;
   // Touched only by the render task (scheduled_ keeps it to one at a time).
-  std::unique_ptr<Framebuffer> fb_, small_fb_;  // full size; moving frames at moving_scale
+  std::unique_ptr<Framebuffer> fb_, small_fb_;  // full size; moving frames below it
   bool full_image_stale_ = false;                 // fb_ does not show the newest camera
 };
 

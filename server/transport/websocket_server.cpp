@@ -148,7 +148,7 @@ class Connection : public FrameSink, public std::enable_shared_from_this<Connect
 
   // FrameSink: called from the render thread; all socket work happens on the connection's executor.
   void send_frame(const SessionFrame& frame, std::function<void()> done) override {
-    auto bytes = std::make_shared<const std::string>(pack_frame(frame.header, *frame.jpeg));
+    auto bytes = std::make_shared<const std::string>(pack_frame(frame.header, *frame.jpeg, frame.depth.get()));
     net::post(ws_.get_executor(), [self = shared_from_this(), bytes, done = std::move(done)]() mutable {
       self->enqueue({true, bytes, std::move(done), false});
     });

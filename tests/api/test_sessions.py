@@ -33,7 +33,8 @@ def test_create_session_links(server, client):
 
 
 def test_frames_answer_cameras_then_sharpen_and_stop(client):
-    with open_session(client, dataset="population", width=96, height=64, max_accumulation=4, ao_samples=1) as s:
+    with open_session(client, dataset="population", width=96, height=64, max_accumulation=4, ao_samples=1,
+                      moving_budget_ms=0) as s:
         assert s.send_camera(orbit_camera(3, 400), seq=7) == 7
         seen = []
         while True:  # the fitted first view may arrive first; wait for the camera's answer
@@ -229,7 +230,8 @@ def test_schema_rejected_messages_are_rejected_by_the_server_too(client):
 
 
 def test_moving_frames_at_a_smaller_scale_then_full_size_when_still(client):
-    with open_session(client, dataset="straight", width=100, height=60, moving_scale=0.5, max_accumulation=3) as s:
+    with open_session(client, dataset="straight", width=100, height=60, moving_scale=0.5, max_accumulation=3,
+                      moving_budget_ms=0) as s:
         s.send_camera(orbit_camera(7), seq=1)
         headers = []
         while True:
@@ -244,6 +246,62 @@ def test_moving_frames_at_a_smaller_scale_then_full_size_when_still(client):
         assert all((h["width"], h["height"]) == (100, 60) for h in headers[1:])
         s.send_settings(moving_scale=0)
         assert next_error(s)["field"] == "moving_scale"
+
+
+def test_moving_frames_shrink_to_a_budget_they_cannot_meet(client):
+    """A budget no frame can meet: once the session has measured a frame, moving frames come at
+    the smallest scale (a quarter) and the lowest moving quality (20 below moving_quality);
+    still frames stay full size."""
+    with open_session(client, dataset="straight", width=100, height=60, max_accumulation=1,
+                      moving_budget_ms=0.001) as s:
+        header, image = next_frame(s)  # the fitted first view: nothing measured yet, full size
+        assert (header["width"], header["height"], header["quality"]) == (100, 60, 60)
+        s.send_camera(orbit_camera(1), seq=1)
+        answers = []
+        while not answers or answers[-1]["width"] != 100:
+            header, image = next_frame(s)
+            assert image.size == (header["width"], header["height"])
+            if header["seq"] == 1:
+                answers.append(header)
+        assert [(h["width"], h["height"], h["quality"]) for h in answers] == [(25, 15, 40), (100, 60, 85)]
+        s.send_settings(moving_budget_ms=-1)
+        assert next_error(s)["field"] == "moving_budget_ms"
+
+
+def test_depth_sections_hold_the_nearest_hit_of_each_block(client):
+    """With depth on, each frame carries its depth section after the JPEG: a quarter of the
+    frame's size, each texel the nearest hit of its 4x4 pixels (checked against /pick at every
+    pixel centre of sampled blocks), 0 where none of them hits."""
+    width, height = 96, 64
+    with open_session(client, dataset="helix", width=width, height=height, max_accumulation=1, depth=True,
+                      moving_budget_ms=0) as s:
+        frame = next_frame(s)
+        header, image = frame
+        assert image.size == (width, height)
+        depth = header["depth"]
+        assert (depth["width"], depth["height"], depth["block"]) == (24, 16, 4)
+        values = frame.depth
+        assert len(values) == 24 * 16 and depth["near"] <= depth["far"]
+        hit_texels = [k for k, v in enumerate(values) if v]
+        empty_texels = [k for k, v in enumerate(values) if not v]
+        assert hit_texels and empty_texels
+        step = (depth["far"] - depth["near"]) / 65534
+        for k in hit_texels[::max(1, len(hit_texels) // 6)] + empty_texels[::max(1, len(empty_texels) // 3)]:
+            tx, ty = k % 24, k // 24
+            picks = [client.pick("helix", 4 * tx + i + 0.5, 4 * ty + j + 0.5, camera=header["camera"], width=width,
+                                 height=height) for j in range(4) for i in range(4)]
+            hits = [p["depth"] for p in picks if p["hit"]]
+            if not values[k]:
+                assert not hits, f"texel {tx},{ty} says no hit"
+                continue
+            decoded = depth["near"] + (values[k] - 1) * step
+            assert abs(decoded - min(hits)) <= step + 1e-4 * min(hits), f"texel {tx},{ty}"
+        # Depth off again: the frame ends with its JPEG.
+        s.send_settings(depth=False)
+        header, image = next_frame(s)
+        while "depth" in header:
+            header, image = next_frame(s)
+        assert header["jpeg_bytes"] > 0
 
 
 def test_messages_route_takes_every_client_message(server, client):

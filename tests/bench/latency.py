@@ -6,10 +6,14 @@ For N concurrent WebSocket clients (default 1, 4, 16), each orbits the helix-siz
 for a fixed time; per N it reports the camera-to-frame latency (p50/p95/p99: from sending a
 camera to receiving the frame that answers it), the frames each client receives a second, the
 share of cameras coalesced away (never rendered), and the server's render time (frame headers).
-Each N runs once per --moving-scales value (default 1 and 0.5: moving frames at full size, and
-at half width and height). Then POST /render throughput with 1 and 4 concurrent Python clients.
+Each N runs once per --moving-scales value with no frame-time budget (default 1 and 0.5: moving
+frames at full size, and at half width and height), then once per --moving-budgets value
+(default 33 ms: the session chooses the moving scale and quality to fit it, up to full size),
+reporting the median scale the moving frames came at. Then POST /render throughput with 1 and 4
+concurrent Python clients.
 
-    tests/bench/latency.py [--clients 1,4,16] [--seconds 10] [--rate 60] [--size 1024x768] [--json]
+    tests/bench/latency.py [--clients 1,4,16] [--seconds 10] [--rate 60] [--size 1024x768]
+                           [--moving-scales 1,0.5] [--moving-budgets 33] [--json]
     tests/bench/latency.py --url http://127.0.0.1:8080 --token T --dataset helix ...   (a running server)
 
 Without --url it starts BUILD_DIR/bin/de-server (BUILD_DIR=build) on a folder holding the
@@ -34,13 +38,12 @@ from de_client import DeClient, Frame  # noqa: E402
 class Client:
     """One orbiting WebSocket client: a sender at `rate` cameras a second, a receiver of frames."""
 
-    def __init__(self, url, token, dataset, width, height, rate, seconds, index, moving_scale):
+    def __init__(self, url, token, dataset, width, height, rate, seconds, index, moving):
         self.session = DeClient(url, token, timeout=30).open_session(
-            dataset=dataset, width=width, height=height, shadows=True, ao_samples=1, max_accumulation=1,
-            moving_scale=moving_scale)
-        self.rate, self.seconds, self.index = rate, seconds, index
+            dataset=dataset, width=width, height=height, shadows=True, ao_samples=1, max_accumulation=1, **moving)
+        self.rate, self.seconds, self.index, self.width = rate, seconds, index, width
         self.sent = {}  # seq → send time
-        self.latencies, self.render_ms = [], []
+        self.latencies, self.render_ms, self.scales = [], [], []
         self.frames = 0
         self.done = threading.Event()
 
@@ -82,6 +85,7 @@ class Client:
             if seq in self.sent:
                 self.latencies.append((t - self.sent[seq]) * 1000)
                 self.render_ms.append(header["render_ms"])
+                self.scales.append(header["width"] / self.width)
                 self.frames += 1
             if self.done.is_set() and seq == getattr(self, "last_seq", -1):
                 return
@@ -91,9 +95,10 @@ class Client:
         self.session.close()
 
 
-def interactive(url, token, dataset, n, width, height, rate, seconds, moving_scale):
-    """N clients orbiting at once: latency quantiles, frames a second, coalesced share, render time."""
-    clients = [Client(url, token, dataset, width, height, rate, seconds, i, moving_scale) for i in range(n)]
+def interactive(url, token, dataset, n, width, height, rate, seconds, moving):
+    """N clients orbiting at once (session settings `moving`: moving_scale, moving_budget_ms):
+    latency quantiles, frames a second, coalesced share, render time, moving frames' scale."""
+    clients = [Client(url, token, dataset, width, height, rate, seconds, i, moving) for i in range(n)]
     threads = []
     for c in clients:
         threads += [threading.Thread(target=c.receive_loop), threading.Thread(target=c.send_loop)]
@@ -107,11 +112,13 @@ def interactive(url, token, dataset, n, width, height, rate, seconds, moving_sca
     sent = sum(len(c.sent) for c in clients)
     answered = sum(c.frames for c in clients)
     render = [v for c in clients for v in c.render_ms]
-    return {"clients": n, "moving_scale": moving_scale, "cameras_sent": sent, "frames_received": answered,
+    scales = [v for c in clients for v in c.scales]
+    return {"clients": n, **moving, "cameras_sent": sent, "frames_received": answered,
             "latency_ms": {"p50": percentile(lat, 0.5), "p95": percentile(lat, 0.95), "p99": percentile(lat, 0.99)},
             "frames_per_second_per_client": answered / n / seconds,
             "coalesced_ratio": 1 - answered / sent if sent else float("nan"),
-            "render_ms_median": statistics.median(render) if render else float("nan")}
+            "render_ms_median": statistics.median(render) if render else float("nan"),
+            "frame_scale_median": statistics.median(scales) if scales else float("nan")}
 
 
 def rest_throughput(url, token, dataset, concurrency, width, height, seconds):
@@ -148,7 +155,8 @@ def main():
     ap.add_argument("--seconds", type=float, default=10)
     ap.add_argument("--rate", type=float, default=60)
     ap.add_argument("--size", default="1024x768")
-    ap.add_argument("--moving-scales", default="1,0.5", help="moving_scale of the sessions, one run each")
+    ap.add_argument("--moving-scales", default="1,0.5", help="moving_scale of the sessions without a budget, one run each")
+    ap.add_argument("--moving-budgets", default="33", help="moving_budget_ms of the sessions (moving_scale 1), one run each")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     width, height = (int(v) for v in a.size.split("x"))
@@ -158,12 +166,16 @@ def main():
             _, url, token = stack.enter_context(server_under_test())
         report = {"size": [width, height], "rate": a.rate, "seconds": a.seconds, "dataset": a.dataset,
                   "cores": os.cpu_count(), "interactive": [], "rest": []}
-        for scale in (float(v) for v in a.moving_scales.split(",")):
+        runs = [{"moving_scale": float(v), "moving_budget_ms": 0} for v in a.moving_scales.split(",") if v]
+        runs += [{"moving_scale": 1.0, "moving_budget_ms": float(v)} for v in a.moving_budgets.split(",") if v]
+        for moving in runs:
             for n in (int(v) for v in a.clients.split(",")):
-                r = interactive(url, token, a.dataset, n, width, height, a.rate, a.seconds, scale)
+                r = interactive(url, token, a.dataset, n, width, height, a.rate, a.seconds, moving)
                 report["interactive"].append(r)
                 if not a.json:
-                    print(f"moving_scale {scale:4.2f}, {n:3d} client(s): latency p50 {r['latency_ms']['p50']:7.1f} "
+                    mode = (f"budget {moving['moving_budget_ms']:3.0f} ms (scale {r['frame_scale_median']:4.2f})" if moving["moving_budget_ms"]
+                            else f"moving_scale {moving['moving_scale']:4.2f}")
+                    print(f"{mode}, {n:3d} client(s): latency p50 {r['latency_ms']['p50']:7.1f} "
                           f"p95 {r['latency_ms']['p95']:7.1f} p99 {r['latency_ms']['p99']:7.1f} ms; "
                           f"{r['frames_per_second_per_client']:5.1f} frames/s/client; coalesced {100 * r['coalesced_ratio']:5.1f}%; "
                           f"render median {r['render_ms_median']:.1f} ms", flush=True)
@@ -174,15 +186,18 @@ def main():
                 print(f"POST /render x{c}: {r['requests_per_second']:6.1f} req/s, latency p50 {r['latency_ms']['p50']:.1f} "
                       f"p95 {r['latency_ms']['p95']:.1f} ms", flush=True)
         # The target: one client's p50 within one full-size render time (moving_scale 1) + 10 ms.
-        full = next((r for r in report["interactive"] if r["clients"] == 1 and r["moving_scale"] == 1), None)
+        full = next((r for r in report["interactive"]
+                     if r["clients"] == 1 and r["moving_scale"] == 1 and not r["moving_budget_ms"]), None)
         if full:
             bound = full["render_ms_median"] + 10
             report["target_one_client"] = {"render_ms": full["render_ms_median"], "bound_ms": bound, "runs": [
-                {"moving_scale": r["moving_scale"], "p50_ms": r["latency_ms"]["p50"], "met": r["latency_ms"]["p50"] <= bound}
+                {"moving_scale": r["moving_scale"], "moving_budget_ms": r["moving_budget_ms"], "p50_ms": r["latency_ms"]["p50"],
+                 "met": r["latency_ms"]["p50"] <= bound}
                 for r in report["interactive"] if r["clients"] == 1]}
             if not a.json:
                 for run in report["target_one_client"]["runs"]:
-                    print(f"target (1 client, moving_scale {run['moving_scale']}): p50 {run['p50_ms']:.1f} ms <= "
+                    print(f"target (1 client, moving_scale {run['moving_scale']}, budget {run['moving_budget_ms']:.0f} ms): "
+                          f"p50 {run['p50_ms']:.1f} ms <= "
                           f"full render {full['render_ms_median']:.1f} + 10 ms: {'met' if run['met'] else 'not met'}")
         if a.json:
             print(json.dumps(report, indent=2))

@@ -5,6 +5,7 @@ target_sources(de_unit_tests PRIVATE
   domain/metrics_test.cpp
   domain/render_scheduler_test.cpp
   domain/scene_cache_test.cpp
+  domain/moving_quality_test.cpp
   domain/session_test.cpp
   transport/access_policy_test.cpp
   transport/error_answer_test.cpp

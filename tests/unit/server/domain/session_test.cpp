@@ -169,6 +169,142 @@ TEST(Session, SmallMovingFramesThenAFullSizeImageAfresh) {
   EXPECT_EQ(f.sink->frames.size(), 5u);  // the small one, then four full-size ones
 }
 
+// With a budget, moving frames shrink to the scale that fits it (in sixteenths) and lower their
+// JPEG quality with it; still frames stay full size; without a budget moving frames keep
+// moving_scale.
+TEST(Session, MovingFramesShrinkToFitTheBudget) {
+  SessionSettings s;  // 1024 x 768, budget 33 ms, moving quality 60
+  for (const double budget : {33.0, 0.0}) {
+    s.moving_budget_ms = budget;
+    SessionFixture f(s);
+    f.renders.ms_per_megapixel = 132 / (1024 * 768 * 1e-6);  // a full frame takes 132 ms
+    f.session->attach(f.sink);
+    f.renders.run_all();  // nothing measured yet: the largest scale
+    ASSERT_EQ(f.sink->frames.size(), 1u);
+    EXPECT_EQ(f.sink->frames[0].width, 1024);
+    f.sink->write_one();
+    f.camera(1);
+    f.renders.run_all();
+    ASSERT_EQ(f.sink->frames.size(), 2u);
+    const FrameHeader& moving = f.sink->frames[1];
+    if (budget > 0) {
+      EXPECT_EQ(moving.width, 512);  // √(33/132) = 1/2
+      EXPECT_EQ(moving.height, 384);
+      EXPECT_EQ(moving.quality, 60 - 13);  // (1 − 1/2)/(1 − 1/4) of the 20 it may drop
+    } else {
+      EXPECT_EQ(moving.width, 1024);
+      EXPECT_EQ(moving.quality, 60);
+    }
+    f.sink->write_one();
+    f.renders.run_all();
+    ASSERT_EQ(f.sink->frames.size(), 3u);
+    EXPECT_EQ(f.sink->frames[2].width, 1024);  // still: full size, still quality
+    EXPECT_EQ(f.sink->frames[2].quality, 85);
+  }
+}
+
+// A camera that arrives while a moving frame is less than half done (by the time that frame is
+// expected to take) stops it: no frame answers the stale camera, the newer one is rendered at
+// once, and the metrics count it. Later than half way, the frame finishes.
+TEST(Session, ANewerCameraPreemptsAMovingFrameNotYetHalfDone) {
+  for (const int arrives_after_ms : {10, 30}) {
+    SessionFixture f;
+    f.renders.ms_per_megapixel = 40 / (64 * 48 * 1e-6);  // a frame takes 40 ms
+    f.session->attach(f.sink);
+    f.renders.run_all();
+    f.sink->write_one();
+    f.camera(2);
+    f.renders.during_next_render = [&] {
+      f.clock.advance(std::chrono::milliseconds(arrives_after_ms));
+      f.camera(3);
+    };
+    f.renders.run_all();
+    const bool preempted = arrives_after_ms < 20;
+    EXPECT_EQ(f.metrics.moving_frames_preempted(), preempted ? 1u : 0u);
+    EXPECT_EQ(f.metrics.cameras_coalesced(), preempted ? 1u : 0u);  // camera 2 is never answered
+    if (preempted) {
+      ASSERT_EQ(f.sink->frames.size(), 2u);
+      EXPECT_EQ(f.sink->frames[1].seq, 3u);
+      EXPECT_TRUE(f.renders.orders.back().reset);
+    } else {
+      ASSERT_EQ(f.sink->frames.size(), 2u);
+      EXPECT_EQ(f.sink->frames[1].seq, 2u);
+      EXPECT_FALSE(f.sink->frames[1].still);
+      f.sink->write_one();
+      f.renders.run_all();
+      EXPECT_EQ(f.sink->frames.back().seq, 3u);
+    }
+    EXPECT_TRUE(f.sink->texts.empty());  // a preempted frame is no error
+  }
+}
+
+// Frames carry a depth section (a quarter of their size) only when the settings ask for it.
+TEST(Session, DepthSectionsWhenAskedFor) {
+  for (const bool depth : {false, true}) {
+    SessionSettings s = SessionFixture::small_settings();  // 64 x 48
+    s.depth = depth;
+    SessionFixture f(s);
+    f.session->attach(f.sink);
+    f.renders.run_all();
+    ASSERT_EQ(f.sink->depths.size(), 1u);
+    if (!depth) {
+      EXPECT_EQ(f.sink->depths[0], nullptr);
+      continue;
+    }
+    ASSERT_NE(f.sink->depths[0], nullptr);
+    EXPECT_EQ(f.sink->depths[0]->width, 16);
+    EXPECT_EQ(f.sink->depths[0]->height, 12);
+    for (const std::uint16_t v : f.sink->depths[0]->values) EXPECT_EQ(v, kDepthNone);  // the fake hits nothing
+  }
+}
+
+// Cameras faster than frames: after one preempted frame the next runs to its end.
+TEST(Session, AFrameAfterAPreemptedOneRunsToItsEnd) {
+  SessionFixture f;
+  f.renders.ms_per_megapixel = 40 / (64 * 48 * 1e-6);
+  f.session->attach(f.sink);
+  f.renders.run_all();
+  f.sink->write_one();
+  f.camera(2);
+  auto early_camera = [&](std::uint64_t seq) {
+    return [&f, seq] {
+      f.clock.advance(std::chrono::milliseconds(5));
+      f.camera(seq);
+    };
+  };
+  // Runs queued tasks (stale ones do nothing) until one has rendered.
+  auto render_one = [&] {
+    while (f.renders.during_next_render) ASSERT_TRUE(f.renders.run_next());
+  };
+  f.renders.during_next_render = early_camera(3);
+  render_one();  // camera 2: preempted
+  EXPECT_EQ(f.metrics.moving_frames_preempted(), 1u);
+  f.renders.during_next_render = early_camera(4);
+  render_one();  // camera 3 runs to its end
+  EXPECT_EQ(f.metrics.moving_frames_preempted(), 1u);
+  ASSERT_EQ(f.sink->frames.size(), 2u);
+  EXPECT_EQ(f.sink->frames[1].seq, 3u);
+  f.sink->write_one();
+  f.renders.during_next_render = early_camera(5);
+  f.renders.run_all();  // camera 4's frame may be preempted again
+  EXPECT_EQ(f.metrics.moving_frames_preempted(), 2u);
+  EXPECT_EQ(f.sink->frames.back().seq, 5u);
+}
+
+// Still frames (refinement) are never preempted: a camera waits for the frame in progress.
+TEST(Session, RefinementIsNotPreempted) {
+  SessionFixture f;
+  f.renders.ms_per_megapixel = 40 / (64 * 48 * 1e-6);
+  f.session->attach(f.sink);
+  f.renders.run_all();
+  f.sink->write_one();
+  f.renders.during_next_render = [&] { f.camera(5); };  // during the first refinement
+  f.renders.run_all();
+  EXPECT_EQ(f.metrics.moving_frames_preempted(), 0u);
+  ASSERT_EQ(f.sink->frames.size(), 2u);
+  EXPECT_EQ(f.sink->frames[1].accumulated, 2);
+}
+
 TEST(Session, AFailedRenderWaitsForANewMessage) {
   SessionFixture f;
   f.renders.failure = [] { throw NotFound("elements", "no element with id 9 in data set 'helix'"); };

@@ -3,6 +3,7 @@
 // each frame until the test releases it, and a clock that moves only when told.
 #pragma once
 
+#include <algorithm>
 #include <deque>
 #include <functional>
 #include <optional>
@@ -21,7 +22,7 @@ namespace de {
 class FakeClock final : public Clock {
  public:
   time_point now() const override { return now_; }
-  void advance(std::chrono::seconds s) { now_ += s; }
+  void advance(std::chrono::milliseconds t) { now_ += t; }
 
  private:
   time_point now_{std::chrono::hours(1)};
@@ -41,8 +42,11 @@ class FakeRenderService final : public RenderService {
   bool stopped = false;
   // When set, scene() and render() throw what it throws.
   std::function<void()> failure;
-  // Called once, by the next render (to act while a frame is being rendered).
+  // Called once, by the next render (to act while a frame is being rendered); a render whose
+  // order's cancel flag is set by then throws RenderCancelled, as the real one does.
   std::function<void()> during_next_render;
+  // What a frame "takes": render_ms of the image is this per million pixels (at least 1 ms).
+  double ms_per_megapixel = 0;
   std::deque<Task> tasks;
   std::vector<ImageOrder> orders;  // every image rendered, in order
 
@@ -68,11 +72,12 @@ class FakeRenderService final : public RenderService {
     if (failure) failure();
     if (auto hook = std::exchange(during_next_render, nullptr)) hook();
     orders.push_back(order);
+    if (order.cancel && order.cancel->load()) throw RenderCancelled();
     if (order.reset) fb.reset();
     for (int i = 0; i < order.accumulate; ++i) fb.finish_frame();
     RenderedImage out;
     out.bytes = {0xFF, 0xD8, 0xFF, 0xD9};
-    out.render_ms = 1;
+    out.render_ms = std::max(1.0, ms_per_megapixel * 1e-6 * double(order.settings.width) * double(order.settings.height));
     out.accumulated = fb.frames();
     out.camera = order.camera.camera;
     return out;
@@ -97,12 +102,14 @@ class FakeRenderService final : public RenderService {
 class FakeFrameSink final : public FrameSink {
  public:
   std::vector<FrameHeader> frames;
+  std::vector<std::shared_ptr<const FrameDepth>> depths;  // each frame's depth section, if any
   std::deque<std::function<void()>> unwritten;  // done() of each frame not yet "written"
   std::vector<std::string> texts;
   std::optional<std::string> closed;
 
   void send_frame(const SessionFrame& frame, std::function<void()> done) override {
     frames.push_back(frame.header);
+    depths.push_back(frame.depth);
     unwritten.push_back(std::move(done));
   }
   void send_text(const std::string& json) override { texts.push_back(json); }

@@ -1,0 +1,42 @@
+// How a session answers a moving camera within a frame-time budget (protocol/session.md, "Frame
+// pacing"): remote viewers (trame, ParaViewWeb, Brayns) answer with lower quality while the view
+// moves; here the session measures what its frames cost and chooses the moving frame's
+// resolution scale, and with it the JPEG quality, so that render and encoding fit the budget.
+//
+// A frame's cost grows with its pixels, so the estimate kept is the cost of a full-size frame
+// (a frame at scale s costs about s² of it), smoothed over the frames measured; the scale that
+// fits is √(budget / cost), rounded to sixteenths (so that a cost that wavers does not
+// reallocate the framebuffer every frame) and held within [kMinScale, moving_scale]. Below the
+// largest scale the JPEG quality is lowered with it, by up to kMaxQualityDrop.
+#pragma once
+
+#include "protocol/cpp/session_messages.h"
+
+namespace de {
+
+class MovingQuality {
+ public:
+  static constexpr double kMinScale = 0.25;
+  static constexpr int kMaxQualityDrop = 20;
+  static constexpr double kSmoothing = 0.5;  // weight of the newest measurement
+
+  struct Choice {
+    double scale = 1;
+    int quality = 60;
+  };
+
+  // For the next moving frame. Without a budget (moving_budget_ms 0) or before anything is
+  // measured: moving_scale and moving_quality as set.
+  Choice choose(const SessionSettings& s) const;
+  // A frame at `scale` took `ms` (render and encoding).
+  void measured(double scale, double ms);
+  // What a frame at `scale` is expected to take (0: nothing measured yet).
+  double expected_ms(double scale) const { return full_frame_ms_ * scale * scale; }
+  // The cost changes with the scene and the settings: start measuring afresh.
+  void forget() { full_frame_ms_ = 0; }
+
+ private:
+  double full_frame_ms_ = 0;  // estimated cost of a full-size frame; 0: unknown
+};
+
+}  // namespace de
