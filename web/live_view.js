@@ -99,8 +99,12 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
       }
       if (w === shared.size[0] && h === shared.size[1]) return;
       shared.size = [w, h];
-      canvas.width = overlay.width = w;
-      canvas.height = overlay.height = h;
+      canvas.width = w;
+      canvas.height = h;
+      // Smaller where the WebGL runs in software: it shows only while moving.
+      const scale = reprojector ? reprojector.softwareScale : 1;
+      overlay.width = Math.ceil(w / scale);
+      overlay.height = Math.ceil(h / scale);
       sendSettings();
     }, 120);
   }

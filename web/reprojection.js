@@ -9,6 +9,25 @@
 const DEG = Math.PI / 180;
 // Neighbours whose distances differ by more than this share of the nearer one are not joined.
 const MAX_DEPTH_STEP = 0.08;
+// Where the browser has no GPU its WebGL runs on the CPU (SwiftShader, llvmpipe): the mesh then
+// has at most about this many vertices (a finer depth section is pooled first, the nearest of
+// each block again), and the view is drawn at a lower resolution (softwareScale).
+const SOFTWARE_MAX_TEXELS = 16384;
+const SOFTWARE_RENDERERS = /swiftshader|llvmpipe|softpipe|software/i;
+
+// The depth section pooled by `f` × `f` texels (nearest hit; 0 where none of them hits).
+function pooled(depth, f) {
+  if (f <= 1) return depth;
+  const { width: tw, height: th, values } = depth;
+  const w = Math.ceil(tw / f), h = Math.ceil(th / f);
+  const out = new Uint16Array(w * h);
+  for (let ty = 0; ty < th; ty++)
+    for (let tx = 0; tx < tw; tx++) {
+      const v = values[ty * tw + tx], k = Math.floor(ty / f) * w + Math.floor(tx / f);
+      if (v !== 0 && (out[k] === 0 || v < out[k])) out[k] = v;
+    }
+  return { ...depth, width: w, height: h, block: depth.block * f, values: out };
+}
 
 const VERTEX_SHADER = `#version 300 es
 in vec3 a_pos;        // texel's world point minus the frame camera's position
@@ -61,7 +80,7 @@ function compile(gl, type, source) {
 export class Reprojector {
   // null when the browser has no WebGL 2.
   static create(canvas) {
-    const gl = canvas.getContext("webgl2", { alpha: false, antialias: false, preserveDrawingBuffer: true });
+    const gl = canvas.getContext("webgl2", { alpha: false, antialias: false, depth: true });
     if (!gl) return null;
     try {
       return new Reprojector(canvas, gl);
@@ -100,6 +119,14 @@ export class Reprojector {
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
     this.frame = null;  // { camera, width, height, count, near, far, background }
+    const info = gl.getExtension("WEBGL_debug_renderer_info");
+    this.software = SOFTWARE_RENDERERS.test(String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER)));
+    this.maxTexels = this.software ? SOFTWARE_MAX_TEXELS : Infinity;
+  }
+
+  // How much smaller than the view the re-projected view is drawn.
+  get softwareScale() {
+    return this.software ? 2 : 1;
   }
 
   // Takes the newest frame: header (with its depth section, values decoded) and image; call
@@ -111,8 +138,9 @@ export class Reprojector {
       return;
     }
     const gl = this.gl;
-    const { width: tw, height: th, values, near, far } = depth;
-    const W = header.width, H = header.height, block = depth.block;
+    const coarse = pooled(depth, Math.ceil(Math.sqrt((depth.width * depth.height) / this.maxTexels)));
+    const { width: tw, height: th, values, near, far } = coarse;
+    const W = header.width, H = header.height, block = coarse.block;
     const b = cameraBasis(header.camera, W, H);
     const scale = (far - near) / 65534;
     const distance = new Float32Array(tw * th);

@@ -135,6 +135,7 @@ void Session::kick() {
   if (scheduled_ && (running_ || p != Priority::interactive || queued_at_ == Priority::interactive)) return;
   scheduled_ = true;
   queued_at_ = p;
+  queued_time_ = clock_.now();
   const std::uint64_t ticket = ++ticket_;
   std::weak_ptr<Session> self = weak_from_this();
   if (!renders_.schedule(p, number_, [self, ticket] {
@@ -172,6 +173,7 @@ void Session::render_once(std::uint64_t ticket) {
   const MovingQuality::Choice choice = moving ? moving_quality_.choose(settings) : MovingQuality::Choice{1, settings.quality};
   running_moving_ = moving;
   started_ = clock_.now();
+  const double waited_ms = std::chrono::duration<double, std::milli>(started_ - queued_time_).count();
   expected_ms_ = moving ? moving_quality_.expected_ms(choice.scale) : 0;
   cancel_ = false;
   l.unlock();
@@ -215,6 +217,7 @@ void Session::render_once(std::uint64_t ticket) {
     l.lock();
     scheduled_ = running_ = false;
     moving_quality_.measured(choice.scale, image.render_ms + image.encode_ms);
+    if (moving) moving_quality_.waited(waited_ms);
     preempted_last_ = false;
     accumulated_ = small ? 0 : image.accumulated;  // a small frame leaves the full image to do
     frame.header.still = !dirty_;

@@ -70,6 +70,7 @@ class Session : public std::enable_shared_from_this<Session> {
   bool scheduled_ = false;   // a render is queued or running
   bool running_ = false;     // ... and it is running
   Priority queued_at_ = Priority::interactive;
+  Clock::time_point queued_time_;  // when the render task was queued
   std::uint64_t ticket_ = 0; // of the render task that counts: one replaced by a more urgent one does nothing
   bool in_flight_ = false;   // a frame was handed to the sink and is not written yet
   bool failed_ = false;      // the last render failed: wait for a new message

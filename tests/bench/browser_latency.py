@@ -8,7 +8,10 @@ orbiting WebSocket clients), with reprojection on and off. Reports, never fails 
 
     tests/bench/browser_latency.py [--clients 1,4,16] [--events 320] [--viewport 1330x800] [--json]
 
-Starts BUILD_DIR/bin/de-server (BUILD_DIR=build) over the built-in helix on free ports.
+Starts BUILD_DIR/bin/de-server (BUILD_DIR=build) over the built-in helix on free ports. Here the
+browser shares the server's two cores, which it would not on a user's own machine: Chromium's
+WebGL runs in software (SwiftShader) and its GPU process runs at a raised priority, so the
+re-projected runs also measure the browser's work slowing the server's frames (render_ms).
 """
 import argparse
 import contextlib

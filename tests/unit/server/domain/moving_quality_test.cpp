@@ -55,6 +55,28 @@ TEST(MovingQuality, MeasurementsAreScaledAndSmoothed) {
   EXPECT_EQ(q.choose(budget(33)).scale, 1.0);
 }
 
+// Time waited in the queue (other sessions' frames) comes off the budget first.
+TEST(MovingQuality, WaitingTakesFromTheBudget) {
+  MovingQuality q;
+  q.measured(1, 132);
+  q.waited(0);
+  EXPECT_EQ(q.choose(budget(33)).scale, 0.5);
+  q.forget();
+  q.measured(1, 132);
+  q.waited(25);  // 8 ms left: √(8/132) = 0.246
+  EXPECT_EQ(q.choose(budget(33)).scale, 0.25);
+  q.waited(std::nan(""));  // ignored, as are negative waits
+  q.waited(-3);
+  EXPECT_EQ(q.choose(budget(33)).scale, 0.25);
+  q.waited(5);  // smoothed: 15 ms
+  EXPECT_EQ(q.choose(budget(33)).scale, 6.0 / 16);  // √(18/132) = 0.369
+  q.forget();
+  q.measured(1, 10);
+  q.waited(100);  // more than the budget: the smallest scale
+  EXPECT_EQ(q.choose(budget(33)).scale, 0.25);
+  EXPECT_EQ(q.choose(budget(33)).quality, 40);
+}
+
 TEST(MovingQuality, WithoutABudgetTheScaleIsFixed) {
   MovingQuality q;
   q.measured(1, 500);

@@ -203,6 +203,24 @@ TEST(Session, MovingFramesShrinkToFitTheBudget) {
   }
 }
 
+// A moving frame that waited in the queue (for other sessions' frames) leaves less of the
+// budget to the next one.
+TEST(Session, WaitingInTheQueueShrinksTheNextMovingFrame) {
+  SessionFixture f(SessionSettings{});  // 1024 x 768, budget 33 ms
+  f.renders.ms_per_megapixel = 132 / (1024 * 768 * 1e-6);
+  f.session->attach(f.sink);
+  f.renders.run_all();  // full size, waited 0
+  f.sink->write_one();
+  f.camera(1);
+  f.clock.advance(std::chrono::milliseconds(25));  // the task waits 25 ms
+  f.renders.run_all();
+  EXPECT_EQ(f.sink->frames[1].width, 512);  // chosen before its wait was known
+  f.sink->write_one();
+  f.camera(2);
+  f.renders.run_all();
+  EXPECT_EQ(f.sink->frames[2].width, 384);  // wait ≈ 12.5 ms: √(20.5/132) ≈ 6/16
+}
+
 // A camera that arrives while a moving frame is less than half done (by the time that frame is
 // expected to take) stops it: no frame answers the stale camera, the newer one is rendered at
 // once, and the metrics count it. Later than half way, the frame finishes.
