@@ -117,7 +117,14 @@ SessionDescription Session::describe() const {
 }
 
 void Session::preempt() {
-  if (!running_ || !running_moving_ || !(expected_ms_ > 0) || cancel_.load() || preempted_last_) return;
+  if (!running_ || cancel_.load()) return;
+  if (!running_moving_) {
+    // Refinement of a camera that is no longer the newest is worth nothing, and it may take
+    // long: other sessions' moving frames run between its parts (run_waiting_above).
+    cancel_ = true;
+    return;
+  }
+  if (!(expected_ms_ > 0) || preempted_last_) return;
   const double elapsed = std::chrono::duration<double, std::milli>(clock_.now() - started_).count();
   if (elapsed >= 0.5 * expected_ms_) return;  // nearly done: sooner to finish it
   cancel_ = true;
@@ -205,7 +212,7 @@ void Session::render_once(std::uint64_t ticket) {
     order.quality = choice.quality;
     order.kind = FrameKind::interactive;
     order.priority = moving ? Priority::interactive : Priority::refine;
-    if (moving) order.cancel = &cancel_;
+    order.cancel = &cancel_;
     RenderedImage image = renders_.render(*scene, order, *fb);
     SessionFrame frame;
     frame.header = {seq, 0, image.render_ms, image.encode_ms, order.quality, rs.width, rs.height, image.accumulated, false,
@@ -240,7 +247,9 @@ void Session::render_once(std::uint64_t ticket) {
     });
   } catch (const RenderCancelled&) {
     // Preempted by a newer camera (or the server stops): nothing to send; the newer camera is
-    // rendered next, into a framebuffer started afresh (a moving frame always resets).
+    // rendered next, into a framebuffer started afresh (a moving frame always resets, and a
+    // stopped refinement leaves the full image stale).
+    full_image_stale_ = true;
     std::lock_guard<std::mutex> g(lock_);
     scheduled_ = running_ = false;
   } catch (const DomainError& e) {

@@ -4,8 +4,8 @@
 // cameras that arrive meanwhile replace each other, so a fast client gets fewer frames, never
 // stale ones, and the next frame always answers the newest camera. While the camera moves,
 // frames are made to fit a time budget (moving_quality.h), and a newer camera stops a moving
-// frame that is not yet half done. Once still, it sends sharper frames (accumulated, higher
-// JPEG quality) up to its limit, then stops sending.
+// frame that is not yet half done, and any refinement. Once still, it sends sharper frames
+// (accumulated, higher JPEG quality) up to its limit, then stops sending.
 #pragma once
 
 #include <atomic>
@@ -51,7 +51,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
  private:
   void kick();     // with lock_ held: schedules a render if one is due
-  void preempt();  // with lock_ held: stops the moving frame in progress if not yet half done
+  void preempt();  // with lock_ held: stops a refinement in progress, or a moving frame not yet half done
   void render_once(std::uint64_t ticket);
   void fail(const std::string& field, const std::string& message);
 

@@ -309,18 +309,26 @@ TEST(Session, AFrameAfterAPreemptedOneRunsToItsEnd) {
   EXPECT_EQ(f.sink->frames.back().seq, 5u);
 }
 
-// Still frames (refinement) are never preempted: a camera waits for the frame in progress.
-TEST(Session, RefinementIsNotPreempted) {
+// A camera that arrives during a refinement stops it at once, whatever its progress (it shows
+// a camera that is no longer the newest, and other sessions' frames run between its parts, so
+// it may take long): the next frame answers the camera, in a framebuffer started afresh.
+TEST(Session, ACameraStopsARefinement) {
   SessionFixture f;
   f.renders.ms_per_megapixel = 40 / (64 * 48 * 1e-6);
   f.session->attach(f.sink);
   f.renders.run_all();
   f.sink->write_one();
-  f.renders.during_next_render = [&] { f.camera(5); };  // during the first refinement
+  f.renders.during_next_render = [&] {  // during the first refinement
+    f.clock.advance(std::chrono::milliseconds(35));
+    f.camera(5);
+  };
   f.renders.run_all();
-  EXPECT_EQ(f.metrics.moving_frames_preempted(), 0u);
+  EXPECT_EQ(f.metrics.moving_frames_preempted(), 0u);  // not a moving frame
   ASSERT_EQ(f.sink->frames.size(), 2u);
-  EXPECT_EQ(f.sink->frames[1].accumulated, 2);
+  EXPECT_EQ(f.sink->frames[1].seq, 5u);
+  EXPECT_EQ(f.sink->frames[1].accumulated, 1);
+  EXPECT_TRUE(f.renders.orders.back().reset);
+  EXPECT_TRUE(f.sink->texts.empty());
 }
 
 TEST(Session, AFailedRenderWaitsForANewMessage) {
