@@ -72,7 +72,6 @@ def run(browser, url, token, n, events, viewport, reproject):
         context = browser.new_context(viewport={"width": width, "height": height})
         page = context.new_page()
         page.add_init_script(RECORDER)
-        page.on("console", lambda m: print("console:", m.text, flush=True))
         page.goto(f"{url}/?token={token}#ds=helix")
         page.wait_for_function("Number(document.querySelector('#view').dataset.frames || 0) > 0", timeout=30000)
         page.check("#shadows")
