@@ -79,7 +79,14 @@ void RenderScheduler::run(const std::function<void()>& task) {
 
 void RenderScheduler::run_waiting_above(Priority p) {
   if (std::this_thread::get_id() != worker_.get_id()) return;
-  for (;;) {
+  // As many as are waiting now: tasks posted meanwhile (16 orbiting sessions post faster than
+  // their frames render) wait for the caller's next part, or the caller would never go on.
+  std::size_t left = 0;
+  {
+    std::lock_guard<std::mutex> g(lock_);
+    for (int c = 0; c < int(p); ++c) left += counts_[std::size_t(c)];
+  }
+  for (; left > 0; --left) {
     std::function<void()> task;
     {
       std::lock_guard<std::mutex> g(lock_);

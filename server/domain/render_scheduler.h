@@ -54,9 +54,9 @@ class RenderScheduler {
     return result.get();
   }
 
-  // Runs, on the calling thread, the tasks queued now in classes more urgent than `p`, most
-  // urgent first, until none is left: a long task calls this between its parts to let them in.
-  // Does nothing on any thread but the scheduler's own.
+  // Runs, on the calling thread, as many tasks as are queued now in classes more urgent than
+  // `p`, most urgent first (not those posted meanwhile): a long task calls this between its
+  // parts to let them in, and then goes on. Does nothing on any thread but the scheduler's own.
   void run_waiting_above(Priority p);
 
   // Drains nothing more: queued tasks are dropped (their futures see broken promises), and the

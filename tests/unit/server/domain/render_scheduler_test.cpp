@@ -101,6 +101,30 @@ TEST(RenderScheduler, ALongTaskLetsMoreUrgentOnesInBetweenItsParts) {
   s.run_waiting_above(Priority::batch);  // not the scheduler's thread: does nothing, returns
 }
 
+// Urgent tasks that keep coming (each posts the next, as orbiting sessions do) get in between
+// a long task's parts, but the long task goes on: run_waiting_above runs those waiting when it
+// is called, not those posted meanwhile.
+TEST(RenderScheduler, ALongTaskGoesOnWhileUrgentTasksKeepComing) {
+  RenderScheduler s(1);
+  std::atomic<int> urgent{0};
+  std::atomic<bool> stop_posting{false};
+  std::function<void()> frame = [&] {
+    ++urgent;
+    if (!stop_posting) s.post(Priority::interactive, 7, frame);
+  };
+  std::promise<int> parts_done;
+  s.post(Priority::request, 1, [&] {
+    s.post(Priority::interactive, 7, frame);
+    for (int part = 0; part < 5; ++part) s.run_waiting_above(Priority::request);
+    parts_done.set_value(urgent.load());
+  });
+  auto f = parts_done.get_future();
+  ASSERT_EQ(f.wait_for(std::chrono::seconds(10)), std::future_status::ready) << "the long task never went on";
+  EXPECT_EQ(f.get(), 5);  // one urgent task between each two parts
+  stop_posting = true;
+  s.run(Priority::batch, 2, [] {});
+}
+
 TEST(RenderScheduler, ARequestThatWaitedTooLongGoesBeforeInteractiveFrames) {
   HeldScheduler held;
   RenderScheduler& s = held.s;
