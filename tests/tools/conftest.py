@@ -15,6 +15,7 @@ def run(build_dir):
     def path_of(program: str):
         exe = {"de-scene": build_dir / "bin" / "de-scene",
                "de-render": build_dir / "bin" / "de-render",
+               "de-export": build_dir / "bin" / "de-export",
                "de-synth": build_dir / "bin" / "de-synth",
                "de-extract": build_dir / "bin" / "de-extract",
                "de-approx": build_dir / "bin" / "de-approx",

@@ -9,7 +9,7 @@ add_subdirectory(core)
 add_subdirectory(approx)
 add_subdirectory(protocol)
 add_subdirectory(server)
-target_link_libraries(de_unit_tests PRIVATE de_stability de_joint_rays de_render de_demo de_fit de_server_transport
+target_link_libraries(de_unit_tests PRIVATE de_stability de_joint_rays de_render de_demo de_export de_fit de_server_transport
                       ZLIB::ZLIB PkgConfig::OIIO GTest::gtest_main)
 # Reference images live in the source tree (tests/unit/reference).
 target_compile_definitions(de_unit_tests PRIVATE DE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

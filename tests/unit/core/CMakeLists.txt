@@ -1,4 +1,4 @@
-# Tests of core's libraries: de_util, de_geometry, de_demo, de_render.
+# Tests of core's libraries: de_util, de_geometry, de_demo, de_export, de_render.
 target_sources(de_unit_tests PRIVATE
   util/random_test.cpp
   util/quantile_test.cpp
@@ -11,6 +11,7 @@ target_sources(de_unit_tests PRIVATE
   geometry/tubelet_intersect_test.cpp
   geometry/stability_test.cpp
   demo/demo_scenes_test.cpp
+  export/vtk_polydata_test.cpp
   render/camera_test.cpp
   render/image_format_test.cpp
   render/element_colors_test.cpp
