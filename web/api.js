@@ -1,5 +1,6 @@
 // The REST API (protocol/openapi.yaml) from the page: every call carries the token, and an
-// error answer becomes an ApiError with the field the server named.
+// error answer becomes an ApiError with the field the server named. Paths are relative to the
+// page, so that it works under any path prefix a proxy puts it (Open OnDemand, JupyterHub).
 export class ApiError extends Error {
   constructor(status, field, message) {
     super(message);
@@ -44,17 +45,17 @@ export class Api {
     return (await this.call(method, path, body)).json();
   }
 
-  config() { return this.json("GET", "/api/v1/config"); }
-  datasets() { return this.json("GET", "/api/v1/datasets").then((r) => r.datasets); }
+  config() { return this.json("GET", "api/v1/config"); }
+  datasets() { return this.json("GET", "api/v1/datasets").then((r) => r.datasets); }
   elements(name, query) {
     const q = new URLSearchParams(query).toString();
-    return this.json("GET", `/api/v1/datasets/${encodeURIComponent(name)}/elements?${q}`);
+    return this.json("GET", `api/v1/datasets/${encodeURIComponent(name)}/elements?${q}`);
   }
-  createSession(fields) { return this.json("POST", "/api/v1/sessions", fields); }
-  message(sessionId, message) { return this.call("POST", `/api/v1/sessions/${sessionId}/messages`, message); }
-  pick(fields) { return this.json("POST", "/api/v1/pick", fields); }
+  createSession(fields) { return this.json("POST", "api/v1/sessions", fields); }
+  message(sessionId, message) { return this.call("POST", `api/v1/sessions/${sessionId}/messages`, message); }
+  pick(fields) { return this.json("POST", "api/v1/pick", fields); }
   async renderPng(fields) {
-    const res = await this.call("POST", "/api/v1/render", { ...fields, format: "png" });
+    const res = await this.call("POST", "api/v1/render", { ...fields, format: "png" });
     return res.blob();
   }
 }

@@ -51,8 +51,10 @@ export class FrameStream {
 
   connect() {
     if (this.wsFailures >= 2) return this.startMjpeg();
+    // wss:// behind TLS (a browser refuses ws:// from an https:// page).
     const host = location.hostname.includes(":") ? `[${location.hostname}]` : location.hostname;
-    const url = `ws://${host}:${this.config.websocket_port}${this.session.websocket_path}` +
+    const scheme = location.protocol === "https:" ? "wss" : "ws";
+    const url = `${scheme}://${host}:${this.config.websocket_port}${this.session.websocket_path}` +
       (this.api.token ? `?token=${encodeURIComponent(this.api.token)}` : "");
     this.h.onState("connecting");
     let opened = false;
@@ -110,7 +112,7 @@ export class FrameStream {
   async reconnect() {
     try {
       // The session may still be there (a network hiccup) or gone (the server restarted).
-      const res = await fetch(`/api/v1/sessions/${this.session.id}`, { headers: this.api.headers() });
+      const res = await fetch(`api/v1/sessions/${this.session.id}`, { headers: this.api.headers() });
       if (res.status === 404) await this.openSession();
       else if (res.ok) this.mode === "mjpeg" ? this.startMjpeg() : this.connect();
       else throw new Error(`${res.status}`);
@@ -126,7 +128,9 @@ export class FrameStream {
     const abort = new AbortController();
     this.mjpegAbort = abort;
     try {
-      const res = await fetch(this.session.mjpeg_url, { headers: this.api.headers(), signal: abort.signal });
+      // Relative to the page (the server's mjpeg_url is a path from the root, which a proxy's
+      // path prefix would break).
+      const res = await fetch(`api/v1/sessions/${this.session.id}/mjpeg`, { headers: this.api.headers(), signal: abort.signal });
       if (!res.ok) throw new Error(`${res.status}`);
       this.attempt = 0;
       this.h.onState("live (MJPEG fallback)");
