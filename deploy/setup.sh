@@ -24,6 +24,7 @@ debian_packages=(
   clang libclang-rt-14-dev                           # fuzz targets (libFuzzer, tests/fuzz)
   chromium                                           # browser tests (Playwright drives it)
   python3 python3-venv                               # API / tool tests (pytest)
+  systemd                                            # systemd-analyze verify of deploy/systemd/ (tests)
 )
 
 missing=()

@@ -1,7 +1,7 @@
 // de-server: holds the .dee data sets of a folder and renders them on request, for browsers
 // (WebSocket sessions, MJPEG fallback, the web page) and scripts (REST, batch jobs).
 //
-//   de-server --data DIR [--listen 127.0.0.1:8080] [--ws-port 8081] [--token T | --no-auth]
+//   de-server --data DIR [--listen 127.0.0.1:8080] [--ws-port 8081] [--token T | --token-file F | --no-auth]
 //             [--threads N] [--cache-mb 1024] [--jobs-dir DIR] [--web DIR] [limits...]
 //   de-server --list-routes
 //
@@ -12,7 +12,9 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 #include <thread>
 
 #include "core/tools/cli_main.h"
@@ -28,7 +30,7 @@ namespace {
 using namespace de;
 
 struct Options {
-  std::string data, listen = "127.0.0.1:8080", token, jobs_dir, web = "web";
+  std::string data, listen = "127.0.0.1:8080", token, token_file, jobs_dir, web = "web";
   std::vector<std::string> origins;
   int ws_port = 8081, threads = 0;
   double cache_mb = 1024;
@@ -139,6 +141,18 @@ int serve(const Options& o) {
   return 0;
 }
 
+// The token of --token-file: the file's first line, without the line end (a token on the
+// command line is seen by everyone who can run ps).
+std::string read_token_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CLI::ValidationError("--token-file", "cannot read " + path);
+  std::string text;
+  std::getline(in, text);
+  while (!text.empty() && (text.back() == '\r' || text.back() == ' ' || text.back() == '\t')) text.pop_back();
+  if (text.empty()) throw CLI::ValidationError("--token-file", path + " holds no token on its first line");
+  return text;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -148,6 +162,7 @@ int main(int argc, char** argv) {
   app.add_option("--listen", o.listen, "HOST:PORT of the REST API and page (port 0: any free one)");
   app.add_option("--ws-port", o.ws_port, "WebSocket port (0: any free one)")->check(CLI::Range(0, 65535));
   app.add_option("--token", o.token, "access token (default: a random one, printed)");
+  app.add_option("--token-file", o.token_file, "read the access token from this file's first line");
   app.add_flag("--no-auth", o.no_auth, "serve without an access token");
   app.add_option("--threads", o.threads, "render threads (0: all cores)")->check(CLI::Range(0, 1024));
   app.add_option("--cache-mb", o.cache_mb, "memory bound of the scene cache")->check(CLI::Range(1.0, 1e7));
@@ -180,12 +195,15 @@ int main(int argc, char** argv) {
     }
     if (o.data.empty()) throw CLI::ValidationError("--data DIR is required");
     o.limits.max_work_rays = std::uint64_t(o.max_work_rays);
-    if (o.no_auth && !o.token.empty()) throw CLI::ValidationError("give --token or --no-auth, not both");
+    if (int(o.no_auth) + int(!o.token.empty()) + int(!o.token_file.empty()) > 1)
+      throw CLI::ValidationError("give one of --token, --token-file and --no-auth");
+    if (!o.token_file.empty()) o.token = read_token_file(o.token_file);
     // The token goes into URLs and a cookie as it is.
     if (!o.token.empty() && (o.token.size() > 256 || !std::all_of(o.token.begin(), o.token.end(), [](unsigned char c) {
                                return std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~';
                              })))
-      throw CLI::ValidationError("--token: up to 256 letters, digits, '-', '_', '.' or '~'");
+      throw CLI::ValidationError(std::string(o.token_file.empty() ? "--token" : "--token-file") +
+                                 ": up to 256 letters, digits, '-', '_', '.' or '~'");
     return serve(o);
   });
 }

@@ -54,6 +54,31 @@ def test_no_auth_server_serves_without_token(build_dir, data_dir, tmp_path):
         assert stop_server(proc) == 0
 
 
+def test_token_from_a_file(build_dir, data_dir, tmp_path):
+    """--token-file: the token off the command line (ps shows it), its line end dropped; an
+    unreadable, empty or malformed file is a usage error naming the file."""
+    import subprocess
+    token_file = tmp_path / "token"
+    token_file.write_text("f" * 32 + "\n")
+    proc, port, _ = start_server(build_dir, data_dir, tmp_path / "jobs", "--token-file", str(token_file))
+    try:
+        url = f"http://127.0.0.1:{port}/api/v1/datasets"
+        assert requests.get(url, headers={"Authorization": "Bearer " + "f" * 32}).status_code == 200
+        assert requests.get(url, headers={"Authorization": "Bearer " + "e" * 32}).status_code == 401
+    finally:
+        assert stop_server(proc) == 0
+    empty, bad = tmp_path / "empty", tmp_path / "bad"
+    empty.write_text("\n")
+    bad.write_text("a token with spaces\n")
+    for path, says in ((tmp_path / "missing", "cannot read"), (empty, "no token"), (bad, "--token-file")):
+        r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--token-file", str(path)],
+                           capture_output=True, text=True, timeout=30)
+        assert r.returncode == 2 and says in r.stderr, r.stderr
+    r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--token-file", str(token_file),
+                        "--token", "x"], capture_output=True, text=True, timeout=30)
+    assert r.returncode == 2 and "one of" in r.stderr
+
+
 def test_token_and_no_auth_together_is_a_usage_error(build_dir, data_dir):
     import subprocess
     r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--no-auth", "--token", "x"],
