@@ -25,6 +25,7 @@ debian_packages=(
   chromium                                           # browser tests (Playwright drives it)
   python3 python3-venv                               # API / tool tests (pytest)
   systemd                                            # systemd-analyze verify of deploy/systemd/ (tests)
+  nginx-light openssl                                # the page behind a TLS proxy under a path prefix (tests)
 )
 
 missing=()

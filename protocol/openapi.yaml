@@ -49,6 +49,7 @@ paths:
                 properties:
                   websocket_port: {type: integer}
                   websocket_path: {type: string, example: "/api/v1/sessions/{id}/ws"}
+                  public_url: {type: string, description: "where a proxy serves the page (de-server --public-url); then sessions' websocket_url is under it"}
                   auth: {type: boolean}
                   limits: {type: object, additionalProperties: {type: integer}}
         "401": {$ref: "#/components/responses/Error"}

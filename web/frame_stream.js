@@ -51,11 +51,14 @@ export class FrameStream {
 
   connect() {
     if (this.wsFailures >= 2) return this.startMjpeg();
-    // wss:// behind TLS (a browser refuses ws:// from an https:// page).
+    // Behind a proxy (the server's --public-url) the WebSocket is under the page's URL, where the
+    // proxy routes it; otherwise on the WebSocket port of the page's host, wss:// behind TLS (a
+    // browser refuses ws:// from an https:// page).
     const host = location.hostname.includes(":") ? `[${location.hostname}]` : location.hostname;
     const scheme = location.protocol === "https:" ? "wss" : "ws";
-    const url = `${scheme}://${host}:${this.config.websocket_port}${this.session.websocket_path}` +
-      (this.api.token ? `?token=${encodeURIComponent(this.api.token)}` : "");
+    const base = this.config.public_url ? this.session.websocket_url
+      : `${scheme}://${host}:${this.config.websocket_port}${this.session.websocket_path}`;
+    const url = base + (this.api.token ? `?token=${encodeURIComponent(this.api.token)}` : "");
     this.h.onState("connecting");
     let opened = false;
     const ws = new WebSocket(url);

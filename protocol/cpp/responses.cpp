@@ -24,8 +24,8 @@ json version_json(const std::string& version, const std::string& api) {
   return {{"name", "de-server"}, {"version", version}, {"api", api}};
 }
 
-json config_json(int websocket_port, bool auth, const PublishedLimits& l) {
-  return {{"websocket_port", websocket_port},
+json config_json(int websocket_port, bool auth, const PublishedLimits& l, const std::string& public_url) {
+  json j{{"websocket_port", websocket_port},
           {"websocket_path", "/api/v1/sessions/{id}/ws"},
           {"auth", auth},
           {"limits",
@@ -35,6 +35,8 @@ json config_json(int websocket_port, bool auth, const PublishedLimits& l) {
             {"max_body_bytes", l.max_body_bytes},
             {"max_job_frames", l.max_job_frames},
             {"max_jobs", l.max_jobs}}}};
+  if (!public_url.empty()) j["public_url"] = public_url;
+  return j;
 }
 
 json dataset_json(const DatasetDescription& d) {
@@ -132,10 +134,15 @@ json session_list_json(const std::vector<SessionDescription>& sessions) {
   return {{"sessions", out}};
 }
 
-json session_links_json(const std::string& id, const std::string& host, int websocket_port) {
+json session_links_json(const std::string& id, const std::string& host, int websocket_port, const std::string& public_url) {
   const std::string base = "/api/v1/sessions/" + id;
+  std::string websocket = "ws://" + host + ":" + std::to_string(websocket_port) + base + "/ws";
+  if (!public_url.empty()) {  // http(s)://proxy/prefix/ → ws(s)://proxy/prefix/api/v1/...
+    const std::string root = public_url.back() == '/' ? public_url.substr(0, public_url.size() - 1) : public_url;
+    websocket = (root.rfind("https://", 0) == 0 ? "wss://" + root.substr(8) : "ws://" + root.substr(7)) + base + "/ws";
+  }
   return {{"id", id},
-          {"websocket_url", "ws://" + host + ":" + std::to_string(websocket_port) + base + "/ws"},
+          {"websocket_url", websocket},
           {"websocket_path", base + "/ws"},
           {"mjpeg_url", base + "/mjpeg"},
           {"camera_url", base + "/camera"},

@@ -37,7 +37,9 @@ struct PublishedLimits {
   int max_job_frames = 0;
   int max_jobs = 0;
 };
-nlohmann::json config_json(int websocket_port, bool auth, const PublishedLimits& limits);
+// public_url: where clients reach the page when a proxy serves it ("" when they reach the server
+// itself); then the WebSocket is reached through it too (wss:// for an https:// one).
+nlohmann::json config_json(int websocket_port, bool auth, const PublishedLimits& limits, const std::string& public_url = "");
 
 // --- data sets and elements ---
 
@@ -82,7 +84,9 @@ struct SessionDescription {
 nlohmann::json session_json(const SessionDescription& s);
 nlohmann::json session_list_json(const std::vector<SessionDescription>& sessions);
 // Where a session is reached; `host` is the one the client used, the WebSocket on its own port.
-nlohmann::json session_links_json(const std::string& id, const std::string& host, int websocket_port);
+// With a public_url, the WebSocket URL is under it (a proxy routes .../ws to the WebSocket port).
+nlohmann::json session_links_json(const std::string& id, const std::string& host, int websocket_port,
+                                  const std::string& public_url = "");
 // A session message taken (POST .../camera, .../messages).
 nlohmann::json accepted_json();
 

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <regex>
 #include <thread>
 
 #include "core/tools/cli_main.h"
@@ -30,7 +31,7 @@ namespace {
 using namespace de;
 
 struct Options {
-  std::string data, listen = "127.0.0.1:8080", token, token_file, jobs_dir, web = "web";
+  std::string data, listen = "127.0.0.1:8080", token, token_file, jobs_dir, web = "web", public_url;
   std::vector<std::string> origins;
   int ws_port = 8081, threads = 0;
   double cache_mb = 1024;
@@ -93,7 +94,7 @@ int serve(const Options& o) {
   WebSocketServer ws(wso, sessions, access);
   ws.start();
 
-  HttpOptions ho{host, port, o.web, o.connections, o.max_mjpeg_streams};
+  HttpOptions ho{host, port, o.web, o.connections, o.max_mjpeg_streams, o.public_url};
   HttpApi http(ho, access, ctx, sessions, jobs, ws);
   const int http_port = http.bind();
   // The page's own origins may open WebSockets; so may the WebSocket port's own origin, which
@@ -169,6 +170,9 @@ int main(int argc, char** argv) {
   app.add_option("--jobs-dir", o.jobs_dir, "where batch jobs write their frames (default: a new temporary folder)");
   app.add_option("--web", o.web, "folder of the web page");
   app.add_option("--allow-origin", o.origins, "a further page origin allowed to open WebSockets");
+  app.add_option("--public-url", o.public_url,
+                 "where a proxy serves the page (https://host/prefix/): the WebSocket is reached through it, "
+                 "and its origin may open WebSockets");
   app.add_option("--max-pixels", o.limits.max_pixels, "largest image, width x height")->check(CLI::Range(1, 1 << 28));
   app.add_option("--max-sessions", o.limits.max_sessions, "most open sessions")->check(CLI::Range(1, 100000));
   app.add_option("--max-body-bytes", o.limits.max_body_bytes, "largest request body")->check(CLI::Range(1024, 1 << 30));
@@ -198,6 +202,14 @@ int main(int argc, char** argv) {
     if (int(o.no_auth) + int(!o.token.empty()) + int(!o.token_file.empty()) > 1)
       throw CLI::ValidationError("give one of --token, --token-file and --no-auth");
     if (!o.token_file.empty()) o.token = read_token_file(o.token_file);
+    if (!o.public_url.empty()) {
+      static const std::regex url(R"(https?://[A-Za-z0-9.\-]+(:[0-9]{1,5})?(/[A-Za-z0-9._~\-/]*)?)");
+      if (o.public_url.size() > 2048 || !std::regex_match(o.public_url, url))
+        throw CLI::ValidationError("--public-url", "an http:// or https:// URL of a host, port and path");
+      // The page's origin there may open WebSockets.
+      const std::size_t path = o.public_url.find('/', o.public_url.find("://") + 3);
+      o.origins.push_back(o.public_url.substr(0, path));
+    }
     // The token goes into URLs and a cookie as it is.
     if (!o.token.empty() && (o.token.size() > 256 || !std::all_of(o.token.begin(), o.token.end(), [](unsigned char c) {
                                return std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~';

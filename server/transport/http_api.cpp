@@ -100,7 +100,8 @@ struct HttpApi::Impl {
   void config(const Request&, Response& res) {
     const ServerLimits& l = ctx.limits;
     send_json(res, config_json(ws.port(), access.required(),
-                               {l.max_pixels, l.max_sessions, l.max_body_bytes, l.max_job_frames, l.max_jobs}));
+                               {l.max_pixels, l.max_sessions, l.max_body_bytes, l.max_job_frames, l.max_jobs},
+                               options.public_url));
   }
   void openapi(const Request&, Response& res) { res.set_content(kOpenApiYaml, "application/yaml"); }
   void metrics(const Request&, Response& res) {
@@ -180,7 +181,7 @@ struct HttpApi::Impl {
 
   // --- sessions ---
   json session_links(const Request& req, const std::string& id) const {
-    return session_links_json(id, host_of(req, options.host), ws.port());
+    return session_links_json(id, host_of(req, options.host), ws.port(), options.public_url);
   }
   std::shared_ptr<Session> session_of(const Request& req) const {
     auto s = sessions.find(req.matches[1]);

@@ -26,6 +26,7 @@ struct HttpOptions {
   std::filesystem::path web_dir;  // served at / when it exists
   ConnectionLimits connections;
   int max_mjpeg_streams = 16;     // each holds a worker thread of the 64
+  std::string public_url;         // where a proxy serves the page ("" : clients reach us directly)
 };
 
 struct RouteInfo {

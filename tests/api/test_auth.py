@@ -79,6 +79,14 @@ def test_token_from_a_file(build_dir, data_dir, tmp_path):
     assert r.returncode == 2 and "one of" in r.stderr
 
 
+def test_public_url_must_be_an_http_url(build_dir, data_dir):
+    import subprocess
+    for bad in ("ftp://x/", "https://", "https://host/pa th", "https://host/<script>", "https://" + "a" * 3000):
+        r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--public-url", bad],
+                           capture_output=True, text=True, timeout=30)
+        assert r.returncode == 2 and "--public-url" in r.stderr, bad
+
+
 def test_token_and_no_auth_together_is_a_usage_error(build_dir, data_dir):
     import subprocess
     r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--no-auth", "--token", "x"],

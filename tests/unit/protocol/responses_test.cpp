@@ -65,6 +65,13 @@ TEST(Responses, SessionDescriptionAndLinks) {
   EXPECT_EQ(links["mjpeg_url"], "/api/v1/sessions/0123/mjpeg");
   EXPECT_EQ(links["camera_url"], "/api/v1/sessions/0123/camera");
   EXPECT_EQ(links["messages_url"], "/api/v1/sessions/0123/messages");
+  // Behind a proxy (--public-url) the WebSocket is under the public URL, wss:// for https://.
+  EXPECT_EQ(session_links_json("0123", "127.0.0.1", 8081, "https://hub.example/rnode/n1/8080/")["websocket_url"],
+            "wss://hub.example/rnode/n1/8080/api/v1/sessions/0123/ws");
+  EXPECT_EQ(session_links_json("0123", "127.0.0.1", 8081, "http://proxy:9000/de")["websocket_url"],
+            "ws://proxy:9000/de/api/v1/sessions/0123/ws");
+  EXPECT_FALSE(config_json(8081, true, {}).contains("public_url"));
+  EXPECT_EQ(config_json(8081, true, {}, "https://hub.example/x/")["public_url"], "https://hub.example/x/");
 }
 
 TEST(Responses, PickHitAndMissAndRenderHeaders) {
