@@ -26,6 +26,7 @@ debian_packages=(
   python3 python3-venv                               # API / tool tests (pytest)
   systemd                                            # systemd-analyze verify of deploy/systemd/ (tests)
   nginx-light openssl                                # the page behind a TLS proxy under a path prefix (tests)
+  slurm-wlm munge                                    # a single-node Slurm for deploy/slurm/ (tests)
 )
 
 missing=()

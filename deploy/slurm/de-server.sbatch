@@ -14,6 +14,7 @@
 #
 # Settings (environment):
 #   DE_DATA      the folder of .dee files (required)
+#   DE_REPO      the repository (default: the submit folder, when it is the repository)
 #   DE_SERVER    the de-server program (default: BUILD_DIR/bin/de-server beside this script)
 #   DE_THREADS   render threads (default: the allocated CPUs)
 #   DE_CACHE_MB  the scene cache's memory bound (default 1024)
@@ -25,10 +26,11 @@
 set -euo pipefail
 umask 077
 
+# Slurm runs a copy of the script from its spool folder: the repository is DE_REPO, or the
+# folder it was submitted from when that is the repository, or this script's own.
 script_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-# Slurm runs a copy of the script: find the repository from where it was submitted.
-repo=${SLURM_SUBMIT_DIR:-$script_dir/../..}
-[ -x "$repo/deploy/slurm/de-server.sbatch" ] || repo=$script_dir/../..
+repo=${DE_REPO:-${SLURM_SUBMIT_DIR:-$script_dir/../..}}
+[ -f "$repo/deploy/slurm/de-server.sbatch" ] || repo=$script_dir/../..
 job=${SLURM_JOB_ID:-$$}
 submit_dir=${SLURM_SUBMIT_DIR:-$PWD}
 server=${DE_SERVER:-$repo/${BUILD_DIR:-build}/bin/de-server}
@@ -45,9 +47,15 @@ trap 'rm -rf "$work"' EXIT
 head -c 16 /dev/urandom | od -An -tx1 | tr -d ' \n' > "$work/token"
 mkdir -p "$jobs_dir"
 
-# Any free ports (the server picks them and says which); the token from a file, not argv.
-"$server" --data "$data" --listen 0.0.0.0:0 --ws-port 0 --token-file "$work/token" --threads "$threads" \
-  --cache-mb "$cache_mb" --jobs-dir "$jobs_dir" --web "$repo/web" > "$work/server.out" 2>&1 &
+# Two free ports, the token from a file (not argv, which ps shows); the server writes to the
+# job's output itself, so that its last lines are there whatever Slurm signals.
+read -r port ws_port < <(python3 -c '
+import socket
+socks = [socket.socket() for _ in range(2)]
+for s in socks: s.bind(("0.0.0.0", 0))
+print(*(s.getsockname()[1] for s in socks))')
+"$server" --data "$data" --listen "0.0.0.0:$port" --ws-port "$ws_port" --token-file "$work/token" \
+  --threads "$threads" --cache-mb "$cache_mb" --jobs-dir "$jobs_dir" --web "$repo/web" &
 pid=$!
 stop() {
   echo "de-server.sbatch: job ending, stopping de-server (pid $pid)"
@@ -55,15 +63,13 @@ stop() {
 }
 trap stop TERM INT
 
-# Wait for the line with the URL: http://HOST:PORT/?token=T (WebSocket port W).
+# Wait until it answers.
 for _ in $(seq 1 300); do
-  if grep -q "(WebSocket port" "$work/server.out" 2>/dev/null; then break; fi
-  if ! kill -0 "$pid" 2>/dev/null; then cat "$work/server.out"; echo "de-server.sbatch: de-server did not start"; exit 1; fi
+  python3 -c "import urllib.request; urllib.request.urlopen('http://127.0.0.1:$port/api/v1/health', timeout=1)" \
+    2>/dev/null && break
+  if ! kill -0 "$pid" 2>/dev/null; then echo "de-server.sbatch: de-server did not start"; exit 1; fi
   sleep 0.1
 done
-line=$(grep "(WebSocket port" "$work/server.out")
-port=$(sed -E 's|.*http://[^:]+:([0-9]+)/.*|\1|' <<< "$line")
-ws_port=$(sed -E 's|.*WebSocket port ([0-9]+)\).*|\1|' <<< "$line")
 token=$(cat "$work/token")
 # The same port numbers on your machine: the page asks the server for its WebSocket port.
 url="http://127.0.0.1:$port/?token=$token"
@@ -85,9 +91,7 @@ de-server.sbatch: then open
 de-server.sbatch: (also in $info)
 EOF2
 
-# The server's own lines follow (the shell waits so that the TERM trap runs at once).
-tail -n +1 -f "$work/server.out" --pid "$pid" &
+# Waits for the server (a trapped TERM interrupts the wait, runs stop, and the loop waits on).
 status=0
 while kill -0 "$pid" 2>/dev/null; do wait "$pid" && status=0 || status=$?; done
-wait
 echo "de-server.sbatch: de-server exited ($status)"

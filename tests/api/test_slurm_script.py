@@ -1,7 +1,8 @@
-"""deploy/slurm/de-server.sbatch, run as Slurm runs a batch script (its SLURM_* variables set):
-the server starts on free ports with a fresh token, the URL and the exact ssh command are in
-the output and in the JSON file beside it, the REST API answers with that token, and the job's
-end (SIGTERM to the batch shell) stops the server gracefully."""
+"""deploy/slurm/de-server.sbatch, run as Slurm runs a batch script (its SLURM_* variables set),
+and submitted with sbatch to a real single-node Slurm the test starts: the server starts on free
+ports with a fresh token, the URL and the exact ssh command are in the output and in the JSON
+file beside it, the REST API answers with that token, and the job's end (SIGTERM to the batch
+shell; scancel) stops the server gracefully."""
 import json
 import os
 import pathlib
@@ -9,7 +10,10 @@ import signal
 import subprocess
 import time
 
+import pytest
 import requests
+
+from slurm_cluster import SlurmCluster
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "deploy" / "slurm" / "de-server.sbatch"
@@ -48,3 +52,39 @@ def test_sbatch_script_serves_and_stops_gracefully(build_dir, data_dir, tmp_path
         assert line in text, text
     assert (tmp_path / "de-server-4242-jobs").is_dir()
     assert "--token " not in text  # the token went through a file
+
+
+@pytest.fixture(scope="module")
+def slurm(tmp_path_factory):
+    cluster = SlurmCluster(tmp_path_factory.mktemp("slurm"))
+    try:
+        cluster.start()
+        yield cluster
+    finally:
+        cluster.stop()
+
+
+def test_sbatch_on_a_real_slurm_then_scancel(slurm, build_dir, data_dir, tmp_path):
+    env = {"DE_DATA": str(data_dir), "DE_SERVER": str(build_dir / "bin" / "de-server"), "DE_REPO": str(REPO)}
+    r = slurm.run("sbatch", "--parsable", "--cpus-per-task", "2", str(SCRIPT), env=env, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    job = r.stdout.strip().split(";")[0]
+    info_path, out = tmp_path / f"de-server-{job}.json", tmp_path / f"de-server-{job}.out"
+    deadline = time.monotonic() + 60
+    while not info_path.exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert info_path.exists(), (out.read_text() if out.exists() else "no output") + slurm.log()
+    info = json.loads(info_path.read_text())
+    assert info["job"] == job
+    headers = {"Authorization": "Bearer " + info["token"]}
+    body = {"dataset": "helix", "width": 64, "height": 48}
+    render = requests.post(f"http://127.0.0.1:{info['port']}/api/v1/render", json=body, headers=headers, timeout=60)
+    assert render.status_code == 200 and render.content[:2] == b"\xff\xd8"
+    assert slurm.run("scancel", job).returncode == 0
+    deadline = time.monotonic() + 60
+    while "de-server exited" not in out.read_text() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    text = out.read_text()
+    for line in ("job ending, stopping de-server", "de-server: SIGTERM, shutting down", "de-server: stopped",
+                 "de-server exited (0)"):
+        assert line in text, text
