@@ -27,6 +27,7 @@ debian_packages=(
   systemd                                            # systemd-analyze verify of deploy/systemd/ (tests)
   nginx-light openssl                                # the page behind a TLS proxy under a path prefix (tests)
   slurm-wlm munge                                    # a single-node Slurm for deploy/slurm/ (tests)
+  ruby                                               # erb: the Open OnDemand app's templates (tests)
 )
 
 missing=()

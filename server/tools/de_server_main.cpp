@@ -31,7 +31,7 @@ namespace {
 using namespace de;
 
 struct Options {
-  std::string data, listen = "127.0.0.1:8080", token, token_file, jobs_dir, web = "web", public_url;
+  std::string data, listen = "127.0.0.1:8080", token, token_file, jobs_dir, web = "web", public_url, public_websocket_url;
   std::vector<std::string> origins;
   int ws_port = 8081, threads = 0;
   double cache_mb = 1024;
@@ -94,7 +94,7 @@ int serve(const Options& o) {
   WebSocketServer ws(wso, sessions, access);
   ws.start();
 
-  HttpOptions ho{host, port, o.web, o.connections, o.max_mjpeg_streams, o.public_url};
+  HttpOptions ho{host, port, o.web, o.connections, o.max_mjpeg_streams, o.public_url, o.public_websocket_url};
   HttpApi http(ho, access, ctx, sessions, jobs, ws);
   const int http_port = http.bind();
   // The page's own origins may open WebSockets; so may the WebSocket port's own origin, which
@@ -173,6 +173,9 @@ int main(int argc, char** argv) {
   app.add_option("--public-url", o.public_url,
                  "where a proxy serves the page (https://host/prefix/): the WebSocket is reached through it, "
                  "and its origin may open WebSockets");
+  app.add_option("--public-websocket-url", o.public_websocket_url,
+                 "where the proxy serves the WebSocket port, when not under --public-url (Open OnDemand routes by "
+                 "port: https://host/rnode/NODE/WSPORT/)");
   app.add_option("--max-pixels", o.limits.max_pixels, "largest image, width x height")->check(CLI::Range(1, 1 << 28));
   app.add_option("--max-sessions", o.limits.max_sessions, "most open sessions")->check(CLI::Range(1, 100000));
   app.add_option("--max-body-bytes", o.limits.max_body_bytes, "largest request body")->check(CLI::Range(1024, 1 << 30));
@@ -202,10 +205,13 @@ int main(int argc, char** argv) {
     if (int(o.no_auth) + int(!o.token.empty()) + int(!o.token_file.empty()) > 1)
       throw CLI::ValidationError("give one of --token, --token-file and --no-auth");
     if (!o.token_file.empty()) o.token = read_token_file(o.token_file);
+    static const std::regex url(R"(https?://[A-Za-z0-9.\-]+(:[0-9]{1,5})?(/[A-Za-z0-9._~\-/]*)?)");
+    for (const auto& [name, value] : {std::pair{"--public-url", &o.public_url}, std::pair{"--public-websocket-url", &o.public_websocket_url}})
+      if (!value->empty() && (value->size() > 2048 || !std::regex_match(*value, url)))
+        throw CLI::ValidationError(name, "an http:// or https:// URL of a host, port and path");
+    if (!o.public_websocket_url.empty() && o.public_url.empty())
+      throw CLI::ValidationError("--public-websocket-url", "needs --public-url (where the page is)");
     if (!o.public_url.empty()) {
-      static const std::regex url(R"(https?://[A-Za-z0-9.\-]+(:[0-9]{1,5})?(/[A-Za-z0-9._~\-/]*)?)");
-      if (o.public_url.size() > 2048 || !std::regex_match(o.public_url, url))
-        throw CLI::ValidationError("--public-url", "an http:// or https:// URL of a host, port and path");
       // The page's origin there may open WebSockets.
       const std::size_t path = o.public_url.find('/', o.public_url.find("://") + 3);
       o.origins.push_back(o.public_url.substr(0, path));

@@ -181,7 +181,8 @@ struct HttpApi::Impl {
 
   // --- sessions ---
   json session_links(const Request& req, const std::string& id) const {
-    return session_links_json(id, host_of(req, options.host), ws.port(), options.public_url);
+    return session_links_json(id, host_of(req, options.host), ws.port(),
+                              options.public_websocket_url.empty() ? options.public_url : options.public_websocket_url);
   }
   std::shared_ptr<Session> session_of(const Request& req) const {
     auto s = sessions.find(req.matches[1]);

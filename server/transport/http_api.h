@@ -27,6 +27,7 @@ struct HttpOptions {
   ConnectionLimits connections;
   int max_mjpeg_streams = 16;     // each holds a worker thread of the 64
   std::string public_url;         // where a proxy serves the page ("" : clients reach us directly)
+  std::string public_websocket_url;  // where it serves the WebSocket port ("": under public_url)
 };
 
 struct RouteInfo {

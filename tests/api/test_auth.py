@@ -85,6 +85,9 @@ def test_public_url_must_be_an_http_url(build_dir, data_dir):
         r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--public-url", bad],
                            capture_output=True, text=True, timeout=30)
         assert r.returncode == 2 and "--public-url" in r.stderr, bad
+    r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--public-websocket-url", "https://h/x/"],
+                       capture_output=True, text=True, timeout=30)
+    assert r.returncode == 2 and "needs --public-url" in r.stderr
 
 
 def test_token_and_no_auth_together_is_a_usage_error(build_dir, data_dir):
