@@ -16,6 +16,14 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def helix_folder(build_dir, folder: pathlib.Path) -> pathlib.Path:
+    """A new data folder holding the built-in helix, for a server of a test's own."""
+    folder.mkdir()
+    subprocess.run([str(build_dir / "bin" / "de-scene"), "make", "helix", "-o", str(folder / "helix.dee")], check=True,
+                   capture_output=True)
+    return folder
+
+
 class Server:
     def __init__(self, build_dir, data, jobs):
         self.args = [str(build_dir / "bin" / "de-server"), "--data", str(data), "--web", str(REPO / "web"),

@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from browser_server import TOKEN, Server, free_port
+from browser_server import TOKEN, Server, free_port, helix_folder
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 PREFIX = "/rnode/node17/8443"
@@ -41,10 +41,7 @@ http {{
 
 @pytest.fixture()
 def behind_nginx(build_dir, tmp_path):
-    data = tmp_path / "data"
-    data.mkdir()
-    subprocess.run([str(build_dir / "bin" / "de-scene"), "make", "helix", "-o", str(data / "helix.dee")], check=True,
-                   capture_output=True)
+    data = helix_folder(build_dir, tmp_path / "data")
     cert, key = tmp_path / "cert.pem", tmp_path / "key.pem"
     subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-days", "1", "-subj", "/CN=127.0.0.1",
                     "-keyout", str(key), "-out", str(cert)], check=True, capture_output=True)

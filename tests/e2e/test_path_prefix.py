@@ -3,14 +3,13 @@
 prefix the data sets load and frames arrive over the WebSocket. The proxy here is a few lines of
 Python for plain HTTP (nginx with TLS in front is the deployment's test)."""
 import http.server
-import subprocess
 import threading
 import urllib.error
 import urllib.request
 
 import pytest
 
-from browser_server import TOKEN, Server, free_port
+from browser_server import TOKEN, Server, free_port, helix_folder
 
 PREFIX = "/rnode/node17/8080"
 
@@ -53,10 +52,7 @@ class ProxyHandler(http.server.BaseHTTPRequestHandler):
 
 @pytest.fixture()
 def prefixed(build_dir, tmp_path):
-    data = tmp_path / "data"
-    data.mkdir()
-    subprocess.run([str(build_dir / "bin" / "de-scene"), "make", "helix", "-o", str(data / "helix.dee")], check=True,
-                   capture_output=True)
+    data = helix_folder(build_dir, tmp_path / "data")
     proxy_port = free_port()
     server = Server(build_dir, data, tmp_path / "jobs")
     server.args += ["--allow-origin", f"http://127.0.0.1:{proxy_port}"]  # the page's origin is the proxy's
