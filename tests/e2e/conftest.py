@@ -1,13 +1,15 @@
 """Browser tests: a real de-server on fixed free ports (so a restart keeps them) serving web/,
-and Playwright driving Debian's chromium. Screenshots of the main states go to
-BUILD_DIR/e2e-screenshots for review."""
+and Playwright driving Debian's chromium. Every test that takes `server` runs twice: against the
+server directly, and through Debian's nginx with TLS under an Open OnDemand-style path prefix
+(deploy/nginx/de-server.conf; the server told its --public-url). Screenshots of the main states
+go to BUILD_DIR/e2e-screenshots for review."""
 import pathlib
 import subprocess
 
 import pytest
 from playwright.sync_api import sync_playwright
 
-from browser_server import Server
+from browser_server import NginxFront, Server, ThroughNginx
 
 
 @pytest.fixture(scope="session")
@@ -17,15 +19,24 @@ def shots(build_dir) -> pathlib.Path:
     return d
 
 
-@pytest.fixture(scope="session")
-def server(build_dir, tmp_path_factory):
+@pytest.fixture(scope="session", params=["direct", "nginx"])
+def server(request, build_dir, tmp_path_factory):
     data = tmp_path_factory.mktemp("data")
     for scene in ("helix", "straight", "population"):
         subprocess.run([str(build_dir / "bin" / "de-scene"), "make", scene, "-o", str(data / f"{scene}.dee")],
                        check=True, capture_output=True)
     s = Server(build_dir, data, tmp_path_factory.mktemp("jobs"))
+    if request.param == "direct":
+        s.start()
+        yield s
+        s.stop()
+        return
+    front = NginxFront(tmp_path_factory.mktemp("nginx") / "front", "/rnode/node17/8443")
+    s.args += ["--public-url", front.public_url]
     s.start()
-    yield s
+    front.start(s)
+    yield ThroughNginx(s, front)
+    front.stop()
     s.stop()
 
 
@@ -39,7 +50,7 @@ def browser():
 
 @pytest.fixture()
 def page(browser):
-    context = browser.new_context(viewport={"width": 1100, "height": 700})
+    context = browser.new_context(viewport={"width": 1100, "height": 700}, ignore_https_errors=True)
     p = context.new_page()
     # Console lines show in the test's output (-rA, or on failure); an uncaught error, a broken
     # import among them, fails the test even where the page still looks alive.

@@ -126,6 +126,7 @@ def test_mjpeg_fallback_when_the_websocket_port_is_closed(page, server, shots):
         response = route.fetch()
         body = response.json()
         body["websocket_port"] = closed  # as if only the main port were forwarded
+        body.pop("public_url", None)     # (and, behind a proxy, as if it did not route the WebSocket)
         route.fulfill(response=response, json=body)
 
     page.route("**/api/v1/config", config)
