@@ -13,6 +13,7 @@ target_sources(de_unit_tests PRIVATE
   demo/demo_scenes_test.cpp
   export/vtk_polydata_test.cpp
   render/camera_test.cpp
+  render/framebuffer_test.cpp
   render/image_format_test.cpp
   render/element_colors_test.cpp
   render/pick_test.cpp
