@@ -34,4 +34,4 @@ fi
 for data in straight helix torus population dns64-d5 grf64-d5; do
   "$build_dir/bin/de-scene" inspect "$demo/$data.dee"
 done
-exec "$build_dir/bin/de-server" --data "$demo" --web web --jobs-dir "$build_dir/jobs" "$@"
+exec "$build_dir/bin/de-server" --data "$demo" --web web --vendor "$build_dir/web-vendor" --jobs-dir "$build_dir/jobs" "$@"

@@ -30,6 +30,9 @@ debian_packages=(
   ruby                                               # erb: the Open OnDemand app's templates (tests)
 )
 
+# npm installs the page's plotting library (below); the machine's own Node.js will do.
+command -v npm > /dev/null || debian_packages+=(npm)
+
 missing=()
 for p in "${debian_packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
@@ -55,4 +58,23 @@ if [ ! -f "$stamp" ] || ! cmp -s deploy/requirements.txt "$stamp"; then
   "$venv/bin/python" -m pip install -q --disable-pip-version-check -r deploy/requirements.txt
   cp deploy/requirements.txt "$stamp"
 fi
-echo "setup: dependencies present (venv: $venv)"
+# The page's third-party ES modules: pinned in deploy/web-vendor/package.json, installed with npm
+# into BUILD_DIR/npm; the files the page loads are copied to BUILD_DIR/web-vendor, which
+# de-server serves at /vendor/ (--vendor).
+npm_dir="$build_dir/npm"
+vendor="$build_dir/web-vendor"
+npm_stamp="$npm_dir/.package-installed"
+if [ ! -f "$npm_stamp" ] || ! cmp -s deploy/web-vendor/package.json "$npm_stamp" || [ ! -f "$vendor/uplot/uPlot.esm.js" ]; then
+  echo "setup: installing the page's modules (deploy/web-vendor/package.json)"
+  mkdir -p "$npm_dir"
+  cp deploy/web-vendor/package.json "$npm_dir/package.json"
+  npm install --prefix "$npm_dir" --no-package-lock --no-audit --no-fund --loglevel=error > /dev/null
+  rm -rf "$vendor.new"
+  mkdir -p "$vendor.new/uplot"
+  uplot="$npm_dir/node_modules/uplot"
+  cp "$uplot/dist/uPlot.esm.js" "$uplot/dist/uPlot.min.css" "$uplot/LICENSE" "$vendor.new/uplot/"
+  rm -rf "$vendor"
+  mv "$vendor.new" "$vendor"
+  cp deploy/web-vendor/package.json "$npm_stamp"
+fi
+echo "setup: dependencies present (venv: $venv, page modules: $vendor)"

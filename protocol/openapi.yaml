@@ -109,6 +109,40 @@ paths:
         "400": {$ref: "#/components/responses/Error"}
         "404": {$ref: "#/components/responses/Error"}
         "422": {$ref: "#/components/responses/Error"}
+  /api/v1/datasets/{name}/element-statistics:
+    parameters: [{$ref: "#/components/parameters/DatasetName"}]
+    get:
+      summary: The statistics of every element that passes the filters, as columns
+      description: >-
+        One array a quantity, all of the same length, in id order: compact enough for the
+        statistics of a whole population (20,000 elements) in one answer, for plots and brushing.
+        The filters are those of the element listing.
+      parameters:
+        - {name: min_length, in: query, schema: {type: number}, description: least linear length (cells)}
+        - {name: max_length, in: query, schema: {type: number}}
+        - {name: min_scalar_difference, in: query, schema: {type: number}}
+        - {name: max_scalar_difference, in: query, schema: {type: number}}
+      responses:
+        "200":
+          description: ok
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [dataset, total, cell_size, taylor_scale_cells, id, samples, linear_length, scalar_difference, centre_line_length]
+                properties:
+                  dataset: {type: string}
+                  total: {type: integer, description: elements that pass the filters (the length of each array)}
+                  cell_size: {type: number, description: physical length of a grid cell}
+                  taylor_scale_cells: {type: number, nullable: true, description: "the data set's Taylor microscale in cells, where its metadata gives one"}
+                  id: {type: array, items: {type: integer}}
+                  samples: {type: array, items: {type: integer}}
+                  linear_length: {type: array, items: {type: number}, description: cells}
+                  scalar_difference: {type: array, items: {type: number}}
+                  centre_line_length: {type: array, items: {type: number}, description: cells}
+        "400": {$ref: "#/components/responses/Error"}
+        "404": {$ref: "#/components/responses/Error"}
+        "422": {$ref: "#/components/responses/Error"}
   /api/v1/datasets/{name}/elements/{id}:
     parameters:
       - {$ref: "#/components/parameters/DatasetName"}

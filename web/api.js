@@ -51,6 +51,10 @@ export class Api {
     const q = new URLSearchParams(query).toString();
     return this.json("GET", `api/v1/datasets/${encodeURIComponent(name)}/elements?${q}`);
   }
+  elementStatistics(name, query = {}) {
+    const q = new URLSearchParams(query).toString();
+    return this.json("GET", `api/v1/datasets/${encodeURIComponent(name)}/element-statistics?${q}`);
+  }
   createSession(fields) { return this.json("POST", "api/v1/sessions", fields); }
   message(sessionId, message) { return this.call("POST", `api/v1/sessions/${sessionId}/messages`, message); }
   pick(fields) { return this.json("POST", "api/v1/pick", fields); }

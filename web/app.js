@@ -1,5 +1,6 @@
-// The page: wires the data panel, the live view, the settings and the status line to the server.
-// State that a link should reopen (data set, selection, camera) lives in the URL hash.
+// The page: wires the data panel, the statistics panel, the live view, the settings and the
+// status line to the server. State that a link should reopen (data set, selection or brush,
+// camera) lives in the URL hash.
 import { Api } from "./api.js";
 import { FrameStream } from "./frame_stream.js";
 import { OrbitCamera } from "./orbit_camera.js";
@@ -16,13 +17,21 @@ const camera = new OrbitCamera();
 const shared = {
   dataset: "",
   elements: "all",          // "all" or an array of ids
+  brush: null,              // { l0, l1, d0, d1 }: the statistics brush the elements come from, if any
   size: [960, 640],         // rendered pixels
 };
 
-// --- URL hash: ds=NAME&el=all|1,2,3&cam=tx,ty,tz,dist,az,el,fovy ---
+// The statistics panel (createStatistics, below), if its library loads; its insideBrush(); and
+// whether a brush is being applied (its selection then keeps the brush).
+let stats = null, insideBrush = null, applyingBrush = false;
+
+// --- URL hash: ds=NAME&el=all|1,2,3&br=l0,l1,d0,d1&cam=tx,ty,tz,dist,az,el,fovy (br: a brush,
+// whose elements are shown; then no el) ---
 function readHash() {
   const h = new URLSearchParams(location.hash.slice(1));
   if (h.get("ds")) shared.dataset = h.get("ds");
+  const br = (h.get("br") || "").split(",").map(Number);
+  if (br.length === 4 && br.every(Number.isFinite)) shared.brush = { l0: br[0], l1: br[1], d0: br[2], d1: br[3] };
   const el = h.get("el");
   if (el && el !== "all") {
     const ids = el.split(",").map(Number).filter((v) => Number.isInteger(v) && v >= 0);
@@ -36,7 +45,8 @@ function writeHash() {
   hashTimer = setTimeout(() => {
     const h = new URLSearchParams();
     h.set("ds", shared.dataset);
-    h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
+    if (shared.brush) h.set("br", [shared.brush.l0, shared.brush.l1, shared.brush.d0, shared.brush.d1].join(","));
+    else h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
     if (camera.known) h.set("cam", camera.encode());
     history.replaceState(null, "", `${location.pathname}${location.search}#${h.toString()}`);
   }, 150);
@@ -78,7 +88,59 @@ const data = createDataPanel({
     settings.sendScene();
     view.fit();
   },
+  onMarks: (selection, pickedId) => {
+    // A selection made otherwise (table, keys, menu) replaces the brush's.
+    if (shared.brush && !applyingBrush) {
+      shared.brush = null;
+      if (stats) stats.setBrush(null);
+    }
+    if (stats) stats.mark(selection, pickedId);
+  },
+  onDataset: () => {
+    shared.brush = null;
+    if (stats) {
+      stats.setBrush(null);
+      stats.load(shared.dataset);
+    }
+  },
 });
+
+// --- the statistics panel: its plotting library comes from /vendor/ (de-server --vendor); without
+// it the rest of the page works and the panel says what is missing ---
+async function createStatistics() {
+  try {
+    const module = await import("./statistics_panel.js");
+    insideBrush = module.insideBrush;
+    stats = module.createStatisticsPanel({ api, showError, onBrush: applyBrush });
+  } catch (e) {
+    document.getElementById("stats-summary").textContent =
+      `No statistics: the plotting library did not load (${e.message}); start de-server with --vendor BUILD/web-vendor.`;
+  }
+}
+// The elements of a brush (positions in the statistics' columns → ids).
+function brushIds(brush) {
+  const columns = stats.columns();
+  return insideBrush(columns, brush).map((i) => columns.id[i]);
+}
+// A brush drawn (or cleared, null): the filter boxes take its bounds, so the table lists exactly
+// what the element API's filters let through, and the view shows those elements.
+async function applyBrush(brush) {
+  applyingBrush = true;
+  try {
+    const ids = brush ? brushIds(brush) : "all";
+    if (!ids.length) {
+      showError("No element lies in the brush.");
+      return;
+    }
+    shared.brush = brush;
+    await data.setFilters(brush);
+    data.showElements(ids);
+  } catch (e) {
+    showError(e.message);
+  } finally {
+    applyingBrush = false;
+  }
+}
 const view = createLiveView({
   shared, api, camera, send, showError,
   cameraSent: statusLine.cameraSent,
@@ -93,9 +155,22 @@ const view = createLiveView({
 
 async function main() {
   readHash();
+  await createStatistics();
   try {
     await data.loadDatasets();
-    await data.loadElements();
+    if (stats) {
+      await stats.load(shared.dataset);
+      if (shared.brush) {
+        stats.setBrush(shared.brush);
+        const ids = stats.columns() ? brushIds(shared.brush) : [];
+        if (ids.length) shared.elements = ids;
+        else shared.brush = null;
+      }
+      stats.mark(shared.elements);
+    } else {
+      shared.brush = null;
+    }
+    await data.setFilters(shared.brush);
     await stream.start();
     writeHash();
   } catch (e) {

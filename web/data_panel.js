@@ -1,11 +1,15 @@
 // The data panel: the data-set menu, the element table (sort, filters, which elements are shown)
-// and the details of a picked element, which come from the table's rows.
+// and the details of a picked element, which come from the table's rows. A brush of the
+// statistics panel sets the filters (setFilters), so the table lists what the brush holds.
 import { ApiError } from "./api.js";
 
 const $ = (id) => document.getElementById(id);
 
-// shared: { dataset, elements }; onShow() tells the server the scene changed and refits the view.
-export function createDataPanel({ shared, api, onShow, showError }) {
+// shared: { dataset, elements }; onShow() tells the server the scene changed and refits the view;
+// onMarks(elements, pickedId) tells the statistics panel what to mark; onDataset() follows a
+// change of data set.
+export function createDataPanel({ shared, api, onShow, showError, onMarks = () => {}, onDataset = () => {} }) {
+  let pickedId = null;
   let rows = [];  // statistics of the listed elements
   let sort = "id", order = "asc";
 
@@ -60,8 +64,17 @@ export function createDataPanel({ shared, api, onShow, showError }) {
     }
   }
 
+  // Bounds of length and Δφ into the filter boxes (null: empty them), then the table anew.
+  function setFilters(bounds) {
+    const values = bounds ? { "min-length": bounds.l0, "max-length": bounds.l1, "min-scalar": bounds.d0, "max-scalar": bounds.d1 }
+      : { "min-length": "", "max-length": "", "min-scalar": "", "max-scalar": "" };
+    for (const [id, v] of Object.entries(values)) $(id).value = v === "" ? "" : String(v);
+    return loadElements();
+  }
+
   function showElements(selection) {
     shared.elements = selection;
+    onMarks(selection, pickedId);
     for (const tr of $("elements").tBodies[0].rows) {
       tr.classList.toggle("shown", selection === "all" || selection.includes(Number(tr.dataset.id)));
     }
@@ -71,6 +84,8 @@ export function createDataPanel({ shared, api, onShow, showError }) {
   function showPicked(hit) {
     const box = $("picked");
     box.hidden = false;
+    pickedId = hit.hit ? hit.element : null;
+    onMarks(shared.elements, pickedId);
     if (!hit.hit) {
       box.textContent = "nothing under the cursor";
       return;
@@ -90,7 +105,9 @@ export function createDataPanel({ shared, api, onShow, showError }) {
   $("dataset").addEventListener("change", async () => {
     shared.dataset = $("dataset").value;
     shared.elements = "all";
-    await loadElements().catch((e) => showError(e.message));
+    pickedId = null;
+    onDataset();
+    await setFilters(null).catch((e) => showError(e.message));
     onShow();
   });
   for (const th of $("elements").tHead.rows[0].cells) {
@@ -110,5 +127,5 @@ export function createDataPanel({ shared, api, onShow, showError }) {
     if (ids.length) showElements(ids);
   });
 
-  return { loadDatasets, loadElements, showElements, showPicked };
+  return { loadDatasets, loadElements, setFilters, showElements, showPicked };
 }

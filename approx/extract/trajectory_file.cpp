@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "approx/field/field_io.h"
+#include "approx/field/field_statistics.h"
 #include "core/util/atomic_file.h"
 
 namespace de {
@@ -34,6 +35,9 @@ TrajectoryFileWriter::TrajectoryFileWriter(std::string path, const ScalarField& 
     h5_attr_write(file_.get(), "spacing", std::vector<double>{field.spacing.x, field.spacing.y, field.spacing.z});
     h5_attr_write(file_.get(), "periodic", std::vector<double>{field.periodic ? 1.0 : 0.0});
     h5_attr_write(file_.get(), "source", source);
+    // What the DEs' lengths are measured against (de-approx carries it into the .dee metadata).
+    if (const double taylor = taylor_scale_cells(field); std::isfinite(taylor) && taylor > 0)
+      h5_attr_write(file_.get(), "taylor_scale_cells", std::vector<double>{taylor});
     points_ = std::make_unique<H5Appender>(file_.get(), "points", H5T_NATIVE_FLOAT, 4);
     starts_ = std::make_unique<H5Appender>(file_.get(), "trajectory_start", H5T_NATIVE_UINT64, 1, 4096);
   } catch (const H5Error& e) {
@@ -150,6 +154,12 @@ TrajectoryFile::TrajectoryFile(const std::string& path) : path_(path) {
         !bad.empty())
       fail(path, bad);
     periodic_ = h5_attr_read_doubles(f, "periodic").at(0) != 0;
+    if (h5_attr_exists(f, "taylor_scale_cells")) {
+      const auto taylor = h5_attr_read_doubles(f, "taylor_scale_cells");
+      if (taylor.size() != 1 || !std::isfinite(taylor[0]) || !(taylor[0] > 0))
+        fail(path, "attribute 'taylor_scale_cells' must be one positive number");
+      taylor_scale_cells_ = taylor[0];
+    }
 
     const auto pd = h5_dims(f, "points");
     if (pd.size() != 2 || pd[1] != 4) fail(path, "dataset 'points' must be N x 4 (x, y, z, phi)");

@@ -57,6 +57,8 @@ class TrajectoryFile {
   const std::array<int, 3>& dims() const { return dims_; }
   const Vec3d& spacing() const { return spacing_; }
   bool periodic() const { return periodic_; }
+  // The field's scalar Taylor microscale in cells (0: the file does not say).
+  double taylor_scale_cells() const { return taylor_scale_cells_; }
   std::uint64_t point_count() const { return points_; }
   std::uint64_t trajectory_count() const { return starts_.size() - 1; }
 
@@ -70,6 +72,7 @@ class TrajectoryFile {
   std::array<int, 3> dims_{};
   Vec3d spacing_;
   bool periodic_ = true;
+  double taylor_scale_cells_ = 0;
   std::uint64_t points_ = 0;
   std::vector<std::uint64_t> starts_;
   std::vector<StoredElement> elements_;

@@ -79,7 +79,8 @@ std::string output_for(const std::string& pattern, double delta) {
   return at == std::string::npos ? pattern : pattern.substr(0, at) + d.str() + pattern.substr(at + 7);
 }
 
-std::string approximation_metadata(const std::string& source, double delta, const ApproximationSettings& s) {
+std::string approximation_metadata(const std::string& source, double delta, const ApproximationSettings& s,
+                                   double taylor_scale_cells) {
   nlohmann::json m{{"source", source},
                    {"delta_e", delta},
                    {"orientation_continuity", s.orientation_continuity},
@@ -91,6 +92,7 @@ std::string approximation_metadata(const std::string& source, double delta, cons
     m["sections"] = std::string(section_radii_name(s.sections));
     m["section_coverage"] = s.section_coverage;
   }
+  if (taylor_scale_cells > 0) m["taylor_scale_cells"] = taylor_scale_cells;
   return m.dump();
 }
 
@@ -108,7 +110,7 @@ BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s,
     OutputTotals o;
     o.delta_e = d;
     o.file = output_for(s.output_pattern, d);
-    writers.push_back(std::make_unique<DeeWriter>(o.file, r.cell, approximation_metadata(r.source, d, s.base)));
+    writers.push_back(std::make_unique<DeeWriter>(o.file, r.cell, approximation_metadata(r.source, d, s.base, file.taylor_scale_cells())));
     r.outputs.push_back(std::move(o));
   }
   const std::size_t E = file.elements().size();

@@ -31,7 +31,9 @@ struct BatchSettings {
 // `pattern` with "{delta}" replaced by δ_e (printed as %g prints it).
 std::string output_for(const std::string& pattern, double delta);
 // The metadata stored in each .dee: the source file and the settings that made it (JSON).
-std::string approximation_metadata(const std::string& source, double delta, const ApproximationSettings& s);
+// The source field's Taylor scale (in cells) goes in as "taylor_scale_cells" when known (> 0).
+std::string approximation_metadata(const std::string& source, double delta, const ApproximationSettings& s,
+                                   double taylor_scale_cells = 0);
 
 // One element's figures at one δ_e (physical lengths).
 struct ElementRow {

@@ -1,6 +1,7 @@
 ---
 # The site's administrator sets cluster, de_server (where the build lives, e.g. the bin/ of
-# deploy/run.sh's build) and ondemand_host (this portal's host name, which the page's WebSocket
+# deploy/run.sh's build), de_web and de_vendor (the page, and the web-vendor/ folder
+# deploy/setup.sh fills) and ondemand_host (this portal's host name, which the page's WebSocket
 # goes through) once; users choose the rest.
 cluster: "cluster"
 attributes:
@@ -22,6 +23,9 @@ attributes:
   de_web:
     widget: "hidden_field"
     value: "/opt/de-server/web"
+  de_vendor:
+    widget: "hidden_field"
+    value: "/opt/de-server/web-vendor"
   ondemand_host:
     widget: "hidden_field"
     value: "ondemand.example.org"
@@ -31,4 +35,5 @@ form:
   - bc_num_hours
   - de_server
   - de_web
+  - de_vendor
   - ondemand_host

@@ -16,6 +16,7 @@
 #   DE_DATA      the folder of .dee files (required)
 #   DE_REPO      the repository (default: the submit folder, when it is the repository)
 #   DE_SERVER    the de-server program (default: BUILD_DIR/bin/de-server beside this script)
+#   DE_VENDOR    the page's third-party modules (default: BUILD_DIR/web-vendor, from deploy/setup.sh)
 #   DE_THREADS   render threads (default: the allocated CPUs)
 #   DE_CACHE_MB  the scene cache's memory bound (default 1024)
 #   DE_INFO      the JSON file with url, ssh command, ports and token (default: de-server-JOBID.json
@@ -34,6 +35,7 @@ repo=${DE_REPO:-${SLURM_SUBMIT_DIR:-$script_dir/../..}}
 job=${SLURM_JOB_ID:-$$}
 submit_dir=${SLURM_SUBMIT_DIR:-$PWD}
 server=${DE_SERVER:-$repo/${BUILD_DIR:-build}/bin/de-server}
+vendor=${DE_VENDOR:-$repo/${BUILD_DIR:-build}/web-vendor}
 data=${DE_DATA:?set DE_DATA to the folder of .dee files}
 threads=${DE_THREADS:-${SLURM_CPUS_PER_TASK:-${SLURM_CPUS_ON_NODE:-0}}}
 cache_mb=${DE_CACHE_MB:-1024}
@@ -55,7 +57,7 @@ socks = [socket.socket() for _ in range(2)]
 for s in socks: s.bind(("0.0.0.0", 0))
 print(*(s.getsockname()[1] for s in socks))')
 "$server" --data "$data" --listen "0.0.0.0:$port" --ws-port "$ws_port" --token-file "$work/token" \
-  --threads "$threads" --cache-mb "$cache_mb" --jobs-dir "$jobs_dir" --web "$repo/web" &
+  --threads "$threads" --cache-mb "$cache_mb" --jobs-dir "$jobs_dir" --web "$repo/web" --vendor "$vendor" &
 pid=$!
 stop() {
   echo "de-server.sbatch: job ending, stopping de-server (pid $pid)"

@@ -1,5 +1,7 @@
 #include "protocol/cpp/responses.h"
 
+#include <cmath>
+
 #include "protocol/cpp/render_request.h"
 
 namespace de {
@@ -85,6 +87,43 @@ json element_page_json(const std::string& dataset, std::size_t total, std::int64
   json page = json::array();
   for (const ElementStats* s : rows) page.push_back(element_stats_json(*s));
   return {{"dataset", dataset}, {"total", total}, {"offset", offset}, {"limit", limit}, {"elements", page}};
+}
+
+json element_columns_json(const std::string& dataset, double cell_size, std::optional<double> taylor_scale,
+                          const std::vector<const ElementStats*>& rows) {
+  json id = json::array(), samples = json::array(), length = json::array(), difference = json::array(),
+       centre_line = json::array();
+  for (const ElementStats* s : rows) {
+    id.push_back(s->id);
+    samples.push_back(s->samples);
+    length.push_back(s->linear_length);
+    difference.push_back(s->scalar_difference);
+    centre_line.push_back(s->centre_line_length);
+  }
+  return {{"dataset", dataset},
+          {"total", rows.size()},
+          {"cell_size", cell_size},
+          {"taylor_scale_cells", taylor_scale ? json(*taylor_scale) : json(nullptr)},
+          {"id", id},
+          {"samples", samples},
+          {"linear_length", length},
+          {"scalar_difference", difference},
+          {"centre_line_length", centre_line}};
+}
+
+std::optional<double> metadata_taylor_scale_cells(const std::string& metadata) {
+  json m;
+  try {
+    m = parse_json_body(metadata);  // of bounded depth: metadata comes from a file
+  } catch (const RequestError&) {
+    return std::nullopt;
+  }
+  if (!m.is_object()) return std::nullopt;
+  const auto it = m.find("taylor_scale_cells");
+  if (it == m.end() || !it->is_number()) return std::nullopt;
+  const double v = it->get<double>();
+  if (!(v > 0) || !std::isfinite(v)) return std::nullopt;
+  return v;
 }
 
 json element_json(const ElementStats& stats, const Element& element) {

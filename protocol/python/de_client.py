@@ -102,6 +102,11 @@ class DeClient:
         """Element statistics: offset, limit, sort, order, min_length, max_length, min/max_scalar_difference."""
         return self._json("GET", f"/api/v1/datasets/{name}/elements", params=query)
 
+    def element_statistics(self, name: str, **query) -> dict:
+        """Every element's statistics as columns (id, samples, linear_length, scalar_difference,
+        centre_line_length), filtered as elements() is: min_length, max_length, min/max_scalar_difference."""
+        return self._json("GET", f"/api/v1/datasets/{name}/element-statistics", params=query)
+
     def element(self, name: str, element_id: int) -> dict:
         return self._json("GET", f"/api/v1/datasets/{name}/elements/{element_id}")
 

@@ -19,11 +19,15 @@ double sort_value(ElementSortKey key, const ElementStats& s) {
 
 }  // namespace
 
-ElementPage answer_element_query(const ElementQuery& q, const std::vector<ElementStats>& stats) {
+std::vector<const ElementStats*> filter_elements(const ElementFilters& filters, const std::vector<ElementStats>& stats) {
   std::vector<const ElementStats*> chosen;
   for (const ElementStats& s : stats)
-    if (q.filters.linear_length.contains(s.linear_length) && q.filters.scalar_difference.contains(s.scalar_difference))
-      chosen.push_back(&s);
+    if (filters.pass(s)) chosen.push_back(&s);
+  return chosen;
+}
+
+ElementPage answer_element_query(const ElementQuery& q, const std::vector<ElementStats>& stats) {
+  std::vector<const ElementStats*> chosen = filter_elements(q.filters, stats);
   const bool ascending = q.order == SortOrder::ascending;
   std::stable_sort(chosen.begin(), chosen.end(), [&](const ElementStats* a, const ElementStats* b) {
     const double ka = sort_value(q.sort, *a), kb = sort_value(q.sort, *b);

@@ -22,6 +22,9 @@ struct ValueRange {
 struct ElementFilters {
   ValueRange linear_length{0, 1e300};
   ValueRange scalar_difference{-1e300, 1e300};
+  bool pass(const ElementStats& s) const {
+    return linear_length.contains(s.linear_length) && scalar_difference.contains(s.scalar_difference);
+  }
 };
 
 struct ElementQuery {
@@ -38,5 +41,7 @@ struct ElementPage {
 };
 
 ElementPage answer_element_query(const ElementQuery& query, const std::vector<ElementStats>& stats);
+// Every element that passes the filters, in the order of `stats` (the file's: by id).
+std::vector<const ElementStats*> filter_elements(const ElementFilters& filters, const std::vector<ElementStats>& stats);
 
 }  // namespace de

@@ -2,7 +2,7 @@
 // (WebSocket sessions, MJPEG fallback, the web page) and scripts (REST, batch jobs).
 //
 //   de-server --data DIR [--listen 127.0.0.1:8080] [--ws-port 8081] [--token T | --token-file F | --no-auth]
-//             [--threads N] [--cache-mb 1024] [--jobs-dir DIR] [--web DIR] [limits...]
+//             [--threads N] [--cache-mb 1024] [--jobs-dir DIR] [--web DIR] [--vendor DIR] [limits...]
 //   de-server --list-routes
 //
 // It prints the page's URL with its access token, serves until SIGTERM or SIGINT, then stops
@@ -31,7 +31,7 @@ namespace {
 using namespace de;
 
 struct Options {
-  std::string data, listen = "127.0.0.1:8080", token, token_file, jobs_dir, web = "web", public_url, public_websocket_url;
+  std::string data, listen = "127.0.0.1:8080", token, token_file, jobs_dir, web = "web", vendor, public_url, public_websocket_url;
   std::vector<std::string> origins;
   int ws_port = 8081, threads = 0;
   double cache_mb = 1024;
@@ -94,7 +94,7 @@ int serve(const Options& o) {
   WebSocketServer ws(wso, sessions, access);
   ws.start();
 
-  HttpOptions ho{host, port, o.web, o.connections, o.max_mjpeg_streams, o.public_url, o.public_websocket_url};
+  HttpOptions ho{host, port, o.web, o.vendor, o.connections, o.max_mjpeg_streams, o.public_url, o.public_websocket_url};
   HttpApi http(ho, access, ctx, sessions, jobs, ws);
   const int http_port = http.bind();
   // The page's own origins may open WebSockets; so may the WebSocket port's own origin, which
@@ -169,6 +169,7 @@ int main(int argc, char** argv) {
   app.add_option("--cache-mb", o.cache_mb, "memory bound of the scene cache")->check(CLI::Range(1.0, 1e7));
   app.add_option("--jobs-dir", o.jobs_dir, "where batch jobs write their frames (default: a new temporary folder)");
   app.add_option("--web", o.web, "folder of the web page");
+  app.add_option("--vendor", o.vendor, "folder of the page's third-party modules, served at /vendor/ (deploy/setup.sh fills BUILD/web-vendor)");
   app.add_option("--allow-origin", o.origins, "a further page origin allowed to open WebSockets");
   app.add_option("--public-url", o.public_url,
                  "where a proxy serves the page (https://host/prefix/): the WebSocket is reached through it, "

@@ -16,13 +16,18 @@ ElementQuery parse_element_query(const QueryParameters& p) {
   q.limit = p.integer("limit", 1, 10000, defaults.limit);
   q.sort = kSortKeys[p.choice("sort", kSortWords)];
   q.order = p.choice("order", kOrderWords) == 0 ? SortOrder::ascending : SortOrder::descending;
-  ValueRange& length = q.filters.linear_length;
-  length.min = p.number("min_length", 0, 1e300, defaults.filters.linear_length.min);
-  length.max = p.number("max_length", 0, 1e300, defaults.filters.linear_length.max);
-  ValueRange& difference = q.filters.scalar_difference;
-  difference.min = p.number("min_scalar_difference", -1e300, 1e300, defaults.filters.scalar_difference.min);
-  difference.max = p.number("max_scalar_difference", -1e300, 1e300, defaults.filters.scalar_difference.max);
+  q.filters = parse_element_filters(p);
   return q;
+}
+
+ElementFilters parse_element_filters(const QueryParameters& p) {
+  const ElementFilters defaults;
+  ElementFilters f;
+  f.linear_length.min = p.number("min_length", 0, 1e300, defaults.linear_length.min);
+  f.linear_length.max = p.number("max_length", 0, 1e300, defaults.linear_length.max);
+  f.scalar_difference.min = p.number("min_scalar_difference", -1e300, 1e300, defaults.scalar_difference.min);
+  f.scalar_difference.max = p.number("max_scalar_difference", -1e300, 1e300, defaults.scalar_difference.max);
+  return f;
 }
 
 }  // namespace de

@@ -9,5 +9,8 @@
 namespace de {
 
 ElementQuery parse_element_query(const QueryParameters& params);
+// Only the filters (GET /datasets/{name}/element-statistics): min_length, max_length,
+// min_scalar_difference, max_scalar_difference.
+ElementFilters parse_element_filters(const QueryParameters& params);
 
 }  // namespace de

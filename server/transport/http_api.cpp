@@ -126,6 +126,12 @@ struct HttpApi::Impl {
     const ElementPage page = answer_element_query(query, stats);
     send_json(res, element_page_json(d->name(), page.total, query.offset, query.limit, page.elements));
   }
+  void element_statistics(const Request& req, Response& res) {
+    const auto d = find_dataset(ctx, req.matches[1]);
+    const ElementFilters filters = parse_element_filters(query_parameters(req));
+    send_json(res, element_columns_json(d->name(), d->reader().cell_size(), metadata_taylor_scale_cells(d->reader().metadata()),
+                                        filter_elements(filters, d->stats())));
+  }
   void get_element(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
     const auto id = std::uint64_t(url_integer(req.matches[2], "id", 0, INT64_MAX));
@@ -343,6 +349,7 @@ const std::vector<HttpApi::Impl::Route>& HttpApi::Impl::table() {
       {{"GET", "/api/v1/datasets/{name}", false}, &Impl::get_dataset},
       {{"GET", "/api/v1/datasets/{name}/elements", false}, &Impl::list_elements},
       {{"GET", "/api/v1/datasets/{name}/elements/{id}", false}, &Impl::get_element},
+      {{"GET", "/api/v1/datasets/{name}/element-statistics", false}, &Impl::element_statistics},
       {{"POST", "/api/v1/render", false}, &Impl::render},
       {{"POST", "/api/v1/pick", false}, &Impl::pick_pixel},
       {{"POST", "/api/v1/sessions", false}, &Impl::create_session},
@@ -437,6 +444,8 @@ void HttpApi::Impl::install() {
       });
     }
   }
+  if (!options.vendor_dir.empty() && std::filesystem::is_directory(options.vendor_dir))
+    server.set_mount_point("/vendor/", options.vendor_dir.string());
   if (!options.web_dir.empty() && std::filesystem::is_directory(options.web_dir))
     server.set_mount_point("/", options.web_dir.string());
 

@@ -27,8 +27,9 @@ using tcp = net::ip::tcp;
 
 namespace {
 
-// Largest client message accepted (camera and settings messages are a few hundred bytes).
-constexpr std::size_t kMaxClientMessage = 64 * 1024;
+// Largest client message accepted: camera and settings messages are a few hundred bytes, a scene
+// message may name every element of a brushed population (20,000 ids, about 120 KB).
+constexpr std::size_t kMaxClientMessage = 1024 * 1024;
 
 // Pause after a failed accept (mostly: out of descriptors). The connection stays in the backlog,
 // so accepting again at once would fail again at once, spinning the I/O thread.

@@ -35,6 +35,25 @@ def test_elements_are_paged_sorted_and_filtered(client):
     assert all(e["scalar_difference"] <= 0.5 for e in both["elements"])
 
 
+def test_element_statistics_are_the_listing_as_columns(client):
+    """The columns hold every element the filters let through, in id order, with the listing's
+    values exactly; no Taylor scale in the built-in scenes' metadata."""
+    listed = client.elements("population", limit=10000)["elements"]
+    cols = client.element_statistics("population")
+    assert cols["dataset"] == "population" and cols["total"] == 200 and cols["taylor_scale_cells"] is None
+    assert cols["cell_size"] > 0
+    for key in ("id", "samples", "linear_length", "scalar_difference", "centre_line_length"):
+        assert cols[key] == [e[key] for e in listed], key
+    lengths = sorted(e["linear_length"] for e in listed)
+    box = {"min_length": lengths[40], "max_length": lengths[150], "min_scalar_difference": 0.5, "max_scalar_difference": 3}
+    some = client.element_statistics("population", **box)
+    want = client.elements("population", limit=10000, **box)
+    assert some["total"] == want["total"] == len(some["id"]) and some["id"] == [e["id"] for e in want["elements"]]
+    assert all(box["min_length"] <= v <= box["max_length"] for v in some["linear_length"])
+    none = client.element_statistics("population", min_length=1e9)
+    assert none["total"] == 0 and none["id"] == []
+
+
 def test_element_samples(client):
     e = client.element("helix", 1)
     assert e["samples"] == len(e["samples_data"]) == 61
@@ -56,6 +75,12 @@ def test_unknown_names_and_bad_queries(client, server):
                          ("min_length=nan", "min_length"), ("order=up", "order")):
         r = get("/api/v1/datasets/population/elements?" + query)
         assert r.status_code == 400 and r.json()["error"]["field"] == field, query
+    for query, field in (("min_length=nan", "min_length"), ("max_scalar_difference=1e999", "max_scalar_difference"),
+                         ("min_length=-1", "min_length")):
+        r = get("/api/v1/datasets/population/element-statistics?" + query)
+        assert r.status_code == 400 and r.json()["error"]["field"] == field, query
+    r = get("/api/v1/datasets/nope/element-statistics")
+    assert r.status_code == 404 and r.json()["error"]["field"] == "dataset"
 
 
 def test_paths_cannot_leave_the_data_folder(client, server):

@@ -53,6 +53,7 @@ def test_view_links_to_the_page_through_the_portal():
 
 def test_scripts_start_the_server_behind_the_portal(build_dir, data_dir, tmp_path):
     values = {"data_folder": str(data_dir), "de_server": str(build_dir / "bin" / "de-server"), "de_web": str(REPO / "web"),
+              "de_vendor": str(build_dir / "web-vendor"),
               "ondemand_host": "ood.example.org", "num_cores": "2"}
     before, script = tmp_path / "before.sh", tmp_path / "script.sh"
     before.write_text(render("template/before.sh.erb", **values))

@@ -1,6 +1,7 @@
 """Interactive sessions: WebSocket frames, coalescing of fast cameras, accumulation when still,
 two sessions at once, bad messages, the session cap, and the MJPEG fallback. The WebSocket side
 goes through de_client's Session; the messages are checked against session.schema.json."""
+import contextlib
 import json
 import threading
 import time
@@ -121,6 +122,37 @@ def test_scene_and_settings_messages_and_errors(server, client):
             next_message(s)
         assert closed.value.code == 1001 and closed.value.reason
     assert client.session.get(server.url + f"/api/v1/sessions/{s.id}").status_code == 404
+
+
+def test_a_scene_message_may_name_a_whole_population_but_not_more_than_a_mebibyte(server, client):
+    """A brush over a paper-scale population sends every id it holds: 20,000 ids (about 120 KB)
+    in one scene message are taken; a message over 1 MiB ends the connection (Beast closes it
+    with 1009, too big, while the client may still be sending), and the server goes on."""
+    ids = [e["id"] for e in client.elements("population", limit=200)["elements"]]
+    many = (ids * 100)[:20000]
+    with open_session(client, dataset="straight", width=64, height=48, max_accumulation=1) as s:
+        next_frame(s)
+        text = json.dumps({"type": "scene", "dataset": "population", "elements": many})
+        assert 100_000 < len(text) < 1 << 20
+        s.send(json.loads(text))
+        assert next_frame(s).header["frame"] >= 2  # the new scene's frame, no error
+    s = open_session(client, dataset="straight", width=64, height=48, max_accumulation=1)
+    next_frame(s)
+    ended = None
+    try:
+        s.send({"type": "scene", "dataset": "population", "elements": list(range(200_000))})  # about 1.3 MB
+        while True:
+            next_message(s)
+    except SessionClosed as e:
+        ended = e.code
+    except TimeoutError:
+        ended = "still open"
+    except OSError:
+        ended = "reset"  # closed while the rest of the message was still on its way
+    with contextlib.suppress(Exception):
+        s.close()
+    assert ended in (1009, "reset"), ended
+    assert requests.get(server.url + "/api/v1/health").status_code == 200
 
 
 def test_scene_messages_choose_the_joints_and_ends(client):

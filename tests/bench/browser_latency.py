@@ -6,7 +6,7 @@ and until the true frame for that camera (or a newer one) is shown. Reports p50/
 input event (at least --events), with 1, 4 and 16 clients (the others are latency.py's
 orbiting WebSocket clients), with reprojection on and off. Reports, never fails on time.
 
-    tests/bench/browser_latency.py [--clients 1,4,16] [--events 320] [--viewport 1330x800] [--json]
+    tests/bench/browser_latency.py [--clients 1,4,16] [--events 320] [--viewport 1690x800] [--json]
 
 Starts BUILD_DIR/bin/de-server (BUILD_DIR=build) over the built-in helix on free ports. Here the
 browser shares the server's two cores, which it would not on a user's own machine: Chromium's
@@ -116,7 +116,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--clients", default="1,4,16")
     ap.add_argument("--events", type=int, default=320)
-    ap.add_argument("--viewport", default="1330x800", help="browser window (the view canvas is most of it)")
+    ap.add_argument("--viewport", default="1690x800", help="browser window (the view canvas is what the two panels leave: 1000 px wide by default)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     viewport = tuple(int(v) for v in a.viewport.split("x"))

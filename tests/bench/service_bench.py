@@ -29,16 +29,19 @@ def percentile(values, q):
 @contextlib.contextmanager
 def server_under_test(scenes=("helix",), *extra_args):
     """A de-server of BUILD_DIR (build/) on free ports over a fresh folder holding the named
-    built-in scenes; yields (process, base URL, token) and stops it with SIGTERM afterwards."""
+    built-in scenes (a name, or (data set name, [de-scene make arguments])), serving the page;
+    yields (process, base URL, token) and stops it with SIGTERM afterwards."""
     build = pathlib.Path(os.environ.get("BUILD_DIR", REPO / "build"))
     token = "b" * 32
     with tempfile.TemporaryDirectory() as tmp:
         data = pathlib.Path(tmp)
         for scene in scenes:
-            subprocess.run([str(build / "bin" / "de-scene"), "make", scene, "-o", str(data / f"{scene}.dee")],
+            name, make = (scene, [scene]) if isinstance(scene, str) else scene
+            subprocess.run([str(build / "bin" / "de-scene"), "make", *make, "-o", str(data / f"{name}.dee")],
                            check=True, capture_output=True)
         proc = subprocess.Popen([str(build / "bin" / "de-server"), "--data", str(data), "--listen", "127.0.0.1:0",
-                                 "--ws-port", "0", "--token", token, "--jobs-dir", str(data / "jobs"), *extra_args],
+                                 "--ws-port", "0", "--token", token, "--jobs-dir", str(data / "jobs"),
+                                 "--web", str(REPO / "web"), "--vendor", str(build / "web-vendor"), *extra_args],
                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             url = None

@@ -28,6 +28,7 @@ def helix_folder(build_dir, folder: pathlib.Path) -> pathlib.Path:
 class Server:
     def __init__(self, build_dir, data, jobs):
         self.args = [str(build_dir / "bin" / "de-server"), "--data", str(data), "--web", str(REPO / "web"),
+                     "--vendor", str(build_dir / "web-vendor"),
                      "--jobs-dir", str(jobs), "--token", TOKEN, "--threads", "2"]
         self.port, self.ws_port = free_port(), free_port()
         self.proc = None

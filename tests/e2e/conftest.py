@@ -50,7 +50,7 @@ def browser():
 
 @pytest.fixture()
 def page(browser):
-    context = browser.new_context(viewport={"width": 1100, "height": 700}, ignore_https_errors=True)
+    context = browser.new_context(viewport={"width": 1460, "height": 700}, ignore_https_errors=True)  # the view 770 px wide between the panels
     p = context.new_page()
     # Console lines show in the test's output (-rA, or on failure); an uncaught error, a broken
     # import among them, fails the test even where the page still looks alive.

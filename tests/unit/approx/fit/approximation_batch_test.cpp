@@ -8,8 +8,10 @@
 #include <sstream>
 
 #include "approx/extract/trajectory_store.h"
+#include "approx/field/field_statistics.h"
 #include "approx/field/synthetic_fields.h"
 #include "core/geometry/dee_file.h"
+#include "protocol/cpp/responses.h"
 #include "tests/unit/support/temp_dir.h"
 
 namespace de {
@@ -81,6 +83,21 @@ TEST_F(ApproximationBatch, SeveralDeltasInOnePassEqualOneElementAtATime) {
   EXPECT_EQ(meta["source"], trajectories());
 }
 
+TEST_F(ApproximationBatch, TheFieldsTaylorScaleReachesTheDeeMetadata) {
+  // Stored by de-extract's trajectory file (the field's own λ, in cells), carried by de-approx.
+  ScalarField f = cosine_field(24);
+  const double taylor = taylor_scale_cells(f);
+  const TrajectoryFile file(trajectories());
+  EXPECT_NEAR(file.taylor_scale_cells(), taylor, 1e-12 * taylor);
+  EXPECT_GT(taylor, 1.0);
+  TempDir out;
+  BatchSettings s;
+  s.deltas = {4};
+  s.output_pattern = out.file("d{delta}.dee");
+  const BatchResult r = approximate_file(file, s);
+  EXPECT_EQ(metadata_taylor_scale_cells(DeeReader(r.outputs[0].file).metadata()), file.taylor_scale_cells());
+}
+
 TEST_F(ApproximationBatch, FilesDoNotDependOnTheThreadCount) {
   TempDir out;
   BatchSettings s;
@@ -141,6 +158,8 @@ TEST(ApproximationMetadata, PaperFilesKeepTheirMetadataAndCalibratedOnesNameThei
   const nlohmann::json m = nlohmann::json::parse(approximation_metadata("des.h5", 5, s));
   EXPECT_EQ(m["sections"], "calibrated");
   EXPECT_EQ(m["section_coverage"], 0.75);
+  EXPECT_FALSE(m.contains("taylor_scale_cells"));
+  EXPECT_EQ(nlohmann::json::parse(approximation_metadata("des.h5", 5, s, 7.25))["taylor_scale_cells"], 7.25);
 }
 
 TEST_F(ApproximationBatch, CalibratedSectionsCoverMoreThanThePapers) {
