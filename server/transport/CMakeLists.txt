@@ -11,7 +11,7 @@ file(READ ${openapi} DE_OPENAPI_YAML)
 configure_file(openapi_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp @ONLY)
 
 de_library(de_server_transport
-  SOURCES access_policy.cpp error_answer.cpp url_values.cpp element_query_parameters.cpp mjpeg_stream.cpp
+  SOURCES access_policy.cpp content_coding.cpp error_answer.cpp url_values.cpp element_query_parameters.cpp mjpeg_stream.cpp
           websocket_server.cpp guarded_http_server.cpp http_api.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp
   USES de_server_domain

@@ -15,6 +15,7 @@
 #include "server/domain/element_query.h"
 #include "server/domain/frame_renderer.h"
 #include "server/domain/server_render_service.h"
+#include "server/transport/content_coding.h"
 #include "server/transport/element_query_parameters.h"
 #include "server/transport/error_answer.h"
 #include "server/transport/mjpeg_stream.h"
@@ -394,6 +395,13 @@ void HttpApi::Impl::install() {
       if (body) GuardedHttpServer::close_after_response();
       return R::Handled;
     };
+    // gzip, not cpp-httplib's slowest Brotli, for answers to browsers (content_coding.h).
+    if (req.has_header("Accept-Encoding")) {
+      auto& headers = const_cast<Request&>(req).headers;  // the one request object, owned by cpp-httplib
+      const std::string accepted = accept_encoding_without(req.get_header_value("Accept-Encoding"), "br");
+      headers.erase("Accept-Encoding");
+      headers.emplace("Accept-Encoding", accepted);
+    }
     // cpp-httplib would inflate a compressed body without bound.
     const std::string encoding = req.get_header_value("Content-Encoding");
     if (!encoding.empty() && encoding != "identity")

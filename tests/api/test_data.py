@@ -54,6 +54,17 @@ def test_element_statistics_are_the_listing_as_columns(client):
     assert none["total"] == 0 and none["id"] == []
 
 
+def test_browsers_get_gzip_not_the_slowest_brotli(client, server):
+    """cpp-httplib answers a client that accepts Brotli with Brotli at quality 11 (seconds for a
+    megabyte of JSON on two cores); the server takes br out of Accept-Encoding, so a browser's
+    "gzip, deflate, br" gets gzip, for API answers and the page's files alike."""
+    for path in ("/api/v1/datasets/population/element-statistics", "/app.js"):
+        r = client.session.get(server.url + path, headers={"Accept-Encoding": "gzip, deflate, br"})
+        assert r.status_code == 200 and r.headers.get("Content-Encoding") == "gzip", (path, r.headers)
+    r = client.session.get(server.url + "/api/v1/datasets/population/element-statistics", headers={"Accept-Encoding": "br"})
+    assert r.status_code == 200 and "Content-Encoding" not in r.headers and r.json()["total"] == 200
+
+
 def test_element_samples(client):
     e = client.element("helix", 1)
     assert e["samples"] == len(e["samples_data"]) == 61

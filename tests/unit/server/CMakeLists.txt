@@ -8,6 +8,7 @@ target_sources(de_unit_tests PRIVATE
   domain/moving_quality_test.cpp
   domain/session_test.cpp
   transport/access_policy_test.cpp
+  transport/content_coding_test.cpp
   transport/error_answer_test.cpp
   transport/url_values_test.cpp
 )
