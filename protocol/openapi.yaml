@@ -52,6 +52,10 @@ paths:
                   public_url: {type: string, description: "where a proxy serves the page (de-server --public-url); then sessions' websocket_url is under it"}
                   auth: {type: boolean}
                   limits: {type: object, additionalProperties: {type: integer}}
+                  color_map:
+                    description: the colour map's stops as 8-bit sRGB, evenly spaced from a frame's color.lo to color.hi (for a legend)
+                    type: array
+                    items: {type: array, items: {type: integer, minimum: 0, maximum: 255}, minItems: 3, maxItems: 3}
         "401": {$ref: "#/components/responses/Error"}
   /api/v1/openapi.yaml:
     get:
@@ -187,6 +191,7 @@ paths:
             X-Encode-Ms: {schema: {type: number}}
             X-Accumulated: {schema: {type: integer}}
             X-Rays: {schema: {type: string}, description: 'JSON {"primary", "shadow", "ao"}'}
+            X-Color-Range: {schema: {type: string}, description: 'JSON {"by", "lo", "hi"}: what the colour map spans (the shown elements'' least and greatest length or Δφ); absent for colour by id'}
             X-Camera: {schema: {type: string}, description: JSON of the camera used (the fitted one for "fit")}
           content:
             image/jpeg: {schema: {type: string, format: binary}}

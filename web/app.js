@@ -5,6 +5,7 @@ import { Api } from "./api.js";
 import { FrameStream } from "./frame_stream.js";
 import { OrbitCamera } from "./orbit_camera.js";
 import { createDataPanel } from "./data_panel.js";
+import { createLegend } from "./legend.js";
 import { createLiveView } from "./live_view.js";
 import { createSettingsPanel } from "./settings_panel.js";
 import { createStatusLine } from "./status_line.js";
@@ -54,6 +55,7 @@ function writeHash() {
 
 const statusLine = createStatusLine();
 const showError = statusLine.showError;
+const legend = createLegend({ cellSize: () => (stats && stats.columns() ? stats.columns().cell_size : 1) });
 
 const stream = new FrameStream(api, {
   restore: () => {
@@ -67,6 +69,7 @@ const stream = new FrameStream(api, {
       writeHash();
     }
     view.draw(header, bitmap);
+    legend.show(header, stream.config && stream.config.color_map);
     showError("");
   },
   onState: statusLine.setConnection,

@@ -33,10 +33,12 @@ Vec3f hsv(float h, float s, float v) {
 }
 
 // A perceptually ordered map (viridis, five stops, linear RGB).
+constexpr std::array<Vec3f, 5> kStops = {Vec3f{0.072f, 0.004f, 0.125f}, Vec3f{0.036f, 0.104f, 0.319f},
+                                         Vec3f{0.018f, 0.330f, 0.295f}, Vec3f{0.211f, 0.638f, 0.102f},
+                                         Vec3f{0.888f, 0.807f, 0.015f}};
+
 Vec3f colour_map(float x) {
-  static const std::array<Vec3f, 5> stops = {
-      Vec3f{0.072f, 0.004f, 0.125f}, Vec3f{0.036f, 0.104f, 0.319f}, Vec3f{0.018f, 0.330f, 0.295f},
-      Vec3f{0.211f, 0.638f, 0.102f}, Vec3f{0.888f, 0.807f, 0.015f}};
+  const auto& stops = kStops;
   x = std::clamp(x, 0.0f, 1.0f) * float(stops.size() - 1);
   const int i = std::min(int(x), int(stops.size()) - 2);
   const float f = x - float(i);
@@ -59,6 +61,27 @@ std::optional<ColorBy> parse_color_by(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<ColorRange> color_range(const RenderScene& scene, ColorBy by) {
+  if (by == ColorBy::id || scene.elements().empty()) return std::nullopt;
+  ColorRange r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const SceneElement& e : scene.elements()) {
+    const double v = by == ColorBy::length ? e.linear_length : e.scalar_difference;
+    r.lo = std::min(r.lo, v);
+    r.hi = std::max(r.hi, v);
+  }
+  return r;
+}
+
+std::array<std::array<unsigned char, 3>, 5> color_map_stops_srgb8() {
+  std::array<std::array<unsigned char, 3>, 5> out{};
+  const auto encode = [](float c) {
+    const double s = c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(double(c), 1 / 2.4) - 0.055;
+    return (unsigned char)std::lround(255 * std::clamp(s, 0.0, 1.0));
+  };
+  for (std::size_t i = 0; i < kStops.size(); ++i) out[i] = {encode(kStops[i].x), encode(kStops[i].y), encode(kStops[i].z)};
+  return out;
+}
+
 std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by) {
   const auto& el = scene.elements();
   std::vector<Vec3f> out(el.size());
@@ -70,11 +93,9 @@ std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by) {
     return out;
   }
   auto value = [&](const SceneElement& e) { return by == ColorBy::length ? e.linear_length : e.scalar_difference; };
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const SceneElement& e : el) {
-    lo = std::min(lo, value(e));
-    hi = std::max(hi, value(e));
-  }
+  const std::optional<ColorRange> range = color_range(scene, by);
+  if (!range) return out;
+  const double lo = range->lo, hi = range->hi;
   for (std::size_t i = 0; i < el.size(); ++i)
     out[i] = colour_map(hi > lo ? float((value(el[i]) - lo) / (hi - lo)) : 0.5f);
   return out;

@@ -3,6 +3,7 @@
 // command line use, parsed here only.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <span>
 #include <string>
@@ -25,6 +26,16 @@ struct ColorByName {
 std::span<const ColorByName> color_by_names();
 const char* color_by_name(ColorBy by);
 std::optional<ColorBy> parse_color_by(std::string_view name);
+
+// The range the colour map spans: the scene's least and greatest value of the quantity (none
+// for colour by id). A legend shows it.
+struct ColorRange {
+  double lo = 0, hi = 0;
+};
+std::optional<ColorRange> color_range(const RenderScene& scene, ColorBy by);
+
+// The colour map's stops, evenly spaced from lo to hi, as 8-bit sRGB (for a legend).
+std::array<std::array<unsigned char, 3>, 5> color_map_stops_srgb8();
 
 // The colour of every element in the scene (linear RGB), by position.
 std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by);

@@ -138,6 +138,10 @@ JobRequest parse_job_request(const nlohmann::json& body) {
   return j;
 }
 
+nlohmann::json color_json(ColorBy by, const ColorRange& range) {
+  return {{"by", color_by_name(by)}, {"lo", range.lo}, {"hi", range.hi}};
+}
+
 nlohmann::json camera_json(const Camera& c) {
   return {{"position", {c.position[0], c.position[1], c.position[2]}},
           {"target", {c.target[0], c.target[1], c.target[2]}},

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/render/camera.h"
+#include "core/render/element_colors.h"
 #include "core/render/image_format.h"
 #include "core/render/renderer.h"
 #include "protocol/cpp/json_fields.h"
@@ -88,5 +89,7 @@ Camera parse_camera(const nlohmann::json& v, const std::string& path);
 void parse_render_settings(JsonFields& f, RenderSettings& s);
 
 nlohmann::json camera_json(const Camera& c);
+// What an image's colour map spans, for a legend: {"by", "lo", "hi"}.
+nlohmann::json color_json(ColorBy by, const ColorRange& range);
 
 }  // namespace de

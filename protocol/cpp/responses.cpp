@@ -36,7 +36,8 @@ json config_json(int websocket_port, bool auth, const PublishedLimits& l, const 
             {"max_sessions", l.max_sessions},
             {"max_body_bytes", l.max_body_bytes},
             {"max_job_frames", l.max_job_frames},
-            {"max_jobs", l.max_jobs}}}};
+            {"max_jobs", l.max_jobs}}},
+          {"color_map", color_map_stops_srgb8()}};
   if (!public_url.empty()) j["public_url"] = public_url;
   return j;
 }

@@ -14,6 +14,7 @@
 #include "core/geometry/element.h"
 #include "core/geometry/element_stats.h"
 #include "core/render/camera.h"
+#include "core/render/element_colors.h"
 #include "core/render/pick.h"
 #include "core/render/renderer.h"
 

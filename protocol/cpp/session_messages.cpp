@@ -49,10 +49,12 @@ ClientMessage parse_client_message(const std::string& text, const SessionSetting
 }
 
 nlohmann::json header_json(const FrameHeader& h) {
-  return {{"type", "frame"},       {"seq", h.seq},       {"frame", h.frame},
-          {"render_ms", h.render_ms}, {"encode_ms", h.encode_ms}, {"quality", h.quality},
-          {"width", h.width},      {"height", h.height}, {"accumulated", h.accumulated},
-          {"still", h.still},      {"camera", camera_json(h.camera)}};
+  nlohmann::json j{{"type", "frame"},       {"seq", h.seq},       {"frame", h.frame},
+                   {"render_ms", h.render_ms}, {"encode_ms", h.encode_ms}, {"quality", h.quality},
+                   {"width", h.width},      {"height", h.height}, {"accumulated", h.accumulated},
+                   {"still", h.still},      {"camera", camera_json(h.camera)}};
+  if (h.color_range) j["color"] = color_json(h.color_by, *h.color_range);
+  return j;
 }
 
 std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& jpeg, const FrameDepth* depth) {

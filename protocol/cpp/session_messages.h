@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/render/element_colors.h"
 #include "protocol/cpp/frame_depth.h"
 #include "protocol/cpp/render_request.h"
 
@@ -51,6 +52,8 @@ struct FrameHeader {
   int accumulated = 1;           // frames averaged into this image
   bool still = false;            // no newer camera arrived while it was rendered
   Camera camera;                 // the camera used (the fitted one for "fit")
+  ColorBy color_by = ColorBy::id;
+  std::optional<ColorRange> color_range;  // what the colour map spans (not for colour by id)
 };
 nlohmann::json header_json(const FrameHeader& h);
 

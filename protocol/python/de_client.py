@@ -52,6 +52,7 @@ class RenderResult:
     encode_ms: float
     camera: dict
     rays: dict
+    color: Optional[dict] = None  # {"by", "lo", "hi"}: what the colour map spans (not for colour by id)
 
 
 class DeClient:
@@ -115,7 +116,8 @@ class DeClient:
         r = self._call("POST", "/api/v1/render", json={"dataset": dataset, **fields})
         return RenderResult(r.content, r.headers.get("Content-Type", ""), float(r.headers["X-Render-Ms"]),
                             float(r.headers["X-Encode-Ms"]), json.loads(r.headers["X-Camera"]),
-                            json.loads(r.headers["X-Rays"]))
+                            json.loads(r.headers["X-Rays"]),
+                            json.loads(r.headers["X-Color-Range"]) if "X-Color-Range" in r.headers else None)
 
     def pick(self, dataset: str, x: float, y: float, **fields) -> dict:
         return self._json("POST", "/api/v1/pick", json={"dataset": dataset, "x": x, "y": y, **fields})

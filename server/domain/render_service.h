@@ -52,6 +52,7 @@ inline ImageOrder image_order(const RenderRequest& r, FrameKind kind) {
 
 struct RenderedImage : EncodedImage {
   Camera camera;  // the one used (the fitted one for "fit")
+  std::optional<ColorRange> color_range;  // what the colour map spans (element_colors.h)
 };
 
 class RenderService {

@@ -34,6 +34,7 @@ RenderedImage ServerRenderService::render(const CachedScene& cached, const Image
   static_cast<EncodedImage&>(out) = render_and_encode(scene, camera, order.settings, order.accumulate, order.reset, fb,
                                                       order.format, order.quality, control);
   out.camera = camera;
+  out.color_range = color_range(scene, order.settings.color_by);
   ctx_.metrics.frame_rendered(order.kind, out.render_ms, out.rays);
   return out;
 }

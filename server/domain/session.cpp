@@ -216,7 +216,7 @@ void Session::render_once(std::uint64_t ticket) {
     RenderedImage image = renders_.render(*scene, order, *fb);
     SessionFrame frame;
     frame.header = {seq, 0, image.render_ms, image.encode_ms, order.quality, rs.width, rs.height, image.accumulated, false,
-                    image.camera};
+                    image.camera, rs.color_by, image.color_range};
     frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
     if (settings.depth) frame.depth = std::make_shared<const FrameDepth>(encode_frame_depth(fb->depth().data(), fb->width(), fb->height()));
 

@@ -174,6 +174,7 @@ struct HttpApi::Impl {
     }
     for (const auto& [name, value] : render_headers(img.camera, img.render_ms, img.encode_ms, img.accumulated, img.rays))
       res.set_header(name, value);
+    if (img.color_range) res.set_header("X-Color-Range", json_text(color_json(r.settings.color_by, *img.color_range)));
     res.set_content(std::string(img.bytes.begin(), img.bytes.end()), format_info(r.format).mime);
   }
 

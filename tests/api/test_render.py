@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from frames import decoded
+from frames import check, decoded, next_frame, open_session
 
 
 def test_render_jpeg_png_exr(client):
@@ -25,6 +25,24 @@ def test_render_with_explicit_camera_and_selection(client):
     r = client.render("population", elements=ids, camera=cam, width=64, height=64, accumulate=3)
     assert r.camera["fovy"] == pytest.approx(30)
     assert r.camera["position"] == pytest.approx([0, -60, 5])
+
+
+def test_colour_by_a_quantity_reports_its_range(client):
+    """The colour map spans the shown elements' least and greatest length (or Δφ), as the element
+    API reports them; the header says so, for a legend; colour by id has none. Session frames
+    carry the same range."""
+    ids = [e["id"] for e in client.elements("population", limit=20, offset=30)["elements"]]
+    stats = client.element_statistics("population")
+    shown = [i for i, e in enumerate(stats["id"]) if e in ids]
+    for by, key in (("length", "linear_length"), ("scalar", "scalar_difference")):
+        r = client.render("population", elements=ids, width=32, height=32, color_by=by)
+        values = [stats[key][i] for i in shown]
+        assert r.color == {"by": by, "lo": min(values), "hi": max(values)}
+    assert client.render("population", elements=ids, width=32, height=32).color is None
+    with open_session(client, dataset="population", width=48, height=32, max_accumulation=1, color_by="length") as s:
+        header = next_frame(s).header
+        check("frame_header", header)
+        assert header["color"] == {"by": "length", "lo": min(stats["linear_length"]), "hi": max(stats["linear_length"])}
 
 
 def test_fit_camera_is_reported(client):

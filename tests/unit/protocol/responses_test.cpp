@@ -64,6 +64,18 @@ TEST(Responses, TaylorScaleOnlyFromAPositiveNumberInTheMetadata) {
   EXPECT_FALSE(metadata_taylor_scale_cells(std::string(500000, '[') + std::string(500000, ']')).has_value());
 }
 
+TEST(Responses, FrameHeadersNameTheirColourRangeAndTheConfigTheMap) {
+  FrameHeader h;
+  h.frame = 1;
+  EXPECT_FALSE(header_json(h).contains("color"));
+  h.color_by = ColorBy::scalar_difference;
+  h.color_range = ColorRange{0.25, 3.5};
+  EXPECT_EQ(header_json(h)["color"], json({{"by", "scalar"}, {"lo", 0.25}, {"hi", 3.5}}));
+  const json c = config_json(8081, true, PublishedLimits{}, "");
+  ASSERT_EQ(c["color_map"].size(), 5u);
+  EXPECT_EQ(c["color_map"][0].size(), 3u);
+}
+
 TEST(Responses, JobUrlsFramesAndArchive) {
   JobDescription j{"abc", "running", "helix", 4, 2, 12.5, "", false};
   const json running = job_json(j);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "core/demo/demo_scenes.h"
+#include "core/geometry/element_stats.h"
 #include "core/render/render_scene.h"
 #include "tests/unit/support/render_test_support.h"
 
@@ -17,6 +18,34 @@ TEST(ColorBy, NamesRoundTripAndUnknownNamesAreRefused) {
   EXPECT_EQ(parse_color_by("scalar"), ColorBy::scalar_difference);
   EXPECT_EQ(parse_color_by("Length"), std::nullopt);
   EXPECT_EQ(parse_color_by(""), std::nullopt);
+}
+
+TEST(ElementColors, TheRangeIsTheScenesLeastAndGreatestValue) {
+  const DataSet d = demo_scene("population", 3);
+  std::vector<const Element*> all;
+  double lo = 1e300, hi = -1e300, dlo = 1e300, dhi = -1e300;
+  for (const Element& e : d.elements) {
+    all.push_back(&e);
+    lo = std::min(lo, linear_length(e)), hi = std::max(hi, linear_length(e));
+    dlo = std::min(dlo, scalar_difference(e)), dhi = std::max(dhi, scalar_difference(e));
+  }
+  const RenderScene scene(test_device(), all, TubeletSettings{});
+  const auto by_length = color_range(scene, ColorBy::length);
+  ASSERT_TRUE(by_length.has_value());
+  EXPECT_EQ(by_length->lo, lo);
+  EXPECT_EQ(by_length->hi, hi);
+  const auto by_scalar = color_range(scene, ColorBy::scalar_difference);
+  ASSERT_TRUE(by_scalar.has_value());
+  EXPECT_EQ(by_scalar->lo, dlo);
+  EXPECT_EQ(by_scalar->hi, dhi);
+  EXPECT_FALSE(color_range(scene, ColorBy::id).has_value());
+}
+
+TEST(ElementColors, TheLegendsStopsAreTheMapInSrgb) {
+  // The map's ends: viridis' dark purple and yellow, encoded as a legend draws them.
+  const auto stops = color_map_stops_srgb8();
+  EXPECT_EQ(stops.front(), (std::array<unsigned char, 3>{76, 13, 99}));
+  EXPECT_EQ(stops.back(), (std::array<unsigned char, 3>{242, 232, 33}));
 }
 
 TEST(ElementColors, MapsRunFromTheShortestToTheLongestElement) {
