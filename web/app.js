@@ -6,9 +6,12 @@ import { FrameStream } from "./frame_stream.js";
 import { OrbitCamera } from "./orbit_camera.js";
 import { createDataPanel } from "./data_panel.js";
 import { createLegend } from "./legend.js";
+import { createElementFocus } from "./element_focus.js";
 import { createLiveView } from "./live_view.js";
+import { createNamedViews } from "./named_views.js";
 import { createSettingsPanel } from "./settings_panel.js";
 import { createStatusLine } from "./status_line.js";
+import { createViewOverlay } from "./view_overlay.js";
 
 const token = new URLSearchParams(location.search).get("token") || "";
 const api = new Api(token);
@@ -41,21 +44,24 @@ function readHash() {
   if (h.get("cam")) camera.decode(h.get("cam"));
 }
 let hashTimer = 0;
+function currentHash() {
+  const h = new URLSearchParams();
+  h.set("ds", shared.dataset);
+  if (shared.brush) h.set("br", [shared.brush.l0, shared.brush.l1, shared.brush.d0, shared.brush.d1].join(","));
+  else h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
+  if (camera.known) h.set("cam", camera.encode());
+  return `#${h.toString()}`;
+}
 function writeHash() {
   clearTimeout(hashTimer);
-  hashTimer = setTimeout(() => {
-    const h = new URLSearchParams();
-    h.set("ds", shared.dataset);
-    if (shared.brush) h.set("br", [shared.brush.l0, shared.brush.l1, shared.brush.d0, shared.brush.d1].join(","));
-    else h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
-    if (camera.known) h.set("cam", camera.encode());
-    history.replaceState(null, "", `${location.pathname}${location.search}#${h.toString()}`);
-  }, 150);
+  hashTimer = setTimeout(() => history.replaceState(null, "", `${location.pathname}${location.search}${currentHash()}`), 150);
 }
 
 const statusLine = createStatusLine();
 const showError = statusLine.showError;
-const legend = createLegend({ cellSize: () => (stats && stats.columns() ? stats.columns().cell_size : 1) });
+const cellSize = () => (stats && stats.columns() ? stats.columns().cell_size : 1);
+const legend = createLegend({ cellSize });
+const overlay = createViewOverlay({ viewHeight: () => document.getElementById("view").clientHeight, cellSize });
 
 const stream = new FrameStream(api, {
   restore: () => {
@@ -68,6 +74,7 @@ const stream = new FrameStream(api, {
       camera.adopt(header.camera);
       writeHash();
     }
+    if (camera.known) overlay.update(camera.toJSON());  // the fitted camera, or one from a link
     view.draw(header, bitmap);
     legend.show(header, stream.config && stream.config.color_map);
     showError("");
@@ -99,7 +106,14 @@ const data = createDataPanel({
     }
     if (stats) stats.mark(selection, pickedId);
   },
+  onIsolate: (id) => data.showElements([id]),
+  onFlyTo: (id) => focus.flyTo(id).catch((e) => showError(e.message)),
+  onFind: async (text) => {
+    const element = await focus.find(text);
+    if (element) data.showFound(element);
+  },
   onDataset: () => {
+    views.list();
     shared.brush = null;
     if (stats) {
       stats.setBrush(null);
@@ -147,7 +161,10 @@ async function applyBrush(brush) {
 const view = createLiveView({
   shared, api, camera, send, showError,
   cameraSent: statusLine.cameraSent,
-  onCameraMoved: writeHash,
+  onCameraMoved: () => {
+    overlay.update(camera.toJSON());
+    writeHash();
+  },
   sendSettings: settings.sendSettings,
   maxPixels: () => stream.config && stream.config.limits.max_pixels,
   sceneFields: settings.sceneFields,
@@ -156,11 +173,15 @@ const view = createLiveView({
   reprojecting: settings.reprojecting,
 });
 
+const focus = createElementFocus({ shared, api, camera, showError, sendCamera: () => view.sendCamera() });
+const views = createNamedViews({ shared, currentHash });
+
 async function main() {
   readHash();
   await createStatistics();
   try {
     await data.loadDatasets();
+    views.list();
     if (stats) {
       await stats.load(shared.dataset);
       if (shared.brush) {

@@ -8,7 +8,9 @@ const $ = (id) => document.getElementById(id);
 // shared: { dataset, elements }; onShow() tells the server the scene changed and refits the view;
 // onMarks(elements, pickedId) tells the statistics panel what to mark; onDataset() follows a
 // change of data set.
-export function createDataPanel({ shared, api, onShow, showError, onMarks = () => {}, onDataset = () => {} }) {
+// onIsolate(id) and onFlyTo(id) are the picked element's actions, onFind(text) the search box's.
+export function createDataPanel({ shared, api, onShow, showError, onMarks = () => {}, onDataset = () => {},
+  onIsolate = () => {}, onFlyTo = () => {}, onFind = () => {} }) {
   let pickedId = null;
   let rows = [];  // statistics of the listed elements
   let sort = "id", order = "asc";
@@ -96,10 +98,23 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
     title.id = "picked-id";
     title.textContent = `element ${hit.element}`;
     box.append(title, document.createElement("br"));
-    const lines = [`sample pair ${hit.sample}–${hit.sample + 1}`, `depth ${hit.depth.toFixed(2)}`];
-    if (row) lines.push(`linear length ${row.linear_length.toFixed(2)}`, `Δφ ${row.scalar_difference.toFixed(3)}`,
-      `${row.samples} samples`);
-    box.append(lines.join(" · "));
+    const lines = hit.found ? ["found"] : [`sample pair ${hit.sample}–${hit.sample + 1}`, `depth ${hit.depth.toFixed(2)}`];
+    const stats = row || hit.found;
+    if (stats) lines.push(`linear length ${stats.linear_length.toFixed(2)}`, `Δφ ${stats.scalar_difference.toFixed(3)}`,
+      `${stats.samples} samples`);
+    box.append(lines.join(" · "), document.createElement("br"));
+    const action = (label, title, act) => {
+      const b = Object.assign(document.createElement("button"), { textContent: label, title });
+      b.addEventListener("click", () => act(hit.element));
+      return b;
+    };
+    box.append(action("Isolate", "show this element alone", onIsolate), " ",
+      action("Fly to", "fit the camera to this element", onFlyTo));
+  }
+
+  // An element the search box found (its whole record): shown as if picked, marked in the plot.
+  function showFound(element) {
+    showPicked({ hit: true, element: element.id, sample: 0, depth: 0, found: element });
   }
 
   $("dataset").addEventListener("change", async () => {
@@ -122,10 +137,11 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
     $(id).addEventListener("change", () => loadElements().catch((e) => showError(e.message)));
   }
   $("show-all").addEventListener("click", () => showElements("all"));
+  $("find-id").addEventListener("keydown", (e) => { if (e.key === "Enter") onFind($("find-id").value.trim()); });
   $("show-selected").addEventListener("click", () => {
     const ids = [...$("elements").tBodies[0].rows].filter((tr) => tr.cells[0].firstChild.checked).map((tr) => Number(tr.dataset.id));
     if (ids.length) showElements(ids);
   });
 
-  return { loadDatasets, loadElements, setFilters, showElements, showPicked };
+  return { loadDatasets, loadElements, setFilters, showElements, showPicked, showFound };
 }

@@ -4,6 +4,7 @@ const $ = (id) => document.getElementById(id);
 
 export function createStatusLine() {
   let connection = "starting";
+  let keepUntil = 0;  // performance.now() until which the message shown stays
   let frames = [];             // arrival times of recent frames (fps)
   let lastHeader = null;
   const sentAt = new Map();    // seq → time sent
@@ -23,8 +24,12 @@ export function createStatusLine() {
   setInterval(update, 500);
 
   return {
+    // A message, or "" to clear it. Frames clear what went wrong before them (a lost
+    // connection), but not a message about what the user just asked for, for a few seconds.
     showError(message) {
       const e = $("error");
+      if (!message && performance.now() < keepUntil) return;
+      keepUntil = message ? performance.now() + 5000 : 0;
       e.textContent = message;
       e.hidden = !message;
     },

@@ -1,0 +1,96 @@
+"""Going to one element and keeping views: the search box finds an element by id and flies to it
+(the camera's target is the centre of the element's bounding sphere, worked out here from its
+samples), a picked element can be isolated or flown to, an unknown id is named; a named view
+is listed for its data set and its link restores camera and selection."""
+import math
+import re
+import urllib.parse
+
+import requests
+
+from browser_server import TOKEN
+from test_client import open_view
+from test_view_overlay import camera_from_hash
+
+
+def sphere(server, dataset, element):
+    e = requests.get(f"{server.url}/api/v1/datasets/{dataset}/elements/{element}", verify=False,
+                     headers={"Authorization": f"Bearer {TOKEN}"}).json()
+    cs = [s["c"] for s in e["samples_data"]]
+    centre = [(min(c[i] for c in cs) + max(c[i] for c in cs)) / 2 for i in range(3)]
+    radius = max(math.dist(s["c"], centre) + max(s["r1"], s["r2"]) for s in e["samples_data"])
+    return centre, radius
+
+
+def wait_camera_change(page, old):
+    page.wait_for_function(f"!location.hash.includes({old!r})")
+    page.wait_for_timeout(300)  # the hash is written 150 ms after a change
+
+
+def cam_part(page):
+    return re.search(r"cam=[^&]*", page.evaluate("location.hash")).group(0)
+
+
+def test_the_search_box_flies_to_an_element(page, server, shots):
+    open_view(page, server, "#ds=population")
+    element = 1042
+    old = cam_part(page)
+    page.fill("#find-id", str(element))
+    page.press("#find-id", "Enter")
+    wait_camera_change(page, old)
+    target, distance, _, _, fovy = camera_from_hash(page)
+    centre, radius = sphere(server, "population", element)
+    assert all(abs(a - b) <= 1e-4 * max(1, abs(b)) for a, b in zip(target, centre)), (target, centre)
+    assert abs(distance - 1.1 * radius / math.sin(math.radians(fovy) / 2)) <= 1e-4 * distance
+    assert page.inner_text("#picked-id") == f"element {element}"
+    page.wait_for_function(f"document.querySelector('#stats-plot').dataset.picked === '{element}'")
+    page.screenshot(path=str(shots / "found.png"))
+    page.fill("#find-id", "999999")
+    page.press("#find-id", "Enter")
+    page.wait_for_selector("#error:not([hidden])")
+    assert "no element 999999" in page.inner_text("#error")
+
+
+def test_a_picked_element_can_be_isolated_and_flown_to(page, server):
+    open_view(page, server, "#ds=straight")
+    box = page.locator("#view").bounding_box()
+    page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.wait_for_selector("#picked-id")
+    old = cam_part(page)
+    page.click("#picked button:has-text('Fly to')")
+    wait_camera_change(page, old)
+    target, _, _, _, _ = camera_from_hash(page)
+    centre, _ = sphere(server, "straight", 1)
+    assert all(abs(a - b) <= 1e-3 * max(1, abs(b)) for a, b in zip(target, centre))
+    page.click("#picked button:has-text('Isolate')")
+    page.wait_for_function("location.hash.includes('el=1&') || location.hash.endsWith('el=1')")
+
+
+def test_a_named_view_link_restores_camera_and_selection(page, server):
+    open_view(page, server, "#ds=population")
+    page.locator("#elements tbody tr").nth(4).click()
+    page.wait_for_function("!location.hash.includes('el=all') && location.hash.includes('cam=')")  # refitted
+    page.wait_for_timeout(400)
+    old = cam_part(page)
+    page.keyboard.press("ArrowRight")
+    wait_camera_change(page, old)
+    saved = page.evaluate("location.hash")
+    page.fill("#view-name", "fifth, turned")
+    page.click("#save-view")
+    link = page.locator("#views a", has_text="fifth, turned")
+    assert link.count() == 1
+    # Elsewhere, then back through the list.
+    page.locator("#elements tbody tr").nth(9).click()
+    page.wait_for_function(f"location.hash !== {saved!r}")
+    page.keyboard.press("ArrowLeft")
+    link.click()
+    page.wait_for_function("Number(document.querySelector('#view').dataset.frames || 0) > 0")
+    page.wait_for_timeout(400)
+    assert urllib.parse.unquote(page.evaluate("location.hash")) == urllib.parse.unquote(saved)
+    el = re.search(r"el=([^&]*)", saved).group(1)
+    shown = page.eval_on_selector_all("#elements tbody tr.shown", "rs => rs.map(r => r.dataset.id)")
+    assert shown == [el]
+    # Listed for its data set only.
+    page.select_option("#dataset", "helix")
+    page.wait_for_function("location.hash.includes('ds=helix')")
+    assert page.locator("#views a").count() == 0

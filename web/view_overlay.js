@@ -1,0 +1,78 @@
+// What the view shows over the frames to keep a user oriented: an axis triad (x, y, z as the
+// camera sees them) and a scale bar in cells and physical units, both redrawn from the page's
+// camera as it moves, so they follow the hand before the frame does.
+const $ = (id) => document.getElementById(id);
+
+const sub = (a, b) => a.map((v, i) => v - b[i]);
+const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+const unit = (a) => {
+  const n = Math.hypot(...a) || 1;
+  return a.map((v) => v / n);
+};
+
+const AXES = [{ name: "x", dir: [1, 0, 0], color: "#ff6b6b" }, { name: "y", dir: [0, 1, 0], color: "#6bdc7a" },
+  { name: "z", dir: [0, 0, 1], color: "#6aa7ff" }];
+
+// The camera's right and up in the world (protocol/camera.md: up is re-orthogonalised).
+export function cameraBasis(cam) {
+  const forward = unit(sub(cam.target, cam.position));
+  const right = unit(cross(forward, cam.up));
+  return { forward, right, up: cross(right, forward) };
+}
+
+// The longest "nice" length (1, 2 or 5 times a power of ten) at most `most`.
+export function niceLength(most) {
+  const p = 10 ** Math.floor(Math.log10(most));
+  return [5, 2, 1].map((k) => k * p).find((v) => v <= most) || p;
+}
+
+// viewHeight(): CSS pixels of the view; cellSize(): a cell's physical edge (1: cells only).
+export function createViewOverlay({ viewHeight, cellSize = () => 1 }) {
+  const triad = $("triad"), bar = $("scale-bar");
+
+  function drawTriad(cam) {
+    const { forward, right, up } = cameraBasis(cam);
+    const ctx = triad.getContext("2d");
+    const size = triad.width, c = size / 2, arm = size * 0.36;
+    ctx.clearRect(0, 0, size, size);
+    ctx.lineWidth = 2;
+    ctx.font = `${Math.round(size * 0.14)}px system-ui, sans-serif`;
+    ctx.textAlign = "center";
+    ctx.textBaseline = "middle";
+    // Axes pointing away from the viewer first, so the nearer ones are drawn over them.
+    const projected = AXES.map((a) => ({ ...a, x: dot(a.dir, right), y: -dot(a.dir, up), depth: dot(a.dir, forward) }));
+    for (const a of [...projected].sort((p, q) => q.depth - p.depth)) {
+      ctx.strokeStyle = ctx.fillStyle = a.color;
+      ctx.beginPath();
+      ctx.moveTo(c, c);
+      ctx.lineTo(c + arm * a.x, c + arm * a.y);
+      ctx.stroke();
+      ctx.fillText(a.name, c + (arm + size * 0.09) * a.x, c + (arm + size * 0.09) * a.y);
+      triad.dataset[a.name] = `${a.x.toFixed(4)},${a.y.toFixed(4)}`;
+    }
+  }
+
+  // The scale bar at the target's distance: a nice number of cells about 60 to 150 pixels long.
+  function drawScale(cam) {
+    const distance = Math.hypot(...sub(cam.position, cam.target));
+    const perPixel = (2 * distance * Math.tan((cam.fovy * Math.PI) / 360)) / Math.max(1, viewHeight());
+    const cells = niceLength(150 * perPixel);
+    const px = cells / perPixel;
+    const k = cellSize();
+    $("scale-line").style.width = `${px.toFixed(1)}px`;
+    const physical = k !== 1 ? ` · ${Number((cells * k).toPrecision(3))} units` : "";
+    $("scale-label").textContent = `${cells} cell${cells === 1 ? "" : "s"}${physical}`;
+    bar.dataset.cells = String(cells);
+    bar.dataset.px = px.toFixed(2);
+  }
+
+  // The camera (its JSON) the view now shows, or is about to.
+  function update(cam) {
+    drawTriad(cam);
+    drawScale(cam);
+    triad.hidden = bar.hidden = false;
+  }
+
+  return { update };
+}
