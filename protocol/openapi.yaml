@@ -413,6 +413,7 @@ components:
         ao_samples: {type: integer, minimum: 0, maximum: 256, default: 0}
         ao_distance: {type: number, minimum: 0, default: 0, description: "0: a tenth of the scene's diagonal"}
         color_by: {type: string, enum: [id, length, scalar], default: id}
+        highlight: {type: integer, minimum: 0, nullable: true, description: "this element (by id) is drawn in the highlight colour (orange); null: none"}
         seed: {type: integer, minimum: 0, default: 0}
     RenderRequest:
       allOf:

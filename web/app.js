@@ -22,6 +22,7 @@ const shared = {
   dataset: "",
   elements: "all",          // "all" or an array of ids
   brush: null,              // { l0, l1, d0, d1 }: the statistics brush the elements come from, if any
+  highlight: null,          // id of the element picked (or found), drawn highlighted
   size: [960, 640],         // rendered pixels
 };
 
@@ -110,9 +111,13 @@ const data = createDataPanel({
   onFlyTo: (id) => focus.flyTo(id).catch((e) => showError(e.message)),
   onFind: async (text) => {
     const element = await focus.find(text);
-    if (element) data.showFound(element);
+    if (element) {
+      data.showFound(element);
+      highlight(element.id);
+    }
   },
   onDataset: () => {
+    shared.highlight = null;
     views.list();
     shared.brush = null;
     if (stats) {
@@ -134,6 +139,13 @@ async function createStatistics() {
       `No statistics: the plotting library did not load (${e.message}); start de-server with --vendor BUILD/web-vendor.`;
   }
 }
+// The picked (or found) element is drawn highlighted in the next frames; null: none.
+function highlight(id) {
+  if (shared.highlight === id) return;
+  shared.highlight = id;
+  settings.sendSettings();
+}
+
 // The elements of a brush (positions in the statistics' columns → ids).
 function brushIds(brush) {
   const columns = stats.columns();
@@ -168,7 +180,10 @@ const view = createLiveView({
   sendSettings: settings.sendSettings,
   maxPixels: () => stream.config && stream.config.limits.max_pixels,
   sceneFields: settings.sceneFields,
-  onPicked: data.showPicked,
+  onPicked: (hit) => {
+    data.showPicked(hit);
+    highlight(hit.hit ? hit.element : null);
+  },
   shortcuts: { a: () => data.showElements("all"), p: settings.save },
   reprojecting: settings.reprojecting,
 });

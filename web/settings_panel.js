@@ -2,7 +2,7 @@
 // messages, because every other part that talks to the server needs the same fields.
 const $ = (id) => document.getElementById(id);
 
-// shared: { dataset, elements, size }; send(message) goes to the live session; onSceneSent()
+// shared: { dataset, elements, size, highlight (the picked element's id, or null) }; send(message) goes to the live session; onSceneSent()
 // follows every scene message; fit() refits the camera; canReproject() says whether the view can
 // re-project frames (WebGL 2): then frames ask for their depth section.
 export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fit, showError, canReproject }) {
@@ -13,6 +13,7 @@ export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fi
       shadows: $("shadows").checked,
       ao_samples: Math.max(0, Math.min(16, Number($("ao").value) || 0)),
       color_by: $("color-by").value,
+      highlight: shared.highlight,
       quality: Number($("quality").value),
       moving_quality: Math.min(Number($("quality").value), 60),
       depth: reprojecting(),
@@ -35,7 +36,8 @@ export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fi
     try {
       const blob = await api.renderPng({ ...sceneFields(), camera: camera.known ? camera.toJSON() : "fit",
         width: shared.size[0], height: shared.size[1], shadows: $("shadows").checked,
-        ao_samples: Math.max(4, Number($("ao").value) || 0), accumulate: 16, color_by: $("color-by").value });
+        ao_samples: Math.max(4, Number($("ao").value) || 0), accumulate: 16, color_by: $("color-by").value,
+        highlight: shared.highlight });
       const a = document.createElement("a");
       a.href = URL.createObjectURL(blob);
       a.download = `${shared.dataset}.png`;

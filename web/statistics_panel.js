@@ -179,7 +179,7 @@ export function createStatisticsPanel({ api, onBrush, showError }) {
     if (!columns) return;
     const n = columns.total;
     const inBrush = brush ? insideBrush(columns, brush).length : n;
-    $("stats-summary").textContent = brush ? `${inBrush} of ${n} elements in the brush` : `${n} elements`;
+    $("stats-summary").textContent = brush ? `${inBrush} of ${n} elements in the brush` : `${n} element${n === 1 ? "" : "s"}`;
     box.dataset.brushed = String(inBrush);
     drawBrushNumbers();
   }

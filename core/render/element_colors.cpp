@@ -82,7 +82,9 @@ std::array<std::array<unsigned char, 3>, 5> color_map_stops_srgb8() {
   return out;
 }
 
-std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by) {
+namespace {
+
+std::vector<Vec3f> base_colors(const RenderScene& scene, ColorBy by) {
   const auto& el = scene.elements();
   std::vector<Vec3f> out(el.size());
   if (by == ColorBy::id) {
@@ -98,6 +100,16 @@ std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by) {
   const double lo = range->lo, hi = range->hi;
   for (std::size_t i = 0; i < el.size(); ++i)
     out[i] = colour_map(hi > lo ? float((value(el[i]) - lo) / (hi - lo)) : 0.5f);
+  return out;
+}
+
+}  // namespace
+
+std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by, std::optional<std::uint64_t> highlight) {
+  std::vector<Vec3f> out = base_colors(scene, by);
+  if (highlight)
+    for (std::size_t i = 0; i < out.size(); ++i)
+      if (scene.elements()[i].id == *highlight) out[i] = kHighlightColor;
   return out;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -37,7 +38,11 @@ std::optional<ColorRange> color_range(const RenderScene& scene, ColorBy by);
 // The colour map's stops, evenly spaced from lo to hi, as 8-bit sRGB (for a legend).
 std::array<std::array<unsigned char, 3>, 5> color_map_stops_srgb8();
 
-// The colour of every element in the scene (linear RGB), by position.
-std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by);
+// What a highlighted element is drawn in (linear RGB): an orange no colour map or id hue is.
+inline constexpr Vec3f kHighlightColor{1.0f, 0.32f, 0.0f};
+
+// The colour of every element in the scene (linear RGB), by position; the element with id
+// `highlight`, if any, in kHighlightColor.
+std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by, std::optional<std::uint64_t> highlight = {});
 
 }  // namespace de

@@ -113,7 +113,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
   const FrameContext fc{scene,
                         s,
                         CameraRays(camera, s.width, s.height, scene.origin()),
-                        element_colors(scene, s.color_by),
+                        element_colors(scene, s.color_by, s.highlight),
                         normalize(s.light_direction),
                         s.ao_distance > 0 ? s.ao_distance : 0.1f * length(b.hi - b.lo),
                         fb.frames()};

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -28,6 +29,7 @@ struct RenderSettings {
   int ao_samples = 0;                     // ambient-occlusion rays per pixel and frame
   float ao_distance = 0;                  // reach of AO rays; 0: a tenth of the scene's diagonal
   ColorBy color_by = ColorBy::id;
+  std::optional<std::uint64_t> highlight;  // this element (by id) is drawn in the highlight colour
   Vec3f light_direction{0.35f, 0.45f, 1.0f};  // towards the light, world space
   float ambient = 0.35f;                  // ambient light intensity
   float diffuse = 0.75f;                  // directional light intensity

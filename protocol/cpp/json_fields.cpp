@@ -38,6 +38,12 @@ const nlohmann::json* JsonFields::need(const std::string& key, bool has_fallback
   return nullptr;
 }
 
+bool JsonFields::null(const std::string& key) {
+  if (!object_.contains(key) || !object_.at(key).is_null()) return false;
+  read_.insert(key);
+  return true;
+}
+
 const nlohmann::json& JsonFields::raw(const std::string& key) { return *need(key, false); }
 
 std::string JsonFields::string(const std::string& key, std::optional<std::string> fallback) {

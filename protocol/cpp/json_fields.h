@@ -42,7 +42,9 @@ class JsonFields {
  public:
   JsonFields(const nlohmann::json& object, std::string path);
 
-  bool has(const std::string& key) const;
+  bool has(const std::string& key) const;  // present and not null
+  // Present and null (an explicit "none"); marks the field as read.
+  bool null(const std::string& key);
   const nlohmann::json& raw(const std::string& key);  // marks the field as read; must exist
 
   std::string string(const std::string& key, std::optional<std::string> fallback = {});

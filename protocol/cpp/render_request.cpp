@@ -90,6 +90,8 @@ void parse_render_settings(JsonFields& f, RenderSettings& s) {
   for (const ColorByName& n : color_by_names()) names.insert(n.name);
   s.color_by = parse_color_by(f.choice("color_by", names, color_by_name(s.color_by))).value_or(s.color_by);
   s.seed = std::uint64_t(f.integer("seed", 0, INT64_MAX, std::int64_t(s.seed)));
+  if (f.null("highlight")) s.highlight.reset();
+  else if (f.has("highlight")) s.highlight = std::uint64_t(json_integer(f.raw("highlight"), f.path_of("highlight"), 0, INT64_MAX));
   if (const std::string bad = check_settings(s); !bad.empty()) throw RequestError("", bad);
 }
 

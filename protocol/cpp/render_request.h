@@ -85,7 +85,8 @@ SceneRequest parse_scene_fields(JsonFields& f);
 ElementSelection parse_element_selection(const nlohmann::json& v, const std::string& path);
 CameraChoice parse_camera_choice(const nlohmann::json& v, const std::string& path);
 Camera parse_camera(const nlohmann::json& v, const std::string& path);
-// width, height, shadows, ao_samples, ao_distance, color_by, seed; missing fields keep `s`'s values.
+// width, height, shadows, ao_samples, ao_distance, color_by, highlight (an element id, or null),
+// seed; missing fields keep `s`'s values.
 void parse_render_settings(JsonFields& f, RenderSettings& s);
 
 nlohmann::json camera_json(const Camera& c);

@@ -45,6 +45,25 @@ def test_colour_by_a_quantity_reports_its_range(client):
         assert header["color"] == {"by": "length", "lo": min(stats["linear_length"]), "hi": max(stats["linear_length"])}
 
 
+def test_a_highlighted_element_differs_where_it_is(client):
+    """highlight: the element's pixels change colour and only those: every pixel that differs
+    from the plain image shows that element (/pick there), and the element's pixels turn orange."""
+    cam = client.render("population", width=48, height=36).camera  # the fitted view
+    hits = (client.pick("population", x, 18.5, camera=cam, width=48, height=36) for x in (24.5, 20.5, 28.5, 16.5, 32.5))
+    element = next(h["element"] for h in hits if h["hit"])  # one in sight
+    size = dict(width=48, height=36, camera=cam, format="png")
+    plain = decoded(client.render("population", **size).image, "PNG").convert("RGB")
+    lit = decoded(client.render("population", highlight=element, **size).image, "PNG").convert("RGB")
+    changed = [(x, y) for y in range(36) for x in range(48) if plain.getpixel((x, y)) != lit.getpixel((x, y))]
+    assert changed, "the element is in view"
+    for x, y in changed[:: max(1, len(changed) // 12)]:
+        hit = client.pick("population", x + 0.5, y + 0.5, camera=cam, width=48, height=36)
+        assert hit["hit"] and hit["element"] == element, (x, y, hit)
+        r, g, b = lit.getpixel((x, y))
+        assert r > g > b, (x, y, lit.getpixel((x, y)))
+    assert client.render("population", highlight=None, **size).image == client.render("population", **size).image
+
+
 def test_fit_camera_is_reported(client):
     r = client.render("straight", width=64, height=48)
     assert set(r.camera) == {"position", "target", "up", "fovy"}

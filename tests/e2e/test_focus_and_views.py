@@ -1,6 +1,7 @@
 """Going to one element and keeping views: the search box finds an element by id and flies to it
 (the camera's target is the centre of the element's bounding sphere, worked out here from its
-samples), a picked element can be isolated or flown to, an unknown id is named; a named view
+samples), a picked element is highlighted in the frames and can be isolated or flown to, an
+unknown id is named; a named view
 is listed for its data set and its link restores camera and selection."""
 import math
 import re
@@ -64,6 +65,37 @@ def test_a_picked_element_can_be_isolated_and_flown_to(page, server):
     assert all(abs(a - b) <= 1e-3 * max(1, abs(b)) for a, b in zip(target, centre))
     page.click("#picked button:has-text('Isolate')")
     page.wait_for_function("location.hash.includes('el=1&') || location.hash.endsWith('el=1')")
+
+
+def centre_pixel(page):
+    return page.evaluate("""() => {
+      const c = document.querySelector('#view');
+      return Array.from(c.getContext('2d').getImageData(c.width >> 1, c.height >> 1, 1, 1).data.slice(0, 3));
+    }""")
+
+
+def test_picking_highlights_the_element_in_the_frames(page, server, shots):
+    open_view(page, server, "#ds=straight")
+    page.wait_for_timeout(800)
+    before = centre_pixel(page)
+    assert not (before[0] > before[1] > before[2] and before[0] > 150 and before[2] < 60), before  # not orange yet
+    box = page.locator("#view").bounding_box()
+    page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.wait_for_selector("#picked-id")
+    page.wait_for_function("""() => {
+      const c = document.querySelector('#view');
+      const [r, g, b] = c.getContext('2d').getImageData(c.width >> 1, c.height >> 1, 1, 1).data;
+      return r > g && g > b && r > 150 && b < 60;
+    }""", timeout=15000)
+    page.screenshot(path=str(shots / "highlighted.png"))
+    # A click on nothing takes the highlight away.
+    page.mouse.click(box["x"] + 5, box["y"] + 5)
+    page.wait_for_function("document.querySelector('#picked').textContent.includes('nothing')")
+    page.wait_for_function("""() => {
+      const c = document.querySelector('#view');
+      const [r, g, b] = c.getContext('2d').getImageData(c.width >> 1, c.height >> 1, 1, 1).data;
+      return !(r > g && g > b && r > 150 && b < 60);
+    }""", timeout=15000)
 
 
 def test_a_named_view_link_restores_camera_and_selection(page, server):

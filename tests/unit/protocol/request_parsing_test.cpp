@@ -81,6 +81,25 @@ TEST(ClientMessage, SettingsKeepWhatTheyDoNotName) {
   EXPECT_THROW(parse_client_message(R"({"type": "camera", "seq": -1, "camera": "fit"})", current), RequestError);
 }
 
+TEST(ClientMessage, HighlightIsAnElementIdOrNull) {
+  SessionSettings current;
+  const ClientMessage on = parse_client_message(R"({"type": "settings", "highlight": 1042})", current);
+  EXPECT_EQ(on.settings->render.highlight, std::optional<std::uint64_t>(1042));
+  const ClientMessage kept = parse_client_message(R"({"type": "settings", "height": 20})", on.settings.value());
+  EXPECT_EQ(kept.settings->render.highlight, std::optional<std::uint64_t>(1042));
+  const ClientMessage off = parse_client_message(R"({"type": "settings", "highlight": null})", on.settings.value());
+  EXPECT_FALSE(off.settings->render.highlight.has_value());
+  for (const char* bad : {R"({"type": "settings", "highlight": -1})", R"({"type": "settings", "highlight": "7"})",
+                          R"({"type": "settings", "highlight": 1.5})", R"({"type": "settings", "highlight": [7]})"}) {
+    try {
+      parse_client_message(bad, current);
+      ADD_FAILURE() << bad;
+    } catch (const RequestError& e) {
+      EXPECT_EQ(e.field(), "highlight") << bad;
+    }
+  }
+}
+
 TEST(FrameHeader, PackedAsLengthHeaderAndJpeg) {
   FrameHeader h;
   h.seq = 9;

@@ -41,6 +41,22 @@ TEST(ElementColors, TheRangeIsTheScenesLeastAndGreatestValue) {
   EXPECT_FALSE(color_range(scene, ColorBy::id).has_value());
 }
 
+TEST(ElementColors, TheHighlightedElementAloneTakesTheHighlightColour) {
+  const DataSet d = demo_scene("population", 3);
+  std::vector<const Element*> all;
+  for (const Element& e : d.elements) all.push_back(&e);
+  const RenderScene scene(test_device(), all, TubeletSettings{});
+  for (const ColorBy by : {ColorBy::id, ColorBy::length}) {
+    const std::vector<Vec3f> plain = element_colors(scene, by);
+    const std::vector<Vec3f> lit = element_colors(scene, by, scene.elements()[7].id);
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      if (i == 7) EXPECT_EQ(lit[i], kHighlightColor);
+      else EXPECT_EQ(lit[i], plain[i]) << i;
+    }
+    EXPECT_EQ(element_colors(scene, by, std::uint64_t(999999999)), plain);  // an id not in the scene: nothing
+  }
+}
+
 TEST(ElementColors, TheLegendsStopsAreTheMapInSrgb) {
   // The map's ends: viridis' dark purple and yellow, encoded as a legend draws them.
   const auto stops = color_map_stops_srgb8();
