@@ -478,7 +478,7 @@ components:
             max_accumulation: {type: integer, minimum: 1, maximum: 1024, default: 16}
             moving_scale: {type: number, minimum: 0.05, maximum: 1, default: 1, description: moving frames are rendered at this fraction of width and height at most}
             depth: {type: boolean, default: false, description: "WebSocket frames carry a depth section for reprojection (protocol/session.md)"}
-            moving_budget_ms: {type: number, minimum: 0, maximum: 10000, default: 33, description: "a moving frame's time budget (render and encoding); the session lowers the moving scale (to a quarter at least) and JPEG quality to fit it; 0 keeps moving_scale"}
+            moving_budget_ms: {type: number, minimum: 0, maximum: 10000, default: 33, description: "a moving frame's time budget (render and encoding); the session lowers the moving scale (to an eighth at least) and JPEG quality to fit it; 0 keeps moving_scale"}
     SessionLinks:
       type: object
       properties:

@@ -20,7 +20,9 @@ namespace de {
 
 class MovingQuality {
  public:
-  static constexpr double kMinScale = 0.25;
+  // An eighth: 16 sessions moving at once on two cores then fit a round of all their frames in
+  // the budget (a quarter left each frame waiting ~80 ms behind the others at the 99th percentile).
+  static constexpr double kMinScale = 0.125;
   static constexpr int kMaxQualityDrop = 20;
   static constexpr double kSmoothing = 0.5;  // weight of the newest measurement
 

@@ -282,7 +282,7 @@ def test_moving_frames_at_a_smaller_scale_then_full_size_when_still(client):
 
 def test_moving_frames_shrink_to_a_budget_they_cannot_meet(client):
     """A budget no frame can meet: once the session has measured a frame, moving frames come at
-    the smallest scale (a quarter) and the lowest moving quality (20 below moving_quality);
+    the smallest scale (an eighth) and the lowest moving quality (20 below moving_quality);
     still frames stay full size."""
     with open_session(client, dataset="straight", width=100, height=60, max_accumulation=1,
                       moving_budget_ms=0.001) as s:
@@ -295,7 +295,7 @@ def test_moving_frames_shrink_to_a_budget_they_cannot_meet(client):
             assert image.size == (header["width"], header["height"])
             if header["seq"] == 1:
                 answers.append(header)
-        assert [(h["width"], h["height"], h["quality"]) for h in answers] == [(25, 15, 40), (100, 60, 85)]
+        assert [(h["width"], h["height"], h["quality"]) for h in answers] == [(13, 8, 40), (100, 60, 85)]
         s.send_settings(moving_budget_ms=-1)
         assert next_error(s)["field"] == "moving_budget_ms"
 

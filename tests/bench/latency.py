@@ -40,7 +40,7 @@ from de_client import DeClient, Frame  # noqa: E402
 class Client:
     """One orbiting WebSocket client: a sender at `rate` cameras a second, a receiver of frames."""
 
-    def __init__(self, url, token, dataset, width, height, rate, seconds, index, moving, gaps):
+    def __init__(self, url, token, dataset, width, height, rate, seconds, index, moving, gaps=(0, 40)):
         # Still frames refine (max_accumulation 2) when the hand pauses; without pauses it never does.
         self.session = DeClient(url, token, timeout=30).open_session(
             dataset=dataset, width=width, height=height, shadows=True, ao_samples=1,

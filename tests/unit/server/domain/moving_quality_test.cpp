@@ -23,7 +23,7 @@ TEST(MovingQuality, NothingMeasuredMeansTheLargestScale) {
   EXPECT_EQ(q.expected_ms(1), 0);
 }
 
-// The scale that fits is √(budget / full-frame cost), in sixteenths, within [1/4, moving_scale].
+// The scale that fits is √(budget / full-frame cost), in sixteenths, within [kMinScale, moving_scale].
 TEST(MovingQuality, TheScaleFitsTheBudgetInSixteenths) {
   for (const double full : {10.0, 33.0, 50.0, 70.0, 132.0, 300.0, 2000.0}) {
     MovingQuality q;
@@ -31,7 +31,7 @@ TEST(MovingQuality, TheScaleFitsTheBudgetInSixteenths) {
     const MovingQuality::Choice c = q.choose(budget(33));
     const double fits = std::sqrt(33 / full);
     EXPECT_EQ(c.scale * 16, std::round(c.scale * 16)) << full;
-    EXPECT_NEAR(c.scale, std::clamp(fits, 0.25, 1.0), 1.0 / 32 + 1e-12) << full;
+    EXPECT_NEAR(c.scale, std::clamp(fits, MovingQuality::kMinScale, 1.0), 1.0 / 32 + 1e-12) << full;
     EXPECT_GE(c.quality, 40);
     EXPECT_LE(c.quality, 60);
     EXPECT_EQ(c.quality == 60, c.scale == 1.0) << full;
@@ -73,7 +73,7 @@ TEST(MovingQuality, WaitingTakesFromTheBudget) {
   q.forget();
   q.measured(1, 10);
   q.waited(100);  // more than the budget: the smallest scale
-  EXPECT_EQ(q.choose(budget(33)).scale, 0.25);
+  EXPECT_EQ(q.choose(budget(33)).scale, MovingQuality::kMinScale);
   EXPECT_EQ(q.choose(budget(33)).quality, 40);
 }
 

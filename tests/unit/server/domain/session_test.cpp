@@ -190,7 +190,7 @@ TEST(Session, MovingFramesShrinkToFitTheBudget) {
     if (budget > 0) {
       EXPECT_EQ(moving.width, 512);  // √(33/132) = 1/2
       EXPECT_EQ(moving.height, 384);
-      EXPECT_EQ(moving.quality, 60 - 13);  // (1 − 1/2)/(1 − 1/4) of the 20 it may drop
+      EXPECT_EQ(moving.quality, 60 - 11);  // (1 − 1/2)/(1 − 1/8) of the 20 it may drop
     } else {
       EXPECT_EQ(moving.width, 1024);
       EXPECT_EQ(moving.quality, 60);
