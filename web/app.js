@@ -157,7 +157,7 @@ async function applyBrush(brush) {
   applyingBrush = true;
   try {
     const ids = brush ? brushIds(brush) : "all";
-    if (!ids.length) {
+    if (brush && !ids.length) {
       showError("No element lies in the brush.");
       return;
     }
