@@ -215,7 +215,6 @@ export function createStatisticsPanel({ api, onBrush, showError }) {
     load: (dataset) => load(dataset).catch((e) => showError(`statistics: ${e.message}`)),
     mark,
     setBrush,
-    brush: () => brush,
     columns: () => columns,
   };
 }
