@@ -97,6 +97,8 @@ paths:
         - {name: max_length, in: query, schema: {type: number}}
         - {name: min_scalar_difference, in: query, schema: {type: number}}
         - {name: max_scalar_difference, in: query, schema: {type: number}}
+        - {$ref: "#/components/parameters/Box"}
+        - {$ref: "#/components/parameters/Slab"}
       responses:
         "200":
           description: ok
@@ -126,6 +128,8 @@ paths:
         - {name: max_length, in: query, schema: {type: number}}
         - {name: min_scalar_difference, in: query, schema: {type: number}}
         - {name: max_scalar_difference, in: query, schema: {type: number}}
+        - {$ref: "#/components/parameters/Box"}
+        - {$ref: "#/components/parameters/Slab"}
       responses:
         "200":
           description: ok
@@ -222,6 +226,8 @@ paths:
                 height: {type: integer, default: 768}
                 x: {type: number, description: "image x in pixels; pixel i's centre is i + 0.5"}
                 y: {type: number}
+                clip: {$ref: "#/components/schemas/Clip"}
+                context: {$ref: "#/components/schemas/Context"}
       responses:
         "200":
           description: hit or miss
@@ -356,6 +362,20 @@ components:
     bearer: {type: http, scheme: bearer}
     token: {type: apiKey, in: query, name: token}
   parameters:
+    Box:
+      name: box
+      in: query
+      description: >-
+        lo_x,lo_y,lo_z,hi_x,hi_y,hi_z (cells, lo <= hi): only elements whose centre lines pass through this box
+        (faces included).
+      schema: {type: string, example: "10,10,10,40,40,40"}
+    Slab:
+      name: slab
+      in: query
+      description: >-
+        point_x,point_y,point_z,normal_x,normal_y,normal_z,thickness (cells): only elements whose centre lines lie
+        entirely within the slab of that thickness centred on the plane through point with that normal.
+      schema: {type: string, example: "64,64,64,0,0,1,8"}
     DatasetName: {name: name, in: path, required: true, schema: {type: string, pattern: "^[A-Za-z0-9_-][A-Za-z0-9._-]*$"}}
     Id: {name: id, in: path, required: true, schema: {type: string, pattern: "^[0-9a-f]{32}$"}}
   responses:
@@ -404,6 +424,28 @@ components:
       description: >-
         closed: an element's two ends are closed by flat faces (with joints gap, every separated segment is closed at
         both ends); open: they are left open.
+    Clip:
+      type: object
+      nullable: true
+      required: [point, normal]
+      additionalProperties: false
+      description: >-
+        A clipping plane through point keeping the side normal points to, or with thickness the slab of that thickness
+        centred on the plane (world coordinates, cells). Every ray (primary, shadow, ambient occlusion) is traced only
+        where it lies within it, so elements the plane crosses are cut open; a pick sees what the image shows. null:
+        none.
+      properties:
+        point: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+        normal: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: non-zero, any length}
+        thickness: {type: number, exclusiveMinimum: 0}
+    Context:
+      type: string
+      enum: [hidden, faint]
+      default: hidden
+      description: >-
+        What becomes of the elements not selected by elements. hidden: the scene holds the selected elements only.
+        faint: every element of the data set is in the scene, the selected ones in their colours and the others faint
+        (lighter, desaturated); picks find either.
     Shading:
       type: object
       properties:
@@ -412,7 +454,16 @@ components:
         shadows: {type: boolean, default: false}
         ao_samples: {type: integer, minimum: 0, maximum: 256, default: 0}
         ao_distance: {type: number, minimum: 0, default: 0, description: "0: a tenth of the scene's diagonal"}
-        color_by: {type: string, enum: [id, length, scalar], default: id}
+        color_by:
+          type: string
+          enum: [id, length, scalar, sigma, eccentricity, curvature]
+          default: id
+          description: >-
+            id: a stable hue per element; length: its linear length; scalar: its scalar difference; along the element,
+            interpolated between samples: sigma (the normalised scalar level, 0 at the minimum, 1 at the maximum),
+            eccentricity (of the cross section, 0 round to 1 flat), curvature (of the centre line, 1/cells). The colour
+            map spans the scene's range (X-Color-Range, the frame header's color).
+        clip: {$ref: "#/components/schemas/Clip"}
         highlight: {type: integer, minimum: 0, nullable: true, description: "this element (by id) is drawn in the highlight colour (orange); null: none"}
         seed: {type: integer, minimum: 0, default: 0}
     RenderRequest:
@@ -425,6 +476,7 @@ components:
             elements: {$ref: "#/components/schemas/ElementSelection"}
             joints: {$ref: "#/components/schemas/Joints"}
             ends: {$ref: "#/components/schemas/Ends"}
+            context: {$ref: "#/components/schemas/Context"}
             camera: {$ref: "#/components/schemas/CameraChoice"}
             accumulate: {type: integer, minimum: 1, maximum: 1024, default: 1}
             format: {type: string, enum: [jpeg, png, exr], default: jpeg}
@@ -440,6 +492,7 @@ components:
             elements: {$ref: "#/components/schemas/ElementSelection"}
             joints: {$ref: "#/components/schemas/Joints"}
             ends: {$ref: "#/components/schemas/Ends"}
+            context: {$ref: "#/components/schemas/Context"}
             accumulate: {type: integer, minimum: 1, maximum: 1024, default: 1}
             format: {type: string, enum: [jpeg, png, exr], default: jpeg}
             quality: {type: integer, minimum: 1, maximum: 100, default: 90}
@@ -472,6 +525,7 @@ components:
             elements: {$ref: "#/components/schemas/ElementSelection"}
             joints: {$ref: "#/components/schemas/Joints"}
             ends: {$ref: "#/components/schemas/Ends"}
+            context: {$ref: "#/components/schemas/Context"}
             camera: {$ref: "#/components/schemas/CameraChoice"}
             quality: {type: integer, minimum: 1, maximum: 100, default: 85}
             moving_quality: {type: integer, minimum: 1, maximum: 100, default: 60}
@@ -497,7 +551,14 @@ components:
         samples: {type: integer}
         cell_size: {type: number}
         error: {type: string, nullable: true}
-        metadata: {description: the file's metadata (JSON when it parses)}
+        metadata: {description: "the file's metadata (JSON when it parses); files de-approx writes give the field's domain as domain: {lo, hi}"}
+        bounds:
+          type: object
+          nullable: true
+          description: "GET /datasets/{name} only: the box around every sample centre, {lo: [x, y, z], hi: [x, y, z]} (null without elements)"
+          properties:
+            lo: {type: array, items: {type: number}}
+            hi: {type: array, items: {type: number}}
     ElementStats:
       type: object
       properties:

@@ -51,6 +51,7 @@ export class Api {
     const q = new URLSearchParams(query).toString();
     return this.json("GET", `api/v1/datasets/${encodeURIComponent(name)}/elements?${q}`);
   }
+  dataset(name) { return this.json("GET", `api/v1/datasets/${encodeURIComponent(name)}`); }
   element(name, id) { return this.json("GET", `api/v1/datasets/${encodeURIComponent(name)}/elements/${id}`); }
   elementStatistics(name, query = {}) {
     const q = new URLSearchParams(query).toString();

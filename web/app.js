@@ -1,6 +1,6 @@
-// The page: wires the data panel, the statistics panel, the live view, the settings and the
-// status line to the server. State that a link should reopen (data set, selection or brush,
-// camera) lives in the URL hash.
+// The page: wires the data panel, the statistics panel, the region panel, the live view, the
+// settings and the status line to the server. State that a link should reopen (data set,
+// selection, brush and box, context, camera) lives in the URL hash.
 import { Api } from "./api.js";
 import { FrameStream } from "./frame_stream.js";
 import { OrbitCamera } from "./orbit_camera.js";
@@ -9,9 +9,10 @@ import { createLegend } from "./legend.js";
 import { createElementFocus } from "./element_focus.js";
 import { createLiveView } from "./live_view.js";
 import { createNamedViews } from "./named_views.js";
+import { createRegionPanel } from "./region_panel.js";
 import { createSettingsPanel } from "./settings_panel.js";
 import { createStatusLine } from "./status_line.js";
-import { createViewOverlay } from "./view_overlay.js";
+import { cameraBasis, createViewOverlay } from "./view_overlay.js";
 
 const token = new URLSearchParams(location.search).get("token") || "";
 const api = new Api(token);
@@ -24,19 +25,27 @@ const shared = {
   brush: null,              // { l0, l1, d0, d1 }: the statistics brush the elements come from, if any
   highlight: null,          // id of the element picked (or found), drawn highlighted
   size: [960, 640],         // rendered pixels
+  detail: null,             // GET /datasets/{name}: bounds of the centres, metadata (its domain)
+  picked: null,             // the last picked point (world), for "box at pick"
 };
+// A box, context and cut from a link, applied once the data set's details are in.
+let linkedBox = null, linkedFaint = false, linkedCut = null;
 
 // The statistics panel (createStatistics, below), if its library loads; its insideBrush(); and
-// whether a brush is being applied (its selection then keeps the brush).
-let stats = null, insideBrush = null, applyingBrush = false;
+// whether a brush or box is being applied (its selection then keeps them).
+let stats = null, insideBrush = null, applyingSelection = false;
 
-// --- URL hash: ds=NAME&el=all|1,2,3&br=l0,l1,d0,d1&cam=tx,ty,tz,dist,az,el,fovy (br: a brush,
-// whose elements are shown; then no el) ---
+// --- URL hash: ds=NAME&el=all|1,2,3&br=l0,l1,d0,d1&bx=x0,y0,z0,x1,y1,z1&ctx=faint&cut=mode,nx,ny,nz,at,flip,thickness
+// &cam=tx,ty,tz,dist,az,el,fovy (br, bx: a brush and/or box, whose elements are shown; then no el) ---
 function readHash() {
   const h = new URLSearchParams(location.hash.slice(1));
   if (h.get("ds")) shared.dataset = h.get("ds");
   const br = (h.get("br") || "").split(",").map(Number);
   if (br.length === 4 && br.every(Number.isFinite)) shared.brush = { l0: br[0], l1: br[1], d0: br[2], d1: br[3] };
+  const bx = (h.get("bx") || "").split(",").map(Number);
+  if (bx.length === 6 && bx.every(Number.isFinite)) linkedBox = bx;
+  linkedFaint = h.get("ctx") === "faint";
+  linkedCut = h.get("cut");
   const el = h.get("el");
   if (el && el !== "all") {
     const ids = el.split(",").map(Number).filter((v) => Number.isInteger(v) && v >= 0);
@@ -48,8 +57,12 @@ let hashTimer = 0;
 function currentHash() {
   const h = new URLSearchParams();
   h.set("ds", shared.dataset);
+  const box = region.boxParameter();
   if (shared.brush) h.set("br", [shared.brush.l0, shared.brush.l1, shared.brush.d0, shared.brush.d1].join(","));
-  else h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
+  if (box) h.set("bx", box);
+  if (!shared.brush && !box) h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
+  if (region.context() === "faint") h.set("ctx", "faint");
+  if (region.cutParameter()) h.set("cut", region.cutParameter());
   if (camera.known) h.set("cam", camera.encode());
   return `#${h.toString()}`;
 }
@@ -62,7 +75,19 @@ const statusLine = createStatusLine();
 const showError = statusLine.showError;
 const cellSize = () => (stats && stats.columns() ? stats.columns().cell_size : 1);
 const legend = createLegend({ cellSize });
-const overlay = createViewOverlay({ viewHeight: () => document.getElementById("view").clientHeight, cellSize });
+// The wireframes over the view: the selection box, and the field's domain where the metadata gives it.
+function domain() {
+  const m = shared.detail && shared.detail.metadata;
+  const d = m && typeof m === "object" ? m.domain : null;
+  return d && Array.isArray(d.lo) && Array.isArray(d.hi) && d.lo.length === 3 && d.hi.length === 3 ? d : null;
+}
+function wireframes() {
+  const out = [];
+  if (region.box()) out.push({ box: region.box(), color: "#ffb347", name: "selection" });
+  if (region.showDomain() && domain()) out.push({ box: domain(), color: "#9aa4b5", name: "domain" });
+  return out;
+}
+const overlay = createViewOverlay({ viewHeight: () => document.getElementById("view").clientHeight, cellSize, boxes: wireframes });
 
 const stream = new FrameStream(api, {
   restore: () => {
@@ -92,6 +117,8 @@ const settings = createSettingsPanel({
   canReproject: () => view.canReproject(),
   onSceneSent: writeHash,
   fit: () => view.fit(),
+  extraSettings: () => ({ clip: region.clip() }),
+  extraScene: () => ({ context: region.context() }),
 });
 const data = createDataPanel({
   shared, api, showError,
@@ -100,14 +127,18 @@ const data = createDataPanel({
     view.fit();
   },
   onMarks: (selection, pickedId) => {
-    // A selection made otherwise (table, keys, menu) replaces the brush's.
-    if (shared.brush && !applyingBrush) {
-      shared.brush = null;
-      if (stats) stats.setBrush(null);
+    // A selection made otherwise (table, keys, menu) replaces the brush's and the box's.
+    if (!applyingSelection) {
+      if (shared.brush) {
+        shared.brush = null;
+        if (stats) stats.setBrush(null);
+      }
+      region.switchOffBox();
     }
     if (stats) stats.mark(selection, pickedId);
   },
   onIsolate: (id) => data.showElements([id]),
+  extraQuery: () => (region.boxParameter() ? { box: region.boxParameter() } : {}),
   onFlyTo: (id) => focus.flyTo(id).catch((e) => showError(e.message)),
   onFind: async (text) => {
     const element = await focus.find(text);
@@ -118,8 +149,11 @@ const data = createDataPanel({
   },
   onDataset: () => {
     shared.highlight = null;
+    shared.picked = null;
     views.list();
     shared.brush = null;
+    region.reset();
+    loadDetail();
     if (stats) {
       stats.setBrush(null);
       stats.load(shared.dataset);
@@ -133,7 +167,7 @@ async function createStatistics() {
   try {
     const module = await import("./statistics_panel.js");
     insideBrush = module.insideBrush;
-    stats = module.createStatisticsPanel({ api, showError, onBrush: applyBrush });
+    stats = module.createStatisticsPanel({ api, showError, onBrush: (brush) => { shared.brush = brush; applySelection(); } });
   } catch (e) {
     document.getElementById("stats-summary").textContent =
       `No statistics: the plotting library did not load (${e.message}); start de-server with --vendor BUILD/web-vendor.`;
@@ -151,25 +185,64 @@ function brushIds(brush) {
   const columns = stats.columns();
   return insideBrush(columns, brush).map((i) => columns.id[i]);
 }
-// A brush drawn (or cleared, null): the filter boxes take its bounds, so the table lists exactly
-// what the element API's filters let through, and the view shows those elements.
-async function applyBrush(brush) {
-  applyingBrush = true;
+// The brush and the box together select the elements shown: a brush alone by the statistics'
+// columns, with a box by the element API's spatial query (with the brush's bounds as filters).
+// The filter boxes take the brush's bounds and the table adds the box, so it lists exactly what
+// the API lets through; the view shows those elements. False if nothing is selected.
+async function selectedIds() {
+  const brush = shared.brush, box = region.boxParameter();
+  if (!box) return brush ? brushIds(brush) : "all";
+  const q = { box };
+  if (brush) Object.assign(q, { min_length: brush.l0, max_length: brush.l1, min_scalar_difference: brush.d0, max_scalar_difference: brush.d1 });
+  return (await api.elementStatistics(shared.dataset, q)).id;
+}
+async function applySelection() {
+  applyingSelection = true;
   try {
-    const ids = brush ? brushIds(brush) : "all";
-    if (brush && !ids.length) {
-      showError("No element lies in the brush.");
-      return;
+    const ids = await selectedIds();
+    if (ids !== "all" && !ids.length) {
+      const box = region.boxParameter();
+      showError(box ? `No element passes through the box${shared.brush ? " within the brush" : ""}.` : "No element lies in the brush.");
+      return false;
     }
-    shared.brush = brush;
-    await data.setFilters(brush);
+    await data.setFilters(shared.brush);
     data.showElements(ids);
+    return true;
   } catch (e) {
     showError(e.message);
+    return false;
   } finally {
-    applyingBrush = false;
+    applyingSelection = false;
   }
 }
+
+// The data set's details (bounds for the cut and the box, the metadata's domain).
+async function loadDetail() {
+  const name = shared.dataset;
+  try {
+    const detail = await api.dataset(name);
+    if (name === shared.dataset) shared.detail = detail;
+  } catch (e) {
+    showError(e.message);
+  }
+  overlay.redraw();
+}
+const region = createRegionPanel({
+  bounds: () => shared.detail && shared.detail.bounds,
+  viewDirection: () => cameraBasis(camera.toJSON()).forward,
+  onClip: () => {
+    settings.sendSettings();
+    writeHash();
+  },
+  onBox: () => applySelection().then(writeHash),
+  onContext: () => settings.sendScene(),  // the scene message writes the hash
+  onChange: () => overlay.redraw(),
+});
+document.getElementById("box-at-pick").addEventListener("click", () => {
+  if (shared.picked) region.moveBoxTo(shared.picked);
+  else showError("Pick a point on an element first.");
+});
+
 const view = createLiveView({
   shared, api, camera, send, showError,
   cameraSent: statusLine.cameraSent,
@@ -179,8 +252,9 @@ const view = createLiveView({
   },
   sendSettings: settings.sendSettings,
   maxPixels: () => stream.config && stream.config.limits.max_pixels,
-  sceneFields: settings.sceneFields,
+  sceneFields: () => ({ ...settings.sceneFields(), clip: region.clip() }),
   onPicked: (hit) => {
+    if (hit.hit) shared.picked = hit.point;
     data.showPicked(hit);
     highlight(hit.hit ? hit.element : null);
   },
@@ -197,18 +271,25 @@ async function main() {
   try {
     await data.loadDatasets();
     views.list();
+    await loadDetail();
+    if (linkedFaint) document.getElementById("context-faint").checked = true;
+    if (linkedBox) region.restoreBox(linkedBox);
+    if (linkedCut) region.restoreCut(linkedCut);
     if (stats) {
       await stats.load(shared.dataset);
       if (shared.brush) {
         stats.setBrush(shared.brush);
-        const ids = stats.columns() ? brushIds(shared.brush) : [];
-        if (ids.length) shared.elements = ids;
-        else shared.brush = null;
+        if (!stats.columns()) shared.brush = null;
       }
-      stats.mark(shared.elements);
     } else {
       shared.brush = null;
     }
+    if (shared.brush || region.boxParameter()) {
+      const ids = await selectedIds();
+      if (ids.length) shared.elements = ids;
+      else shared.brush = null;
+    }
+    if (stats) stats.mark(shared.elements);
     await data.setFilters(shared.brush);
     await stream.start();
     writeHash();

@@ -9,8 +9,9 @@ const $ = (id) => document.getElementById(id);
 // onMarks(elements, pickedId) tells the statistics panel what to mark; onDataset() follows a
 // change of data set.
 // onIsolate(id) and onFlyTo(id) are the picked element's actions, onFind(text) the search box's.
+// extraQuery() adds query parameters other panels own (the region panel's box).
 export function createDataPanel({ shared, api, onShow, showError, onMarks = () => {}, onDataset = () => {},
-  onIsolate = () => {}, onFlyTo = () => {}, onFind = () => {} }) {
+  onIsolate = () => {}, onFlyTo = () => {}, onFind = () => {}, extraQuery = () => ({}) }) {
   let pickedId = null;
   let rows = [];  // statistics of the listed elements
   let sort = "id", order = "asc";
@@ -33,7 +34,7 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
   }
 
   async function loadElements() {
-    const q = { limit: 10000, sort, order };
+    const q = { limit: 10000, sort, order, ...extraQuery() };
     const filters = { "min-length": "min_length", "max-length": "max_length",
       "min-scalar": "min_scalar_difference", "max-scalar": "max_scalar_difference" };
     for (const [id, key] of Object.entries(filters)) if ($(id).value !== "") q[key] = $(id).value;

@@ -1,9 +1,13 @@
 // The colour legend over the view: shown whenever colour encodes a quantity. Its range is what
-// the frame's header reports (the shown elements' least and greatest length or Δφ), its colours
+// the frame's header reports (the shown elements' least and greatest value, over elements or
+// over their samples for a quantity along them), its colours
 // the server's colour map (GET /api/v1/config, color_map), so it cannot drift from the image.
 const $ = (id) => document.getElementById(id);
 
-const TITLES = { length: "linear length l", scalar: "scalar difference Δφ" };
+const TITLES = { length: "linear length l", scalar: "scalar difference Δφ", sigma: "scalar level σ along the element",
+  eccentricity: "section eccentricity", curvature: "centre-line curvature κ" };
+// Units of each quantity's range: lengths in cells, curvature per cell; the others have none.
+const UNITS = { length: " cells", curvature: " / cell" };
 
 // cellSize(): the data set's cell edge in physical units (1: lengths are in cells only).
 export function createLegend({ cellSize = () => 1 }) {
@@ -25,12 +29,14 @@ export function createLegend({ cellSize = () => 1 }) {
     const c = header.color;
     box.hidden = !c || !stops;
     if (box.hidden) return;
-    const length = c.by === "length";
     const k = cellSize();
     $("legend-title").textContent = TITLES[c.by] || c.by;
     $("legend-lo").textContent = format(c.lo);
-    $("legend-hi").textContent = length ? `${format(c.hi)} cells` : format(c.hi);
-    $("legend-physical").textContent = length && k !== 1 ? `${format(c.lo * k)} – ${format(c.hi * k)} physical units` : "";
+    $("legend-hi").textContent = `${format(c.hi)}${UNITS[c.by] || ""}`;
+    // In physical units: a length times the cell's edge, a curvature divided by it.
+    const physical = c.by === "length" ? [c.lo * k, c.hi * k, "physical units"]
+      : c.by === "curvature" ? [c.lo / k, c.hi / k, "per physical unit"] : null;
+    $("legend-physical").textContent = physical && k !== 1 ? `${format(physical[0])} – ${format(physical[1])} ${physical[2]}` : "";
     box.dataset.by = c.by;
     box.dataset.lo = String(c.lo);
     box.dataset.hi = String(c.hi);

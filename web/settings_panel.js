@@ -5,7 +5,10 @@ const $ = (id) => document.getElementById(id);
 // shared: { dataset, elements, size, highlight (the picked element's id, or null) }; send(message) goes to the live session; onSceneSent()
 // follows every scene message; fit() refits the camera; canReproject() says whether the view can
 // re-project frames (WebGL 2): then frames ask for their depth section.
-export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fit, showError, canReproject }) {
+// extraSettings() and extraScene() add the fields other panels own (the region panel's clip and
+// context).
+export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fit, showError, canReproject,
+  extraSettings = () => ({}), extraScene = () => ({}) }) {
   const reprojecting = () => $("reproject").checked && canReproject();
   function settingsFields() {
     return {
@@ -17,11 +20,12 @@ export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fi
       quality: Number($("quality").value),
       moving_quality: Math.min(Number($("quality").value), 60),
       depth: reprojecting(),
+      ...extraSettings(),
     };
   }
   function sceneFields() {
     return { dataset: shared.dataset, elements: shared.elements, joints: $("joints").value,
-      ends: $("open-ends").checked ? "open" : "closed" };
+      ends: $("open-ends").checked ? "open" : "closed", ...extraScene() };
   }
   function sendScene() {
     send({ type: "scene", ...sceneFields() });
@@ -37,7 +41,7 @@ export function createSettingsPanel({ shared, api, camera, send, onSceneSent, fi
       const blob = await api.renderPng({ ...sceneFields(), camera: camera.known ? camera.toJSON() : "fit",
         width: shared.size[0], height: shared.size[1], shadows: $("shadows").checked,
         ao_samples: Math.max(4, Number($("ao").value) || 0), accumulate: 16, color_by: $("color-by").value,
-        highlight: shared.highlight });
+        highlight: shared.highlight, ...extraSettings() });
       const a = document.createElement("a");
       a.href = URL.createObjectURL(blob);
       a.download = `${shared.dataset}.png`;

@@ -1,6 +1,7 @@
 // What the view shows over the frames to keep a user oriented: an axis triad (x, y, z as the
-// camera sees them) and a scale bar in cells and physical units, both redrawn from the page's
-// camera as it moves, so they follow the hand before the frame does.
+// camera sees them), a scale bar in cells and physical units, and wireframe boxes (the selection
+// box, the data set's domain), all redrawn from the page's camera as it moves, so they follow
+// the hand before the frame does.
 const $ = (id) => document.getElementById(id);
 
 const sub = (a, b) => a.map((v, i) => v - b[i]);
@@ -27,9 +28,53 @@ export function niceLength(most) {
   return [5, 2, 1].map((k) => k * p).find((v) => v <= most) || p;
 }
 
-// viewHeight(): CSS pixels of the view; cellSize(): a cell's physical edge (1: cells only).
-export function createViewOverlay({ viewHeight, cellSize = () => 1 }) {
-  const triad = $("triad"), bar = $("scale-bar");
+// Where a world point appears in a view of width × height CSS pixels (protocol/camera.md: fovy
+// is the vertical angle), or null behind the camera.
+export function projectPoint(cam, p, width, height) {
+  const { forward, right, up } = cameraBasis(cam);
+  const d = sub(p, cam.position);
+  const z = dot(d, forward);
+  if (z <= 1e-6) return null;
+  const f = height / 2 / Math.tan((cam.fovy * Math.PI) / 360);
+  return [width / 2 + (f * dot(d, right)) / z, height / 2 - (f * dot(d, up)) / z];
+}
+
+// The 12 edges of a box {lo, hi}, as pairs of corners.
+function boxEdges(b) {
+  const corner = (i) => [i & 1 ? b.hi[0] : b.lo[0], i & 2 ? b.hi[1] : b.lo[1], i & 4 ? b.hi[2] : b.lo[2]];
+  const edges = [];
+  for (let i = 0; i < 8; i++) for (const bit of [1, 2, 4]) if (!(i & bit)) edges.push([corner(i), corner(i | bit)]);
+  return edges;
+}
+
+// viewHeight(): CSS pixels of the view; cellSize(): a cell's physical edge (1: cells only);
+// boxes(): the wireframes to draw, [{ box: {lo, hi}, color, name }].
+export function createViewOverlay({ viewHeight, cellSize = () => 1, boxes = () => [] }) {
+  const triad = $("triad"), bar = $("scale-bar"), wires = $("region-overlay");
+  let last = null;
+
+  // Edges with an end behind the camera are left out (the boxes are small against the view).
+  function drawBoxes(cam) {
+    const w = wires.clientWidth, h = wires.clientHeight;
+    if (wires.width !== w || wires.height !== h) Object.assign(wires, { width: w, height: h });
+    const ctx = wires.getContext("2d");
+    ctx.clearRect(0, 0, w, h);
+    const drawn = [];
+    for (const { box, color, name } of boxes()) {
+      ctx.strokeStyle = color;
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      for (const [a, b] of boxEdges(box)) {
+        const pa = projectPoint(cam, a, w, h), pb = projectPoint(cam, b, w, h);
+        if (!pa || !pb) continue;
+        ctx.moveTo(pa[0], pa[1]);
+        ctx.lineTo(pb[0], pb[1]);
+      }
+      ctx.stroke();
+      drawn.push(name);
+    }
+    wires.dataset.boxes = drawn.join(",");
+  }
 
   function drawTriad(cam) {
     const { forward, right, up } = cameraBasis(cam);
@@ -69,10 +114,16 @@ export function createViewOverlay({ viewHeight, cellSize = () => 1 }) {
 
   // The camera (its JSON) the view now shows, or is about to.
   function update(cam) {
+    last = cam;
     drawTriad(cam);
     drawScale(cam);
+    drawBoxes(cam);
     triad.hidden = bar.hidden = false;
   }
+  // The boxes changed, not the camera.
+  function redraw() {
+    if (last) drawBoxes(last);
+  }
 
-  return { update };
+  return { update, redraw };
 }

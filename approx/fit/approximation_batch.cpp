@@ -79,8 +79,15 @@ std::string output_for(const std::string& pattern, double delta) {
   return at == std::string::npos ? pattern : pattern.substr(0, at) + d.str() + pattern.substr(at + 7);
 }
 
+AxisBox field_domain(const TrajectoryFile& file) {
+  const double cells = file.periodic() ? 0 : 1;
+  const auto& n = file.dims();
+  const Vec3d& h = file.spacing();
+  return {{0, 0, 0}, {(n[0] - cells) * h.x, (n[1] - cells) * h.y, (n[2] - cells) * h.z}};
+}
+
 std::string approximation_metadata(const std::string& source, double delta, const ApproximationSettings& s,
-                                   double taylor_scale_cells) {
+                                   double taylor_scale_cells, const std::optional<AxisBox>& domain) {
   nlohmann::json m{{"source", source},
                    {"delta_e", delta},
                    {"orientation_continuity", s.orientation_continuity},
@@ -93,6 +100,7 @@ std::string approximation_metadata(const std::string& source, double delta, cons
     m["section_coverage"] = s.section_coverage;
   }
   if (taylor_scale_cells > 0) m["taylor_scale_cells"] = taylor_scale_cells;
+  if (domain) m["domain"] = {{"lo", {domain->lo.x, domain->lo.y, domain->lo.z}}, {"hi", {domain->hi.x, domain->hi.y, domain->hi.z}}};
   return m.dump();
 }
 
@@ -110,7 +118,7 @@ BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s,
     OutputTotals o;
     o.delta_e = d;
     o.file = output_for(s.output_pattern, d);
-    writers.push_back(std::make_unique<DeeWriter>(o.file, r.cell, approximation_metadata(r.source, d, s.base, file.taylor_scale_cells())));
+    writers.push_back(std::make_unique<DeeWriter>(o.file, r.cell, approximation_metadata(r.source, d, s.base, file.taylor_scale_cells(), field_domain(file))));
     r.outputs.push_back(std::move(o));
   }
   const std::size_t E = file.elements().size();

@@ -85,7 +85,12 @@ DataSet random_population(int count, std::uint64_t seed, double extent) {
   std::uniform_real_distribution<double> uni(0, 1);
   std::normal_distribution<double> gauss(0, 1);
   DataSet d;
-  d.metadata = nlohmann::json{{"scene", "population"}, {"seed", seed}}.dump();
+  // The box the population is drawn in (walks start in its middle and may wander out), given as a
+  // field's domain is.
+  d.metadata = nlohmann::json{{"scene", "population"},
+                              {"seed", seed},
+                              {"domain", {{"lo", {0.0, 0.0, 0.0}}, {"hi", {extent, extent, extent}}}}}
+                   .dump();
   for (int i = 0; i < count; ++i) {
     // A smooth random walk: the direction turns a little each step.
     const int n = 6 + int(uni(rng) * 14);

@@ -2,6 +2,6 @@
 # tubelets, the cubic solvers and the ray-tubelet intersector. May depend on: de_util, zlib.
 find_package(ZLIB REQUIRED)
 de_library(de_geometry
-  SOURCES element.cpp element_stats.cpp dee_file.cpp tubelet.cpp
+  SOURCES element.cpp element_stats.cpp dee_file.cpp tubelet.cpp spatial_region.cpp
   USES de_util
   PRIVATE ZLIB::ZLIB)

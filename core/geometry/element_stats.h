@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "core/geometry/element.h"
 
@@ -15,6 +16,15 @@ double linear_length(const Element& e);
 double scalar_difference(const Element& e);
 // Length of the polyline through the centres.
 double centre_line_length(const Element& e);
+
+// Quantities along an element, one per sample, for colouring:
+// the eccentricity √(1 − (r_min/r_max)²) of the sample's cross section (0: a circle; 0 for a
+// point section);
+double section_eccentricity(const Sample& s);
+// the curvature of the centre line at each sample (1/cells): at an inner sample the Menger
+// curvature 4·area/(|a|·|b|·|c|) of the triangle with its neighbours (exact for samples on a
+// circle), at an end its neighbour's (0 for an element of two samples).
+std::vector<double> centre_line_curvatures(const Element& e);
 
 struct ElementStats {
   std::uint64_t id = 0;

@@ -12,11 +12,24 @@ namespace de {
 
 namespace {
 
-constexpr std::array<ColorByName, 3> kNames{{
+constexpr std::array<ColorByName, 6> kNames{{
     {ColorBy::id, "id"},
     {ColorBy::length, "length"},
     {ColorBy::scalar_difference, "scalar"},
+    {ColorBy::sigma, "sigma"},
+    {ColorBy::eccentricity, "eccentricity"},
+    {ColorBy::curvature, "curvature"},
 }};
+
+// The per-sample quantity a choice colours by, if it is one.
+std::optional<SampleQuantity> sample_quantity(ColorBy by) {
+  switch (by) {
+    case ColorBy::sigma: return SampleQuantity::sigma;
+    case ColorBy::eccentricity: return SampleQuantity::eccentricity;
+    case ColorBy::curvature: return SampleQuantity::curvature;
+    default: return std::nullopt;
+  }
+}
 
 Vec3f hsv(float h, float s, float v) {
   const float h6 = 6 * (h - std::floor(h));
@@ -64,10 +77,14 @@ std::optional<ColorBy> parse_color_by(std::string_view name) {
 std::optional<ColorRange> color_range(const RenderScene& scene, ColorBy by) {
   if (by == ColorBy::id || scene.elements().empty()) return std::nullopt;
   ColorRange r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-  for (const SceneElement& e : scene.elements()) {
-    const double v = by == ColorBy::length ? e.linear_length : e.scalar_difference;
+  const auto widen = [&r](double v) {
     r.lo = std::min(r.lo, v);
     r.hi = std::max(r.hi, v);
+  };
+  if (const std::optional<SampleQuantity> q = sample_quantity(by)) {
+    for (const float v : scene.sample_values(*q)) widen(v);
+  } else {
+    for (const SceneElement& e : scene.elements()) widen(by == ColorBy::length ? e.linear_length : e.scalar_difference);
   }
   return r;
 }
@@ -82,35 +99,52 @@ std::array<std::array<unsigned char, 3>, 5> color_map_stops_srgb8() {
   return out;
 }
 
-namespace {
-
-std::vector<Vec3f> base_colors(const RenderScene& scene, ColorBy by) {
-  const auto& el = scene.elements();
-  std::vector<Vec3f> out(el.size());
-  if (by == ColorBy::id) {
-    for (std::size_t i = 0; i < el.size(); ++i) {
-      const Vec3f c = hsv(unit_float(splitmix64(el[i].id)), 0.55f, 0.92f);
-      out[i] = {std::pow(c.x, 2.2f), std::pow(c.y, 2.2f), std::pow(c.z, 2.2f)};  // to linear
-    }
-    return out;
-  }
-  auto value = [&](const SceneElement& e) { return by == ColorBy::length ? e.linear_length : e.scalar_difference; };
-  const std::optional<ColorRange> range = color_range(scene, by);
-  if (!range) return out;
-  const double lo = range->lo, hi = range->hi;
-  for (std::size_t i = 0; i < el.size(); ++i)
-    out[i] = colour_map(hi > lo ? float((value(el[i]) - lo) / (hi - lo)) : 0.5f);
-  return out;
+Vec3f faint_colour(const Vec3f& c) {
+  const float grey = 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z;  // luminance (linear Rec. 709)
+  const Vec3f desaturated = Vec3f{grey, grey, grey} + kFaintSaturation * (c - Vec3f{grey, grey, grey});
+  return kFaintColourWeight * desaturated + (1 - kFaintColourWeight) * Vec3f{kFaintGrey, kFaintGrey, kFaintGrey};
 }
 
-}  // namespace
+ElementPalette::ElementPalette(const RenderScene& scene, const PaletteOptions& options)
+    : scene_(scene), range_(color_range(scene, options.by)) {
+  const auto& el = scene.elements();
+  if (const std::optional<SampleQuantity> q = sample_quantity(options.by)) {
+    samples_ = &scene.sample_values(*q);
+  } else {
+    colours_.resize(el.size());
+    for (std::size_t i = 0; i < el.size(); ++i) {
+      if (options.by == ColorBy::id) {
+        const Vec3f c = hsv(unit_float(splitmix64(el[i].id)), 0.55f, 0.92f);
+        colours_[i] = {std::pow(c.x, 2.2f), std::pow(c.y, 2.2f), std::pow(c.z, 2.2f)};  // to linear
+        continue;
+      }
+      const double v = options.by == ColorBy::length ? el[i].linear_length : el[i].scalar_difference;
+      colours_[i] = colour_map(range_->hi > range_->lo ? float((v - range_->lo) / (range_->hi - range_->lo)) : 0.5f);
+    }
+  }
+  if (options.in_focus) {
+    faint_.resize(el.size());
+    for (std::size_t i = 0; i < el.size(); ++i)
+      faint_[i] = !std::binary_search(options.in_focus->begin(), options.in_focus->end(), el[i].id);
+  }
+  if (options.highlight)
+    for (std::size_t i = 0; i < el.size(); ++i)
+      if (el[i].id == *options.highlight) highlighted_ = std::uint32_t(i);
+}
 
-std::vector<Vec3f> element_colors(const RenderScene& scene, ColorBy by, std::optional<std::uint64_t> highlight) {
-  std::vector<Vec3f> out = base_colors(scene, by);
-  if (highlight)
-    for (std::size_t i = 0; i < out.size(); ++i)
-      if (scene.elements()[i].id == *highlight) out[i] = kHighlightColor;
-  return out;
+Vec3f ElementPalette::at(const HitSource& hit, float u) const {
+  if (highlighted_ && hit.element == *highlighted_) return kHighlightColor;
+  Vec3f c;
+  if (samples_) {
+    // The sample pair (k, k+1) of the hit, interpolated linearly in u.
+    const std::size_t k = scene_.elements()[hit.element].first_sample + hit.segment;
+    const float f = std::clamp(u, 0.0f, 1.0f);
+    const double v = (1 - f) * (*samples_)[k] + f * (*samples_)[k + 1];
+    c = colour_map(range_->hi > range_->lo ? float((v - range_->lo) / (range_->hi - range_->lo)) : 0.5f);
+  } else {
+    c = colours_[hit.element];
+  }
+  return !faint_.empty() && faint_[hit.element] ? faint_colour(c) : c;
 }
 
 }  // namespace de

@@ -4,9 +4,11 @@
 
 namespace de {
 
-std::optional<PickResult> pick(const RenderScene& scene, const Camera& camera, int width, int height, double x, double y) {
+std::optional<PickResult> pick(const RenderScene& scene, const Camera& camera, int width, int height, double x, double y,
+                               const std::optional<PlaneBand>& clip) {
   const CameraRays rays(camera, width, height, scene.origin());
   RTCRayHit rh = primary_ray(rays, float(x), float(y));
+  if (clip && !clip_ray(rh.ray, clip->shifted(scene.origin()))) return std::nullopt;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   rtcIntersect1(scene.handle(), &ctx, &rh);

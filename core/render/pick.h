@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "core/geometry/spatial_region.h"
 #include "core/render/camera.h"
 #include "core/render/render_scene.h"
 
@@ -18,7 +19,9 @@ struct PickResult {
 };
 
 // The hit under image position (x, y) in pixels of a width × height image (pixel (i, j) has its
-// centre at (i + ½, j + ½)), or none where the ray misses every element.
-std::optional<PickResult> pick(const RenderScene& scene, const Camera& camera, int width, int height, double x, double y);
+// centre at (i + ½, j + ½)), or none where the ray misses every element. With a clipping band
+// (world coordinates, as RenderSettings::clip) the ray is cut as the renderer cuts it.
+std::optional<PickResult> pick(const RenderScene& scene, const Camera& camera, int width, int height, double x, double y,
+                               const std::optional<PlaneBand>& clip = {});
 
 }  // namespace de

@@ -6,8 +6,11 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <limits>
+#include <optional>
 
+#include "core/geometry/spatial_region.h"
 #include "core/render/camera.h"
 
 namespace de {
@@ -31,6 +34,20 @@ inline RTCRayHit primary_ray(const CameraRays& rays, float x, float y) {
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   return rh;
+}
+
+// Cuts the ray's [tnear, tfar] to where it lies in the clipping band (given in the scene's local
+// frame); false when nothing of it is left, and the ray is then not to be traced. Clipping the
+// ray, not the elements, cuts open the elements the band crosses.
+inline bool clip_ray(float& tnear, float& tfar, const Vec3f& o, const Vec3f& d, const std::optional<PlaneBand>& clip) {
+  if (!clip) return true;
+  const RayInterval in = ray_band_interval(Vec3d(o), Vec3d(d), *clip);
+  tnear = std::max(tnear, float(in.t0));
+  tfar = std::min(tfar, float(in.t1));
+  return tnear <= tfar;
+}
+inline bool clip_ray(RTCRay& r, const std::optional<PlaneBand>& clip) {
+  return clip_ray(r.tnear, r.tfar, {r.org_x, r.org_y, r.org_z}, {r.dir_x, r.dir_y, r.dir_z}, clip);
 }
 
 }  // namespace de

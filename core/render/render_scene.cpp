@@ -53,8 +53,20 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
                          const TubeletSettings& settings, GeometryKind kind, RTCSceneFlags flags, const SceneBuild& build)
     : kind_(kind), origin_(frame_origin(elements)) {
   elements_.reserve(elements.size());
-  for (const Element* e : elements)
-    elements_.push_back({e->id, linear_length(*e), scalar_difference(*e)});
+  std::size_t samples = 0;
+  for (const Element* e : elements) {
+    elements_.push_back({e->id, linear_length(*e), scalar_difference(*e), std::uint32_t(samples)});
+    samples += e->samples.size();
+  }
+  for (auto& v : sample_values_) v.reserve(samples);
+  for (const Element* e : elements) {
+    const std::vector<double> curvature = centre_line_curvatures(*e);
+    for (std::size_t k = 0; k < e->samples.size(); ++k) {
+      sample_values_[int(SampleQuantity::sigma)].push_back(float(e->samples[k].sigma));
+      sample_values_[int(SampleQuantity::eccentricity)].push_back(float(section_eccentricity(e->samples[k])));
+      sample_values_[int(SampleQuantity::curvature)].push_back(float(curvature[k]));
+    }
+  }
 
   scene_ = rtcNewScene(device.get());
   device.check("creating a scene");

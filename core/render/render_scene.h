@@ -9,6 +9,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -28,7 +29,11 @@ struct SceneElement {
   std::uint64_t id = 0;
   double linear_length = 0;      // distance between the first and last centre (the extrema)
   double scalar_difference = 0;  // phi_max − phi_min
+  std::uint32_t first_sample = 0;  // where its samples start in the scene's per-sample quantities
 };
+
+// What varies along the elements, one value per sample, for colouring (element_stats.h).
+enum class SampleQuantity { sigma, eccentricity, curvature };
 
 // Where a hit came from: position in RenderScene::elements() and sample pair (k, k+1).
 struct HitSource {
@@ -58,6 +63,8 @@ class RenderScene {
   GeometryKind kind() const { return kind_; }
   const std::vector<SceneElement>& elements() const { return elements_; }
   HitSource source(unsigned primID) const;
+  // A quantity at every sample of every element, element after element (SceneElement::first_sample).
+  const std::vector<float>& sample_values(SampleQuantity q) const { return sample_values_[int(q)]; }
   // The local frame's origin in world coordinates.
   const Vec3d& origin() const { return origin_; }
   // The BVH's box, in the local frame and in world coordinates.
@@ -81,6 +88,7 @@ class RenderScene {
   std::unique_ptr<TubeletGeometry> tubelets_;
   std::unique_ptr<RoundCurveGeometry> curves_;
   std::vector<SceneElement> elements_;
+  std::array<std::vector<float>, 3> sample_values_;
   Vec3d origin_{0, 0, 0};
   Box3f bounds_;
   float epsilon_ = 0;

@@ -32,16 +32,19 @@ struct FrameContext {
   const RenderScene& scene;
   const RenderSettings& s;
   CameraRays rays;
-  std::vector<Vec3f> colours;
+  ElementPalette palette;
   Vec3f light;
   float ao_distance;
   int frame;
+  std::optional<PlaneBand> clip;  // the settings' band in the scene's local frame
 };
 
+// Whether an element lies on the ray before tfar; what the clipping band cuts away does not.
 bool occluded(const FrameContext& fc, const Vec3f& o, const Vec3f& d, float tfar) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r = embree_ray(o, d, tfar);
+  if (!clip_ray(r, fc.clip)) return false;
   rtcOccluded1(fc.scene.handle(), &ctx, &r);
   return r.tfar < 0;
 }
@@ -51,8 +54,8 @@ bool occluded(const FrameContext& fc, const Vec3f& o, const Vec3f& d, float tfar
 // Embree calls a user geometry for every active lane of a packet that reaches a leaf, whether
 // or not that lane's ray meets the box (GRF population: 18 → 30 kernel calls per hit pixel,
 // 119 → 161 ms a frame; shadow rays alone: 20 calls, 123 ms).
-Vec3f shade(const FrameContext& fc, const Vec3f& org, const Vec3f& dir, float t, const Vec3f& ng, std::uint32_t element,
-            CounterRandom& rng, RayCounts& counts) {
+Vec3f shade(const FrameContext& fc, const Vec3f& org, const Vec3f& dir, float t, const Vec3f& ng, const HitSource& src,
+            float u, CounterRandom& rng, RayCounts& counts) {
   Vec3f n = normalize(ng);
   if (dot(n, dir) > 0) n = -n;  // seen from inside (through an open end): light the side we see
   const Vec3f p = org + t * dir + fc.scene.ray_epsilon() * n;
@@ -75,7 +78,7 @@ Vec3f shade(const FrameContext& fc, const Vec3f& org, const Vec3f& dir, float t,
       if (occluded(fc, p, fc.light, kInf)) direct = 0;
     }
   }
-  return (ambient + direct) * fc.colours[element];
+  return (ambient + direct) * fc.palette.at(src, u);
 }
 
 // The sample position of pixel (x, y) in this frame: the centre first, then jittered.
@@ -98,6 +101,9 @@ std::string check_settings(const RenderSettings& s) {
   if (!(s.ambient >= 0 && s.diffuse >= 0) || !std::isfinite(s.ambient) || !std::isfinite(s.diffuse))
     return "light intensities must be finite and >= 0";
   if (!isfinite(s.background)) return "background must be finite";
+  if (s.clip && (!isfinite(s.clip->point) || !isfinite(s.clip->normal) || std::fabs(length(s.clip->normal) - 1) > 1e-9 ||
+                 std::isnan(s.clip->lo) || std::isnan(s.clip->hi) || !(s.clip->lo <= s.clip->hi)))
+    return "clip must have a finite point, a unit normal and lo <= hi";
   return {};
 }
 
@@ -113,10 +119,11 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
   const FrameContext fc{scene,
                         s,
                         CameraRays(camera, s.width, s.height, scene.origin()),
-                        element_colors(scene, s.color_by, s.highlight),
+                        ElementPalette(scene, {s.color_by, s.highlight, s.in_focus.get()}),
                         normalize(s.light_direction),
                         s.ao_distance > 0 ? s.ao_distance : 0.1f * length(b.hi - b.lo),
-                        fb.frames()};
+                        fb.frames(),
+                        s.clip ? std::optional<PlaneBand>(s.clip->shifted(scene.origin())) : std::nullopt};
   const bool first = fb.frames() == 0;
   const bool needs_random = !first || s.ao_samples > 0;  // jitter, AO directions
   const int tiles_x = (s.width + kTile - 1) / kTile, tiles_y = (s.height + kTile - 1) / kTile;
@@ -150,8 +157,16 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             pixel_position(fc.frame, xs + i, y, rng[i], px_of[i], py_of[i]);
             dirs[i] = fc.rays.plane_direction(px_of[i], py_of[i]);  // t is then in units of |dir|
           }
-          // Primary rays: one packet of up to 8 (invalid lanes masked off), or one by one.
-          float t[kPacket];
+          // Primary rays: one packet of up to 8 (invalid lanes masked off), or one by one; a
+          // ray the clipping band leaves nothing of is not traced.
+          bool traced[kPacket];
+          float tnear[kPacket], tfar[kPacket];
+          for (int i = 0; i < lanes; ++i) {
+            tnear[i] = 0;
+            tfar[i] = kInf;
+            traced[i] = clip_ray(tnear[i], tfar[i], fc.rays.origin(), dirs[i], fc.clip);
+          }
+          float t[kPacket], u[kPacket];
           Vec3f ng[kPacket];
           unsigned geom[kPacket], prim[kPacket];
           rtcInitIntersectContext(&ctx);
@@ -160,12 +175,12 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             alignas(32) int valid[kPacket];
             alignas(32) RTCRayHit8 rh;
             for (int i = 0; i < kPacket; ++i) {
-              valid[i] = i < lanes ? -1 : 0;
+              valid[i] = i < lanes && traced[i] ? -1 : 0;
               const Vec3f& d = dirs[i < lanes ? i : 0];
               const Vec3f& o = fc.rays.origin();
               rh.ray.org_x[i] = o.x; rh.ray.org_y[i] = o.y; rh.ray.org_z[i] = o.z;
               rh.ray.dir_x[i] = d.x; rh.ray.dir_y[i] = d.y; rh.ray.dir_z[i] = d.z;
-              rh.ray.tnear[i] = 0; rh.ray.tfar[i] = kInf; rh.ray.time[i] = 0;
+              rh.ray.tnear[i] = i < lanes ? tnear[i] : 0; rh.ray.tfar[i] = i < lanes ? tfar[i] : kInf; rh.ray.time[i] = 0;
               rh.ray.mask[i] = 0xFFFFFFFFu; rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
               rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
               rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
@@ -173,6 +188,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             rtcIntersect8(valid, scene.handle(), &ctx, &rh);
             for (int i = 0; i < lanes; ++i) {
               t[i] = rh.ray.tfar[i];
+              u[i] = rh.hit.u[i];
               ng[i] = {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]};
               geom[i] = rh.hit.geomID[i];
               prim[i] = rh.hit.primID[i];
@@ -180,14 +196,17 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
           } else {
             for (int i = 0; i < lanes; ++i) {
               RTCRayHit rh = primary_ray(fc.rays, px_of[i], py_of[i]);
-              rtcIntersect1(scene.handle(), &ctx, &rh);
+              rh.ray.tnear = tnear[i];
+              rh.ray.tfar = tfar[i];
+              if (traced[i]) rtcIntersect1(scene.handle(), &ctx, &rh);
               t[i] = rh.ray.tfar;
+              u[i] = rh.hit.u;
               ng[i] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
               geom[i] = rh.hit.geomID;
               prim[i] = rh.hit.primID;
             }
           }
-          counts.primary += std::uint64_t(lanes);
+          for (int i = 0; i < lanes; ++i) counts.primary += traced[i] ? 1 : 0;
           for (int i = 0; i < lanes; ++i) {
             const std::size_t pixel = std::size_t(y) * s.width + xs + i;
             Vec3f c = s.background;
@@ -195,7 +214,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             if (geom[i] != RTC_INVALID_GEOMETRY_ID) {
               src = scene.source(prim[i]);
               ++counts.hits;
-              c = shade(fc, fc.rays.origin(), dirs[i], t[i], ng[i], src.element, rng[i], counts);
+              c = shade(fc, fc.rays.origin(), dirs[i], t[i], ng[i], src, u[i], rng[i], counts);
             }
             fb.add(pixel, c);
             if (first) fb.set_hit(pixel, src.element == kNoElement ? kInf : t[i] * length(dirs[i]), src.element, src.segment);

@@ -7,11 +7,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "core/geometry/spatial_region.h"
 #include "core/render/camera.h"
 #include "core/render/element_colors.h"
 #include "core/render/framebuffer.h"
@@ -30,6 +32,11 @@ struct RenderSettings {
   float ao_distance = 0;                  // reach of AO rays; 0: a tenth of the scene's diagonal
   ColorBy color_by = ColorBy::id;
   std::optional<std::uint64_t> highlight;  // this element (by id) is drawn in the highlight colour
+  // Set: only these element ids (sorted) in full colour, the others faint (lighter, desaturated).
+  std::shared_ptr<const std::vector<std::uint64_t>> in_focus;
+  // Set: every ray (primary, shadow, AO) is traced only where it lies in this band, world
+  // coordinates: a clipping plane or slab cuts into the elements.
+  std::optional<PlaneBand> clip;
   Vec3f light_direction{0.35f, 0.45f, 1.0f};  // towards the light, world space
   float ambient = 0.35f;                  // ambient light intensity
   float diffuse = 0.75f;                  // directional light intensity

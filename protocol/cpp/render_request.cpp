@@ -1,6 +1,8 @@
 #include "protocol/cpp/render_request.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace de {
 
@@ -43,6 +45,17 @@ Camera parse_camera(const nlohmann::json& v, const std::string& path) {
   return c;
 }
 
+PlaneBand parse_clip(const nlohmann::json& v, const std::string& path) {
+  JsonFields f(v, path);
+  const Vec3d point = parse_vec3(f.raw("point"), f.path_of("point"));
+  const Vec3d normal = parse_vec3(f.raw("normal"), f.path_of("normal"));
+  if (!(length(normal) > 1e-30) || !std::isfinite(length(normal))) throw RequestError(f.path_of("normal"), "must be a non-zero vector");
+  const double thickness = f.number("thickness", 0, 1e30, std::numeric_limits<double>::infinity());
+  if (!(thickness > 0)) throw RequestError(f.path_of("thickness"), "must be greater than 0");
+  f.finish();
+  return clip_band(point, normal, thickness);
+}
+
 CameraChoice parse_camera_choice(const nlohmann::json& v, const std::string& path) {
   if (v.is_string()) {
     if (v.get<std::string>() != "fit") throw RequestError(path, "expected \"fit\" or a camera object");
@@ -77,6 +90,10 @@ SceneRequest parse_scene_fields(JsonFields& f) {
   const std::string joints = f.choice("joints", {"gap", "miter", "round"}, std::string(joint_mode_name(kDefaultJoints)));
   s.tubelets.joints = parse_joint_mode(joints).value_or(kDefaultJoints);
   s.tubelets.closed_ends = f.choice("ends", {"closed", "open"}, "closed") == "closed";
+  if (f.choice("context", {"hidden", "faint"}, "hidden") == "faint" && !s.elements.all) {
+    s.in_focus = std::make_shared<const std::vector<std::uint64_t>>(std::move(s.elements.ids));
+    s.elements = {};
+  }
   return s;
 }
 
@@ -90,6 +107,8 @@ void parse_render_settings(JsonFields& f, RenderSettings& s) {
   for (const ColorByName& n : color_by_names()) names.insert(n.name);
   s.color_by = parse_color_by(f.choice("color_by", names, color_by_name(s.color_by))).value_or(s.color_by);
   s.seed = std::uint64_t(f.integer("seed", 0, INT64_MAX, std::int64_t(s.seed)));
+  if (f.null("clip")) s.clip.reset();
+  else if (f.has("clip")) s.clip = parse_clip(f.raw("clip"), f.path_of("clip"));
   if (f.null("highlight")) s.highlight.reset();
   else if (f.has("highlight")) s.highlight = std::uint64_t(json_integer(f.raw("highlight"), f.path_of("highlight"), 0, INT64_MAX));
   if (const std::string bad = check_settings(s); !bad.empty()) throw RequestError("", bad);
@@ -113,6 +132,7 @@ PickRequest parse_pick_request(const nlohmann::json& body) {
   p.height = int(f.integer("height", 1, kMaxImageSide, p.height));
   p.x = f.number("x", 0, p.width);
   p.y = f.number("y", 0, p.height);
+  if (!f.null("clip") && f.has("clip")) p.clip = parse_clip(f.raw("clip"), f.path_of("clip"));
   f.finish();
   return p;
 }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,8 +48,11 @@ struct TubeletOptions {
 // What every image request shares: the scene and how to shade it.
 struct SceneRequest {
   std::string dataset;
-  ElementSelection elements;
+  ElementSelection elements;  // what the scene holds: all of them when the context is shown faint
   TubeletOptions tubelets;
+  // "context": "faint": the elements asked for (sorted ids) in full colour among the others,
+  // drawn faint; null for "hidden" (the default: the scene holds the elements asked for only).
+  std::shared_ptr<const std::vector<std::uint64_t>> in_focus;
 };
 
 // POST /render.
@@ -68,6 +72,7 @@ struct PickRequest {
   CameraChoice camera;
   int width = 1024, height = 768;
   double x = 0, y = 0;  // image position in pixels (protocol/camera.md); a pixel's centre is (i + ½, j + ½)
+  std::optional<PlaneBand> clip;  // the render's clipping band, if any: a pick sees what the image shows
 };
 PickRequest parse_pick_request(const nlohmann::json& body);
 
@@ -86,8 +91,12 @@ ElementSelection parse_element_selection(const nlohmann::json& v, const std::str
 CameraChoice parse_camera_choice(const nlohmann::json& v, const std::string& path);
 Camera parse_camera(const nlohmann::json& v, const std::string& path);
 // width, height, shadows, ao_samples, ao_distance, color_by, highlight (an element id, or null),
-// seed; missing fields keep `s`'s values.
+// clip (a plane or slab, or null), seed; missing fields keep `s`'s values.
 void parse_render_settings(JsonFields& f, RenderSettings& s);
+
+// {"point": [x, y, z], "normal": [x, y, z], "thickness": w (optional: a slab)}: the band the
+// renderer keeps (spatial_region.h).
+PlaneBand parse_clip(const nlohmann::json& v, const std::string& path);
 
 nlohmann::json camera_json(const Camera& c);
 // What an image's colour map spans, for a legend: {"by", "lo", "hi"}.

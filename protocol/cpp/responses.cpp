@@ -61,8 +61,12 @@ json dataset_list_json(const std::vector<DatasetDescription>& sets) {
   return {{"datasets", out}};
 }
 
-json dataset_detail_json(const DatasetDescription& d, const std::string& metadata) {
+json dataset_detail_json(const DatasetDescription& d, const std::string& metadata, const std::optional<AxisBox>& centre_bounds) {
   json j = dataset_json(d);
+  j["bounds"] = nullptr;
+  if (centre_bounds)
+    j["bounds"] = {{"lo", {centre_bounds->lo.x, centre_bounds->lo.y, centre_bounds->lo.z}},
+                   {"hi", {centre_bounds->hi.x, centre_bounds->hi.y, centre_bounds->hi.z}}};
   // Metadata is JSON by convention only: shown parsed when it is JSON (of bounded depth), as text otherwise.
   try {
     j["metadata"] = parse_json_body(metadata);

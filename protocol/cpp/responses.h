@@ -3,6 +3,8 @@
 // key names live here only. The session's WebSocket messages are in session_messages.h.
 #pragma once
 
+#include "core/geometry/spatial_region.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
@@ -55,7 +57,10 @@ struct DatasetDescription {
 nlohmann::json dataset_json(const DatasetDescription& d);
 nlohmann::json dataset_list_json(const std::vector<DatasetDescription>& sets);
 // GET /datasets/{name}: the description and the file's metadata (as JSON when it parses).
-nlohmann::json dataset_detail_json(const DatasetDescription& d, const std::string& metadata);
+// With `centre_bounds` (the box around every sample centre, none for a data set without
+// elements) as "bounds": {"lo", "hi"}, or null.
+nlohmann::json dataset_detail_json(const DatasetDescription& d, const std::string& metadata,
+                                   const std::optional<AxisBox>& centre_bounds = {});
 
 nlohmann::json element_stats_json(const ElementStats& s);
 // One page of a data set's element statistics; `total` counts every element the filters let through.

@@ -100,12 +100,14 @@ class DeClient:
         return self._json("GET", f"/api/v1/datasets/{name}")
 
     def elements(self, name: str, **query) -> dict:
-        """Element statistics: offset, limit, sort, order, min_length, max_length, min/max_scalar_difference."""
+        """Element statistics: offset, limit, sort, order, min_length, max_length, min/max_scalar_difference,
+        box, slab (as element_statistics)."""
         return self._json("GET", f"/api/v1/datasets/{name}/elements", params=query)
 
     def element_statistics(self, name: str, **query) -> dict:
         """Every element's statistics as columns (id, samples, linear_length, scalar_difference,
-        centre_line_length), filtered as elements() is: min_length, max_length, min/max_scalar_difference."""
+        centre_line_length), filtered as elements() is: min_length, max_length, min/max_scalar_difference,
+        box ("lo_x,lo_y,lo_z,hi_x,hi_y,hi_z") and slab ("point,normal,thickness", 7 numbers)."""
         return self._json("GET", f"/api/v1/datasets/{name}/element-statistics", params=query)
 
     def element(self, name: str, element_id: int) -> dict:

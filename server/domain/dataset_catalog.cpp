@@ -77,6 +77,33 @@ const std::vector<ElementStats>& Dataset::stats() const {
   return stats_;
 }
 
+const CentreLines& Dataset::centre_lines() const {
+  const DeeReader& r = reader();
+  std::call_once(lines_once_, [&] {
+    CentreLines out;
+    out.start.reserve(r.index().size() + 1);
+    out.points.reserve(r.sample_count());
+    for (std::size_t i = 0; i < r.index().size(); ++i) {
+      out.start.push_back(out.points.size());
+      for (const Sample& s : r.load(i).samples) out.points.push_back(s.c);
+    }
+    out.start.push_back(out.points.size());
+    lines_ = std::move(out);
+  });
+  return lines_;
+}
+
+std::optional<AxisBox> Dataset::centre_bounds() const {
+  const CentreLines& lines = centre_lines();
+  if (lines.points.empty()) return std::nullopt;
+  AxisBox b{lines.points[0], lines.points[0]};
+  for (const Vec3d& p : lines.points) {
+    b.lo = vmin(b.lo, p);
+    b.hi = vmax(b.hi, p);
+  }
+  return b;
+}
+
 bool is_dataset_name(const std::string& name) {
   if (name.empty() || name.size() > 200 || name[0] == '.') return false;
   return std::all_of(name.begin(), name.end(), [](unsigned char c) {

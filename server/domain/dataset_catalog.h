@@ -19,6 +19,7 @@
 #include "core/geometry/dee_file.h"
 #include "core/geometry/element_stats.h"
 #include "protocol/cpp/responses.h"
+#include "server/domain/element_query.h"
 
 namespace de {
 
@@ -48,6 +49,10 @@ class Dataset {
   // Throws DeeError (the file is bad) naming the file.
   const DeeReader& reader() const;
   const std::vector<ElementStats>& stats() const;
+  // Every element's centre line, read from the file on the first spatial query only.
+  const CentreLines& centre_lines() const;
+  // The box around every sample centre (from centre_lines()); none without elements.
+  std::optional<AxisBox> centre_bounds() const;
   // The file's problem, if opening it failed.
   std::optional<std::string> error() const;
   // What GET /datasets tells of it (opens the file, if not yet open).
@@ -59,7 +64,8 @@ class Dataset {
   std::string label_;
   FileIdentity identity_;
   std::uint64_t version_;
-  mutable std::once_flag open_once_, stats_once_;
+  mutable std::once_flag open_once_, stats_once_, lines_once_;
+  mutable CentreLines lines_;
   mutable std::unique_ptr<DeeReader> reader_;
   mutable std::optional<std::string> error_;
   mutable std::vector<ElementStats> stats_;

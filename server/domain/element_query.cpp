@@ -1,6 +1,7 @@
 #include "server/domain/element_query.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace de {
 
@@ -19,15 +20,18 @@ double sort_value(ElementSortKey key, const ElementStats& s) {
 
 }  // namespace
 
-std::vector<const ElementStats*> filter_elements(const ElementFilters& filters, const std::vector<ElementStats>& stats) {
+std::vector<const ElementStats*> filter_elements(const ElementFilters& filters, const std::vector<ElementStats>& stats,
+                                                 const CentreLines* lines) {
+  if (filters.spatial() && (!lines || lines->start.size() != stats.size() + 1))
+    throw std::invalid_argument("a spatial filter needs every element's centre line");
   std::vector<const ElementStats*> chosen;
-  for (const ElementStats& s : stats)
-    if (filters.pass(s)) chosen.push_back(&s);
+  for (std::size_t i = 0; i < stats.size(); ++i)
+    if (filters.pass(stats[i]) && (!filters.spatial() || filters.pass(lines->of(i)))) chosen.push_back(&stats[i]);
   return chosen;
 }
 
-ElementPage answer_element_query(const ElementQuery& q, const std::vector<ElementStats>& stats) {
-  std::vector<const ElementStats*> chosen = filter_elements(q.filters, stats);
+ElementPage answer_element_query(const ElementQuery& q, const std::vector<ElementStats>& stats, const CentreLines* lines) {
+  std::vector<const ElementStats*> chosen = filter_elements(q.filters, stats, lines);
   const bool ascending = q.order == SortOrder::ascending;
   std::stable_sort(chosen.begin(), chosen.end(), [&](const ElementStats* a, const ElementStats* b) {
     const double ka = sort_value(q.sort, *a), kb = sort_value(q.sort, *b);

@@ -42,6 +42,7 @@ inline ImageOrder image_order(const RenderRequest& r, FrameKind kind) {
   order.view_width = r.settings.width;
   order.view_height = r.settings.height;
   order.settings = r.settings;
+  order.settings.in_focus = r.scene.in_focus;
   order.accumulate = r.accumulate;
   order.format = r.format;
   order.quality = r.quality;

@@ -45,9 +45,9 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
   settings.closed_ends = options.closed_ends;
   out->scene = std::make_unique<RenderScene>(device_, ptrs, settings);
   // Tubelets are stored once in our array; Embree's primitives are their spans, each a leaf
-  // reference and about one BVH node (≈ 64 bytes).
+  // reference and about one BVH node (≈ 64 bytes); each sample has three quantities for colouring.
   out->bytes = out->scene->primitive_count() * sizeof(Tubelet) + out->scene->span_count() * (sizeof(TubeletSpan) + 4 + 64) +
-               sizeof(SceneElement) * elements.size();
+               sizeof(SceneElement) * elements.size() + 3 * sizeof(float) * out->scene->sample_values(SampleQuantity::sigma).size();
   out->build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -14,6 +14,10 @@ std::shared_ptr<const Dataset> find_dataset(const ServerContext& ctx, const std:
 std::shared_ptr<const CachedScene> scene_for(ServerContext& ctx, const SceneRequest& r) {
   const auto d = find_dataset(ctx, r.dataset);
   try {
+    if (r.in_focus)
+      for (const std::uint64_t id : *r.in_focus)
+        if (!d->reader().find(id))
+          throw NotFound("elements", "no element with id " + std::to_string(id) + " in data set '" + d->name() + "'");
     return ctx.scenes.get(d, r.elements, r.tubelets);
   } catch (const DeeError& e) {
     throw InvalidField("dataset", e.what());

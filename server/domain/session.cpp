@@ -191,6 +191,7 @@ void Session::render_once(std::uint64_t ticket) {
     // starts afresh with the first still frame.
     const bool small = choice.scale < 1;
     RenderSettings rs = settings.render;
+    rs.in_focus = scene_request.in_focus;
     if (small) {
       rs.width = std::max(1, int(std::lround(rs.width * choice.scale)));
       rs.height = std::max(1, int(std::lround(rs.height * choice.scale)));

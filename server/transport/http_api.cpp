@@ -118,20 +118,20 @@ struct HttpApi::Impl {
   }
   void get_dataset(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
-    send_json(res, dataset_detail_json(d->description(), d->reader().metadata()));
+    send_json(res, dataset_detail_json(d->description(), d->reader().metadata(), d->centre_bounds()));
   }
   void list_elements(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
     const auto& stats = d->stats();
     const ElementQuery query = parse_element_query(query_parameters(req));
-    const ElementPage page = answer_element_query(query, stats);
+    const ElementPage page = answer_element_query(query, stats, query.filters.spatial() ? &d->centre_lines() : nullptr);
     send_json(res, element_page_json(d->name(), page.total, query.offset, query.limit, page.elements));
   }
   void element_statistics(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
     const ElementFilters filters = parse_element_filters(query_parameters(req));
     send_json(res, element_columns_json(d->name(), d->reader().cell_size(), metadata_taylor_scale_cells(d->reader().metadata()),
-                                        filter_elements(filters, d->stats())));
+                                        filter_elements(filters, d->stats(), filters.spatial() ? &d->centre_lines() : nullptr)));
   }
   void get_element(const Request& req, Response& res) {
     const auto d = find_dataset(ctx, req.matches[1]);
@@ -184,7 +184,7 @@ struct HttpApi::Impl {
     const auto cached = renders.scene(p.scene);
     const RenderScene& scene = *cached->scene;
     const Camera camera = resolve_camera(p.camera, scene, p.width, p.height);
-    send_json(res, pick_json(pick(scene, camera, p.width, p.height, p.x, p.y), camera));
+    send_json(res, pick_json(pick(scene, camera, p.width, p.height, p.x, p.y, p.clip), camera));
   }
 
   // --- sessions ---

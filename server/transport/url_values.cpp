@@ -52,6 +52,24 @@ double QueryParameters::number(const std::string& key, double lo, double hi, dou
   return text ? url_number(*text, key, lo, hi) : fallback;
 }
 
+std::optional<std::vector<double>> QueryParameters::numbers(const std::string& key, std::size_t count, double lo,
+                                                           double hi) const {
+  const auto text = lookup_(key);
+  if (!text) return std::nullopt;
+  std::vector<std::string> parts;
+  std::size_t from = 0;
+  for (;;) {
+    const std::size_t comma = text->find(',', from);
+    parts.push_back(text->substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+    if (comma == std::string::npos || parts.size() > count) break;
+    from = comma + 1;
+  }
+  if (parts.size() != count) throw RequestError(key, "expected " + std::to_string(count) + " numbers separated by commas");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(url_number(parts[i], key + "[" + std::to_string(i) + "]", lo, hi));
+  return out;
+}
+
 std::int64_t QueryParameters::integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback) const {
   const auto text = lookup_(key);
   return text ? url_integer(*text, key, lo, hi) : fallback;

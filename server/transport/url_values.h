@@ -23,6 +23,9 @@ class QueryParameters {
 
   double number(const std::string& key, double lo, double hi, double fallback) const;
   std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::int64_t fallback) const;
+  // Exactly `count` comma-separated numbers, each in [lo, hi] (none when absent); an error names
+  // the parameter and the position ("box[3]").
+  std::optional<std::vector<double>> numbers(const std::string& key, std::size_t count, double lo, double hi) const;
   // One of `words` (the first when absent); its position in the list.
   std::size_t choice(const std::string& key, const std::vector<std::string>& words) const;
 

@@ -10,6 +10,7 @@ target_sources(de_unit_tests PRIVATE
   geometry/tubelet_test.cpp
   geometry/tubelet_intersect_test.cpp
   geometry/stability_test.cpp
+  geometry/spatial_region_test.cpp
   demo/demo_scenes_test.cpp
   export/vtk_polydata_test.cpp
   render/camera_test.cpp

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "tests/unit/support/test_seed.h"
@@ -57,6 +58,42 @@ TEST(RenderRequest, SelectionsAreSortedAndUnique) {
   const RenderRequest r = parse_render_request({{"dataset", "d"}, {"elements", {5, 3, 5, 1}}});
   EXPECT_FALSE(r.scene.elements.all);
   EXPECT_EQ(r.scene.elements.ids, (std::vector<std::uint64_t>{1, 3, 5}));
+}
+
+TEST(RenderRequest, ClipIsAPlaneOrASlabOrNull) {
+  const RenderRequest plane = parse_render_request({{"dataset", "d"}, {"clip", {{"point", {1, 2, 3}}, {"normal", {0, 3, 0}}}}});
+  ASSERT_TRUE(plane.settings.clip.has_value());
+  EXPECT_EQ(plane.settings.clip->normal, (Vec3d{0, 1, 0}));
+  EXPECT_EQ(plane.settings.clip->lo, 0);
+  EXPECT_EQ(plane.settings.clip->hi, std::numeric_limits<double>::infinity());
+  const RenderRequest slab =
+      parse_render_request({{"dataset", "d"}, {"clip", {{"point", {0, 0, 0}}, {"normal", {1, 0, 0}}, {"thickness", 4}}}});
+  EXPECT_EQ(slab.settings.clip->lo, -2);
+  EXPECT_EQ(slab.settings.clip->hi, 2);
+  EXPECT_FALSE(parse_render_request({{"dataset", "d"}, {"clip", nullptr}}).settings.clip.has_value());
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0, 0}}, {"normal", {0, 0, 0}}}}}), "clip.normal");
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0}}, {"normal", {0, 0, 1}}}}}), "clip.point");
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"normal", {0, 0, 1}}}}}), "clip.point");
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"thickness", 0}}}}), "clip.thickness");
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"side", 1}}}}), "clip.side");
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", "front"}}), "clip");
+  const PickRequest pick = parse_pick_request(
+      {{"dataset", "d"}, {"x", 1}, {"y", 1}, {"clip", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"thickness", 2}}}});
+  ASSERT_TRUE(pick.clip.has_value());
+  EXPECT_EQ(pick.clip->hi, 1);
+  EXPECT_FALSE(parse_pick_request({{"dataset", "d"}, {"x", 1}, {"y", 1}, {"clip", nullptr}}).clip.has_value());
+}
+
+TEST(RenderRequest, AFaintContextHoldsEveryElementAndFocusesOnTheSelection) {
+  const RenderRequest faint = parse_render_request({{"dataset", "d"}, {"elements", {9, 2, 9}}, {"context", "faint"}});
+  EXPECT_TRUE(faint.scene.elements.all);
+  ASSERT_TRUE(faint.scene.in_focus != nullptr);
+  EXPECT_EQ(*faint.scene.in_focus, (std::vector<std::uint64_t>{2, 9}));
+  const RenderRequest hidden = parse_render_request({{"dataset", "d"}, {"elements", {9, 2}}, {"context", "hidden"}});
+  EXPECT_FALSE(hidden.scene.elements.all);
+  EXPECT_EQ(hidden.scene.in_focus, nullptr);
+  EXPECT_EQ(parse_render_request({{"dataset", "d"}, {"context", "faint"}}).scene.in_focus, nullptr) << "all: nothing faint";
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"context", "dim"}}), "context");
 }
 
 TEST(JobRequest, NeedsExactlyOnePath) {

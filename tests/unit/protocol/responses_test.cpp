@@ -19,6 +19,9 @@ TEST(Responses, DatasetWithAndWithoutItsFile) {
   EXPECT_EQ(dataset_json(bad).dump(), R"({"error":"broken.dee: bad magic","file_bytes":9,"name":"broken"})");
   EXPECT_EQ(dataset_detail_json(ok, R"({"source":"demo"})")["metadata"], json({{"source", "demo"}}));
   EXPECT_EQ(dataset_detail_json(ok, "plain words")["metadata"], "plain words");
+  EXPECT_TRUE(dataset_detail_json(ok, "")["bounds"].is_null());
+  EXPECT_EQ(dataset_detail_json(ok, "", AxisBox{{-1, 0, 2}, {3, 4, 5.5}})["bounds"],
+            json({{"lo", {-1.0, 0.0, 2.0}}, {"hi", {3.0, 4.0, 5.5}}}));
   EXPECT_EQ(dataset_list_json({ok, bad})["datasets"].size(), 2u);
 }
 

@@ -96,6 +96,18 @@ TEST_F(ApproximationBatch, TheFieldsTaylorScaleReachesTheDeeMetadata) {
   s.output_pattern = out.file("d{delta}.dee");
   const BatchResult r = approximate_file(file, s);
   EXPECT_EQ(metadata_taylor_scale_cells(DeeReader(r.outputs[0].file).metadata()), file.taylor_scale_cells());
+  // The field's domain too, in the elements' coordinates: every centre lies within a cell of it
+  // (extrema are refined between grid points, here across the periodic boundary).
+  const DeeReader dee(r.outputs[0].file);
+  const nlohmann::json meta = nlohmann::json::parse(dee.metadata());
+  const AxisBox domain = field_domain(file);
+  const double n_minus = file.periodic() ? 24 : 23;
+  EXPECT_EQ(meta["domain"]["hi"], nlohmann::json::array({n_minus * 0.5, n_minus * 0.5, n_minus * 0.5}));
+  const AxisBox grown{domain.lo - Vec3d{0.5, 0.5, 0.5}, domain.hi + Vec3d{0.5, 0.5, 0.5}};
+  const DataSet d = dee.load_all();
+  ASSERT_FALSE(d.elements.empty());
+  for (const Element& e : d.elements)
+    for (const Sample& smp : e.samples) EXPECT_TRUE(polyline_meets_box(std::span(&smp.c, 1), grown)) << e.id;
 }
 
 TEST_F(ApproximationBatch, FilesDoNotDependOnTheThreadCount) {
@@ -160,6 +172,10 @@ TEST(ApproximationMetadata, PaperFilesKeepTheirMetadataAndCalibratedOnesNameThei
   EXPECT_EQ(m["section_coverage"], 0.75);
   EXPECT_FALSE(m.contains("taylor_scale_cells"));
   EXPECT_EQ(nlohmann::json::parse(approximation_metadata("des.h5", 5, s, 7.25))["taylor_scale_cells"], 7.25);
+  EXPECT_FALSE(m.contains("domain"));
+  const nlohmann::json d = nlohmann::json::parse(approximation_metadata("des.h5", 5, s, 0, AxisBox{{0, 0, 0}, {64, 32, 16}}));
+  EXPECT_EQ(d["domain"]["lo"], nlohmann::json::array({0.0, 0.0, 0.0}));
+  EXPECT_EQ(d["domain"]["hi"], nlohmann::json::array({64.0, 32.0, 16.0}));
 }
 
 TEST_F(ApproximationBatch, CalibratedSectionsCoverMoreThanThePapers) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 #include "core/demo/demo_scenes.h"
 #include "core/render/renderer.h"
@@ -14,13 +15,16 @@ namespace {
 // What a pick at a pixel centre reports is what the first frame's buffers hold there: the same
 // element, the same sample pair, the same depth. Every pixel of two scenes, packets and single
 // rays both.
-void expect_picks_match_the_image(const std::string& name, bool packets) {
+// With a clipping band both cut their rays alike.
+void expect_picks_match_the_image(const std::string& name, bool packets, std::optional<PlaneBand> clip = {},
+                                  int min_hits_per_mille = 50) {
   const DataSet d = demo_scene(name, 2);
   const RenderScene scene(test_device(), pointers(d.elements), TubeletSettings{});
   RenderSettings s;
   s.width = 96;
   s.height = 64;
   s.packets = packets;
+  s.clip = clip;
   const Camera camera = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
   Framebuffer fb(s.width, s.height);
   render_frame(scene, camera, s, fb);
@@ -28,7 +32,7 @@ void expect_picks_match_the_image(const std::string& name, bool packets) {
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x) {
       const std::size_t p = std::size_t(y) * s.width + x;
-      const auto hit = pick(scene, camera, s.width, s.height, x + 0.5, y + 0.5);
+      const auto hit = pick(scene, camera, s.width, s.height, x + 0.5, y + 0.5, clip);
       ASSERT_EQ(hit.has_value(), fb.element()[p] != kNoElement) << name << " pixel " << x << ", " << y;
       if (!hit) continue;
       ++hits;
@@ -37,12 +41,43 @@ void expect_picks_match_the_image(const std::string& name, bool packets) {
       EXPECT_NEAR(hit->depth, fb.depth()[p], 1e-5f * fb.depth()[p]);
       EXPECT_NEAR(length(hit->point - camera.position), hit->depth, 1e-4f * hit->depth);
     }
-  EXPECT_GT(hits, s.width * s.height / 20) << "the scene fills part of the view";
+  EXPECT_GT(hits, s.width * s.height * min_hits_per_mille / 1000) << "the scene fills part of the view";
 }
 
 TEST(Pick, AgreesWithTheFirstFrameAtEveryPixel) {
   expect_picks_match_the_image("helix", true);
   expect_picks_match_the_image("population", false);
+}
+
+TEST(Pick, AgreesWithTheFirstFrameThroughAClipPlaneAndASlab) {
+  const DataSet d = demo_scene("population", 2);
+  const RenderScene scene(test_device(), pointers(d.elements), TubeletSettings{});
+  const Vec3d centre = 0.5 * (scene.bounds().lo + scene.bounds().hi);
+  expect_picks_match_the_image("population", true, clip_band(centre, {0.3, -1, 0.2}), 10);
+  expect_picks_match_the_image("population", false, clip_band(centre, {1, 0.5, 0}, 6), 5);
+}
+
+TEST(Pick, AClipPlaneInFrontOfAHitShowsWhatLiesBehindIt) {
+  const DataSet d = demo_scene("population", 2);
+  const RenderScene scene(test_device(), pointers(d.elements), TubeletSettings{});
+  const Camera camera = fit_to_bounds(scene.bounds(), 1.0f);
+  const Vec3d view = normalize(camera.target - camera.position);
+  int behind = 0, tried = 0;
+  for (int y = 2; y < 100; y += 4)
+    for (int x = 2; x < 100; x += 4) {
+      const auto front = pick(scene, camera, 100, 100, x, y);
+      if (!front) continue;
+      ++tried;
+      // A plane facing away from the camera, just behind the hit: the front surface is cut away.
+      const PlaneBand band = clip_band(front->point + 1e-3 * view, view);
+      const auto after = pick(scene, camera, 100, 100, x, y, band);
+      if (!after) continue;
+      ++behind;
+      EXPECT_GT(after->depth, front->depth);
+      EXPECT_GE(band.signed_distance(after->point), -1e-3);
+    }
+  EXPECT_GT(tried, 10);
+  EXPECT_GT(behind, 0) << "some tube lies behind another, or the ray sees the cut tube's inside";
 }
 
 TEST(Pick, MissesOutsideTheScene) {

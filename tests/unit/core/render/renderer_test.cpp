@@ -253,16 +253,80 @@ TEST(Renderer, ElementColoursAreStableAcrossSelections) {
   const DataSet d = demo_scene("population");
   const RenderScene all(test_device(), pointers(d.elements), {});
   const RenderScene some(test_device(), {&d.elements[42], &d.elements[7]}, {});
-  const auto a = element_colors(all, ColorBy::id), b = element_colors(some, ColorBy::id);
-  EXPECT_EQ(b[0], a[42]);
-  EXPECT_EQ(b[1], a[7]);
-  EXPECT_FALSE(a[42] == a[7]);
+  const ElementPalette a(all, {ColorBy::id}), b(some, {ColorBy::id});
+  EXPECT_EQ(b.element(0), a.element(42));
+  EXPECT_EQ(b.element(1), a.element(7));
+  EXPECT_FALSE(a.element(42) == a.element(7));
   // By value: the colour map spans the scene's range, so the longest element gets the top colour.
-  const auto by_length = element_colors(all, ColorBy::length);
+  const ElementPalette by_length(all, {ColorBy::length});
   std::size_t longest = 0;
   for (std::size_t i = 0; i < all.elements().size(); ++i)
     if (all.elements()[i].linear_length > all.elements()[longest].linear_length) longest = i;
-  for (std::size_t i = 0; i < by_length.size(); ++i) EXPECT_LE(by_length[i].z + by_length[i].y, by_length[longest].z + by_length[longest].y + 1e-6f);
+  for (std::size_t i = 0; i < all.elements().size(); ++i)
+    EXPECT_LE(by_length.element(i).z + by_length.element(i).y, by_length.element(longest).z + by_length.element(longest).y + 1e-6f);
+}
+
+TEST(Renderer, AClipPlaneCutsRaysNotElements) {
+  const DataSet d = demo_scene("population", 2);
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small();
+  s.shadows = true;
+  const Camera cam = fit_to_bounds(scene.bounds(), float(s.width) / float(s.height));
+  Framebuffer plain(s.width, s.height);
+  render_frame(scene, cam, s, plain);
+  const Box3d b = scene.bounds();
+  const Vec3d centre = 0.5 * (b.lo + b.hi);
+  // Keeping a side the whole scene lies on: the same image, bit for bit.
+  {
+    RenderSettings k = s;
+    k.clip = clip_band(b.lo - Vec3d{1, 1, 1}, {1, 0, 0});
+    Framebuffer fb(s.width, s.height);
+    render_frame(scene, cam, k, fb);
+    EXPECT_EQ(fb.rgb(), plain.rgb());
+  }
+  // Keeping only what lies beyond the scene: background, and no shadow ray.
+  {
+    RenderSettings k = s;
+    k.clip = clip_band(b.hi + Vec3d{1, 1, 1}, {1, 0, 0});
+    Framebuffer fb(s.width, s.height);
+    const RayCounts c = render_frame(scene, cam, k, fb);
+    EXPECT_EQ(hit_pixels(fb), 0u);
+    EXPECT_EQ(c.shadow, 0u);
+  }
+  // Through the middle: every hit on the kept side (the frame's depth along the pixel's ray),
+  // the elements cut open rather than dropped, and what was cut away casts no shadow.
+  RenderSettings k = s;
+  k.clip = clip_band(centre, {-1, -0.2, -0.1});  // keeps the far half: the camera looks into the cut
+  Framebuffer cut(s.width, s.height);
+  render_frame(scene, cam, k, cut);
+  EXPECT_GT(hit_pixels(cut), 0u);
+  EXPECT_NE(cut.rgb(), plain.rgb());
+  const std::vector<float> a = plain.rgb(), c = cut.rgb();
+  const CameraRays rays(cam, s.width, s.height, {0, 0, 0});
+  std::set<std::uint32_t> cut_open;  // elements with pixels on both sides of the plane unclipped
+  int same_surface = 0, brighter = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const std::size_t p = std::size_t(y) * s.width + x;
+      const Vec3d dir = normalize(Vec3d(rays.plane_direction(x + 0.5f, y + 0.5f)));
+      if (cut.element()[p] != kNoElement) {
+        const Vec3d hit = cam.position + double(cut.depth()[p]) * dir;
+        EXPECT_GE(k.clip->signed_distance(hit), -1e-3) << x << ", " << y;
+      }
+      if (plain.element()[p] != kNoElement) {
+        const Vec3d hit = cam.position + double(plain.depth()[p]) * dir;
+        if (k.clip->signed_distance(hit) < 0 && cut.element()[p] == plain.element()[p]) cut_open.insert(plain.element()[p]);
+      }
+      if (cut.element()[p] != kNoElement && cut.element()[p] == plain.element()[p] &&
+          std::fabs(cut.depth()[p] - plain.depth()[p]) < 1e-4f * plain.depth()[p]) {
+        ++same_surface;
+        for (int ch = 0; ch < 3; ++ch) EXPECT_GE(c[3 * p + ch], a[3 * p + ch] - 1e-6f) << x << ", " << y;
+        brighter += c[3 * p] > a[3 * p] + 1e-4f;
+      }
+    }
+  EXPECT_GT(same_surface, 0);
+  EXPECT_FALSE(cut_open.empty()) << "an element crossing the plane shows through its cut";
+  EXPECT_GT(brighter, 0) << "some shadow came from the part cut away";
 }
 
 TEST(Renderer, RejectsBadSettings) {

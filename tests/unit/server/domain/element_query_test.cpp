@@ -88,5 +88,31 @@ TEST(ElementQuery, PagesAndOffsetsPastTheEnd) {
   EXPECT_TRUE(answer_element_query(q, stats).elements.empty());
 }
 
+TEST(ElementQuery, BoxAndSlabFiltersTestEachCentreLineAndCombineWithTheOthers) {
+  const auto stats = table();  // ids 5, 1, 9, 3
+  CentreLines lines;
+  const std::vector<std::vector<Vec3d>> centres = {
+      {{0, 0, 0}, {10, 0, 0}},              // 5: along x, through the box
+      {{0, 5, 0}, {1, 5, 0}, {2, 5, 0.2}},  // 1: above it, in the slab
+      {{5, -5, 0}, {5, 5, 0}},              // 9: crosses the box, in the slab
+      {{20, 20, 20}, {21, 20, 20}},         // 3: far away
+  };
+  for (const auto& c : centres) {
+    lines.start.push_back(lines.points.size());
+    lines.points.insert(lines.points.end(), c.begin(), c.end());
+  }
+  lines.start.push_back(lines.points.size());
+  ElementQuery q;
+  q.filters.box = AxisBox{{4, -1, -1}, {6, 1, 1}};
+  EXPECT_EQ(ids(answer_element_query(q, stats, &lines)), (std::vector<std::uint64_t>{5, 9}));
+  q.filters.box.reset();
+  q.filters.slab = clip_band({0, 0, 0}, {0, 0, 1}, 1);
+  EXPECT_EQ(ids(answer_element_query(q, stats, &lines)), (std::vector<std::uint64_t>{1, 5, 9}));
+  q.filters.box = AxisBox{{4, -1, -1}, {6, 1, 1}};
+  q.filters.scalar_difference = {0.4, 1};  // with the statistics: 9 alone
+  EXPECT_EQ(ids(answer_element_query(q, stats, &lines)), (std::vector<std::uint64_t>{9}));
+  EXPECT_THROW(answer_element_query(q, stats), std::invalid_argument) << "a spatial filter without centre lines";
+}
+
 }  // namespace
 }  // namespace de

@@ -103,5 +103,27 @@ TEST(ElementQueryParameters, EveryBadParameterIsNamed) {
   EXPECT_EQ(field_of({{"sort", "samples"}, {"limit", "10000"}, {"offset", "9223372036854775807"}}), "<accepted>");
 }
 
+TEST(ElementQueryParameters, BoxAndSlabAreCommaSeparatedNumbers) {
+  const ElementFilters f = parse_element_filters(params({{"box", "0,1,2,3,4.5,5"}, {"slab", "1,2,3,0,0,2,4"}}));
+  ASSERT_TRUE(f.box && f.slab);
+  EXPECT_EQ(f.box->lo, (Vec3d{0, 1, 2}));
+  EXPECT_EQ(f.box->hi, (Vec3d{3, 4.5, 5}));
+  EXPECT_EQ(f.slab->point, (Vec3d{1, 2, 3}));
+  EXPECT_EQ(f.slab->normal, (Vec3d{0, 0, 1}));
+  EXPECT_EQ(f.slab->lo, -2);
+  EXPECT_EQ(f.slab->hi, 2);
+  EXPECT_FALSE(parse_element_filters(params({})).spatial());
+  EXPECT_EQ(field_of({{"box", "0,1,2,3,4"}}), "box");            // too few
+  EXPECT_EQ(field_of({{"box", "0,1,2,3,4,5,6"}}), "box");        // too many
+  EXPECT_EQ(field_of({{"box", "0,1,2,3,4,"}}), "box[5]");        // an empty one
+  EXPECT_EQ(field_of({{"box", "0,1,nan,3,4,5"}}), "box[2]");
+  EXPECT_EQ(field_of({{"box", "3,0,0,1,1,1"}}), "box");          // lo > hi
+  EXPECT_EQ(field_of({{"box", "0,0,0,1e31,1,1"}}), "box[3]");
+  EXPECT_EQ(field_of({{"box", std::string(100000, ',')}}), "box");
+  EXPECT_EQ(field_of({{"slab", "0,0,0,0,0,0,1"}}), "slab");      // no normal
+  EXPECT_EQ(field_of({{"slab", "0,0,0,0,0,1,0"}}), "slab");      // no thickness
+  EXPECT_EQ(field_of({{"slab", "0,0,0,0,0,1,-1"}}), "slab");
+}
+
 }  // namespace
 }  // namespace de
