@@ -22,7 +22,7 @@ if [ "${DE_SANITIZE:-1}" != 0 ]; then
   san_dir="$build_dir/sanitize"
   cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_SANITIZE=ON > /dev/null
   cmake --build "$san_dir" --target de_unit_tests de-server de-scene
-  "$san_dir/bin/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Joints.*:FarOrigin.*:Cubic*:FieldIo.*:SpectralBox.*:DnsSolver.*:DnsRun.*:DnsField.*:TrajectoryFile.*:RenderRequest.*:JobRequest.*:ClientMessage.*:RequestParsing.*:AccessPolicy.*:RenderScheduler.*:SceneCache.*:DatasetCatalog.*:ElementQuery.*:ElementQueryParameters.*:UrlValues.*:ErrorAnswer.*:Responses.*:Session.*:SessionManager.*:JobManager.*:JobState.*:Metrics.*:AtomicFile.*:Eigen2.*:ImageFormat.*:MovingQuality.*:FrameDepth.*:Framebuffer.*:AcceptEncoding.*:VtkPolyData.*' \
+  "$san_dir/bin/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Joints.*:FarOrigin.*:Cubic*:FieldIo.*:SpectralBox.*:DnsSolver.*:DnsRun.*:DnsField.*:TrajectoryFile.*:RenderRequest.*:JobRequest.*:ClientMessage.*:RequestParsing.*:AccessPolicy.*:RenderScheduler.*:SceneCache.*:DatasetCatalog.*:ElementQuery.*:ElementQueryParameters.*:UrlValues.*:ErrorAnswer.*:Responses.*:Session.*:SessionManager.*:JobManager.*:JobState.*:Metrics.*:AtomicFile.*:Eigen2.*:ImageFormat.*:MovingQuality.*:FrameDepth.*:Framebuffer.*:AcceptEncoding.*:VtkPolyData.*:SpatialRegion.*:ElementStats.*:ElementColors.*:Pick.*' \
     --gtest_brief=1
 fi
 

@@ -436,8 +436,8 @@ components:
         none.
       properties:
         point: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
-        normal: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: non-zero, any length}
-        thickness: {type: number, exclusiveMinimum: 0}
+        normal: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: "non-zero, any length"}
+        thickness: {type: number, minimum: 0, exclusiveMinimum: true}
     Context:
       type: string
       enum: [hidden, faint]

@@ -148,6 +148,19 @@ def test_faint_context_shows_the_others_lighter_and_picks_them(client):
         assert max(r, g, b) - min(r, g, b) < 60, "faint: desaturated"
     r = client.session.post(client.base + "/api/v1/render", json={"dataset": "population", "elements": [999999], "context": "faint"})
     assert r.status_code == 404 and r.json()["error"]["field"] == "elements"
+    # A session takes the context too: its faint frame shows more than the selection alone.
+    images = []
+    for context in ("hidden", "faint"):
+        with open_session(client, dataset="population", elements=ids, context=context, camera=cam, width=64, height=48,
+                          max_accumulation=1) as s:
+            frame = next_frame(s)
+            check("frame_header", frame.header)
+            assert frame.image.size == (64, 48)
+            images.append(frame.image.convert("RGB"))
+    # JPEG: a pixel is an element's where it is well away from the corner's background.
+    far = lambda img: sum(max(abs(a - b) for a, b in zip(img.getpixel((x, y)), img.getpixel((0, 0)))) > 30
+                          for y in range(48) for x in range(64))
+    assert far(images[1]) > far(images[0])
 
 
 def test_colour_along_the_elements_reports_the_range_over_samples(client, population_lines):
