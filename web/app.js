@@ -35,8 +35,9 @@ let linkedBox = null, linkedFaint = false, linkedCut = null;
 // whether a brush or box is being applied (its selection then keeps them).
 let stats = null, insideBrush = null, applyingSelection = false;
 
-// --- URL hash: ds=NAME&el=all|1,2,3&br=l0,l1,d0,d1&bx=x0,y0,z0,x1,y1,z1&ctx=faint&cut=mode,nx,ny,nz,at,flip,thickness
-// &cam=tx,ty,tz,dist,az,el,fovy (br, bx: a brush and/or box, whose elements are shown; then no el) ---
+// --- URL hash: ds=NAME&el=all|1,2,3&br=l0,l1,d0,d1&bx=x0,y0,z0,x1,y1,z1&ctx=faint
+// &cut=mode,nx,ny,nz,at,flip,thickness,selects&cam=tx,ty,tz,dist,az,el,fovy (br, bx and a cut's slab
+// that selects: whose elements are shown; then no el) ---
 function readHash() {
   const h = new URLSearchParams(location.hash.slice(1));
   if (h.get("ds")) shared.dataset = h.get("ds");
@@ -60,7 +61,7 @@ function currentHash() {
   const box = region.boxParameter();
   if (shared.brush) h.set("br", [shared.brush.l0, shared.brush.l1, shared.brush.d0, shared.brush.d1].join(","));
   if (box) h.set("bx", box);
-  if (!shared.brush && !box) h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
+  if (!shared.brush && !Object.keys(region.query()).length) h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
   if (region.context() === "faint") h.set("ctx", "faint");
   if (region.cutParameter()) h.set("cut", region.cutParameter());
   if (camera.known) h.set("cam", camera.encode());
@@ -138,7 +139,7 @@ const data = createDataPanel({
     if (stats) stats.mark(selection, pickedId);
   },
   onIsolate: (id) => data.showElements([id]),
-  extraQuery: () => (region.boxParameter() ? { box: region.boxParameter() } : {}),
+  extraQuery: () => region.query(),
   onFlyTo: (id) => focus.flyTo(id).catch((e) => showError(e.message)),
   onFind: async (text) => {
     const element = await focus.find(text);
@@ -185,14 +186,14 @@ function brushIds(brush) {
   const columns = stats.columns();
   return insideBrush(columns, brush).map((i) => columns.id[i]);
 }
-// The brush and the box together select the elements shown: a brush alone by the statistics'
-// columns, with a box by the element API's spatial query (with the brush's bounds as filters).
+// The brush, the box and the slab together select the elements shown: a brush alone by the
+// statistics' columns, with a box or slab by the element API's spatial query (with the brush's
+// bounds as filters).
 // The filter boxes take the brush's bounds and the table adds the box, so it lists exactly what
 // the API lets through; the view shows those elements. False if nothing is selected.
 async function selectedIds() {
-  const brush = shared.brush, box = region.boxParameter();
-  if (!box) return brush ? brushIds(brush) : "all";
-  const q = { box };
+  const brush = shared.brush, q = region.query();
+  if (!Object.keys(q).length) return brush ? brushIds(brush) : "all";
   if (brush) Object.assign(q, { min_length: brush.l0, max_length: brush.l1, min_scalar_difference: brush.d0, max_scalar_difference: brush.d1 });
   return (await api.elementStatistics(shared.dataset, q)).id;
 }
@@ -201,8 +202,9 @@ async function applySelection() {
   try {
     const ids = await selectedIds();
     if (ids !== "all" && !ids.length) {
-      const box = region.boxParameter();
-      showError(box ? `No element passes through the box${shared.brush ? " within the brush" : ""}.` : "No element lies in the brush.");
+      const q = region.query();
+      const place = q.box && q.slab ? "passes through the box and lies in the slab" : q.box ? "passes through the box" : "lies in the slab";
+      showError(Object.keys(q).length ? `No element ${place}${shared.brush ? " within the brush" : ""}.` : "No element lies in the brush.");
       return false;
     }
     await data.setFilters(shared.brush);
@@ -284,7 +286,7 @@ async function main() {
     } else {
       shared.brush = null;
     }
-    if (shared.brush || region.boxParameter()) {
+    if (shared.brush || Object.keys(region.query()).length) {
       const ids = await selectedIds();
       if (ids.length) shared.elements = ids;
       else shared.brush = null;

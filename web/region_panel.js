@@ -2,8 +2,9 @@
 // (across x, y, z or the view direction, moved by a slider over the data set's extent) is a
 // render setting: the server clips every ray, so elements the plane crosses are cut open. A box
 // (its corners as numbers, or moved to the picked point) selects the elements whose centre
-// lines pass through it, by the element API's spatial query, together with the statistics
-// brush. "Others faint" shows what is not selected lighter and desaturated instead of hiding it.
+// lines pass through it, and the cut's slab those lying within it, by the element API's spatial
+// query, together with the statistics brush. "Others faint" shows what is not selected lighter
+// and desaturated instead of hiding it.
 const $ = (id) => document.getElementById(id);
 const AXES = { x: [1, 0, 0], y: [0, 1, 0], z: [0, 0, 1] };
 const CORNERS = ["box-lo-x", "box-lo-y", "box-lo-z", "box-hi-x", "box-hi-y", "box-hi-z"];
@@ -47,6 +48,21 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
     normal = axis === "view" ? viewDirection() : AXES[axis];
   }
 
+  // The cut's slab as the spatial query takes it ("point,normal,thickness"), when it selects.
+  function slabParameter() {
+    const c = clip();
+    if (!c || c.thickness === undefined || !$("slab-select").checked) return null;
+    return [...c.point, ...c.normal, c.thickness].join(",");
+  }
+  // The spatial query's parameters: box and slab, those in use.
+  function query() {
+    const q = {};
+    if (boxParameter()) q.box = boxParameter();
+    if (slabParameter()) q.slab = slabParameter();
+    $("slab-select").dataset.slab = q.slab || "";  // what the page asks for, for tests and curious users
+    return q;
+  }
+
   // The selection box as the spatial query takes it ("lo_x,…,hi_z"), or null when off.
   function boxParameter() {
     const b = box();
@@ -80,8 +96,9 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
     onChange();
     onBox();
   }
-  // Another selection replaced the box's (its corners stay for next time).
+  // Another selection replaced the box's and the slab's (the box's corners stay for next time).
   function switchOffBox() {
+    $("slab-select").checked = false;
     if (!$("box-on").checked) return;
     $("box-on").checked = false;
     onChange();
@@ -92,17 +109,18 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
     $("box-on").checked = true;
     onChange();
   }
-  // The cut as a link keeps it: "mode,nx,ny,nz,at,flip,thickness" (the normal itself, so that a
-  // cut across the view stays where it was), or null without one.
+  // The cut as a link keeps it: "mode,nx,ny,nz,at,flip,thickness,selects" (the normal itself, so
+  // that a cut across the view stays where it was), or null without one.
   function cutParameter() {
     const mode = $("clip-mode").value;
     if (mode === "none") return null;
-    return [mode, ...normal.map(round), $("clip-at").value, $("clip-flip").checked ? 1 : 0, $("clip-thickness").value].join(",");
+    return [mode, ...normal.map(round), $("clip-at").value, $("clip-flip").checked ? 1 : 0, $("clip-thickness").value,
+      $("slab-select").checked ? 1 : 0].join(",");
   }
   function restoreCut(text) {
     const [mode, ...rest] = text.split(",");
     const v = rest.map(Number);
-    if (!["plane", "slab"].includes(mode) || v.length !== 6 || !v.every(Number.isFinite) || Math.hypot(v[0], v[1], v[2]) === 0) return;
+    if (!["plane", "slab"].includes(mode) || v.length !== 7 || !v.every(Number.isFinite) || Math.hypot(v[0], v[1], v[2]) === 0) return;
     normal = v.slice(0, 3);
     const axis = Object.keys(AXES).find((k) => AXES[k].every((c, i) => c === normal[i]));
     $("clip-mode").value = mode;
@@ -110,7 +128,8 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
     $("clip-at").value = String(v[3]);
     $("clip-flip").checked = v[4] === 1;
     $("clip-thickness").value = String(v[5]);
-    $("clip-thickness").disabled = mode !== "slab";
+    $("clip-thickness").disabled = $("slab-select").disabled = mode !== "slab";
+    $("slab-select").checked = mode === "slab" && v[6] === 1;
   }
   // A new data set: the box is placed afresh, the cut stays as set (moved over the new extent).
   function reset() {
@@ -119,19 +138,28 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
     onChange();
   }
 
+  // A moved slab that selects selects anew (once the slider is let go).
+  const slabMoved = () => { if (slabParameter()) onBox(); };
   $("clip-mode").addEventListener("change", () => {
-    $("clip-thickness").disabled = $("clip-mode").value !== "slab";
+    const slab = $("clip-mode").value === "slab";
+    $("clip-thickness").disabled = $("slab-select").disabled = !slab;
+    const selecting = $("slab-select").checked;
+    if (!slab) $("slab-select").checked = false;
     chooseNormal();
     onClip();
     onChange();
+    if (selecting) onBox();
   });
-  $("clip-axis").addEventListener("change", () => { chooseNormal(); onClip(); });
+  $("clip-axis").addEventListener("change", () => { chooseNormal(); onClip(); slabMoved(); });
   for (const id of ["clip-at", "clip-flip", "clip-thickness"]) {
     $(id).addEventListener(id === "clip-at" ? "input" : "change", () => {
       if ($("clip-axis").value === "view" && id === "clip-at") chooseNormal();
       onClip();
+      if (id !== "clip-at") slabMoved();
     });
   }
+  $("clip-at").addEventListener("change", slabMoved);
+  $("slab-select").addEventListener("change", onBox);
   $("box-on").addEventListener("change", () => {
     ensureBox();
     onChange();
@@ -140,10 +168,10 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
   for (const id of CORNERS) $(id).addEventListener("change", () => { onChange(); if ($("box-on").checked) onBox(); });
   $("context-faint").addEventListener("change", onContext);
   $("domain-box").addEventListener("change", onChange);
-  $("clip-thickness").disabled = true;
+  $("clip-thickness").disabled = $("slab-select").disabled = true;
 
   return {
-    clip, box, boxParameter, moveBoxTo, restoreBox, switchOffBox, reset, cutParameter, restoreCut,
+    clip, box, boxParameter, query, moveBoxTo, restoreBox, switchOffBox, reset, cutParameter, restoreCut,
     context: () => ($("context-faint").checked ? "faint" : "hidden"),
     showDomain: () => $("domain-box").checked,
   };

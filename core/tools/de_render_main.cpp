@@ -3,7 +3,8 @@
 //
 //   de-render FILE.dee -o out.jpg [--elements 1,5,9|all] [--size 1024x768]
 //             [--camera fit|px,py,pz,tx,ty,tz,ux,uy,uz,fovy] [--shadows] [--ao N] [--accumulate N]
-//             [--joints gap|miter|round] [--open-ends] [--color-by id|length|scalar] [--depth out.exr] [--ids out.exr]
+//             [--joints gap|miter|round] [--open-ends] [--color-by id|length|scalar|sigma|eccentricity|curvature]
+//             [--depth out.exr] [--ids out.exr]
 //   de-render --demo helix|torus|straight|population -o out.png ...
 //   de-render --bench [FILE.dee | --demo NAME] [--joints MODE|all] [--warmup N] [--frames N] [--repeats N] [--json]
 #include <tbb/info.h>
@@ -141,13 +142,20 @@ std::vector<JointMode> joint_modes(const Options& o) {
   return {*m};
 }
 
+// "id, length, ..." from the one list of names.
+std::string color_by_choices() {
+  std::string out;
+  for (const ColorByName& n : color_by_names()) out += (out.empty() ? "" : ", ") + std::string(n.name);
+  return out;
+}
+
 RenderSettings render_settings(const Options& o) {
   RenderSettings r;
   parse_size(o.size, r);
   r.shadows = o.shadows;
   r.ao_samples = o.ao;
   const std::optional<ColorBy> by = parse_color_by(o.color_by);
-  if (!by) usage_error("--color-by: expected id, length or scalar, got '" + o.color_by + "'");
+  if (!by) usage_error("--color-by: expected one of " + color_by_choices() + ", got '" + o.color_by + "'");
   r.color_by = *by;
   r.seed = o.seed;
   r.packets = !o.no_packets;
@@ -357,7 +365,7 @@ int main(int argc, char** argv) {
   app.add_option("--accumulate", o.accumulate, "frames to accumulate");
   app.add_option("--joints", o.joints, "how tubelets join: gap (the paper's), miter or round; --bench: also all");
   app.add_flag("--open-ends", o.open_ends, "leave element ends (gap: every segment's ends) open");
-  app.add_option("--color-by", o.color_by, "id, length or scalar");
+  app.add_option("--color-by", o.color_by, color_by_choices());
   app.add_option("--depth", o.depth, "write the depth buffer (.exr)");
   app.add_option("--ids", o.ids, "write the element-id buffer (.exr)");
   app.add_option("--quality", o.quality, "JPEG quality 1..100")->check(CLI::Range(1, 100));

@@ -74,6 +74,26 @@ def test_a_box_selects_exactly_what_the_spatial_query_returns(page, server, shot
     assert page.is_checked("#box-on") and shown_rows(page)[0] == both
 
 
+def test_the_cuts_slab_selects_what_lies_within_it(page, server):
+    open_view(page, server, "#ds=population")
+    page.select_option("#clip-mode", "slab")
+    page.fill("#clip-thickness", "40")
+    page.dispatch_event("#clip-thickness", "change")
+    page.check("#slab-select")
+    page.wait_for_function("document.querySelector('#slab-select').dataset.slab")
+    slab = page.get_attribute("#slab-select", "data-slab")
+    values = [float(v) for v in slab.split(",")]
+    assert values[3:] == [0, 0, 1, 40]
+    want = set(api(server, "datasets/population/element-statistics", slab=slab)["id"])
+    assert 0 < len(want) < 200
+    wait_rows(page, len(want))
+    assert shown_rows(page)[0] == want
+    page.wait_for_function("location.hash.includes('cut=slab') && !location.hash.includes('el=')")
+    # Leaving the slab mode leaves its selection: every element again.
+    page.select_option("#clip-mode", "none")
+    wait_rows(page, 200)
+
+
 def centre_pick(page):
     """Clicks the view's centre: (element id or None, depth)."""
     box = page.locator("#view").bounding_box()

@@ -28,6 +28,18 @@ def test_demo_renders_each_format(run, tmp_path, ext, image_format):
     assert "80x60" in res.stdout and "shadow" in res.stdout
 
 
+def test_every_colour_choice_renders_its_own_image(run, tmp_path):
+    """Each --color-by name the renderer knows (the per-element ones and those along the
+    elements) gives an image, and no two the same."""
+    images = {}
+    for by in ("id", "length", "scalar", "sigma", "eccentricity", "curvature"):
+        out = tmp_path / f"{by}.png"
+        res = run("de-render", "--demo", "population", "-o", out, "--size", "64x48", "--color-by", by)
+        assert res.returncode == 0, res.stderr
+        images[by] = opened(out, "PNG").convert("RGB").tobytes()
+    assert len(set(images.values())) == len(images)
+
+
 def test_file_with_element_selection_depth_and_ids(run, tmp_path):
     dee = tmp_path / "pop.dee"
     assert run("de-scene", "make", "population", "-o", dee).returncode == 0
