@@ -15,8 +15,11 @@ std::optional<PickResult> pick(const RenderScene& scene, const Camera& camera, i
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   const HitSource src = scene.source(rh.hit.primID);
   const Vec3f d{rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
-  const Vec3d local = Vec3d(rays.origin()) + double(rh.ray.tfar) * Vec3d(d);
-  return PickResult{scene.elements()[src.element].id, src.segment, scene.origin() + local, rh.ray.tfar * length(d)};
+  float t = rh.ray.tfar;
+  Vec3f ng{rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+  cap_at_cut(clip, rh.ray.tnear, d, t, ng);
+  const Vec3d local = Vec3d(rays.origin()) + double(t) * Vec3d(d);
+  return PickResult{scene.elements()[src.element].id, src.segment, scene.origin() + local, t * length(d)};
 }
 
 }  // namespace de

@@ -50,4 +50,15 @@ inline bool clip_ray(RTCRay& r, const std::optional<PlaneBand>& clip) {
   return clip_ray(r.tnear, r.tfar, {r.org_x, r.org_y, r.org_z}, {r.dir_x, r.dir_y, r.dir_z}, clip);
 }
 
+// A cut face: a ray that starts where the clipping band begins (tnear > 0) and first meets an
+// element's wall from inside started within that element, so it shows the element's cross
+// section there: the hit moves to tnear, on the band's plane, with the plane's normal. Elements
+// then look solid where they are cut, and the section's shape is seen. Returns whether it did.
+inline bool cap_at_cut(const std::optional<PlaneBand>& clip, float tnear, const Vec3f& dir, float& t, Vec3f& ng) {
+  if (!clip || !(tnear > 0) || !(dot(ng, dir) > 0)) return false;
+  t = tnear;
+  ng = Vec3f(clip->normal);
+  return true;
+}
+
 }  // namespace de

@@ -214,6 +214,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             if (geom[i] != RTC_INVALID_GEOMETRY_ID) {
               src = scene.source(prim[i]);
               ++counts.hits;
+              cap_at_cut(fc.clip, tnear[i], dirs[i], t[i], ng[i]);
               c = shade(fc, fc.rays.origin(), dirs[i], t[i], ng[i], src, u[i], rng[i], counts);
             }
             fb.add(pixel, c);

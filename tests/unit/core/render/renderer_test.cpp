@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <set>
 #include <tuple>
 
@@ -327,6 +328,44 @@ TEST(Renderer, AClipPlaneCutsRaysNotElements) {
   EXPECT_GT(same_surface, 0);
   EXPECT_FALSE(cut_open.empty()) << "an element crossing the plane shows through its cut";
   EXPECT_GT(brighter, 0) << "some shadow came from the part cut away";
+}
+
+TEST(Renderer, ACutElementShowsItsCrossSection) {
+  // An elliptic tube along x (semi-axes 3 and 1.5) cut across at x = 20, seen from the cut side
+  // down its axis: the cut face is a cap on the plane (every hit at the plane's distance, facing
+  // the camera), whose pixels cover the section's area π·r1·r2.
+  DataSet d;
+  d.elements.push_back(straight_tube(1, 40, 3, 1.5, 5));
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  RenderSettings s = small(201, 201);
+  s.clip = clip_band({20, 0, 0}, {1, 0, 0});
+  Camera cam;
+  cam.position = {-30, 0, 0};
+  cam.target = {20, 0, 0};
+  cam.up = {0, 0, 1};
+  cam.fovy_degrees = 12;
+  Framebuffer fb(s.width, s.height);
+  render_frame(scene, cam, s, fb);
+  const CameraRays rays(cam, s.width, s.height, {0, 0, 0});
+  const double pixel = 2 * 50 * std::tan(6 * std::numbers::pi / 180) / s.height;  // at the plane, 50 away
+  int cap = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const std::size_t p = std::size_t(y) * s.width + x;
+      if (fb.element()[p] == kNoElement) continue;
+      const Vec3d dir = normalize(Vec3d(rays.plane_direction(x + 0.5f, y + 0.5f)));
+      const Vec3d hit = cam.position + double(fb.depth()[p]) * dir;
+      EXPECT_NEAR(hit.x, 20, 1e-3) << x << ", " << y << ": on the plane, not the tube's inside";
+      ++cap;
+    }
+  // Pixels at the plane are (1/cos)² larger off the axis: under 0.3% within the section here.
+  const double area = cap * pixel * pixel, section = std::numbers::pi * 3 * 1.5;
+  RecordProperty("cap_area_relative_error", std::to_string(area / section - 1));
+  EXPECT_NEAR(area / section, 1, 0.03);
+  // Lit as a face towards the camera: the centre is as bright as ambient plus the light allows.
+  const std::vector<float> rgb = fb.rgb();
+  const std::size_t centre = std::size_t(100) * s.width + 100;
+  EXPECT_GT(rgb[3 * centre] + rgb[3 * centre + 1] + rgb[3 * centre + 2], 0.2f);
 }
 
 TEST(Renderer, RejectsBadSettings) {
