@@ -432,7 +432,7 @@ components:
       description: >-
         A clipping plane through point keeping the side normal points to, or with thickness the slab of that thickness
         centred on the plane (world coordinates, cells). Every ray (primary, shadow, ambient occlusion) is traced only
-        where it lies within it, so elements the plane crosses are cut open; a pick sees what the image shows. null:
+        where it lies within it, so elements the plane crosses are cut, their cross sections shown on the plane; a pick sees what the image shows. null:
         none.
       properties:
         point: {type: array, items: {type: number}, minItems: 3, maxItems: 3}

@@ -1,10 +1,10 @@
 // The region panel: cutting into a population and selecting by place. A clipping plane or slab
 // (across x, y, z or the view direction, moved by a slider over the data set's extent) is a
-// render setting: the server clips every ray, so elements the plane crosses are cut open. A box
-// (its corners as numbers, or moved to the picked point) selects the elements whose centre
-// lines pass through it, and the cut's slab those lying within it, by the element API's spatial
-// query, together with the statistics brush. "Others faint" shows what is not selected lighter
-// and desaturated instead of hiding it.
+// render setting: the server clips every ray, so elements the plane crosses are cut through,
+// their cross sections shown on the plane. A box (its corners as numbers, or moved to the picked
+// point) selects the elements whose centre lines pass through it, and the cut's slab those lying
+// within it, by the element API's spatial query, together with the statistics brush. "Others
+// faint" shows what is not selected lighter and desaturated instead of hiding it.
 const $ = (id) => document.getElementById(id);
 const AXES = { x: [1, 0, 0], y: [0, 1, 0], z: [0, 0, 1] };
 const CORNERS = ["box-lo-x", "box-lo-y", "box-lo-z", "box-hi-x", "box-hi-y", "box-hi-z"];

@@ -295,7 +295,7 @@ TEST(Renderer, AClipPlaneCutsRaysNotElements) {
     EXPECT_EQ(c.shadow, 0u);
   }
   // Through the middle: every hit on the kept side (the frame's depth along the pixel's ray),
-  // the elements cut open rather than dropped, and what was cut away casts no shadow.
+  // the elements cut rather than dropped, and what was cut away casts no shadow.
   RenderSettings k = s;
   k.clip = clip_band(centre, {-1, -0.2, -0.1});  // keeps the far half: the camera looks into the cut
   Framebuffer cut(s.width, s.height);
