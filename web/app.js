@@ -151,6 +151,7 @@ const data = createDataPanel({
   onDataset: () => {
     shared.highlight = null;
     shared.picked = null;
+    shared.detail = null;
     views.list();
     shared.brush = null;
     region.reset();

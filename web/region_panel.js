@@ -131,10 +131,12 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
     $("clip-thickness").disabled = $("slab-select").disabled = mode !== "slab";
     $("slab-select").checked = mode === "slab" && v[6] === 1;
   }
-  // A new data set: the box is placed afresh, the cut stays as set (moved over the new extent).
+  // A new data set: the box is placed afresh and nothing is selected by place; the cut stays as
+  // set (moved over the new extent).
   function reset() {
     for (const id of CORNERS) $(id).value = "";
     $("box-on").checked = false;
+    $("slab-select").checked = false;
     onChange();
   }
 

@@ -138,7 +138,7 @@ Vec3f ElementPalette::at(const HitSource& hit, float u) const {
   if (samples_) {
     // The sample pair (k, k+1) of the hit, interpolated linearly in u.
     const std::size_t k = scene_.elements()[hit.element].first_sample + hit.segment;
-    const float f = std::clamp(u, 0.0f, 1.0f);
+    const float f = u > 0 ? std::min(u, 1.0f) : 0.0f;  // beyond the pair (a mitred end): its end; NaN: the start
     const double v = (1 - f) * (*samples_)[k] + f * (*samples_)[k + 1];
     c = colour_map(range_->hi > range_->lo ? float((v - range_->lo) / (range_->hi - range_->lo)) : 0.5f);
   } else {

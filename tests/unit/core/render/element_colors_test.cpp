@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "core/demo/demo_scenes.h"
 #include "core/geometry/element_stats.h"
 #include "core/render/render_scene.h"
@@ -148,6 +150,7 @@ TEST(ElementColors, QuantitiesAlongAnElementSpanAllSamplesAndAreContinuousAtJoin
       const std::size_t segments = d.elements[i].samples.size() - 1;
       for (std::uint32_t k = 1; k < segments; ++k) EXPECT_EQ(palette.at({i, k - 1}, 1), palette.at({i, k}, 0));
       EXPECT_EQ(palette.at({i, 0}, -3), palette.at({i, 0}, 0));  // u beyond the segment: clamped
+      EXPECT_EQ(palette.at({i, 0}, std::numeric_limits<float>::quiet_NaN()), palette.at({i, 0}, 0));
     }
   }
   // σ runs from 0 to 1 along each element: the first sample takes the map's low end, the last its high end.
