@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -59,9 +60,12 @@ TEST(ElementStats, CurvatureOfSamplesOnACircleIsOneOverItsRadius) {
     const long double expected = 1.0L / (long double)radius;
     for (const double k : kappa) worst = std::max(worst, double(std::fabs(k - expected) / expected));
   }
-  RecordProperty("worst_relative_error", std::to_string(worst));
-  // The centres carry |centre|·ε of rounding: relative to chords of ≥ 0.05 rad × 0.01 cells.
-  EXPECT_LT(worst, 1e-4);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst);
+  RecordProperty("worst_relative_error", text);
+  // The centres carry |centre|·ε of rounding (10⁴ × 1.1e-16) against chords of ≥ 0.05 rad ×
+  // 0.01 cells: about 1e-8 seen.
+  EXPECT_LT(worst, 1e-6);
 }
 
 TEST(ElementStats, CurvatureOfAStraightOrTwoSampleCentreLineIsZero) {
@@ -88,7 +92,9 @@ TEST(ElementStats, SectionEccentricityMatchesItsFormulaAndItsExtremes) {
     const long double expected = std::sqrt(1.0L - (lo / hi) * (lo / hi));
     worst = std::max(worst, double(std::fabs(section_eccentricity(s) - expected)));
   }
-  RecordProperty("worst_absolute_error", std::to_string(worst));
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst);
+  RecordProperty("worst_absolute_error", text);
   EXPECT_LT(worst, 1e-12);
   const auto section = [](double r1, double r2) {
     Sample s;
