@@ -68,12 +68,15 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
     const b = box();
     return b ? [...b.lo, ...b.hi].join(",") : null;
   }
-  // The box's corners {lo, hi} (sorted per axis), or null when off or not numbers.
-  function box() {
-    if (!$("box-on").checked) return null;
+  // The corners as entered {lo, hi} (sorted per axis), or null while they are not numbers.
+  function corners() {
     const v = CORNERS.map((id) => Number($(id).value));
     if (!v.every(Number.isFinite)) return null;
     return { lo: [0, 1, 2].map((i) => Math.min(v[i], v[i + 3])), hi: [0, 1, 2].map((i) => Math.max(v[i], v[i + 3])) };
+  }
+  // The selection box, or null when off.
+  function box() {
+    return $("box-on").checked ? corners() : null;
   }
   function setBox(lo, hi) {
     CORNERS.forEach((id, i) => { $(id).value = String(round(i < 3 ? lo[i] : hi[i - 3])); });
@@ -89,8 +92,8 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
   // The box centred on a point (a pick's), keeping its size.
   function moveBoxTo(point) {
     ensureBox();
-    const b = box() || { lo: CORNERS.slice(0, 3).map((id) => Number($(id).value)), hi: CORNERS.slice(3).map((id) => Number($(id).value)) };
-    const half = b.hi.map((v, i) => (v - b.lo[i]) / 2);
+    const b = corners();
+    const half = b ? b.hi.map((v, i) => (v - b.lo[i]) / 2) : [1, 1, 1];
     setBox(point.map((v, i) => v - half[i]), point.map((v, i) => v + half[i]));
     $("box-on").checked = true;
     onChange();

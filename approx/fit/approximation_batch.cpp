@@ -80,10 +80,10 @@ std::string output_for(const std::string& pattern, double delta) {
 }
 
 AxisBox field_domain(const TrajectoryFile& file) {
-  const double cells = file.periodic() ? 0 : 1;
+  const double short_by = file.periodic() ? 0 : 1;  // a field that does not wrap ends at its last point
   const auto& n = file.dims();
   const Vec3d& h = file.spacing();
-  return {{0, 0, 0}, {(n[0] - cells) * h.x, (n[1] - cells) * h.y, (n[2] - cells) * h.z}};
+  return {{0, 0, 0}, {(n[0] - short_by) * h.x, (n[1] - short_by) * h.y, (n[2] - short_by) * h.z}};
 }
 
 std::string approximation_metadata(const std::string& source, double delta, const ApproximationSettings& s,

@@ -1,5 +1,5 @@
 """Cutting into the hairball from the page (web/region_panel.js): a box selects exactly the
-elements the element API's spatial query returns (the table lists them, the frame changes,
+elements the element API's spatial query returns (the table lists them, the frame changes; "Box at pick" centres it on the picked point;
 with the brush both apply, a link restores it), a clipping plane changes the frame and the pick
 behind it, the others can be shown faint, colour along the elements has its legend, and the
 data set's domain is drawn as a box."""
@@ -145,6 +145,28 @@ def test_a_clip_plane_changes_the_frame_and_the_pick_behind_it(page, server, sho
     page.select_option("#clip-mode", "none")
     page.wait_for_timeout(800)
     assert centre_pick(page) == (element, depth)
+
+
+def test_box_at_pick_centres_the_box_on_the_picked_point(page, server):
+    open_view(page, server, "#ds=population")
+    page.wait_for_timeout(800)
+    element, depth = centre_pick(page)
+    assert element is not None
+    target, distance, az, el, _ = camera_from_hash(page)
+    forward = (-math.cos(el) * math.cos(az), -math.cos(el) * math.sin(az), -math.sin(el))
+    hit = [target[i] - distance * forward[i] + depth * forward[i] for i in range(3)]
+    page.click("#box-at-pick")
+    page.wait_for_function("location.hash.includes('bx=')")
+    page.wait_for_timeout(300)
+    lo = [float(page.input_value(f"#box-lo-{a}")) for a in "xyz"]
+    hi = [float(page.input_value(f"#box-hi-{a}")) for a in "xyz"]
+    for i in range(3):
+        assert abs((lo[i] + hi[i]) / 2 - hit[i]) < 0.05, (lo, hi, hit)
+    # The picked element's centre line runs a radius or two from its surface: within the box.
+    want = set(api(server, "datasets/population/element-statistics", box=box_in_url(page))["id"])
+    assert element in want
+    wait_rows(page, len(want))
+    assert shown_rows(page)[0] == want
 
 
 def test_the_others_can_be_shown_faint(page, server, shots):
