@@ -1,8 +1,8 @@
 """Cutting into the hairball from the page (web/region_panel.js): a box selects exactly the
-elements the element API's spatial query returns (the table lists them, the frame changes; "Box at pick" centres it on the picked point;
-with the brush both apply, a link restores it), a clipping plane changes the frame and the pick
-behind it, the others can be shown faint, colour along the elements has its legend, and the
-data set's domain is drawn as a box."""
+elements the element API's spatial query returns (the table lists them, the frame changes,
+"Box at pick" centres it on the picked point, with the brush both apply, a link restores it), a
+clipping plane changes the frame and the pick behind it, the others can be shown faint, colour
+along the elements has its legend, and the data set's domain is drawn as a box."""
 import math
 import re
 import urllib.parse
