@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: installs what is missing, builds, runs ctest (unit tests), then pytest
 # (the command-line tools, the REST/WebSocket API against a started de-server, and the web
-# client in Debian's chromium through Playwright).
+# client in Debian's chromium through Playwright). Prints the seconds of each phase and the total.
 #
 # Usage: deploy/test.sh            (BUILD_DIR=build by default)
 # Set DE_SANITIZE=0 to skip the address/undefined-sanitizer passes, DE_FUZZ_SECONDS=0 to skip the
@@ -10,32 +10,89 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${BUILD_DIR:-build}
 
-deploy/setup.sh "$build_dir"
-cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$build_dir"
+# phase NAME COMMAND...: runs the command, and notes how long it took for the summary at the end.
+phase_names=() phase_seconds=()
+suite_start=$SECONDS
+phase() {
+  local name=$1 start=$SECONDS
+  shift
+  echo "test: == $name"
+  "$@"
+  phase_names+=("$name")
+  phase_seconds+=($((SECONDS - start)))
+  echo "test: == $name: $((SECONDS - start)) s"
+}
+summary() {
+  local status=$?
+  echo "test: phase times (s):"
+  local i
+  for i in "${!phase_names[@]}"; do printf 'test:   %6d  %s\n' "${phase_seconds[$i]}" "${phase_names[$i]}"; done
+  printf 'test:   %6d  total%s\n' $((SECONDS - suite_start)) "$([ $status = 0 ] || echo ", FAILED")"
+}
+trap summary EXIT
 
-ctest --test-dir "$build_dir" --output-on-failure -j 2
+phase "setup" deploy/setup.sh "$build_dir"
+configure_and_build() {
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
+  cmake --build "$build_dir"
+}
+phase "build (release)" configure_and_build
 
-# The file readers and request parsers must survive any byte sequence: run their tests (and the
-# geometry kernels') under ASan and UBSan.
+phase "ctest" ctest --test-dir "$build_dir" --output-on-failure -j 2
+
+# Embree chooses its kernels by the CPU (SSE4.2, AVX2, AVX-512: BVH and packet widths, the order
+# it visits boxes in); what is rendered and picked may not depend on it. The tests that trace
+# through Embree, again under each ISA this CPU offers, forced through the device configuration.
+embree_isas() {
+  local flags
+  flags=" $(grep -m1 '^flags' /proc/cpuinfo | cut -d: -f2) "
+  local isas="sse4.2"
+  [[ $flags == *" avx2 "* ]] && isas+=" avx2"
+  local f all512=1
+  for f in avx512f avx512dq avx512cd avx512bw avx512vl; do [[ $flags == *" $f "* ]] || all512=0; done
+  [ "$all512" = 1 ] && isas+=" avx512"
+  echo "$isas"
+}
+embree_tests='Pick.*:*ReferenceImage*:Renderer.*:TubeletGeometry.*:Joints.*:FarOrigin.*:ElementColors.*'
+every_isa() {
+  local isa
+  for isa in $(embree_isas); do
+    echo "test: tests through Embree with isa=$isa"
+    DE_EMBREE_CONFIG="isa=$isa" "$build_dir/bin/de_unit_tests" --gtest_filter="$embree_tests" --gtest_brief=1
+  done
+}
+phase "unit tests under each Embree ISA" every_isa
+
+# The file readers, request parsers, geometry kernels and the server's state machines must
+# survive any byte sequence and any interleaving: every unit test runs under ASan and UBSan too,
+# but for those that only repeat numerics at sanitizer speed (the million-ray stability runs, the
+# DNS spin-ups and the extraction of whole fields).
+san_dir="$build_dir/sanitize"
+sanitizer_exclusions='IntersectStability.*:DnsRun.*:DnsField.*:Extraction.*:ApproximationBatch.*'
 if [ "${DE_SANITIZE:-1}" != 0 ]; then
-  san_dir="$build_dir/sanitize"
-  cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_SANITIZE=ON > /dev/null
-  cmake --build "$san_dir" --target de_unit_tests de-server de-scene
-  "$san_dir/bin/de_unit_tests" --gtest_filter='DeeFile.*:DeeWriter.*:Tubelet.*:TubeletIntersect.*:Joints.*:FarOrigin.*:Cubic*:FieldIo.*:SpectralBox.*:DnsSolver.*:DnsRun.*:DnsField.*:TrajectoryFile.*:RenderRequest.*:JobRequest.*:ClientMessage.*:RequestParsing.*:AccessPolicy.*:RenderScheduler.*:SceneCache.*:DatasetCatalog.*:ElementQuery.*:ElementQueryParameters.*:UrlValues.*:ErrorAnswer.*:Responses.*:Session.*:SessionManager.*:JobManager.*:JobState.*:Metrics.*:AtomicFile.*:Eigen2.*:ImageFormat.*:MovingQuality.*:FrameDepth.*:Framebuffer.*:AcceptEncoding.*:VtkPolyData.*:SpatialRegion.*:ElementStats.*:ElementColors.*:Pick.*' \
-    --gtest_brief=1
+  build_sanitized() {
+    cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_SANITIZE=ON > /dev/null
+    cmake --build "$san_dir" --target de_unit_tests de-server de-scene
+  }
+  phase "build (sanitizers)" build_sanitized
+  phase "unit tests under the sanitizers" "$san_dir/bin/de_unit_tests" --gtest_filter="-$sanitizer_exclusions" --gtest_brief=1
 fi
 
 # The parsers of outside bytes under libFuzzer (clang, ASan, UBSan), each for a bounded time on
 # its seed corpus: a crash, a sanitizer report or an exception of the wrong type fails the run.
 if [ "${DE_FUZZ_SECONDS:-60}" != 0 ]; then
-  BUILD_DIR="$build_dir" tests/fuzz/run.sh "${DE_FUZZ_SECONDS:-60}"
+  phase "fuzzing (build and runs)" env BUILD_DIR="$build_dir" tests/fuzz/run.sh "${DE_FUZZ_SECONDS:-60}"
 fi
 
-DE_BUILD_DIR="$(cd "$build_dir" && pwd)" "$build_dir/venv/bin/python" -m pytest -q tests/tools tests/api tests/e2e
+pytest_part() {
+  DE_BUILD_DIR="$(cd "$1" && pwd)" "$build_dir/venv/bin/python" -m pytest -q "${@:2}"
+}
+phase "pytest tools" pytest_part "$build_dir" tests/tools
+phase "pytest api" pytest_part "$build_dir" tests/api
+phase "pytest e2e" pytest_part "$build_dir" tests/e2e
 
 # The server again, built with the sanitizers: the API tests drive its sockets, sessions and
 # jobs from many threads, where a race or a use after free would show.
 if [ "${DE_SANITIZE:-1}" != 0 ]; then
-  DE_BUILD_DIR="$(cd "$san_dir" && pwd)" "$build_dir/venv/bin/python" -m pytest -q tests/api
+  phase "pytest api (sanitized server)" pytest_part "$san_dir" tests/api
 fi

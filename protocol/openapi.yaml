@@ -280,7 +280,7 @@ paths:
         required: true
         content:
           application/json:
-            schema: {type: object, required: [seq, camera], properties: {seq: {type: integer}, camera: {$ref: "#/components/schemas/CameraChoice"}}}
+            schema: {type: object, required: [seq, camera], properties: {seq: {type: integer, minimum: 0, maximum: 9007199254740991}, camera: {$ref: "#/components/schemas/CameraChoice"}}}
       responses:
         "202": {description: accepted}
         "400": {$ref: "#/components/responses/Error"}
@@ -389,15 +389,21 @@ components:
               error: {type: object, properties: {field: {type: string}, message: {type: string}}}
   schemas:
     Vec3: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
+    Position:
+      description: a point in world coordinates (cells), each within ±1e12 (data lies within ±1e9)
+      type: array
+      items: {type: number, minimum: -1000000000000, maximum: 1000000000000}
+      minItems: 3
+      maxItems: 3
     Camera:
       type: object
       required: [position, target]
       additionalProperties: false
       properties:
-        position: {$ref: "#/components/schemas/Vec3"}
-        target: {$ref: "#/components/schemas/Vec3"}
-        up: {$ref: "#/components/schemas/Vec3"}
-        fovy: {type: number, description: vertical field of view in degrees (protocol/camera.md), default: 45}
+        position: {$ref: "#/components/schemas/Position"}
+        target: {$ref: "#/components/schemas/Position"}
+        up: {$ref: "#/components/schemas/Position"}
+        fovy: {type: number, minimum: 0.001, maximum: 179.999, description: vertical field of view in degrees (protocol/camera.md), default: 45}
     CameraChoice:
       description: '"fit" (fitted to the scene''s bounds, protocol/camera.md) or a camera'
       oneOf:
@@ -435,8 +441,8 @@ components:
         where it lies within it, so elements the plane crosses are cut, their cross sections shown on the plane; a pick sees what the image shows. null:
         none.
       properties:
-        point: {type: array, items: {type: number}, minItems: 3, maxItems: 3}
-        normal: {type: array, items: {type: number}, minItems: 3, maxItems: 3, description: "non-zero, any length"}
+        point: {$ref: "#/components/schemas/Position"}
+        normal: {type: array, items: {type: number, minimum: -1.0e+30, maximum: 1.0e+30}, minItems: 3, maxItems: 3, description: "non-zero, any length"}
         thickness: {type: number, minimum: 0, exclusiveMinimum: true}
     Context:
       type: string

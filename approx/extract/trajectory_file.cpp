@@ -5,6 +5,7 @@
 #include "approx/field/field_io.h"
 #include "approx/field/field_statistics.h"
 #include "core/util/atomic_file.h"
+#include "core/util/coordinate_limit.h"
 
 namespace de {
 
@@ -197,6 +198,11 @@ TrajectoryFile::TrajectoryFile(const std::string& path) : path_(path) {
       if (!isfinite(e.min_position) || !isfinite(e.max_position) || !std::isfinite(e.phi_min) || !std::isfinite(e.phi_max) ||
           !std::isfinite(e.linear_length))
         fail(path, "element #" + std::to_string(i) + " (id " + std::to_string(e.id) + "): a statistic is NaN or infinite");
+      const auto within = [](const Vec3d& p) {
+        return std::fabs(p.x) <= kMaxCoordinate && std::fabs(p.y) <= kMaxCoordinate && std::fabs(p.z) <= kMaxCoordinate;
+      };
+      if (!within(e.min_position) || !within(e.max_position))
+        fail(path, "element #" + std::to_string(i) + " (id " + std::to_string(e.id) + "): an extremum lies beyond ±1e9 cells");
       if (e.phi_min > e.phi_max) fail(path, "element #" + std::to_string(i) + ": phi_min > phi_max");
     }
   } catch (const H5Error& e) {
@@ -224,6 +230,11 @@ std::vector<Trajectory> TrajectoryFile::load(std::size_t element) const {
       const float* r = &rows[4 * p];
       if (!(std::isfinite(r[0]) && std::isfinite(r[1]) && std::isfinite(r[2]) && std::isfinite(r[3])))
         fail(path_, "element #" + std::to_string(element) + ", trajectory " + std::to_string(t) + ": a point is NaN or infinite");
+      // The approximation's centres come from these points: beyond the .dee bound they could
+      // not be written (a file of points at 1e30 once gave a .dee no renderer could take).
+      if (!(std::fabs(r[0]) <= kMaxCoordinate && std::fabs(r[1]) <= kMaxCoordinate && std::fabs(r[2]) <= kMaxCoordinate))
+        fail(path_, "element #" + std::to_string(element) + ", trajectory " + std::to_string(t) +
+                        ": a point lies beyond ±1e9 cells of the origin");
       tr.push_back({{r[0], r[1], r[2]}, r[3]});
     }
   }

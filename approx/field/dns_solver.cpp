@@ -1,6 +1,7 @@
 #include "approx/field/dns_solver.h"
 
 #include <cmath>
+#include <sstream>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -81,13 +82,28 @@ double DnsParameters::nu() const {
 std::string check_dns_parameters(const DnsParameters& p) {
   if (p.n < 8 || p.n > 1024 || p.n % 2) return "grid size n must be even, 8..1024";
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!(std::isfinite(p.power) && p.power >= 0)) return "energy input (power) must be >= 0";
+  if (!(std::isfinite(p.power) && p.power >= 0 && p.power <= kMaxDnsPower)) return "energy input (power) must lie in [0, 1e6]";
   if (p.power == 0 && !p.viscosity) return "without forcing (power 0) the viscosity must be given";
   if (!(p.forcing_k > 1 && p.forcing_k < p.kmax())) return "forcing wavenumber must lie in (1, n/3)";
-  if (!positive(p.kmax_eta)) return "kmax_eta must be > 0";
-  if (p.viscosity && !positive(*p.viscosity)) return "viscosity must be > 0";
-  if (!positive(p.schmidt)) return "Schmidt number must be > 0";
-  if (!std::isfinite(p.mean_gradient)) return "mean gradient must be finite";
+  if (!(p.kmax_eta >= kMinKmaxEta && p.kmax_eta <= kMaxKmaxEta)) return "kmax_eta must lie in [0.5, 10]";
+  if (p.viscosity && !(*p.viscosity >= kMinDnsViscosity && *p.viscosity <= kMaxDnsViscosity))
+    return "viscosity must lie in [1e-8, 10] (box units)";
+  if (!(p.schmidt >= 0.01 && p.schmidt <= 100)) return "Schmidt number must lie in [0.01, 100]";
+  if (!(std::fabs(p.mean_gradient) <= 1e6)) return "mean gradient must lie in [-1e6, 1e6]";
+  if (p.viscosity && p.power > 0) {
+    // A viscosity the grid cannot resolve makes no turbulence: too small, and the smallest
+    // scales fall between grid points (a Kolmogorov scale of 0 cells); too large, and the flow
+    // is laminar and never becomes stationary (a run that never ends).
+    const double resolution = p.kmax() * std::sqrt(std::sqrt(sq(*p.viscosity) * *p.viscosity / p.power)) /
+                              std::sqrt(std::max(1.0, p.schmidt));
+    if (!(resolution >= kMinKmaxEta && resolution <= kMaxKmaxEta)) {
+      std::ostringstream m;
+      m.precision(3);
+      m << "viscosity " << *p.viscosity << " gives k_max·η = " << resolution
+        << " on this grid and energy input; the DNS needs it in [0.5, 10] (--kmax-eta sets the viscosity from it)";
+      return m.str();
+    }
+  }
   if (!(p.cfl > 0 && p.cfl <= 1.5)) return "CFL number must lie in (0, 1.5]";
   if (!positive(p.initial_energy) || !positive(p.initial_peak_k)) return "initial energy and peak wavenumber must be > 0";
   if (!(std::isfinite(p.initial_scalar_variance) && p.initial_scalar_variance >= 0)) return "initial scalar variance must be >= 0";

@@ -25,6 +25,12 @@
 
 namespace de {
 
+// The ranges a run can resolve and finish in (check_dns_parameters): k_max·η, the viscosity in
+// box units, the energy input.
+inline constexpr double kMinKmaxEta = 0.5, kMaxKmaxEta = 10;
+inline constexpr double kMinDnsViscosity = 1e-8, kMaxDnsViscosity = 10;
+inline constexpr double kMaxDnsPower = 1e6;
+
 struct DnsParameters {
   int n = 64;                      // grid points per side
   double power = 1.0;              // energy input P_in (= ε once stationary); 0: decaying

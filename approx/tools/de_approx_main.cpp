@@ -74,6 +74,9 @@ int main(int argc, char** argv) {
       throw CLI::ValidationError("--section-coverage needs --sections calibrated");
     if (s.deltas.size() > 1 && s.output_pattern.find("{delta}") == std::string::npos)
       throw CLI::ValidationError("-o must contain {delta} when several --delta values are given");
+    std::vector<NamedFile> files{{"the trajectory file", in}, {"--metrics-csv", metrics_csv}};
+    for (const double d : s.deltas) files.push_back({"-o", output_for(s.output_pattern, d)});
+    check_distinct_files(files);
     const TrajectoryFile file(in);
     const bool tty = ::isatty(2);
     const BatchResult r = approximate_file(file, s, [&](double done) {

@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
                "also extract with every trajectory traced in full and report how many labels differ (slow)");
   app.add_flag("--json", json, "print the summary as one JSON object");
   return run_cli(app, argc, argv, "de-extract FIELD -o OUT.h5 [options]", [&] {
+    check_distinct_files({{"the field", in}, {"-o", out}});
     if (*cross) es.crossing = crossing;
     ss.threads = es.threads;
     es.progress = progress_bar("extracting");

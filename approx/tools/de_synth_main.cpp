@@ -153,17 +153,17 @@ int main(int argc, char** argv) {
   std::vector<double> scale = {1, 1, 1};
   auto* g = app.add_subcommand("grf", "Gaussian random field, spectrum (k/k0)^4 (1+(k/k0)^2)^(-17/6) exp(-5.2 k eta)");
   g->add_option("--n", grf.n, "grid points per side")->check(CLI::Range(4, 1024));
-  g->add_option("--k0", grf.k0, "spectral peak scale, radians per cell")->check(CLI::PositiveNumber);
-  g->add_option("--eta", grf.eta, "dissipation length, cells")->check(CLI::NonNegativeNumber);
+  g->add_option("--k0", grf.k0, "spectral peak scale, radians per cell")->check(CLI::Range(1e-3, 3.2));
+  g->add_option("--eta", grf.eta, "dissipation length, cells")->check(CLI::Range(0.0, 100.0));
   g->add_option("--seed", grf.seed, "random seed");
   g->add_option("-o,--output", out, "output field (.h5, or raw with a .json sidecar)")->required();
   g->add_option("--dtype", dtype, "raw output: float32 or float64")->check(CLI::IsMember({"float32", "float64"}));
   auto* cs = app.add_subcommand("cosine", "phi = a cos x + b cos y + c cos z at cell centres; DEs are boxes");
   cs->add_option("--n", cos_n, "grid points per side")->check(CLI::Range(2, 2048));
-  cs->add_option("--a", a, "amplitude along x");
-  cs->add_option("--b", b, "amplitude along y");
-  cs->add_option("--c", c, "amplitude along z");
-  cs->add_option("--scale", scale, "stretch of the box per axis: sx,sy,sz")->delimiter(',')->expected(3)->check(CLI::PositiveNumber);
+  cs->add_option("--a", a, "amplitude along x")->check(CLI::Range(-1e6, 1e6));
+  cs->add_option("--b", b, "amplitude along y")->check(CLI::Range(-1e6, 1e6));
+  cs->add_option("--c", c, "amplitude along z")->check(CLI::Range(-1e6, 1e6));
+  cs->add_option("--scale", scale, "stretch of the box per axis: sx,sy,sz")->delimiter(',')->expected(3)->check(CLI::Range(1e-3, 1e3));
   cs->add_option("-o,--output", out, "output field (.h5, or raw with a .json sidecar)")->required();
   cs->add_option("--dtype", dtype, "raw output: float32 or float64")->check(CLI::IsMember({"float32", "float64"}));
 
@@ -176,11 +176,13 @@ int main(int argc, char** argv) {
   d->add_option("--n", dns.n, "grid points per side (even)")->check(CLI::Range(16, 512));
   d->add_option("--seed", dns.seed, "random seed of the initial velocity");
   auto* turn = d->add_option("--turnovers", turnovers, "run this many large-eddy turnover times (default: until stationary)")->check(CLI::Range(0.01, 1000.0));
-  d->add_option("--kmax-eta", dns.kmax_eta, "resolution k_max·η that sets the viscosity (default 1.5)")->check(CLI::Range(0.5, 10.0));
-  auto* visc = d->add_option("--viscosity", viscosity, "viscosity in box units (overrides --kmax-eta)")->check(CLI::PositiveNumber);
+  d->add_option("--kmax-eta", dns.kmax_eta, "resolution k_max·η that sets the viscosity (default 1.5)")
+      ->check(CLI::Range(kMinKmaxEta, kMaxKmaxEta));
+  auto* visc = d->add_option("--viscosity", viscosity, "viscosity in box units (overrides --kmax-eta; k_max·η must stay in [0.5, 10])")
+                   ->check(CLI::Range(kMinDnsViscosity, kMaxDnsViscosity));
   d->add_option("--schmidt", dns.schmidt, "Schmidt number ν/κ")->check(CLI::Range(0.1, 10.0));
-  d->add_option("--power", dns.power, "energy input, box units (ε at stationarity)")->check(CLI::PositiveNumber);
-  d->add_option("--mean-gradient", dns.mean_gradient, "mean scalar gradient along x");
+  d->add_option("--power", dns.power, "energy input, box units (ε at stationarity)")->check(CLI::Range(1e-6, kMaxDnsPower));
+  d->add_option("--mean-gradient", dns.mean_gradient, "mean scalar gradient along x")->check(CLI::Range(-1e6, 1e6));
   d->add_option("--cfl", dns.cfl, "CFL number (default 0.6)")->check(CLI::Range(0.05, 0.8));
   d->add_option("--max-turnovers", run.max_turnovers, "stop waiting for stationarity after this many")->check(CLI::Range(1.0, 1000.0));
   d->add_option("--threads", dns.threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));

@@ -26,6 +26,22 @@ template <class T> T difference_of_products(T a, T b, T c, T d) {
   return dop + err;
 }
 
+// a·x² + 2h·x + c = 0 with a ≠ 0: the form ray–quadric set-ups give (h is half the linear
+// coefficient, so the discriminant is h² − a·c, formed with one rounding). Returns 0 or 2 real
+// roots, ascending in r (a double root twice).
+template <class T> int solve_half_quadratic(T a, T h, T c, T r[2]) {
+  const T disc = difference_of_products(h, h, a, c);
+  if (!(disc >= 0) || a == 0) return 0;
+  // q has no cancellation; the two roots are q/a and c/q.
+  const T q = -(h + std::copysign(std::sqrt(disc), h));
+  T r0 = q / a;
+  T r1 = (q != 0) ? c / q : r0;
+  if (r0 > r1) std::swap(r0, r1);
+  r[0] = r0;
+  r[1] = r1;
+  return 2;
+}
+
 // a·x² + b·x + c = 0 (any degree ≤ 2). Returns the number of real roots, ascending in r.
 // A double root is reported once per multiplicity (two equal entries).
 template <class T> int solve_quadratic(T a, T b, T c, T r[2]) {
@@ -34,16 +50,7 @@ template <class T> int solve_quadratic(T a, T b, T c, T r[2]) {
     r[0] = -c / b;
     return 1;
   }
-  const T disc = difference_of_products(b, b, T(4) * a, c);
-  if (disc < 0) return 0;
-  // q has no cancellation; the two roots are q/a and c/q.
-  const T q = T(-0.5) * (b + std::copysign(std::sqrt(disc), b));
-  T r0 = q / a;
-  T r1 = (q != 0) ? c / q : r0;
-  if (r0 > r1) std::swap(r0, r1);
-  r[0] = r0;
-  r[1] = r1;
-  return 2;
+  return solve_half_quadratic(a, T(0.5) * b, c, r);  // halving is exact: the same roots
 }
 
 // a3·x³ + a2·x² + a1·x + a0 = 0. Returns the number of finite real roots, ascending in r.

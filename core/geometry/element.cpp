@@ -1,5 +1,6 @@
 #include "core/geometry/element.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -46,6 +47,16 @@ std::string check_element(const Element& e, AxisCheck axes) {
   for (std::size_t k = 0; k < e.samples.size(); ++k) {
     const Sample& s = e.samples[k];
     if (!finite(s)) return where(k, "a field is NaN or infinite");
+    if (std::fabs(s.c.x) > kMaxCoordinate || std::fabs(s.c.y) > kMaxCoordinate || std::fabs(s.c.z) > kMaxCoordinate) {
+      msg << where(k, "centre") << " (" << s.c.x << ", " << s.c.y << ", " << s.c.z << ") lies beyond ±" << kMaxCoordinate
+          << " cells";
+      return msg.str();
+    }
+    if (s.r1 > kMaxCoordinate || s.r2 > kMaxCoordinate) {
+      msg << where(k, s.r1 > kMaxCoordinate ? "r1" : "r2") << " = " << std::max(s.r1, s.r2) << " exceeds " << kMaxCoordinate
+          << " cells";
+      return msg.str();
+    }
     if (s.r1 < 0 || s.r2 < 0) {
       msg << where(k, s.r1 < 0 ? "r1" : "r2") << " is negative (" << (s.r1 < 0 ? s.r1 : s.r2) << ")";
       return msg.str();

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/util/coordinate_limit.h"
 #include "core/util/vec3.h"
 
 namespace de {

@@ -40,8 +40,7 @@ double largest_semi_axis(const Tubelet& tb, double v) {
 // Half extent, along each world axis, of the section ellipse {w : wᵀ M w ≤ 1} in the plane
 // spanned by u1, u2: the support function sqrt(aᵀ M⁻¹ a) with a the axis projected on the plane.
 Vec3d section_half_extent(const Tubelet& tb, const Sym2<double>& m) {
-  const double det = m.a * m.c - m.b * m.b;
-  const Sym2<double> inv{m.c / det, -m.b / det, m.a / det};
+  const Sym2<double> inv = m.inverse();
   const Vec3d u1(tb.u1), u2(tb.u2);
   auto extent = [&](double a1, double a2) { return std::sqrt(std::max(0.0, inv.quad(a1, a2))); };
   return {extent(u1.x, u2.x), extent(u1.y, u2.y), extent(u1.z, u2.z)};
@@ -100,8 +99,7 @@ Vec3d transport(const Vec3d& t_from, const Vec3d& t_to, const Vec3d& x) {
 // max {tilt·w : wᵀ M w ≤ 1} = sqrt(tiltᵀ M⁻¹ tilt): how far a tilted plane reaches along the
 // axis over a section.
 double plane_reach(double tilt_x, double tilt_y, const Sym2<double>& m) {
-  const double det = m.a * m.c - m.b * m.b;
-  const Sym2<double> inv{m.c / det, -m.b / det, m.a / det};
+  const Sym2<double> inv = m.inverse();
   return std::sqrt(std::max(0.0, inv.quad(tilt_x, tilt_y)));
 }
 
@@ -263,9 +261,9 @@ double section_deviation(const Sym2<double>& m_a, const Sym2<double>& m_b, const
   // The radius ratio ρ_lin/ρ_mid in direction d is sqrt(dᵀ m_mid d / dᵀ m_lin d); its extremes are
   // the square roots of the generalised eigenvalues λ of det(m_mid − λ·m_lin) = 0.
   const Sym2<double> lin = 0.5 * (m_a + m_b);
-  const double qa = lin.a * lin.c - lin.b * lin.b;
+  const double qa = lin.det();
   const double qb = -(m_mid.a * lin.c + m_mid.c * lin.a - 2 * m_mid.b * lin.b);
-  const double qc = m_mid.a * m_mid.c - m_mid.b * m_mid.b;
+  const double qc = m_mid.det();
   if (!(qa > 0)) return std::numeric_limits<double>::infinity();
   const double disc = std::max(0.0, qb * qb - 4 * qa * qc);
   const double q = -0.5 * (qb - std::sqrt(disc));  // qb < 0: no cancellation
@@ -286,6 +284,11 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
   auto grows = [&](double a, double b) { return ratio(a, b) > s.max_radius_ratio && std::fabs(a - b) > least_change; };
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const Segment& g = segs[i];
+    // Joined faces overlap their neighbour's (kJoinOverlap): a segment's ends where it meets the
+    // next (not in gap mode, not at the element's ends), and the faces between its own pieces.
+    const double overlap = kJoinOverlap * (std::fabs(g.c.x) + std::fabs(g.c.y) + std::fabs(g.c.z) + 2 * g.length +
+                                           4 * largest_radius(g));
+    const bool joined_start = !gap && i > 0, joined_end = !gap && i + 1 < segs.size();
     // Pieces in the segment's own parameter u ∈ [0, 1]; gap mode renders [ε, 1 − ε].
     auto emit = [&](double ua, const Section& sa, double ub, const Section& sb) {
       const double lo = std::max(ua, eps), hi = std::min(ub, 1 - eps);
@@ -304,10 +307,13 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
       tb.m0 = positive_definite_float(m0);
       tb.m1 = positive_definite_float(m1);
       double vmin = (lo - ua) * g.length, vmax = (hi - ua) * g.length;
+      const bool joined_min = lo == ua && (ua > 0 || joined_start), joined_max = hi == ub && (ub < 1 || joined_end);
+      if (joined_min) vmin -= overlap;
+      if (joined_max) vmax += overlap;
       // The joint planes hold for every piece of the segment (a short first piece may not reach
       // across the whole of a tilted plane); the slab of the first and last piece reaches as far
       // beyond its end as the plane does over the end section.
-      const double seg_start = -ua * g.length, seg_end = (1 - ua) * g.length;
+      const double seg_start = -ua * g.length - overlap, seg_end = (1 - ua) * g.length + overlap;
       if (g.start_mitred) tb.start = clip_plane(g.start_normal, u1, u2, g.t, seg_start);
       if (g.end_mitred) tb.end = clip_plane(g.end_normal, u1, u2, g.t, seg_end);
       tb.vmin = float(vmin);
@@ -320,8 +326,12 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
       tb.caps = s.closed_ends ? both : 0;
       tb.element = element_index;
       tb.segment = std::uint32_t(g.k);
-      if (g.start_mitred && ua == 0) tb.vmin = float(-plane_reach(tb.start.tilt_x, tb.start.tilt_y, m0) * (1 + 1e-5));
-      if (g.end_mitred && ub == 1) tb.vmax = float(L + plane_reach(tb.end.tilt_x, tb.end.tilt_y, m1) * (1 + 1e-5));
+      tb.pair_u0 = float(ua);
+      tb.pair_du = float(ub - ua);
+      if (g.start_mitred && ua == 0)
+        tb.vmin = float(-(plane_reach(tb.start.tilt_x, tb.start.tilt_y, m0) + overlap) * (1 + 1e-5));
+      if (g.end_mitred && ub == 1)
+        tb.vmax = float(L + (plane_reach(tb.end.tilt_x, tb.end.tilt_y, m1) + overlap) * (1 + 1e-5));
       out.push_back(finish(tb));
     };
     auto split = [&](auto&& self, double ua, const Section& sa, double ub, const Section& sb, int depth) -> void {
@@ -347,8 +357,7 @@ namespace {
 // max {c·w : wᵀ M w ≤ 1, side·(k·w) ≥ 0}: a linear function over half an ellipse cut through its
 // centre. At the ellipse's own maximiser if that lies in the half, else at an end of the chord.
 double half_ellipse_max(const Sym2<double>& m, double cx, double cy, double kx, double ky, double side) {
-  const double det = m.a * m.c - m.b * m.b;
-  const Sym2<double> inv{m.c / det, -m.b / det, m.a / det};
+  const Sym2<double> inv = m.inverse();
   const double norm = std::sqrt(std::max(0.0, inv.quad(cx, cy)));
   if (norm > 0) {
     const double wx = (inv.a * cx + inv.b * cy) / norm, wy = (inv.b * cx + inv.c * cy) / norm;
@@ -387,8 +396,11 @@ void wedge_box(const Tubelet& tb, bool at_start, Vec3d& lo, Vec3d& hi) {
 Box3f tubelet_bounds(const Tubelet& tb, const TubeletSpan& span) {
   const Vec3d c0(tb.c0), t(tb.t);
   // The part within [0, L] (clipped to the slab and the span): the end ellipses swept along
-  // the axis; the parts beyond it at a mitred end: their wedges.
-  double va = std::max(double(tb.vmin), 0.0), vb = std::min(double(tb.vmax), double(tb.length));
+  // the axis; the parts beyond it at a mitred end: their wedges. A joined end reaches past
+  // [0, L] by its overlap (the plane's offset on the axis): what of the wedge lies on the other
+  // half of the section lies within that reach, so the swept part takes it in.
+  double va = std::max(double(tb.vmin), std::min(0.0, double(tb.start.offset)));
+  double vb = std::min(double(tb.vmax), std::max(double(tb.length), double(tb.end.offset)));
   const double overlap = kSpanOverlap * (double(span.v_hi) - double(span.v_lo));
   if (!span.first) va = std::clamp(double(span.v_lo) - overlap, va, vb);
   if (!span.last) vb = std::clamp(double(span.v_hi) + overlap, va, vb);

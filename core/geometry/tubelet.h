@@ -20,11 +20,16 @@
 // `miter` clips the two tubelets of a joint by the plane that bisects their tangents; beyond
 // their ends they continue with their end sections (v < 0 or v > L) up to that plane, and since
 // the end section is the next sample's ellipse carried over by the rotation that takes one
-// tangent to the other, both cut that plane in the same ellipse: no gap, no overlap. `round` ends
+// tangent to the other, both cut that plane in the same ellipse. `round` ends
 // both flat at the sample and fills the bend with a spheroid (the `joint` below) that holds the
 // section swept through the bend, as round curves put a sphere at each vertex; miter falls back
 // to it at bends sharper than TubeletSettings::max_miter_bend. The faces of the clip region are
 // closed (capped) except where `caps` says an element end is left open.
+//
+// Where two tubelets meet (a joint plane, or the flat face between two pieces of a subdivided
+// segment), each reaches a hair beyond the common face (kJoinOverlap of its magnitudes): each
+// holds that face in its own float frame, rounded its own way, and a ray lying in the face would
+// otherwise fall between the two roundings and see through the tube.
 #pragma once
 
 #include <cstdint>
@@ -74,18 +79,26 @@ struct Tubelet {
   JointSpheroid joint;           // a round joint at v = L
   std::uint32_t element = 0;     // position of the element in its data set
   std::uint32_t segment = 0;     // which sample pair (k, k+1) of the element it comes from
+  // Where it lies along that pair (a subdivided pair has several tubelets): axis position v is
+  // at u = pair_u0 + (v / length)·pair_du, u = 0 at sample k and 1 at sample k+1.
+  float pair_u0 = 0, pair_du = 1;
   std::uint8_t caps = 0;         // kCapAtMin | kCapAtMax: the start and end faces are closed
 
   static constexpr std::uint8_t kCapAtMin = 1, kCapAtMax = 2;
 
   // dm = (m1 − m0)/L, and the section M(v) = m0 + v·dm, constant beyond [0, L].
   template <class T> Sym2<T> slope() const { return (T(1) / T(length)) * (sym2_cast<T>(m1) - sym2_cast<T>(m0)); }
+  float pair_position(float v) const { return pair_u0 + (v / length) * pair_du; }
   Sym2<double> section(double v) const {
     if (v <= 0) return sym2_cast<double>(m0);
     if (v >= length) return sym2_cast<double>(m1);
     return sym2_cast<double>(m0) + v * slope<double>();
   }
 };
+
+// How far, relative to a tubelet's magnitudes (|c0|, length, radius), each tubelet reaches past
+// a face it shares with a neighbour: 16 times the float rounding of the face's position.
+inline constexpr double kJoinOverlap = 1e-6;
 
 struct Box3f {
   Vec3f lo, hi;

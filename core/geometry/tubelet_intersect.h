@@ -106,13 +106,10 @@ bool spheroid_hit(const Tubelet& tb, Real hx, Real hy, Real f, Real gx, Real gy,
   const Real A = gg * ic2 + kappa * gb * gb;
   const Real B = (gx * Hx + gy * Hy + e * Hz) * ic2 + kappa * gb * Hb;
   const Real C = (Hx * Hx + Hy * Hy + Hz * Hz) * ic2 + kappa * Hb * Hb - Real(1);
-  const Real disc = difference_of_products(B, B, A, C);
-  if (disc < 0 || !(A > 0)) return false;
-  const Real q = -(B + std::copysign(std::sqrt(disc), B));
-  Real s0 = q / A, s1 = q != 0 ? C / q : s0;
-  if (s0 > s1) std::swap(s0, s1);
-  Real s = s0;
-  if (!(tc + s > tnear)) s = s1;
+  Real roots[2];
+  if (!(A > 0) || solve_half_quadratic(A, B, C, roots) == 0) return false;
+  Real s = roots[0];
+  if (!(tc + s > tnear)) s = roots[1];
   if (!(tc + s > tnear && tc + s < tfar)) return false;
   t_hit = tc + s;
   const Real Xx = Hx + s * gx, Xy = Hy + s * gy, Xz = Hz + s * e, Xb = Xx * bx + Xy * by;
@@ -261,16 +258,12 @@ bool intersect_tubelet_exact(const Tubelet& tb, const Vec3f& org, const Vec3f& d
       Real elo = kInf, ehi = -kInf;
       for (int end = 0; end < 2; ++end) {
         const Sym2<Real> M = section_at(end == 0 ? v_lo : v_hi);
-        const Real A = M.quad(gx, gy), B = M.bilinear(gx, gy, px, py), C = M.quad(px, py) - Real(1);
-        const Real disc = difference_of_products(B, B, A, C);
-        if (disc < 0) continue;
-        const Real q = -(B + std::copysign(std::sqrt(disc), B));
-        Real r0 = q / A, r1 = (q != 0) ? C / q : r0;
-        if (r0 > r1) std::swap(r0, r1);
-        cyl[end][0] = r0;
-        cyl[end][1] = r1;
-        elo = std::min(elo, r0);
-        ehi = std::max(ehi, r1);
+        Real r[2];
+        if (solve_half_quadratic(M.quad(gx, gy), M.bilinear(gx, gy, px, py), M.quad(px, py) - Real(1), r) == 0) continue;
+        cyl[end][0] = r[0];
+        cyl[end][1] = r[1];
+        elo = std::min(elo, r[0]);
+        ehi = std::max(ehi, r[1]);
       }
       if (!(elo <= ehi)) {
         wall = false;

@@ -13,7 +13,13 @@ constexpr double kDegrees = std::numbers::pi / 180;
 
 std::string check_camera(const Camera& c) {
   if (!isfinite(c.position) || !isfinite(c.target) || !isfinite(c.up)) return "camera position, target and up must be finite";
-  if (!(c.fovy_degrees > 0 && c.fovy_degrees < 180)) return "camera fovy must be in (0, 180) degrees";
+  auto within = [](const Vec3d& v) {
+    return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}) <= kMaxCameraCoordinate;
+  };
+  if (!within(c.position) || !within(c.target) || !within(c.up))
+    return "camera position, target and up must lie within ±1e12 cells";
+  if (!(c.fovy_degrees >= kMinFovyDegrees && c.fovy_degrees <= kMaxFovyDegrees))
+    return "camera fovy must be in [0.001, 179.999] degrees";
   const Vec3d view = c.target - c.position;
   if (!(length(view) > 0)) return "camera position and target coincide";
   if (!(length(cross(normalize(view), c.up)) > 1e-6)) return "camera up is zero or parallel to the view direction";

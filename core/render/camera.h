@@ -22,6 +22,12 @@ struct Box3d {
   Vec3d lo, hi;
 };
 
+// What a camera may be: its coordinates (position, target, up) within ±kMaxCameraCoordinate
+// cells (a thousand times the data's own bound, Element's kMaxCoordinate, and far inside what
+// Embree's rays hold), and its field of view within [kMinFovyDegrees, kMaxFovyDegrees].
+inline constexpr double kMaxCameraCoordinate = 1e12;
+inline constexpr double kMinFovyDegrees = 1e-3, kMaxFovyDegrees = 179.999;
+
 // Returns "" if the camera can be used, else what is wrong with it.
 std::string check_camera(const Camera& c);
 

@@ -1,5 +1,7 @@
 #include "core/render/embree_device.h"
 
+#include <cstdlib>
+
 namespace de {
 
 namespace {
@@ -18,9 +20,14 @@ const char* error_name(RTCError e) {
 
 }  // namespace
 
-EmbreeDevice::EmbreeDevice(const std::string& config) {
+EmbreeDevice::EmbreeDevice(const std::string& config_in) {
+  std::string config = config_in;
+  if (config.empty())
+    if (const char* from_environment = std::getenv(kConfigVariable)) config = from_environment;
   device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
-  if (!device_) throw EmbreeError("Embree: cannot create a device: " + std::string(error_name(rtcGetDeviceError(nullptr))));
+  if (!device_)
+    throw EmbreeError("Embree: cannot create a device" + (config.empty() ? std::string() : " with \"" + config + "\"") + ": " +
+                      std::string(error_name(rtcGetDeviceError(nullptr))));
   rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeDevice::monitor, this);
 }
 

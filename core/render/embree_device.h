@@ -18,8 +18,10 @@ class EmbreeError : public std::runtime_error {
 
 class EmbreeDevice {
  public:
-  // config: Embree's device configuration string (e.g. "threads=2"); empty for defaults.
+  // config: Embree's device configuration string (e.g. "threads=2"); empty: the environment's
+  // kConfigVariable if set (the tests force each ISA with it: "isa=avx2"), else Embree's defaults.
   explicit EmbreeDevice(const std::string& config = {});
+  static constexpr const char* kConfigVariable = "DE_EMBREE_CONFIG";
   ~EmbreeDevice();
   EmbreeDevice(const EmbreeDevice&) = delete;
   EmbreeDevice& operator=(const EmbreeDevice&) = delete;

@@ -20,7 +20,8 @@ struct PickResult {
 
 // The hit under image position (x, y) in pixels of a width × height image (pixel (i, j) has its
 // centre at (i + ½, j + ½)), or none where the ray misses every element. With a clipping band
-// (world coordinates, as RenderSettings::clip) the ray is cut as the renderer cuts it.
+// (world coordinates, as RenderSettings::clip) the ray is cut as the renderer cuts it. Throws
+// std::invalid_argument for a camera check_camera refuses.
 std::optional<PickResult> pick(const RenderScene& scene, const Camera& camera, int width, int height, double x, double y,
                                const std::optional<PlaneBand>& clip = {});
 

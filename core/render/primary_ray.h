@@ -7,13 +7,24 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
 
 #include "core/geometry/spatial_region.h"
 #include "core/render/camera.h"
+#include "core/render/render_scene.h"
 
 namespace de {
+
+// Embree aborts on a ray whose origin or direction has a component beyond about 1.8·10¹⁸ (its
+// ray.valid()). The data's and the camera's bounds (kMaxCoordinate, kMaxCameraCoordinate) keep
+// every ray far inside; this is the last guard before Embree, and a ray failing it is a miss.
+inline constexpr float kMaxRayComponent = 1e17f;
+inline bool fits_embree(const Vec3f& o, const Vec3f& d) {
+  auto in = [](float x) { return std::fabs(x) <= kMaxRayComponent; };  // false for NaN too
+  return in(o.x) && in(o.y) && in(o.z) && in(d.x) && in(d.y) && in(d.z);
+}
 
 inline RTCRay embree_ray(const Vec3f& o, const Vec3f& d, float tfar) {
   RTCRay r{};
@@ -44,21 +55,22 @@ inline bool clip_ray(float& tnear, float& tfar, const Vec3f& o, const Vec3f& d, 
   const RayInterval in = ray_band_interval(Vec3d(o), Vec3d(d), *clip);
   tnear = std::max(tnear, float(in.t0));
   tfar = std::min(tfar, float(in.t1));
-  return tnear <= tfar;
+  return tnear <= tfar && tnear < std::numeric_limits<float>::infinity();
 }
 inline bool clip_ray(RTCRay& r, const std::optional<PlaneBand>& clip) {
   return clip_ray(r.tnear, r.tfar, {r.org_x, r.org_y, r.org_z}, {r.dir_x, r.dir_y, r.dir_z}, clip);
 }
 
-// A cut face: a ray that starts where the clipping band begins (tnear > 0) and first meets an
-// element's wall from inside started within that element, so it shows the element's cross
-// section there: the hit moves to tnear, on the band's plane, with the plane's normal. Elements
-// then look solid where they are cut, and the section's shape is seen. Returns whether it did.
-inline bool cap_at_cut(const std::optional<PlaneBand>& clip, float tnear, const Vec3f& dir, float& t, Vec3f& ng) {
-  if (!clip || !(tnear > 0) || !(dot(ng, dir) > 0)) return false;
-  t = tnear;
-  ng = Vec3f(clip->normal);
-  return true;
+// A cut face: a ray that the clipping band cuts at its start (tnear > 0), and whose first point
+// there lies inside an element, shows the element's cross section at that point, on the band's
+// plane with the plane's normal: elements look solid where they are cut. Decided by the point
+// (RenderScene::solid_at), not by what the ray meets next: the inner faces between tubelets
+// and overlapping neighbours made that depend on the order Embree visits them in. The ray is
+// then not traced.
+inline std::optional<SolidPoint> cut_face(const RenderScene& scene, const std::optional<PlaneBand>& clip, const Vec3f& o,
+                                          const Vec3f& d, float tnear) {
+  if (!clip || !(tnear > 0)) return std::nullopt;
+  return scene.solid_at(Vec3d(o) + double(tnear) * Vec3d(d));
 }
 
 }  // namespace de

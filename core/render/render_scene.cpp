@@ -107,6 +107,48 @@ HitSource RenderScene::source(unsigned primID) const {
   return {curves_->element(primID), curves_->segment(primID)};
 }
 
+namespace {
+
+struct SolidQuery {
+  const RenderScene* scene;
+  Vec3d p;
+  std::optional<SolidPoint> found;
+};
+
+}  // namespace
+
+bool RenderScene::point_query(RTCPointQueryFunctionArguments* args) {
+  auto* q = static_cast<SolidQuery*>(args->userPtr);
+  const RenderScene& scene = *q->scene;
+  unsigned prim = args->primID;
+  float u = 0;
+  bool inside = false;
+  if (scene.tubelets_) {
+    std::uint32_t tubelet = 0;
+    inside = scene.tubelets_->contains(args->primID, q->p, tubelet, u);
+    prim = tubelet;
+  } else if (scene.curves_) {
+    inside = scene.curves_->contains(args->primID, q->p, u);
+  }
+  if (inside && (!q->found || prim < q->found->prim)) q->found = SolidPoint{prim, u};
+  return false;  // the query's radius stays 0
+}
+
+std::optional<SolidPoint> RenderScene::solid_at(const Vec3d& p) const {
+  if (primitive_count() == 0) return std::nullopt;
+  SolidQuery q{this, p, std::nullopt};
+  RTCPointQuery query;
+  query.x = float(p.x);
+  query.y = float(p.y);
+  query.z = float(p.z);
+  query.radius = 0;
+  query.time = 0;
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(scene_, &query, &context, &RenderScene::point_query, &q);
+  return q.found;
+}
+
 std::size_t RenderScene::primitive_count() const {
   if (tubelets_) return tubelets_->tubelets().size();
   return curves_ ? curves_->segment_count() : 0;

@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/render/camera.h"
@@ -41,6 +42,13 @@ struct HitSource {
   std::uint32_t segment = 0;
 };
 
+// A point inside an element's solid: the primitive holding it (as a hit's primID: source()
+// tells the element and sample pair) and the position along the pair there.
+struct SolidPoint {
+  unsigned prim = 0;
+  float u = 0;
+};
+
 // How the BVH is built: Embree's build quality (HIGH: a better tree for long renders, slower to
 // build; MEDIUM/LOW: faster builds for interactive scene changes), and the criterion by which
 // tubelets are cut into spans with boxes of their own (TubeletGeometry; ≥ 1: never cut).
@@ -63,6 +71,9 @@ class RenderScene {
   GeometryKind kind() const { return kind_; }
   const std::vector<SceneElement>& elements() const { return elements_; }
   HitSource source(unsigned primID) const;
+  // The primitive whose solid holds p (local frame, surface included; the lowest primID where
+  // neighbours overlap, so the answer does not depend on how Embree traverses), or none.
+  std::optional<SolidPoint> solid_at(const Vec3d& p) const;
   // A quantity at every sample of every element, element after element (SceneElement::first_sample).
   const std::vector<float>& sample_values(SampleQuantity q) const { return sample_values_[int(q)]; }
   // The local frame's origin in world coordinates.
@@ -83,6 +94,7 @@ class RenderScene {
   void reset_kernel_calls() const;
 
  private:
+  static bool point_query(RTCPointQueryFunctionArguments* args);
   GeometryKind kind_;
   RTCScene scene_ = nullptr;
   std::unique_ptr<TubeletGeometry> tubelets_;

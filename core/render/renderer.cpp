@@ -43,6 +43,7 @@ struct FrameContext {
 bool occluded(const FrameContext& fc, const Vec3f& o, const Vec3f& d, float tfar) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
+  if (!fits_embree(o, d)) return false;
   RTCRay r = embree_ray(o, d, tfar);
   if (!clip_ray(r, fc.clip)) return false;
   rtcOccluded1(fc.scene.handle(), &ctx, &r);
@@ -101,9 +102,13 @@ std::string check_settings(const RenderSettings& s) {
   if (!(s.ambient >= 0 && s.diffuse >= 0) || !std::isfinite(s.ambient) || !std::isfinite(s.diffuse))
     return "light intensities must be finite and >= 0";
   if (!isfinite(s.background)) return "background must be finite";
+  if (std::max({std::fabs(s.light_direction.x), std::fabs(s.light_direction.y), std::fabs(s.light_direction.z)}) > 1e30f)
+    return "light direction components must lie within ±1e30";
   if (s.clip && (!isfinite(s.clip->point) || !isfinite(s.clip->normal) || std::fabs(length(s.clip->normal) - 1) > 1e-9 ||
+                 std::max({std::fabs(s.clip->point.x), std::fabs(s.clip->point.y), std::fabs(s.clip->point.z)}) >
+                     kMaxCameraCoordinate ||
                  std::isnan(s.clip->lo) || std::isnan(s.clip->hi) || !(s.clip->lo <= s.clip->hi)))
-    return "clip must have a finite point, a unit normal and lo <= hi";
+    return "clip must have a point within ±1e12 cells, a unit normal and lo <= hi";
   return {};
 }
 
@@ -158,13 +163,17 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             dirs[i] = fc.rays.plane_direction(px_of[i], py_of[i]);  // t is then in units of |dir|
           }
           // Primary rays: one packet of up to 8 (invalid lanes masked off), or one by one; a
-          // ray the clipping band leaves nothing of is not traced.
+          // ray the clipping band leaves nothing of is not traced, nor one that starts inside
+          // an element at the band (it shows a cut face there).
           bool traced[kPacket];
           float tnear[kPacket], tfar[kPacket];
+          std::optional<SolidPoint> cut[kPacket];
           for (int i = 0; i < lanes; ++i) {
             tnear[i] = 0;
             tfar[i] = kInf;
-            traced[i] = clip_ray(tnear[i], tfar[i], fc.rays.origin(), dirs[i], fc.clip);
+            traced[i] = fits_embree(fc.rays.origin(), dirs[i]) && clip_ray(tnear[i], tfar[i], fc.rays.origin(), dirs[i], fc.clip);
+            if (traced[i]) cut[i] = cut_face(scene, fc.clip, fc.rays.origin(), dirs[i], tnear[i]);
+            if (cut[i]) traced[i] = false;
           }
           float t[kPacket], u[kPacket];
           Vec3f ng[kPacket];
@@ -206,7 +215,15 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
               prim[i] = rh.hit.primID;
             }
           }
-          for (int i = 0; i < lanes; ++i) counts.primary += traced[i] ? 1 : 0;
+          for (int i = 0; i < lanes; ++i) {
+            counts.primary += traced[i] || cut[i] ? 1 : 0;
+            if (!cut[i]) continue;
+            t[i] = tnear[i];
+            u[i] = cut[i]->u;
+            ng[i] = Vec3f(fc.clip->normal);
+            geom[i] = 0;
+            prim[i] = cut[i]->prim;
+          }
           for (int i = 0; i < lanes; ++i) {
             const std::size_t pixel = std::size_t(y) * s.width + xs + i;
             Vec3f c = s.background;
@@ -214,7 +231,6 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
             if (geom[i] != RTC_INVALID_GEOMETRY_ID) {
               src = scene.source(prim[i]);
               ++counts.hits;
-              cap_at_cut(fc.clip, tnear[i], dirs[i], t[i], ng[i]);
               c = shade(fc, fc.rays.origin(), dirs[i], t[i], ng[i], src, u[i], rng[i], counts);
             }
             fb.add(pixel, c);

@@ -44,6 +44,35 @@ RoundCurveGeometry::RoundCurveGeometry(const EmbreeDevice& device, const std::ve
   }
   rtcCommitGeometry(geometry_);
   device.check("committing the round-curve geometry");
+  vertices_ = v;
+  first_vertex_ = index;
+}
+
+// A round linear segment is the union of the spheres swept from one vertex to the next with the
+// radius interpolated linearly (the convex hull of the two end spheres). In the plane through
+// the axis, with p at x along the axis and y off it, the distance to the sphere at parameter s
+// less its radius is convex in s; its minimum lies where the axis offset x − s·L equals
+// −k·y/√(1 − k²), k = (r_b − r_a)/L (clamped to the segment), unless one end sphere holds the
+// other (|k| ≥ 1).
+bool RoundCurveGeometry::contains(unsigned primID, const Vec3d& p, float& u) const {
+  const float* va = vertices_ + 4 * first_vertex_[primID];
+  const float* vb = va + 4;
+  const Vec3d a{va[0], va[1], va[2]}, b{vb[0], vb[1], vb[2]};
+  const double ra = va[3], rb = vb[3];
+  const Vec3d q = p - a, d = b - a;
+  const double len = length(d);
+  auto inside_at = [&](double s) { return length(q - s * d) <= ra + s * (rb - ra); };
+  double s = 0;
+  if (len > 0 && std::fabs(rb - ra) < len) {
+    const double k = (rb - ra) / len, x = dot(q, d) / len;
+    const double y = std::sqrt(std::max(0.0, dot(q, q) - x * x));
+    s = std::clamp((x + k * y / std::sqrt(1 - k * k)) / len, 0.0, 1.0);
+  } else {
+    s = rb > ra ? 1 : 0;  // the larger end sphere holds the whole segment
+  }
+  if (!inside_at(s)) return false;
+  u = float(s);
+  return true;
 }
 
 RoundCurveGeometry::~RoundCurveGeometry() { rtcReleaseGeometry(geometry_); }

@@ -26,9 +26,14 @@ class RoundCurveGeometry {
   std::size_t segment_count() const { return element_.size(); }
   std::uint32_t element(unsigned primID) const { return element_[primID]; }
   std::uint32_t segment(unsigned primID) const { return segment_[primID]; }
+  // Whether segment `primID` holds point p (the scene's local frame), and if so the curve
+  // parameter there (0 at its first vertex, 1 at the next).
+  bool contains(unsigned primID, const Vec3d& p, float& u) const;
 
  private:
   RTCGeometry geometry_ = nullptr;
+  const float* vertices_ = nullptr;  // x, y, z, radius per vertex (Embree's buffer)
+  const unsigned* first_vertex_ = nullptr;
   std::vector<std::uint32_t> element_, segment_;
 };
 

@@ -1,5 +1,7 @@
 #include "core/render/tubelet_geometry.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "core/geometry/tubelet_intersect.h"
@@ -25,7 +27,7 @@ void write_hit(RTCHitN* hits, unsigned N, unsigned i, const TubeletHit& h, const
   RTCHitN_Ng_x(hits, N, i) = h.normal.x;
   RTCHitN_Ng_y(hits, N, i) = h.normal.y;
   RTCHitN_Ng_z(hits, N, i) = h.normal.z;
-  RTCHitN_u(hits, N, i) = h.v / tb.length;
+  RTCHitN_u(hits, N, i) = tb.pair_position(h.v);
   RTCHitN_v(hits, N, i) = h.cap ? 1.0f : 0.0f;
   RTCHitN_primID(hits, N, i) = primID;
   RTCHitN_geomID(hits, N, i) = geomID;
@@ -78,7 +80,8 @@ void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
 // Tests every valid lane and fills `candidate` (lanes that hit get filter_valid = −1 and their
 // tfar set to the hit, as filters expect); returns whether any lane hit.
 template <class Args>
-bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, HitPacket& candidate, Lanes& lanes) const {
+bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate,
+                                 Lanes& lanes) const {
   const Span& s = spans_[args->primID];
   const Tubelet& tb = tubelets_[s.tubelet];
   const unsigned N = args->N;
@@ -89,12 +92,22 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, HitPacket& can
     lanes.had_candidate[i] = false;
     if (args->valid[i] != -1) continue;
     ++tested;
-    const RayLane r = read_lane(rays, N, i);
+    RayLane r = read_lane(rays, N, i);
+    // Ties: a hit at the ray's tfar replaces the hit there when it comes from a lower tubelet
+    // index, so that which of two tubelets meeting at one point wins does not depend on the
+    // order Embree visits them in (single rays, packets and each ISA visit them differently).
+    // Occlusion needs no winner.
+    const bool ties_win = hits && RTCHitN_geomID(hits, N, i) == unsigned(args->geomID) &&
+                          s.tubelet < RTCHitN_primID(hits, N, i) && r.tfar < std::numeric_limits<float>::infinity();
+    const float tfar = r.tfar;
+    if (ties_win) r.tfar = std::nextafter(r.tfar, std::numeric_limits<float>::infinity());
     // Step 0 (float) first; the double kernel only for the rays it cannot reject.
     if (tubelet_detail::surely_missed(tb, r.org, r.dir, r.tnear, r.tfar, s.span)) continue;
     ++exact;
     TubeletHit h;
     if (!intersect_tubelet_exact(tb, r.org, r.dir, r.tnear, r.tfar, h, s.span)) continue;
+    if (!(h.t < tfar || (ties_win && h.t == tfar))) continue;
+    r.tfar = tfar;
     write_hit(candidate.get(), N, i, h, tb, s.tubelet, args->geomID, args->context);
     lanes.old_tfar[i] = r.tfar;
     RTCRayN_tfar(rays, N, i) = h.t;
@@ -108,6 +121,16 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, HitPacket& can
     c.exact += exact;
   }
   return any;
+}
+
+bool TubeletGeometry::contains(unsigned primID, const Vec3d& p, std::uint32_t& tubelet, float& u) const {
+  const Span& s = spans_[primID];
+  const Tubelet& tb = tubelets_[s.tubelet];
+  if (!tubelet_contains(tb, p)) return false;
+  tubelet = s.tubelet;
+  const double v = dot(p - Vec3d(tb.c0), Vec3d(tb.t));
+  u = tb.pair_position(float(std::clamp(v, 0.0, double(tb.length))));
+  return true;
 }
 
 TubeletGeometry::KernelCalls TubeletGeometry::kernel_calls() const {
@@ -130,7 +153,7 @@ void TubeletGeometry::intersect(const RTCIntersectFunctionNArguments* args) {
   RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, N);
   HitPacket candidate;
   Lanes lanes;
-  if (!self->test_lanes(args, rays, candidate, lanes)) return;
+  if (!self->test_lanes(args, rays, hits, candidate, lanes)) return;
   RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
   rtcFilterIntersection(args, &fargs);
   for (unsigned i = 0; i < N; ++i) {
@@ -146,7 +169,7 @@ void TubeletGeometry::occluded(const RTCOccludedFunctionNArguments* args) {
   RTCRayN* rays = args->ray;
   HitPacket candidate;
   Lanes lanes;
-  if (!self->test_lanes(args, rays, candidate, lanes)) return;
+  if (!self->test_lanes(args, rays, nullptr, candidate, lanes)) return;
   RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
   rtcFilterOcclusion(args, &fargs);
   for (unsigned i = 0; i < N; ++i) {

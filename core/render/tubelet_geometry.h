@@ -10,8 +10,9 @@
 // with a spans ratio below 1, a tubelet whose box is loose is cut into several with tighter
 // boxes of their own (measured, that did not pay on our scenes; kept for the benchmark).
 //
-// Hit attributes: Ng is the outward normal, u the position along the tubelet (0 at its start,
-// 1 at its end), v is 1 on a cap and 0 on the wall; primID indexes tubelets() (not the spans).
+// Hit attributes: Ng is the outward normal, u the position along the tubelet's sample pair (0
+// at the first sample, 1 at the next; Tubelet::pair_position), v is 1 on a cap and 0 on the
+// wall; primID indexes tubelets() (not the spans).
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -37,6 +38,9 @@ class TubeletGeometry {
   RTCGeometry handle() const { return geometry_; }
   const std::vector<Tubelet>& tubelets() const { return tubelets_; }
   std::size_t span_count() const { return spans_.size(); }
+  // Whether Embree's primitive `primID` (a span) holds point p (the scene's local frame, on
+  // the surface included); if so, which tubelet and the position along its sample pair there.
+  bool contains(unsigned primID, const Vec3d& p, std::uint32_t& tubelet, float& u) const;
 
   // Counting kernel calls (ray–span tests) for the benchmark; off unless switched on. `exact`
   // counts the calls that the float step 0 could not decide and left to the double kernel.
@@ -64,8 +68,9 @@ class TubeletGeometry {
     float old_tfar[kMaxPacket];
     bool had_candidate[kMaxPacket];
   };
+  // hits: the ray's current hits (intersection), null for occlusion.
   template <class Args>
-  bool test_lanes(const Args* args, RTCRayN* rays, HitPacket& candidate, Lanes& lanes) const;
+  bool test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate, Lanes& lanes) const;
 
   static void bounds(const RTCBoundsFunctionArguments* args);
   static void intersect(const RTCIntersectFunctionNArguments* args);

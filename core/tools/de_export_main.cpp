@@ -39,12 +39,12 @@ std::vector<Element> load(const std::string& file, const std::vector<std::uint64
 int main(int argc, char** argv) {
   CLI::App app{"Write elements of a .dee file as VTK PolyData (.vtp) for ParaView", "de-export"};
   std::string file, lines_out, surface_out, joints{joint_mode_name(kDefaultJoints)};
-  std::vector<std::uint64_t> ids;
+  std::string id_list;
   SurfaceSettings surface;
   bool open_ends = false;
   app.add_option("file", file, "a .dee file")->required();
   app.add_option("-o,--output", lines_out, "the centre lines' .vtp file")->required();
-  app.add_option("--elements", ids, "element ids, comma separated (default: all)")->delimiter(',');
+  auto* elements = app.add_option("--elements", id_list, "element ids, comma separated (default: all)");
   app.add_option("--surfaces", surface_out, "also write the tubelet surfaces to this .vtp file");
   app.add_option("--ring-points", surface.ring_points, "points around each section")->check(CLI::Range(3, kMaxRingPoints));
   app.add_option("--rings", surface.rings_per_tubelet, "sections along each tubelet, ends included")
@@ -53,6 +53,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"gap", "miter", "round"}));
   app.add_flag("--open-ends", open_ends, "leave element ends open");
   return run_cli(app, argc, argv, kUsage, [&] {
+    check_distinct_files({{"the .dee file", file}, {"-o", lines_out}, {"--surfaces", surface_out}});
+    const std::vector<std::uint64_t> ids = *elements ? parse_element_ids(id_list, "--elements") : std::vector<std::uint64_t>{};
     const std::vector<Element> elements = load(file, ids);
     std::vector<const Element*> selected;
     for (const Element& e : elements) selected.push_back(&e);

@@ -92,10 +92,9 @@ std::vector<Element> load_elements(const Options& o) {
   if (!o.demo.empty()) {
     const DataSet d = demo_scene(o.demo, o.demo_seed);
     if (o.elements == "all") return d.elements;
-    for (const std::string& id : split(o.elements, ',')) {
-      const auto v = std::uint64_t(parse_number(id, "--elements"));
-      const auto it = std::find_if(d.elements.begin(), d.elements.end(), [&](const Element& e) { return e.id == v; });
-      if (it == d.elements.end()) usage_error("--elements: no element with id " + id + " in the scene");
+    for (const std::uint64_t id : parse_element_ids(o.elements, "--elements")) {
+      const auto it = std::find_if(d.elements.begin(), d.elements.end(), [&](const Element& e) { return e.id == id; });
+      if (it == d.elements.end()) usage_error("--elements: no element with id " + std::to_string(id) + " in the scene");
       out.push_back(*it);
     }
     return out;
@@ -105,10 +104,9 @@ std::vector<Element> load_elements(const Options& o) {
     for (std::size_t i = 0; i < reader.index().size(); ++i) out.push_back(reader.load(i));
     return out;
   }
-  for (const std::string& id : split(o.elements, ',')) {
-    const double v = parse_number(id, "--elements");
-    const auto pos = reader.find(std::uint64_t(v));
-    if (v < 0 || v != std::floor(v) || !pos) usage_error("--elements: no element with id " + id + " in " + o.file);
+  for (const std::uint64_t id : parse_element_ids(o.elements, "--elements")) {
+    const auto pos = reader.find(id);
+    if (!pos) usage_error("--elements: no element with id " + std::to_string(id) + " in " + o.file);
     out.push_back(reader.load(*pos));
   }
   return out;
@@ -385,6 +383,7 @@ int main(int argc, char** argv) {
   app.add_flag("--json", o.json, "bench: one JSON object");
   return run_cli(app, argc, argv, "de-render FILE.dee|--demo NAME -o OUT [options]", [&] {
     if (o.file.empty() == o.demo.empty()) usage_error("give either a .dee FILE or --demo NAME");
+    check_distinct_files({{"the .dee file", o.file}, {"-o", o.output}, {"--depth", o.depth}, {"--ids", o.ids}});
     return o.bench ? bench(o) : render(o);
   });
 }

@@ -13,6 +13,13 @@ struct Sym2 {
   T quad(T x, T y) const { return a * x * x + T(2) * b * x * y + c * y * y; }
   // uᵀ M w
   T bilinear(T ux, T uy, T wx, T wy) const { return a * ux * wx + b * (ux * wy + uy * wx) + c * uy * wy; }
+  T det() const { return a * c - b * b; }
+  // M⁻¹ (M must be invertible): the form of the dual ellipse, whose quad() is the squared
+  // support function of M's ellipse.
+  Sym2 inverse() const {
+    const T d = det();
+    return {c / d, -b / d, a / d};
+  }
 };
 template <class T> Sym2<T> operator+(const Sym2<T>& m, const Sym2<T>& n) { return {m.a + n.a, m.b + n.b, m.c + n.c}; }
 template <class T> Sym2<T> operator-(const Sym2<T>& m, const Sym2<T>& n) { return {m.a - n.a, m.b - n.b, m.c - n.c}; }

@@ -18,11 +18,14 @@ namespace de {
 class RequestError : public std::runtime_error {
  public:
   RequestError(std::string field, const std::string& message)
-      : std::runtime_error((field.empty() ? std::string("request") : field) + ": " + message), field_(std::move(field)) {}
+      : std::runtime_error((field.empty() ? std::string("request") : field) + ": " + message),
+        field_(std::move(field)), text_((field_.empty() ? std::string("request") : field_) + ": " + message) {}
   const std::string& field() const { return field_; }
+  // what() as a std::string: the whole of it, where a NUL byte from outside ends what().
+  const std::string& text() const { return text_; }
 
  private:
-  std::string field_;
+  std::string field_, text_;
 };
 
 // How deep JSON from outside may nest (request bodies, session messages, .dee metadata): deeper

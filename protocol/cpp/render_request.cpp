@@ -8,12 +8,15 @@ namespace de {
 
 namespace {
 
-Vec3d parse_vec3(const nlohmann::json& v, const std::string& path) {
+// Three numbers within ±bound: positions (a camera's, a clipping plane's point) within
+// kMaxCameraCoordinate, directions within 1e30 (they are normalised).
+Vec3d parse_vec3(const nlohmann::json& v, const std::string& path, double bound) {
   if (!v.is_array() || v.size() != 3) throw RequestError(path, "expected an array of 3 numbers");
   double c[3];
-  for (int i = 0; i < 3; ++i) c[i] = json_number(v[i], path + "[" + std::to_string(i) + "]", -1e30, 1e30);
+  for (int i = 0; i < 3; ++i) c[i] = json_number(v[i], path + "[" + std::to_string(i) + "]", -bound, bound);
   return {c[0], c[1], c[2]};
 }
+constexpr double kMaxDirectionComponent = 1e30;
 
 ImageFormat parse_format(JsonFields& f) {
   std::set<std::string> names;
@@ -36,10 +39,10 @@ void parse_frame_fields(JsonFields& f, RenderRequest& r) {
 Camera parse_camera(const nlohmann::json& v, const std::string& path) {
   JsonFields f(v, path);
   Camera c;
-  c.position = parse_vec3(f.raw("position"), f.path_of("position"));
-  c.target = parse_vec3(f.raw("target"), f.path_of("target"));
-  if (f.has("up")) c.up = parse_vec3(f.raw("up"), f.path_of("up"));
-  c.fovy_degrees = f.number("fovy", 1e-3, 179.999, 45.0);
+  c.position = parse_vec3(f.raw("position"), f.path_of("position"), kMaxCameraCoordinate);
+  c.target = parse_vec3(f.raw("target"), f.path_of("target"), kMaxCameraCoordinate);
+  if (f.has("up")) c.up = parse_vec3(f.raw("up"), f.path_of("up"), kMaxCameraCoordinate);
+  c.fovy_degrees = f.number("fovy", kMinFovyDegrees, kMaxFovyDegrees, 45.0);
   f.finish();
   if (const std::string bad = check_camera(c); !bad.empty()) throw RequestError(path, bad);
   return c;
@@ -47,8 +50,8 @@ Camera parse_camera(const nlohmann::json& v, const std::string& path) {
 
 PlaneBand parse_clip(const nlohmann::json& v, const std::string& path) {
   JsonFields f(v, path);
-  const Vec3d point = parse_vec3(f.raw("point"), f.path_of("point"));
-  const Vec3d normal = parse_vec3(f.raw("normal"), f.path_of("normal"));
+  const Vec3d point = parse_vec3(f.raw("point"), f.path_of("point"), kMaxCameraCoordinate);
+  const Vec3d normal = parse_vec3(f.raw("normal"), f.path_of("normal"), kMaxDirectionComponent);
   if (!(length(normal) > 1e-30) || !std::isfinite(length(normal))) throw RequestError(f.path_of("normal"), "must be a non-zero vector");
   const double thickness = f.number("thickness", 0, 1e30, std::numeric_limits<double>::infinity());
   if (!(thickness > 0)) throw RequestError(f.path_of("thickness"), "must be greater than 0");

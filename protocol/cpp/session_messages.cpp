@@ -31,7 +31,7 @@ ClientMessage parse_client_message(const std::string& text, const SessionSetting
   ClientMessage m;
   if (type == "camera") {
     m.kind = ClientMessage::Kind::camera;
-    m.seq = std::uint64_t(f.integer("seq", 0, INT64_MAX));
+    m.seq = std::uint64_t(f.integer("seq", 0, kMaxCameraSeq));
     m.camera = parse_camera_choice(f.raw("camera"), "camera");
   } else if (type == "scene") {
     m.kind = ClientMessage::Kind::scene;

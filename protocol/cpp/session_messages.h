@@ -29,6 +29,9 @@ struct SessionSettings {
   static constexpr double kDefaultMovingBudgetMs = 33, kMaxMovingBudgetMs = 10000;
 };
 
+// A camera message's seq: 0 to 2⁵³ − 1, the integers a browser's numbers hold exactly.
+inline constexpr std::int64_t kMaxCameraSeq = (std::int64_t(1) << 53) - 1;
+
 struct ClientMessage {
   enum class Kind { camera, scene, settings, close } kind = Kind::close;
   std::uint64_t seq = 0;                // camera

@@ -1,5 +1,5 @@
-// Where sessions and jobs take the time from: the steady clock when serving, a hand-set one in
-// tests (so that idle limits and ages can be checked without waiting).
+// Where sessions, jobs and the scheduler take the time from: the steady clock when serving, a
+// hand-set one in tests (so that idle limits and ages can be checked without waiting).
 #pragma once
 
 #include <chrono>
@@ -17,5 +17,11 @@ class SteadyClock final : public Clock {
  public:
   time_point now() const override { return std::chrono::steady_clock::now(); }
 };
+
+// The one steady clock a server uses.
+inline const Clock& steady_clock() {
+  static const SteadyClock clock;
+  return clock;
+}
 
 }  // namespace de

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace de {
@@ -136,9 +137,17 @@ void DatasetCatalog::rescan() {
   std::vector<std::shared_ptr<const Dataset>> found;
   std::error_code ec;
   for (const fs::directory_entry& entry : fs::directory_iterator(dir_, ec)) {
-    if (entry.path().extension() != ".dee" || !may_serve(entry)) continue;
+    if (entry.path().extension() != ".dee") continue;
     const std::string name = entry.path().stem().string();
-    if (!is_dataset_name(name)) continue;
+    if (!may_serve(entry)) {
+      report_skipped(entry.path().filename().string(), "not a regular file in the data folder (nor a link to one)");
+      continue;
+    }
+    if (!is_dataset_name(name)) {
+      report_skipped(entry.path().filename().string(),
+                     "a data set's name is up to 200 letters, digits, '.', '_' and '-', not starting with '.'");
+      continue;
+    }
     found.push_back(nullptr);
     // Keep the object (and what it has loaded) of a file that is still there, unchanged.
     if (auto old = find_listed(name); old && old->is_current()) found.back() = old;
@@ -147,6 +156,16 @@ void DatasetCatalog::rescan() {
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a->name() < b->name(); });
   std::lock_guard<std::mutex> g(lock_);
   sets_ = std::move(found);
+}
+
+void DatasetCatalog::report_skipped(const std::string& file, const std::string& why) {
+  {
+    std::lock_guard<std::mutex> g(lock_);
+    if (!reported_.insert(file).second) return;  // once a file, not at every look
+  }
+  std::string shown;  // the name as it is, but for bytes a terminal would act on
+  for (const unsigned char c : file.substr(0, 300)) shown += c < 0x20 || c == 0x7f ? '?' : char(c);
+  std::fprintf(stderr, "de-server: data folder: not serving '%s': %s\n", shown.c_str(), why.c_str());
 }
 
 std::vector<std::shared_ptr<const Dataset>> DatasetCatalog::list() const {

@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -91,10 +92,13 @@ class DatasetCatalog {
   // The file a directory entry stands for, if it may be served: a regular file, or a link to one
   // inside the folder.
   bool may_serve(const std::filesystem::directory_entry& entry) const;
+  // One line on stderr for a .dee file the folder holds but the server does not serve.
+  void report_skipped(const std::string& file, const std::string& why);
 
   std::filesystem::path dir_, canonical_dir_;
   mutable std::mutex lock_;
   std::vector<std::shared_ptr<const Dataset>> sets_;  // sorted by name
+  std::set<std::string> reported_;                      // skipped files already reported
 };
 
 }  // namespace de

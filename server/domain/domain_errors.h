@@ -23,15 +23,18 @@ class DomainError : public std::runtime_error {
 
   DomainError(Kind kind, std::string field, std::string message)
       : std::runtime_error((field.empty() ? std::string("request") : field) + ": " + message),
-        kind_(kind), field_(std::move(field)), message_(std::move(message)) {}
+        kind_(kind), field_(std::move(field)), message_(std::move(message)),
+        text_((field_.empty() ? std::string("request") : field_) + ": " + message_) {}
   Kind kind() const { return kind_; }
   const std::string& field() const { return field_; }
   // The message without the field in front (what() has both).
   const std::string& message() const { return message_; }
+  // what() as a std::string: the whole of it, where a NUL byte from outside ends what().
+  const std::string& text() const { return text_; }
 
  private:
   Kind kind_;
-  std::string field_, message_;
+  std::string field_, message_, text_;
 };
 
 // One class per kind, so that callers and tests can catch the one they mean.

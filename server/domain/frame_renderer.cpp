@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/render/image_io.h"
+#include "server/domain/domain_errors.h"
 
 namespace de {
 
@@ -16,7 +17,12 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 Camera resolve_camera(const CameraChoice& c, const RenderScene& scene, int width, int height) {
-  return c.fit ? fit_to_bounds(scene.bounds(), float(width) / float(height)) : c.camera;
+  const Camera camera = c.fit ? fit_to_bounds(scene.bounds(), float(width) / float(height)) : c.camera;
+  // A camera from the request was checked when it was parsed; a fitted one (or an orbit of
+  // either) may still land beyond what a camera may be.
+  if (const std::string bad = check_camera(camera); !bad.empty())
+    throw InvalidField("camera", c.fit ? "the camera fitted to the scene cannot be used: " + bad : bad);
+  return camera;
 }
 
 std::vector<unsigned char> encode_framebuffer(const Framebuffer& fb, ImageFormat format, int quality) {

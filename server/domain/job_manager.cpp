@@ -217,7 +217,7 @@ void JobManager::run_frame(const std::shared_ptr<Job>& job) {
   } catch (const RenderCancelled&) {
     return finish(job, JobState::interrupted);  // the server is stopping
   } catch (const DomainError& e) {
-    return finish(job, JobState::failed, e.what());  // about the request or its data: the client's to read
+    return finish(job, JobState::failed, e.text());  // about the request or its data: the client's to read
   } catch (const std::exception& e) {
     // A file that could not be written: its message names server paths, which stay in the log.
     std::fprintf(stderr, "de-server: job %s failed: %s\n", job->id.c_str(), e.what());

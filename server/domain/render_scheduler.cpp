@@ -8,8 +8,9 @@
 
 namespace de {
 
-RenderScheduler::RenderScheduler(int threads)
-    : threads_(threads > 0 ? threads : tbb::info::default_concurrency()), arena_(threads_), worker_([this] { loop(); }) {}
+RenderScheduler::RenderScheduler(int threads, const Clock& clock)
+    : threads_(threads > 0 ? threads : tbb::info::default_concurrency()), clock_(clock), arena_(threads_),
+      worker_([this] { loop(); }) {}
 
 RenderScheduler::~RenderScheduler() { stop(); }
 
@@ -20,22 +21,27 @@ bool RenderScheduler::post(Priority p, std::uint64_t owner, std::function<void()
     auto& q = queues_[int(p)];
     auto it = std::find_if(q.begin(), q.end(), [&](const OwnerQueue& o) { return o.owner == owner; });
     if (it == q.end()) it = q.insert(q.end(), OwnerQueue{owner, {}});
-    it->tasks.push_back({std::move(task), std::chrono::steady_clock::now()});
+    it->tasks.push_back({std::move(task), clock_.now()});
     ++counts_[int(p)];
   }
   wake_.notify_one();
   return true;
 }
 
+int RenderScheduler::overdue_class(int from, int to) const {
+  const auto now = clock_.now();
+  for (int p = std::max(1, from); p < to; ++p) {
+    if (kMaxWait[std::size_t(p)].count() == 0 || queues_[std::size_t(p)].empty()) continue;
+    if (now - queues_[std::size_t(p)].front().tasks.front().queued > kMaxWait[std::size_t(p)]) return p;
+  }
+  return -1;
+}
+
 bool RenderScheduler::take(std::function<void()>& task, int classes) {
   // First a task that has waited too long (the next in turn of its class), then by priority.
-  const auto now = std::chrono::steady_clock::now();
-  for (int p = 1; p < classes; ++p) {
-    if (kMaxWait[std::size_t(p)].count() == 0 || queues_[std::size_t(p)].empty()) continue;
-    if (now - queues_[std::size_t(p)].front().tasks.front().queued > kMaxWait[std::size_t(p)]) {
-      take_from(p, task);
-      return true;
-    }
+  if (const int p = overdue_class(1, classes); p >= 0) {
+    take_from(p, task);
+    return true;
   }
   for (int p = 0; p < classes; ++p) {
     if (queues_[std::size_t(p)].empty()) continue;
@@ -94,6 +100,14 @@ void RenderScheduler::run_waiting_above(Priority p) {
     }
     run(task);  // already in the arena: the caller's task runs there
   }
+  std::function<void()> overdue;
+  {
+    std::lock_guard<std::mutex> g(lock_);
+    const int c = overdue_class(int(p) + 1, kPriorityCount);
+    if (stopping_ || c < 0) return;
+    take_from(c, overdue);
+  }
+  run(overdue);
 }
 
 void RenderScheduler::stop() {

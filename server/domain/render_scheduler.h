@@ -22,6 +22,8 @@
 #include <mutex>
 #include <thread>
 
+#include "server/domain/clock.h"
+
 namespace de {
 
 enum class Priority { interactive = 0, request = 1, refine = 2, batch = 3 };
@@ -34,8 +36,8 @@ inline constexpr std::array<std::chrono::milliseconds, kPriorityCount> kMaxWait{
 
 class RenderScheduler {
  public:
-  // threads: cores for the renderer (0: all).
-  explicit RenderScheduler(int threads);
+  // threads: cores for the renderer (0: all); clock: what tasks' waiting times are read from.
+  explicit RenderScheduler(int threads, const Clock& clock = steady_clock());
   ~RenderScheduler();  // stop()s
   RenderScheduler(const RenderScheduler&) = delete;
   RenderScheduler& operator=(const RenderScheduler&) = delete;
@@ -55,8 +57,10 @@ class RenderScheduler {
   }
 
   // Runs, on the calling thread, as many tasks as are queued now in classes more urgent than
-  // `p`, most urgent first (not those posted meanwhile): a long task calls this between its
-  // parts to let them in, and then goes on. Does nothing on any thread but the scheduler's own.
+  // `p`, most urgent first (not those posted meanwhile), then one task of a less urgent class
+  // that has waited past its bound (a still frame of minutes may not hold a batch job back): a
+  // long task calls this between its parts to let them in, and then goes on. Does nothing on any
+  // thread but the scheduler's own.
   void run_waiting_above(Priority p);
 
   // Drains nothing more: queued tasks are dropped (their futures see broken promises), and the
@@ -72,16 +76,18 @@ class RenderScheduler {
     std::uint64_t owner;
     struct Task {
       std::function<void()> run;
-      std::chrono::steady_clock::time_point queued;
+      Clock::time_point queued;
     };
     std::deque<Task> tasks;
   };
   void loop();
   bool take(std::function<void()>& task, int classes = kPriorityCount);  // with lock_ held; from the first `classes`
+  int overdue_class(int from, int to) const;  // with lock_ held: a class in [from, to) whose next task waited too long, or −1
   void take_from(int p, std::function<void()>& task);                     // with lock_ held
   void run(const std::function<void()>& task);
 
   int threads_;
+  const Clock& clock_;
   tbb::task_arena arena_;
   mutable std::mutex lock_;
   std::condition_variable wake_;

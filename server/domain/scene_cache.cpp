@@ -1,9 +1,16 @@
 #include "server/domain/scene_cache.h"
 
+#include <malloc.h>
+
 #include <chrono>
 #include <functional>
 
 namespace de {
+
+CachedScene::~CachedScene() {
+  scene.reset();
+  ::malloc_trim(0);
+}
 
 std::string selection_key(const std::string& dataset, const ElementSelection& s, const TubeletOptions& o) {
   const std::string geometry = "|" + std::string(joint_mode_name(o.joints)) + (o.closed_ends ? "|closed" : "|open");
@@ -87,7 +94,7 @@ std::shared_ptr<const CachedScene> SceneCache::get(const std::shared_ptr<const D
       if (auto it = entries_.find(key); it != entries_.end() && it->second.generation == generation) {
         it->second.bytes = built->bytes;
         bytes_ += built->bytes;
-        evict_over_bound();
+        evict_over_bound(key);
       }
     } catch (...) {
       promise.set_exception(std::current_exception());
@@ -104,19 +111,17 @@ void SceneCache::drop(std::map<std::string, Entry>::iterator it) {
   entries_.erase(it);
 }
 
-void SceneCache::evict_over_bound() {
-  // Oldest first; the newest scene stays even if it alone is over the bound, and scenes still
-  // being built (bytes 0) are left alone.
-  auto key = lru_.end();
-  while (bytes_ > max_bytes_ && key != lru_.begin()) {
+void SceneCache::evict_over_bound(const std::string& keep) {
+  // Oldest first. The scene just built stays even if it alone is over the bound (else it would
+  // be built anew for every frame), and scenes still being built (bytes 0) are left alone.
+  for (auto key = lru_.end(); bytes_ > max_bytes_ && key != lru_.begin();) {
     --key;
-    if (key == lru_.begin()) break;
     auto it = entries_.find(*key);
-    if (it->second.bytes == 0) continue;
+    if (it->second.bytes == 0 || *key == keep) continue;
     ++evictions_;
-    auto next = std::next(key);
+    const auto older = std::next(key);
     drop(it);
-    key = next;
+    key = older;
   }
 }
 

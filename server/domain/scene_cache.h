@@ -22,8 +22,11 @@ namespace de {
 struct CachedScene {
   std::shared_ptr<const Dataset> dataset;
   std::unique_ptr<RenderScene> scene;
-  std::uint64_t bytes = 0;  // estimate: elements' samples, tubelets and BVH nodes
+  std::uint64_t bytes = 0;  // estimate: tubelets, Embree's BVH (its memory monitor: 80 B a tubelet), samples
   double build_ms = 0;
+  // Gives the freed memory back to the system (malloc_trim): what glibc keeps of a large scene
+  // otherwise stays in the process, and scene after scene grew it far past the cache's bound.
+  ~CachedScene();
 };
 
 class SceneCache {
@@ -50,8 +53,9 @@ class SceneCache {
   };
   std::shared_ptr<const CachedScene> build(const std::shared_ptr<const Dataset>& dataset, const ElementSelection& selection,
                                            const TubeletOptions& options) const;
-  // With lock_ held:
-  void evict_over_bound();
+  // With lock_ held: evicts the least recently used scenes, but `keep` (the one just built) and
+  // those still being built, until the cache is within its bound.
+  void evict_over_bound(const std::string& keep);
   void drop(std::map<std::string, Entry>::iterator it);
 
   const EmbreeDevice& device_;

@@ -19,7 +19,10 @@ std::shared_ptr<const CachedScene> ServerRenderService::scene(const SceneRequest
 RenderedImage ServerRenderService::render(const CachedScene& cached, const ImageOrder& order, Framebuffer& fb) {
   const RenderScene& scene = *cached.scene;
   Camera camera = resolve_camera(order.camera, scene, order.view_width, order.view_height);
-  if (order.orbit_angle) camera = orbit(camera, *order.orbit_angle);
+  if (order.orbit_angle) {
+    camera = orbit(camera, *order.orbit_angle);
+    if (const std::string bad = check_camera(camera); !bad.empty()) throw InvalidField("orbit", bad);
+  }
   RenderControl control;
   // A render stops when its client no longer waits or the server stops; while it runs, frames
   // of more urgent queues get in between its parts (about 40 ms each on two cores).

@@ -43,7 +43,10 @@ void Session::handle(const ClientMessage& m) {
       settings_ = *m.settings;
       moving_quality_.forget();
       break;
-    case Kind::close: closed_ = true; break;
+    case Kind::close:
+      closed_ = true;
+      stop_running();
+      break;
   }
   dirty_ = true;
   failed_ = false;
@@ -57,6 +60,7 @@ void Session::attach(std::shared_ptr<FrameSink> sink) {
     old = std::exchange(sink_, std::move(sink));
     in_flight_ = false;  // the old sink's pending frame no longer holds the session
     dirty_ = true;       // the new client has seen nothing yet
+    seq_ = 0;            // ... and counts its cameras afresh: an earlier client's seq does not hold it
     last_active_ = clock_.now();
     kick();
   }
@@ -69,6 +73,7 @@ void Session::detach(const FrameSink* sink) {
   sink_.reset();
   in_flight_ = false;
   last_active_ = clock_.now();
+  stop_running();  // no one to see it; a client that attaches again gets a frame afresh
 }
 
 void Session::close(const std::string& reason) {
@@ -77,8 +82,13 @@ void Session::close(const std::string& reason) {
     std::lock_guard<std::mutex> g(lock_);
     closed_ = true;
     sink = std::move(sink_);
+    stop_running();
   }
   if (sink) sink->close(reason);
+}
+
+void Session::stop_running() {
+  if (running_) cancel_ = true;  // the frame ends within a tile (still frames, too, can take minutes)
 }
 
 bool Session::closed() const {
@@ -254,9 +264,9 @@ void Session::render_once(std::uint64_t ticket) {
     std::lock_guard<std::mutex> g(lock_);
     scheduled_ = running_ = false;
   } catch (const DomainError& e) {
-    fail(e.field(), e.what());
+    fail(e.field(), e.text());
   } catch (const RequestError& e) {
-    fail(e.field(), e.what());
+    fail(e.field(), e.text());
   } catch (const std::exception& e) {
     fail("", e.what());
   }

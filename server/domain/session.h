@@ -40,6 +40,7 @@ class Session : public std::enable_shared_from_this<Session> {
   // The sink frames go to (replacing and closing any earlier one); a session without one does
   // not render.
   void attach(std::shared_ptr<FrameSink> sink);
+  // Detaching the sink, or closing the session, stops the frame being rendered.
   void detach(const FrameSink* sink);
   void close(const std::string& reason);
   bool closed() const;
@@ -52,6 +53,7 @@ class Session : public std::enable_shared_from_this<Session> {
  private:
   void kick();     // with lock_ held: schedules a render if one is due
   void preempt();  // with lock_ held: stops a refinement in progress, or a moving frame not yet half done
+  void stop_running();  // with lock_ held: stops the frame being rendered, whatever it is
   void render_once(std::uint64_t ticket);
   void fail(const std::string& field, const std::string& message);
 

@@ -7,6 +7,7 @@
 //
 // It prints the page's URL with its access token, serves until SIGTERM or SIGINT, then stops
 // the jobs, closes the sessions' sockets with a reason, and exits 0.
+#include <malloc.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -73,11 +74,11 @@ int serve(const Options& o) {
   DatasetCatalog catalog(o.data);
   EmbreeDevice device;
   SceneCache scenes(device, TubeletSettings{}, std::uint64_t(o.cache_mb * 1024 * 1024));
-  RenderScheduler scheduler(o.threads);
+  RenderScheduler scheduler(o.threads, steady_clock());
   Metrics metrics;
   ServerContext ctx{catalog, scenes, scheduler, metrics, o.limits};
   ServerRenderService renders(ctx);
-  const SteadyClock clock;
+  const Clock& clock = steady_clock();
   SessionManager sessions(renders, metrics, clock, o.limits);
   const std::filesystem::path jobs_dir =
       o.jobs_dir.empty() ? std::filesystem::temp_directory_path() / ("de-server-jobs-" + std::to_string(getpid())) : std::filesystem::path(o.jobs_dir);
@@ -144,7 +145,18 @@ int serve(const Options& o) {
 
 // The token of --token-file: the file's first line, without the line end (a token on the
 // command line is seen by everyone who can run ps).
+constexpr int kMallocArenas = 2;
+
+// Only a regular file of at most kMaxTokenFileBytes is read: /dev/zero would be read without
+// end, and a FIFO would block the start until someone writes to it.
+constexpr std::uintmax_t kMaxTokenFileBytes = 4096;
 std::string read_token_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw CLI::ValidationError("--token-file", "cannot read " + path);
+  if (!std::filesystem::is_regular_file(status)) throw CLI::ValidationError("--token-file", path + " is not a regular file");
+  if (std::filesystem::file_size(path, ec) > kMaxTokenFileBytes || ec)
+    throw CLI::ValidationError("--token-file", path + " is larger than 4096 bytes: not a token file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CLI::ValidationError("--token-file", "cannot read " + path);
   std::string text;
@@ -154,9 +166,29 @@ std::string read_token_file(const std::string& path) {
   return text;
 }
 
+// Where a proxy serves the page or the WebSocket port: an http:// or https:// URL of a host, a
+// port from 1 to 65535 and a path without "." or ".." segments (which a proxy would resolve to
+// somewhere else than the page's URLs say). Returns "" or what is wrong.
+std::string check_public_url(const std::string& value) {
+  static const std::regex url(R"(https?://[A-Za-z0-9.\-]+(:([0-9]{1,5}))?(/[A-Za-z0-9._~\-/]*)?)");
+  std::smatch m;
+  if (value.size() > 2048 || !std::regex_match(value, m, url)) return "an http:// or https:// URL of a host, port and path";
+  if (m[2].matched && !(std::stoi(m[2].str()) >= 1 && std::stoi(m[2].str()) <= 65535))
+    return "port " + m[2].str() + " is outside 1 to 65535";
+  const std::string path = m[3].str() + "/";
+  if (path.find("/./") != std::string::npos || path.find("/../") != std::string::npos)
+    return "the path may not hold '.' or '..' segments";
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // glibc gives each thread that allocates its own arena (up to 8 a core), and scenes built on
+  // the 64 HTTP threads left their freed memory scattered over them: 261 renders of different
+  // 5,000-element selections with --cache-mb 64 grew the process to 1.5 GB. Two arenas keep
+  // it near the cache's bound (tests/api/test_resource_limits.py).
+  ::mallopt(M_ARENA_MAX, kMallocArenas);
   Options o;
   CLI::App app{"Render server for dissipation-element approximations (.dee)", "de-server"};
   app.add_option("--data", o.data, "folder of .dee files (each is a data set)");
@@ -206,10 +238,9 @@ int main(int argc, char** argv) {
     if (int(o.no_auth) + int(!o.token.empty()) + int(!o.token_file.empty()) > 1)
       throw CLI::ValidationError("give one of --token, --token-file and --no-auth");
     if (!o.token_file.empty()) o.token = read_token_file(o.token_file);
-    static const std::regex url(R"(https?://[A-Za-z0-9.\-]+(:[0-9]{1,5})?(/[A-Za-z0-9._~\-/]*)?)");
     for (const auto& [name, value] : {std::pair{"--public-url", &o.public_url}, std::pair{"--public-websocket-url", &o.public_websocket_url}})
-      if (!value->empty() && (value->size() > 2048 || !std::regex_match(*value, url)))
-        throw CLI::ValidationError(name, "an http:// or https:// URL of a host, port and path");
+      if (!value->empty())
+        if (const std::string bad = check_public_url(*value); !bad.empty()) throw CLI::ValidationError(name, bad);
     if (!o.public_websocket_url.empty() && o.public_url.empty())
       throw CLI::ValidationError("--public-websocket-url", "needs --public-url (where the page is)");
     if (!o.public_url.empty()) {

@@ -21,8 +21,8 @@ int http_status(DomainError::Kind kind) {
 }
 
 ErrorAnswer error_answer(const std::exception& e) {
-  if (const auto* d = dynamic_cast<const DomainError*>(&e)) return {http_status(d->kind()), d->field(), e.what()};
-  if (const auto* r = dynamic_cast<const RequestError*>(&e)) return {400, r->field(), e.what()};
+  if (const auto* d = dynamic_cast<const DomainError*>(&e)) return {http_status(d->kind()), d->field(), d->text()};
+  if (const auto* r = dynamic_cast<const RequestError*>(&e)) return {400, r->field(), r->text()};
   if (dynamic_cast<const DeeError*>(&e)) return {422, "dataset", e.what()};
   // Anything else is the server's fault: its text stays in the log, out of the answer.
   std::cerr << "de-server: internal error: " << e.what() << "\n";

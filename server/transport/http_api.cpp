@@ -396,12 +396,15 @@ void HttpApi::Impl::install() {
       if (body) GuardedHttpServer::close_after_response();
       return R::Handled;
     };
-    // gzip, not cpp-httplib's slowest Brotli, for answers to browsers (content_coding.h).
+    // gzip or nothing, never cpp-httplib's slowest Brotli (content_coding.h); several
+    // Accept-Encoding fields are one list.
     if (req.has_header("Accept-Encoding")) {
+      std::string list;
+      for (std::size_t i = 0; i < req.get_header_value_count("Accept-Encoding"); ++i)
+        list += (i ? ", " : "") + req.get_header_value("Accept-Encoding", i);
       auto& headers = const_cast<Request&>(req).headers;  // the one request object, owned by cpp-httplib
-      const std::string accepted = accept_encoding_without(req.get_header_value("Accept-Encoding"), "br");
       headers.erase("Accept-Encoding");
-      headers.emplace("Accept-Encoding", accepted);
+      headers.emplace("Accept-Encoding", served_content_coding(list));
     }
     // cpp-httplib would inflate a compressed body without bound.
     const std::string encoding = req.get_header_value("Content-Encoding");

@@ -1,4 +1,6 @@
 """The access rules: token by header, query or cookie; 401 without; WebSocket token and Origin."""
+import os
+
 import requests
 import websocket
 import pytest
@@ -70,7 +72,14 @@ def test_token_from_a_file(build_dir, data_dir, tmp_path):
     empty, bad = tmp_path / "empty", tmp_path / "bad"
     empty.write_text("\n")
     bad.write_text("a token with spaces\n")
-    for path, says in ((tmp_path / "missing", "cannot read"), (empty, "no token"), (bad, "--token-file")):
+    big = tmp_path / "big"
+    big.write_text("f" * 32 + "\n" + "x" * 5000)
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    # /dev/zero was read without end, a FIFO blocked the start.
+    for path, says in ((tmp_path / "missing", "cannot read"), (empty, "no token"), (bad, "--token-file"),
+                       ("/dev/zero", "not a regular file"), (fifo, "not a regular file"), (tmp_path, "not a regular file"),
+                       (big, "larger than 4096 bytes")):
         r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--token-file", str(path)],
                            capture_output=True, text=True, timeout=30)
         assert r.returncode == 2 and says in r.stderr, r.stderr
@@ -81,7 +90,8 @@ def test_token_from_a_file(build_dir, data_dir, tmp_path):
 
 def test_public_url_must_be_an_http_url(build_dir, data_dir):
     import subprocess
-    for bad in ("ftp://x/", "https://", "https://host/pa th", "https://host/<script>", "https://" + "a" * 3000):
+    for bad in ("ftp://x/", "https://", "https://host/pa th", "https://host/<script>", "https://" + "a" * 3000,
+                "https://host:99999/", "https://host:0/", "https://host/a/../b/", "https://host/./", "https://host/.."):
         r = subprocess.run([str(build_dir / "bin" / "de-server"), "--data", str(data_dir), "--public-url", bad],
                            capture_output=True, text=True, timeout=30)
         assert r.returncode == 2 and "--public-url" in r.stderr, bad

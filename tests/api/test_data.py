@@ -65,6 +65,17 @@ def test_browsers_get_gzip_not_the_slowest_brotli(client, server):
     assert r.status_code == 200 and "Content-Encoding" not in r.headers and r.json()["total"] == 200
 
 
+def test_accept_encoding_is_parsed_not_searched(client, server):
+    """cpp-httplib looks for substrings: "xbr", "brotli" and "gzip, abr" got Brotli, and
+    "gzip;q=0" got gzip. The server parses the header's tokens and q-values."""
+    path = server.url + "/api/v1/datasets/population/element-statistics"
+    for header, coding in [("xbr", None), ("brotli", None), ("gzip, abr", "gzip"), ("gzip;q=0", None),
+                           ("gzip;q=0, *", None), ("identity, *;q=0.5", "gzip"), ("gzip;q=2", None)]:
+        r = client.session.get(path, headers={"Accept-Encoding": header})
+        assert r.status_code == 200 and r.headers.get("Content-Encoding") == coding, (header, r.headers)
+        assert r.json()["total"] == 200
+
+
 def test_element_samples(client):
     e = client.element("helix", 1)
     assert e["samples"] == len(e["samples_data"]) == 61

@@ -131,6 +131,7 @@ def test_links_out_of_the_data_folder_are_not_served(build_dir, data_dir, tmp_pa
     (data / "helix.dee").write_bytes((data_dir / "helix.dee").read_bytes())
     (data / "alias.dee").symlink_to(data / "helix.dee")
     (data / "broken.dee").write_bytes(b"DEE\x00" + b"\x00" * 100)
+    (data / "my data.dee").write_bytes((data_dir / "helix.dee").read_bytes())
     proc, port, _ = start_server(build_dir, data, tmp_path / "jobs", "--token", TOKEN)
     try:
         url = f"http://127.0.0.1:{port}"
@@ -145,6 +146,10 @@ def test_links_out_of_the_data_folder_are_not_served(build_dir, data_dir, tmp_pa
         assert r.status_code == 422 and "broken.dee" in r.text and str(tmp_path) not in r.text, r.text
     finally:
         assert stop_server(proc) == 0
+    # Each file not served says so once in the log (they were skipped without a word).
+    log = proc.stderr.read()
+    assert log.count("not serving 'passwd.dee': not a regular file in the data folder") == 1, log
+    assert log.count("not serving 'my data.dee': a data set's name") == 1, log
 
 
 def test_a_data_file_replaced_while_served_is_served_as_its_new_version(build_dir, data_dir, tmp_path):
@@ -187,3 +192,70 @@ def test_a_data_file_replaced_while_served_is_served_as_its_new_version(build_di
         assert r.json()["elements"] == straight
     finally:
         assert stop_server(proc) == 0
+
+
+FAR = {"position": [1e30, 1e30, 1e30], "target": [0, 0, 0]}
+
+
+def test_a_camera_beyond_what_rays_hold_is_refused_everywhere(server, client):
+    """A camera at 1e30 (anything beyond about 1.8e18 from the scene) ended de-server with
+    SIGABRT, Embree's ray.valid() assertion: in REST renders, picks, session camera messages and
+    job camera lists alike. Cameras are bounded to ±1e12 cells where they are parsed."""
+    auth = {"Authorization": f"Bearer {TOKEN}"}
+    for path, body in (("/api/v1/render", {"dataset": "helix", "width": 32, "height": 32, "camera": FAR}),
+                       ("/api/v1/pick", {"dataset": "helix", "width": 32, "height": 32, "x": 16, "y": 16, "camera": FAR}),
+                       ("/api/v1/jobs", {"dataset": "helix", "width": 32, "height": 32, "cameras": [FAR]}),
+                       ("/api/v1/render", {"dataset": "helix", "width": 32, "height": 32,
+                                           "camera": {"position": [0, 0, 10], "target": [0, 0, 0], "up": [1e300, 0, 0]}}),
+                       ("/api/v1/render", {"dataset": "helix", "width": 32, "height": 32,
+                                           "clip": {"point": [1e30, 0, 0], "normal": [1, 0, 0]}})):
+        r = requests.post(server.url + path, json=body, headers=auth, timeout=30)
+        assert r.status_code == 400, (path, r.status_code, r.text)
+        assert r.json()["error"]["field"].startswith(("camera", "cameras", "clip")), r.text
+        assert_still_serving(server)
+    # Within the bound a far camera renders (the scene is a dot, or nothing).
+    near_far = {"position": [1e11, 1e11, 1e11], "target": [0, 0, 0]}
+    assert client.render("helix", width=32, height=32, camera=near_far).image[:2] == b"\xff\xd8"
+    assert client.pick("helix", 16, 16, width=32, height=32, camera=near_far)["hit"] in (True, False)
+    with client.open_session(dataset="helix", width=32, height=32) as s:
+        s.send({"type": "camera", "seq": 1, "camera": FAR})
+        message = s.receive(timeout=30)
+        while not isinstance(message, dict):  # the first (fitted) frame may come first
+            message = s.receive(timeout=30)
+        assert message["type"] == "error" and message["field"].startswith("camera"), message
+    assert_still_serving(server)
+
+
+def test_error_messages_keep_text_after_a_nul_byte(server):
+    """A NUL byte from outside ended the error message there (what() is a C string)."""
+    r = requests.post(server.url + "/api/v1/render", json={"dataset": "he\u0000lix-and-more"},
+                      headers={"Authorization": f"Bearer {TOKEN}"}, timeout=10)
+    assert r.status_code == 404 and "lix-and-more" in r.json()["error"]["message"], r.text
+
+
+def test_a_huge_camera_seq_is_refused_and_a_new_client_counts_afresh(server, client):
+    """A seq of 2^63 - 1 locked its own session: every later camera was older. seq is bounded to
+    the integers a browser holds exactly (2^53 - 1), and a client that takes over starts afresh."""
+    from de_client import Session
+    links = client.create_session(dataset="helix", width=32, height=32, max_accumulation=1)
+    first = Session(links, client.token, 30)
+    try:
+        first.send({"type": "camera", "seq": 2 ** 63 - 1, "camera": "fit"})
+        message = first.receive(timeout=30)
+        while not isinstance(message, dict) or message.get("type") != "error":
+            message = first.receive(timeout=30)
+        assert message["field"] == "seq", message
+        first.send({"type": "camera", "seq": 2 ** 53 - 1, "camera": "fit"})  # taken: the largest there is
+        second = Session(links, client.token, 30)  # takes over: its seq 1 is new again
+        second.send({"type": "camera", "seq": 1, "camera": {"position": [0, -60, 5], "target": [0, 0, 5], "up": [0, 0, 1]}})
+        for _ in range(10):
+            message = second.receive(timeout=30)
+            if not isinstance(message, dict) and message.header["seq"] == 1:
+                break
+        else:
+            raise AssertionError("seq 1 was never answered after the take-over")
+        second.close()
+    finally:
+        first.ws.close()
+        if client.session.get(server.url + f"/api/v1/sessions/{links['id']}").status_code == 200:
+            client.close_session(links["id"])

@@ -314,3 +314,47 @@ def test_sigterm_ends_a_long_render_within_seconds(build_dir, data_dir, tmp_path
     assert time.monotonic() - t0 < 3
     waiter.join(timeout=10)
     assert answers and answers[0].status_code == 503, answers
+
+
+def built_with_asan(build_dir) -> bool:
+    import mmap
+    with open(build_dir / "bin" / "de-server", "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as m:
+        return m.find(b"__asan_init") >= 0
+
+
+def test_the_cache_bound_bounds_the_process(build_dir, tmp_path):
+    """--cache-mb 64 while 261 renders of different 5,000-element selections grew the process to
+    1.5 GB (the cache said 27 MB): scenes built on many HTTP threads left their freed memory in as
+    many malloc arenas. Now the arenas are bounded and a dropped scene's memory is given back."""
+    if built_with_asan(build_dir):
+        pytest.skip("AddressSanitizer's allocator keeps freed memory in quarantine by design")
+    import random
+    import subprocess
+    from concurrent.futures import ThreadPoolExecutor
+    data = tmp_path / "data"
+    data.mkdir()
+    subprocess.run([str(build_dir / "bin" / "de-scene"), "make", "population", "--count", "20000",
+                    "-o", str(data / "big.dee")], check=True, capture_output=True)
+    proc, port, _ = start_server(build_dir, data, tmp_path / "jobs", "--token", TOKEN, "--cache-mb", "64")
+    url = f"http://127.0.0.1:{port}"
+    try:
+        ids = requests.get(url + "/api/v1/datasets/big/element-statistics", headers=AUTH, timeout=60).json()["id"]
+        rng = random.Random(7)
+        selections = [sorted(rng.sample(ids, 5000)) for _ in range(64)]
+
+        def render(selection):
+            return requests.post(url + "/api/v1/render", json={"dataset": "big", "elements": selection, "width": 64,
+                                                              "height": 48}, headers=AUTH, timeout=120).status_code
+
+        with ThreadPoolExecutor(4) as pool:
+            assert set(pool.map(render, selections[:4])) == {200}
+            warm = rss_mb(proc.pid)  # the data set's statistics and a full cache
+            assert set(pool.map(render, selections[4:])) == {200}
+        grown = rss_mb(proc.pid) - warm
+        cached = float(next(line.split()[1] for line in requests.get(url + "/api/v1/metrics", headers=AUTH).text.splitlines()
+                            if line.startswith("de_scene_cache_bytes ")))
+        assert cached <= 64 * 2 ** 20, cached
+        # Before: about 700 MB more after 60 further scenes; now within the cache's own size.
+        assert grown < 96, f"the process grew by {grown:.0f} MB over 60 scenes of 27 MB with a 64 MB cache"
+    finally:
+        assert stop_server(proc) == 0

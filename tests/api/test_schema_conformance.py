@@ -1,7 +1,7 @@
 """Schema-driven requests (schemathesis) against a server of its own: every operation of
-protocol/openapi.yaml with 50 generated requests, checking that no response is a server error,
-that every status is documented, and that each response matches its schema. Its --max-pixels is
-small, so that generated renders stay cheap."""
+protocol/openapi.yaml (but the never-ending MJPEG stream) with 50 generated requests, checking
+that no response is a server error, that every status is documented, and that each response
+matches its schema. Its --max-pixels is small, so that generated renders stay cheap."""
 import pathlib
 import subprocess
 import sys
@@ -19,7 +19,11 @@ def test_every_operation_conforms_to_the_spec(build_dir, data_dir, tmp_path):
             [str(SCHEMATHESIS), "run", f"{url}/api/v1/openapi.yaml", "--url", url,
              "-H", f"Authorization: Bearer {TOKEN}", "--max-examples", "50", "--seed", "20261215",
              "--checks", "not_a_server_error,status_code_conformance,response_schema_conformance",
-             "--continue-on-failure", "--report-dir", str(tmp_path / "report")],
+             "--continue-on-failure", "--report-dir", str(tmp_path / "report"),
+             # An MJPEG stream does not end while its session lives: a stateful sequence that
+             # creates a session (camera positions are bounded in the spec, so it does) and
+             # opens its stream would wait for ever. test_sessions.py drives the streams.
+             "--exclude-path-regex", "mjpeg$", "--request-timeout", "60"],
             capture_output=True, text=True, timeout=900, cwd=tmp_path)
     finally:
         assert stop_server(proc) == 0

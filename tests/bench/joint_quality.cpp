@@ -1,8 +1,9 @@
 // de-bench-joints: how watertight each joint mode is (tests/stability/joint_rays.h). For bends
 // from 0° to 175° and sections from circular to 20:1, rays at points well inside the tube near
-// a joint: see-through rays (no hit before the point) and back-face-first hits per million, per
-// joint mode (and for the paper's own scheme: gap joints, open ends). Fresh random inputs every
-// run unless --seed is given.
+// a joint, from random directions and from in, near and along the binormal of the plane that
+// bisects the bend: see-through rays (no hit before the point) and back-face-first hits per
+// million, per joint mode (and for the paper's own scheme: gap joints, open ends). Fresh random
+// inputs every run unless --seed is given.
 //
 //   de-bench-joints [--elements N] [--rays N] [--seed S] [--json] [--check]
 //
@@ -82,23 +83,26 @@ int main(int argc, char** argv) {
     s.closed_ends = closed;
     const std::string name = std::string(joint_mode_name(mode)) + (closed ? "" : "_open_ends");
     nlohmann::json rows = nlohmann::json::array();
-    if (!json) std::printf("\n%s\n  bend  ecc     see-through    back-face   round joints\n", name.c_str());
+    if (!json) std::printf("\n%s\n  aim         bend  ecc     see-through    back-face   round joints\n", name.c_str());
     std::uint64_t case_seed = seed;
-    for (const double bend : bends) {
-      for (const double ecc : eccentricities) {
-        const JointCounts c = measure_joint({bend * std::numbers::pi / 180, ecc}, s, elements, rays, case_seed++);
-        rows.push_back({{"bend_degrees", bend},
-                        {"eccentricity", ecc},
-                        {"rays", c.rays},
-                        {"see_through", c.see_through},
-                        {"back_face", c.back_face},
-                        {"see_through_per_million", c.per_million(c.see_through)},
-                        {"back_face_per_million", c.per_million(c.back_face)},
-                        {"round_joints", c.round_joints}});
-        if (mode == kDefaultJoints && closed) default_failures += c.see_through + c.back_face;
-        if (!json)
-          std::printf("  %4.0f  %4.0f  %14.1f %12.1f %14llu\n", bend, ecc, c.per_million(c.see_through),
-                      c.per_million(c.back_face), static_cast<unsigned long long>(c.round_joints));
+    for (const JointAim aim : kJointAims) {
+      for (const double bend : bends) {
+        for (const double ecc : eccentricities) {
+          const JointCounts c = measure_joint({bend * std::numbers::pi / 180, ecc}, s, elements, rays, case_seed++, aim);
+          rows.push_back({{"aim", joint_aim_name(aim)},
+                          {"bend_degrees", bend},
+                          {"eccentricity", ecc},
+                          {"rays", c.rays},
+                          {"see_through", c.see_through},
+                          {"back_face", c.back_face},
+                          {"see_through_per_million", c.per_million(c.see_through)},
+                          {"back_face_per_million", c.per_million(c.back_face)},
+                          {"round_joints", c.round_joints}});
+          if (mode == kDefaultJoints && closed) default_failures += c.see_through + c.back_face;
+          if (!json)
+            std::printf("  %-10s  %4.0f  %4.0f  %14.1f %12.1f %14llu\n", joint_aim_name(aim), bend, ecc, c.per_million(c.see_through),
+                        c.per_million(c.back_face), static_cast<unsigned long long>(c.round_joints));
+        }
       }
     }
     modes[name] = rows;

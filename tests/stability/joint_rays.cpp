@@ -1,5 +1,6 @@
 #include "tests/stability/joint_rays.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -107,10 +108,44 @@ Vec3d target_point(const Bend& b, double s, std::mt19937_64& rng) {
   return start + v * t + (rho * std::cos(psi) * ra) * a1 + (rho * std::sin(psi) * rb) * a2;
 }
 
+// A point in the plane bisecting the bend, inside the tube in both joined modes: within 0.9 of
+// the smallest semi-axis of the three samples' sections from the joint's centre. Every section
+// of either tubelet holds that disc (an interpolated section holds what both its ends hold),
+// and so does a round joint's spheroid, which holds sample 1's section turned into the plane.
+Vec3d plane_target(const Bend& b, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  double smallest = HUGE_VAL;
+  for (int seg = 0; seg < 2; ++seg)
+    for (int i = 0; i < 2; ++i) smallest = std::min({smallest, b.r_start[seg][i], b.r_end[seg][i]});
+  const Vec3d a1 = any_perpendicular(b.normal), a2 = cross(b.normal, a1);
+  const double rho = 0.9 * smallest * std::sqrt(u(rng)), psi = 2 * kPi * u(rng);
+  return rho * std::cos(psi) * a1 + rho * std::sin(psi) * a2;
+}
+
+// A unit direction lying in the plane with unit normal n.
+Vec3d in_plane_direction(const Vec3d& n, std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0, 1);
+  for (;;) {
+    const Vec3d r{g(rng), g(rng), g(rng)};
+    const Vec3d d = r - dot(r, n) * n;
+    if (length(d) > 1e-3) return normalize(d);
+  }
+}
+
 }  // namespace
 
+const char* joint_aim_name(JointAim a) {
+  switch (a) {
+    case JointAim::random: return "random";
+    case JointAim::in_plane: return "in_plane";
+    case JointAim::near_plane: return "near_plane";
+    case JointAim::binormal: return "binormal";
+  }
+  return "random";
+}
+
 JointCounts measure_joint(const JointCase& c, const TubeletSettings& settings, int elements, int rays_per_element,
-                          std::uint64_t seed) {
+                          std::uint64_t seed, JointAim aim) {
   static EmbreeDevice device;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
@@ -123,14 +158,28 @@ JointCounts measure_joint(const JointCase& c, const TubeletSettings& settings, i
     const double reach = std::max(b.r_start[0][0], b.r_start[0][1]);
     const double far = 10 * (b.length + reach);
     for (int r = 0; r < rays_per_element; ++r) {
-      // A target on its own segment's side of the bisecting plane.
-      Vec3d p;
-      for (;;) {
-        const double s = reach * (2 * u(rng) - 1);
-        p = target_point(b, s, rng);
-        if ((dot(p, b.normal) < 0) == (s < 0)) break;
+      Vec3d p, d;
+      if (aim == JointAim::random) {
+        // A target on its own segment's side of the bisecting plane.
+        for (;;) {
+          const double s = reach * (2 * u(rng) - 1);
+          p = target_point(b, s, rng);
+          if ((dot(p, b.normal) < 0) == (s < 0)) break;
+        }
+        d = normalize(Vec3d{g(rng), g(rng), g(rng)});
+      } else {
+        p = plane_target(b, rng);
+        const Vec3d binormal = cross(b.t0, b.t1);
+        if (aim == JointAim::binormal && length(binormal) > 1e-12) {
+          d = (u(rng) < 0.5 ? 1.0 : -1.0) * normalize(binormal);
+        } else {
+          d = in_plane_direction(b.normal, rng);
+          if (aim == JointAim::near_plane) {
+            const double tilt = std::pow(10.0, -7 + 5 * u(rng)) * (u(rng) < 0.5 ? 1 : -1);
+            d = normalize(d + tilt * b.normal);
+          }
+        }
       }
-      const Vec3d d = normalize(Vec3d{g(rng), g(rng), g(rng)});
       const Vec3f org(p - far * d - scene.origin()), dir(d);
       RTCRayHit rh;
       rh.ray = embree_ray(org, dir, std::numeric_limits<float>::infinity());

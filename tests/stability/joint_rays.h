@@ -27,6 +27,15 @@ struct JointCase {
   double eccentricity = 1;  // r1 / r2 at sample 0
 };
 
+// Where the rays come from. `random`: any direction, at targets near the joint. The others aim
+// at targets in the plane bisecting the bend (near the joint's centre, where both joined modes
+// hold it): `in_plane` along directions lying in that plane, where each of the
+// two tubelets holds the plane in its own rounding; `near_plane` tilted off it by 10⁻⁷ to 10⁻²
+// radians; `binormal` along the bend's binormal (the view straight down on a bend).
+enum class JointAim { random, in_plane, near_plane, binormal };
+inline constexpr JointAim kJointAims[] = {JointAim::random, JointAim::in_plane, JointAim::near_plane, JointAim::binormal};
+const char* joint_aim_name(JointAim a);
+
 struct JointCounts {
   std::uint64_t rays = 0;
   std::uint64_t see_through = 0;  // no hit before the target point
@@ -37,6 +46,6 @@ struct JointCounts {
 
 // `elements` random bends of the case, `rays_per_element` rays each, built with `settings`.
 JointCounts measure_joint(const JointCase& c, const TubeletSettings& settings, int elements, int rays_per_element,
-                          std::uint64_t seed);
+                          std::uint64_t seed, JointAim aim = JointAim::random);
 
 }  // namespace de::stability

@@ -84,6 +84,19 @@ def test_section_modes(run, trajectories, tmp_path):
         assert inspect.returncode == 0 and "valid" in inspect.stdout
 
 
+def test_outputs_may_not_be_the_input(run, trajectories, tmp_path):
+    """-o equal to the trajectory file replaced it and exited 0."""
+    before = trajectories.read_bytes()
+    for args in (["-o", trajectories], ["-o", trajectories.parent / "." / trajectories.name, "--delta", "5"],
+                 ["-o", tmp_path / "x.dee", "--metrics", "--metrics-csv", trajectories],
+                 ["-o", tmp_path / "d{delta}.dee", "--delta", "5,5"]):
+        res = run("de-approx", trajectories, *args)
+        assert res.returncode == 2, (args, res.stderr)
+    res = run("de-approx", trajectories, "-o", trajectories)
+    assert "name the same file" in res.stderr
+    assert trajectories.read_bytes() == before and not any(tmp_path.iterdir())
+
+
 def test_bad_input_is_a_clear_error(run, tmp_path):
     (tmp_path / "x.h5").write_text("not hdf5")
     res = run("de-approx", tmp_path / "x.h5", "-o", tmp_path / "o.dee")

@@ -4,6 +4,7 @@ built-in scenes' geometry (the helix's centre line, the torus's round tube of ra
 import math
 
 import numpy as np
+import pytest
 import vtk  # the pip package, installed by deploy/setup.sh for the tests
 from vtk.util.numpy_support import vtk_to_numpy
 
@@ -84,14 +85,15 @@ def test_surfaces_of_the_torus_are_its_round_tube(run, tmp_path):
     # Every surface point lies 3 from the centre line (its polyline), a little more only beyond
     # a segment's end on the outer side of a bend, where the mitre plane is. The element's two
     # flat ends meet where the loop closes, so their rings (the first and the last 24 points)
-    # come nearer the other end's segment.
+    # come nearer the other end's segment. Each tubelet reaches a hair (10⁻⁶ of its magnitudes,
+    # kJoinOverlap) past its joint planes, into its neighbour: points there lie just inside 3.
     centre = vtk_to_numpy(read(lines).GetPoints().GetData())
     pts = vtk_to_numpy(poly.GetPoints().GetData())[24:-24]
     a, b = centre[:-1], centre[1:]
     ab = b - a
     t = np.clip(np.einsum("pkj,kj->pk", pts[:, None, :] - a[None], ab) / np.einsum("kj,kj->k", ab, ab), 0, 1)
     nearest = np.linalg.norm(pts[:, None, :] - (a[None] + t[..., None] * ab[None]), axis=2).min(axis=1)
-    assert nearest.min() > 3 - 1e-6 and nearest.max() < 3.02, (nearest.min(), nearest.max())
+    assert nearest.min() > 3 - 1e-4 and nearest.max() < 3.02, (nearest.min(), nearest.max())
 
 
 def test_bad_arguments_and_files(run, tmp_path):
@@ -103,4 +105,30 @@ def test_bad_arguments_and_files(run, tmp_path):
     res = run("de-export", truncated, "-o", tmp_path / "t.vtp")
     assert res.returncode == 1 and "truncated.dee" in res.stderr
     assert not (tmp_path / "t.vtp").exists()
+    assert not (tmp_path / "x.vtp").exists()
+
+
+def test_outputs_never_overwrite_the_input_or_each_other(run, tmp_path):
+    """-o equal to the input replaced the .dee file and exited 0; -o X --surfaces X wrote one
+    output over the other."""
+    dee = make(run, tmp_path, "helix")
+    before = dee.read_bytes()
+    for args in (["-o", dee], ["-o", tmp_path / "." / dee.name], ["-o", tmp_path / "l.vtp", "--surfaces", dee],
+                 ["-o", tmp_path / "l.vtp", "--surfaces", tmp_path / "l.vtp"]):
+        res = run("de-export", dee, *args)
+        assert res.returncode == 2 and "name the same file" in res.stderr, (args, res.stderr)
+    assert dee.read_bytes() == before and not (tmp_path / "l.vtp").exists()
+    # A hard link is the same file too.
+    link = tmp_path / "link.dee"
+    link.hardlink_to(dee)
+    res = run("de-export", dee, "-o", link)
+    assert res.returncode == 2 and dee.read_bytes() == before
+
+
+@pytest.mark.parametrize("ids", ["-1", "1.5", "x", "", "1,", "+1", "99999999999999999999"])
+def test_element_ids_are_decimal_integers(run, tmp_path, ids):
+    """--elements -1 became 2^64 - 1."""
+    dee = make(run, tmp_path, "helix")
+    res = run("de-export", dee, "-o", tmp_path / "x.vtp", "--elements", ids)
+    assert res.returncode == 2 and "not an element id" in res.stderr, res.stderr
     assert not (tmp_path / "x.vtp").exists()

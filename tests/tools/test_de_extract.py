@@ -87,6 +87,17 @@ def cpu_seconds(pid):
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
+def test_the_output_may_not_be_the_field(run, tmp_path):
+    """-o equal to the input replaced the field (a DNS that took hours) and exited 0."""
+    field = tmp_path / "f.h5"
+    assert run("de-synth", "cosine", "--n", 16, "-o", field).returncode == 0
+    before = field.read_bytes()
+    for out in (field, tmp_path / "." / "f.h5", tmp_path / "sub" / ".." / "f.h5"):
+        res = run("de-extract", field, "-o", out)
+        assert res.returncode == 2 and "name the same file" in res.stderr, res.stderr
+    assert field.read_bytes() == before
+
+
 def test_a_killed_run_leaves_no_file_under_the_final_name(run, tmp_path):
     # 128³: extraction takes seconds (64³ now ends within the first second), so one CPU second
     # in is mid-run however busy the machine is.
@@ -111,6 +122,8 @@ def test_a_killed_run_leaves_no_file_under_the_final_name(run, tmp_path):
     ("de-synth", ["cosine", "--scale", "1,2", "-o", "x.h5"], "scale"),
     ("de-synth", ["cosine", "--scale", "1,-2,1", "-o", "x.h5"], "scale"),
     ("de-synth", ["wave", "-o", "x.h5"], "subcommand"),
+    ("de-synth", ["grf", "--k0", "1e300", "-o", "x.h5"], "--k0"),
+    ("de-synth", ["cosine", "--a", "1e300", "-o", "x.h5"], "--a"),
     ("de-extract", [], "field"),
     ("de-extract", ["f.h5"], "--output"),
     ("de-extract", ["f.h5", "-o", "x.h5", "--store-stride", "0"], "--store-stride"),

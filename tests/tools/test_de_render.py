@@ -108,6 +108,15 @@ def test_bench_json_compares_the_joint_modes(run):
     (["--demo", "helix", "-o", "x.png", "--joints", "bevel"], "--joints"),
     (["--demo", "helix", "-o", "x.png", "--joints", "all"], "--joints"),
     (["--demo", "helix", "-o", "x.png", "--caps"], "--caps"),
+    # Ids are decimal integers: "-1" once became 2^64 - 1 (or undefined through double), "1.5" 1.
+    (["--demo", "helix", "-o", "x.png", "--elements", "-1"], "not an element id"),
+    (["--demo", "helix", "-o", "x.png", "--elements", "1.5"], "not an element id"),
+    (["--demo", "helix", "-o", "x.png", "--elements", "1,,2"], "not an element id"),
+    (["--demo", "helix", "-o", "x.png", "--elements", "18446744073709551616"], "not an element id"),
+    (["--demo", "helix", "-o", "x.png", "--depth", "x.png"], "name the same file"),
+    # A camera beyond what Embree's rays hold once ended the program with SIGABRT.
+    (["--demo", "helix", "-o", "x.png", "--camera", "1e30,1e30,1e30,0,0,0,0,0,1,45"], "--camera"),
+    (["--demo", "helix", "-o", "x.png", "--camera", "0,0,10,0,0,0,0,1,0,179.9999"], "fovy"),
 ])
 def test_bad_arguments_are_usage_errors(run, tmp_path, args, message):
     res = run("de-render", *args)

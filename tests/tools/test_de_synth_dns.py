@@ -8,6 +8,7 @@ import time
 
 import h5py
 import numpy as np
+import pytest
 
 
 def test_dns_writes_the_scalar_with_its_statistics_and_extracts(run, tmp_path):
@@ -54,6 +55,23 @@ def test_bad_dns_arguments_are_named(run, tmp_path):
     assert raw.returncode == 2 and ".h5" in raw.stderr
     missing = run("de-synth", "dns", "--n", 16, "--resume", "-o", tmp_path / "y.h5")
     assert missing.returncode == 1 and "y.checkpoint.h5" in missing.stderr
+    assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--viscosity", "1e300"], "--viscosity"),   # once ran without end (ETA -2562047788015215:-30:-8)
+    (["--viscosity", "1e-300"], "--viscosity"),  # once wrote a field with a Kolmogorov scale of 0 cells
+    (["--viscosity", "1e-6"], "k_max·η"),       # within the option's range, not resolved on 64³
+    (["--viscosity", "5"], "k_max·η"),          # laminar: never stationary
+    (["--power", "1e300"], "--power"),
+    (["--mean-gradient", "1e300"], "--mean-gradient"),
+    (["--kmax-eta", "100"], "--kmax-eta"),
+])
+def test_physical_parameters_have_ranges_a_run_resolves(run, tmp_path, args, says):
+    res = run("de-synth", "dns", "--n", 64, *args, "-o", tmp_path / "x.h5", timeout=30)
+    assert res.returncode == 2 and says in res.stderr, res.stderr
+    # A range error names its bounds briefly (it once printed the largest double in 310 digits).
+    assert len(res.stderr) < 400, res.stderr
     assert not any(tmp_path.iterdir())
 
 

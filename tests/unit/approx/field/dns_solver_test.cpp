@@ -174,5 +174,38 @@ TEST(DnsSolver, DefaultViscosityResolvesTheKolmogorovScale) {
   EXPECT_NE(check_dns_parameters(p), "");
 }
 
+// A viscosity of 1e300 made a run that never ended (laminar, never stationary); 1e-300 a field
+// with a Kolmogorov scale of 0 cells. Physical parameters get ranges the grid resolves.
+TEST(DnsSolver, ParametersOutsideWhatTheGridResolvesAreRefusedByName) {
+  DnsParameters p;
+  p.n = 64;
+  EXPECT_EQ(check_dns_parameters(p), "");
+  auto refused = [&](const DnsParameters& q, const std::string& word) {
+    const std::string why = check_dns_parameters(q);
+    EXPECT_NE(why.find(word), std::string::npos) << "'" << why << "' should name " << word;
+  };
+  for (const double nu : {1e300, 1e-300, 20.0, 1e-9}) {
+    DnsParameters q = p;
+    q.viscosity = nu;
+    refused(q, "viscosity");
+  }
+  DnsParameters q = p;
+  q.viscosity = 1e-4;  // within [1e-8, 10], but k_max·η = 0.02 on 64³
+  refused(q, "k_max·η");
+  q.viscosity = 0.5;  // k_max·η = 12: laminar
+  refused(q, "k_max·η");
+  q.viscosity = 0.02;  // k_max·η = 1.1
+  EXPECT_EQ(check_dns_parameters(q), "");
+  q = p;
+  q.power = 1e300;
+  refused(q, "power");
+  q = p;
+  q.mean_gradient = 1e300;
+  refused(q, "gradient");
+  q = p;
+  q.kmax_eta = 0.1;
+  refused(q, "kmax_eta");
+}
+
 }  // namespace
 }  // namespace de

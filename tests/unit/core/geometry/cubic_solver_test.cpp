@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <utility>
 
 #include "tests/unit/support/test_seed.h"
 
@@ -28,6 +31,38 @@ TEST(QuadraticSolver, NoCancellationForTinyRoot) {
   ASSERT_EQ(solve_quadratic(1.0, -(1e8 + 1e-8), 1.0, r), 2);
   EXPECT_NEAR(r[0], 1e-8, 1e-22);
   EXPECT_NEAR(r[1], 1e8, 1e-6);
+}
+
+// The half form the kernel's quadrics use (a·x² + 2h·x + c), against long double on fresh
+// random inputs over twelve decades, and the same roots as the full form.
+TEST(QuadraticSolver, HalfFormAgreesWithLongDoubleAndTheFullForm) {
+  std::mt19937_64 rng(test_seed());
+  std::uniform_real_distribution<double> mantissa(-1, 1), decade(-6, 6);
+  double worst = 0;
+  int solved = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const double a = mantissa(rng) * std::pow(10.0, decade(rng)), h = mantissa(rng) * std::pow(10.0, decade(rng)),
+                 c = mantissa(rng) * std::pow(10.0, decade(rng));
+    double r[2], full[2];
+    const int n = solve_half_quadratic(a, h, c, r);
+    ASSERT_EQ(n, solve_quadratic(a, 2 * h, c, full));
+    const long double disc = (long double)h * h - (long double)a * c;
+    ASSERT_EQ(n == 2, disc >= 0) << a << " " << h << " " << c;
+    if (n == 0) continue;
+    ++solved;
+    EXPECT_EQ(r[0], full[0]);
+    EXPECT_EQ(r[1], full[1]);
+    const long double s = std::sqrt(disc), q = -(h + (h < 0 ? -s : s));
+    long double lo = q / a, hi = q != 0 ? c / q : lo;
+    if (lo > hi) std::swap(lo, hi);
+    for (const auto& [got, want] : {std::pair{r[0], lo}, std::pair{r[1], hi}})
+      if (want != 0) worst = std::max(worst, double(std::fabs((got - want) / want)));
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst);
+  RecordProperty("worst_relative_error", text);
+  EXPECT_GT(solved, 30000);
+  EXPECT_LT(worst, 1e-14);
 }
 
 TEST(QuadraticSolver, DegreesDrop) {

@@ -316,6 +316,14 @@ TEST(DeeFile, RejectsEachInvalidFieldByName) {
       "origin is not finite");
   expect_damage_rejected([&](Bytes& b, const DeeReader& r) { b[sample_at(r, 3, 1)] ^= 0x10; }, "element #3 (id 1003): sample block checksum",
                          false);
+  // Valid numbers, checksums correct, but beyond what can be rendered: an element moved or
+  // scaled by 1e17 once put the fitted camera beyond Embree's rays and ended the server.
+  expect_damage_rejected([&](Bytes& b, const DeeReader&) { set_field(b, entry_at(b, 0) + entry::origin + 8, 1e17); },
+                         "sample 0: centre (");
+  expect_damage_rejected([&](Bytes& b, const DeeReader& r) { set_field(b, sample_at(r, 1, 2) + sample::c + 4, -2e9f); },
+                         "element #1 (id 1001): sample 2: centre");
+  expect_damage_rejected([&](Bytes& b, const DeeReader& r) { set_field(b, sample_at(r, 2, 1) + sample::r2, 1e17f); },
+                         "element #2 (id 1002): sample 1: r2 = 9.99999984e+16 exceeds 1e+09 cells");
 }
 
 TEST(DeeFile, RefusedFilesLeaveNoDescriptorOpen) {
@@ -367,6 +375,13 @@ TEST(DeeWriter, RejectsInvalidElementsByField) {
   e = good;
   e.samples.resize(1);
   expect_writer_rejects(e, "needs at least 2");
+  // de-approx wrote such a file from trajectory points of 1e30, and exited 0.
+  e = good;
+  for (Sample& s : e.samples) s.c = 1e30 * s.c;
+  expect_writer_rejects(e, "lies beyond ±1e+09 cells");
+  e = good;
+  e.samples[7].r1 = 5e9;
+  expect_writer_rejects(e, "sample 7: r1 = 5e+09 exceeds 1e+09 cells");
   e = straight_tube(6, 40, 3, 1.5, 9);
   e.samples[2].c = e.samples[1].c + Vec3d{1e-9, 0, 0};  // distinct in double, equal in the file's float
   expect_writer_rejects(e, "after rounding to the file's precision, sample 1: centre equals");

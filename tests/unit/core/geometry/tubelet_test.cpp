@@ -169,17 +169,21 @@ TEST(Tubelet, GapJointsKeepTheMiddleOfEachSegment) {
   s.gap_shorten = 0.1;
   std::vector<Tubelet> out;
   append_tubelets(two_samples(10, 3, 1, 1.2, 12, 0.8), 0, s, out);
-  double lo = 1e9, hi = -1e9, rendered = 0;
+  double lo = 1e9, hi = -1e9, previous_end = 1;
+  ASSERT_GT(out.size(), 2u) << "the segment is subdivided";
   for (const Tubelet& tb : out) {
     const double base = dot(Vec3d(tb.c0), Vec3d{1, 0, 0});
     lo = std::min(lo, base + tb.vmin);
     hi = std::max(hi, base + tb.vmax);
-    rendered += tb.vmax - tb.vmin;
     EXPECT_GT(tb.vmax, tb.vmin);
+    // The pieces between the gaps follow each other without a gap, overlapping by a hair
+    // (kJoinOverlap) where they meet.
+    EXPECT_LE(base + tb.vmin, previous_end);
+    EXPECT_GE(base + tb.vmin, previous_end - 1e-3);
+    previous_end = base + tb.vmax;
   }
   EXPECT_NEAR(lo, 1.0, 1e-5);
   EXPECT_NEAR(hi, 9.0, 1e-5);
-  EXPECT_NEAR(rendered, 8.0, 1e-5);
 }
 
 TEST(Tubelet, ElementEndsAreClosedUnlessAskedOpen) {

@@ -28,6 +28,28 @@ TEST(Joints, MiterAndRoundAreWatertightAtEveryBend) {
   }
 }
 
+// Each of the two tubelets of a joint holds the joint's plane in its own float frame: rays
+// lying in it, or nearly, once fell between the two roundings (10–40% of them at a mitre).
+TEST(Joints, RaysInAndNearTheJointPlaneDoNotSeeThrough) {
+  std::uint64_t seed = test_seed();
+  for (const JointMode mode : {JointMode::miter, JointMode::round}) {
+    TubeletSettings s;
+    s.joints = mode;
+    for (const stability::JointAim aim : {stability::JointAim::in_plane, stability::JointAim::near_plane,
+                                          stability::JointAim::binormal}) {
+      for (const double bend : {0.0, 10.0, 40.0, 85.0, 120.0}) {
+        for (const double ecc : {1.0, 4.0}) {
+          const stability::JointCounts c = stability::measure_joint({bend * kDegree, ecc}, s, 4, 300, seed++, aim);
+          EXPECT_EQ(c.see_through, 0u) << joint_mode_name(mode) << " " << stability::joint_aim_name(aim) << " bend " << bend
+                                       << "° ecc " << ecc;
+          EXPECT_EQ(c.back_face, 0u) << joint_mode_name(mode) << " " << stability::joint_aim_name(aim) << " bend " << bend
+                                     << "° ecc " << ecc;
+        }
+      }
+    }
+  }
+}
+
 TEST(Joints, GapJointsLetRaysThroughNearEveryJoint) {
   TubeletSettings s;
   s.joints = JointMode::gap;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <optional>
 
 #include "core/demo/demo_scenes.h"
@@ -78,6 +79,46 @@ TEST(Pick, AClipPlaneInFrontOfAHitShowsWhatLiesBehindIt) {
     }
   EXPECT_GT(tried, 10);
   EXPECT_GT(behind, 0) << "some tube lies behind another, or the ray sees the cut tube's inside";
+}
+
+// Straight down on a mitred bend along its binormal: the ray at the image centre lies in the
+// joint's plane, which each of the two tubelets holds in its own float frame. It once fell
+// between the two (missed with miter, hit with round, the pixel beside it hit).
+TEST(Pick, SeesABendFromStraightAboveItsJoint) {
+  Element e;
+  e.id = 7;
+  e.phi_max = 1;
+  const double degree = std::numbers::pi / 180;
+  Vec3d c{3.25, -1.5, 0.75};
+  for (int k = 0; k < 6; ++k) {
+    Sample s;
+    s.c = c;
+    s.r1 = s.r2 = 1;
+    s.sigma = k / 5.0;
+    e.samples.push_back(s);
+    c += 8.0 * Vec3d{std::cos(40 * k * degree), std::sin(40 * k * degree), 0};
+  }
+  for (std::size_t k = 0; k < e.samples.size(); ++k) {
+    const Vec3d t = sample_tangent(e, k);
+    e.samples[k].q1 = {0, 0, 1};
+    e.samples[k].q2 = cross(t, e.samples[k].q1);
+  }
+  for (const JointMode mode : {JointMode::miter, JointMode::round}) {
+    TubeletSettings ts;
+    ts.joints = mode;
+    const RenderScene scene(test_device(), {&e}, ts);
+    for (std::size_t j = 1; j + 1 < e.samples.size(); ++j) {
+      Camera cam;
+      cam.position = e.samples[j].c + Vec3d{0, 0, 20};
+      cam.target = e.samples[j].c;
+      cam.up = {1, 0, 0};
+      for (const int size : {64, 65, 100}) {
+        const auto hit = pick(scene, cam, size, size, size / 2.0, size / 2.0);
+        ASSERT_TRUE(hit.has_value()) << joint_mode_name(mode) << " joint " << j << " image " << size;
+        EXPECT_NEAR(hit->depth, 19, 1e-4) << joint_mode_name(mode) << " joint " << j << ": the tube's top";
+      }
+    }
+  }
 }
 
 TEST(Pick, MissesOutsideTheScene) {

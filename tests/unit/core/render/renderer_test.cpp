@@ -8,11 +8,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <numbers>
 #include <set>
 #include <tuple>
 
 #include "core/render/image_io.h"
+#include "core/render/primary_ray.h"
 #include "core/demo/demo_scenes.h"
 #include "tests/unit/support/render_test_support.h"
 
@@ -366,6 +369,137 @@ TEST(Renderer, ACutElementShowsItsCrossSection) {
   const std::vector<float> rgb = fb.rgb();
   const std::size_t centre = std::size_t(100) * s.width + 100;
   EXPECT_GT(rgb[3 * centre] + rgb[3 * centre + 1] + rgb[3 * centre + 2], 0.2f);
+}
+
+// Whether a cut ray shows a cut face is whether its first point in the band lies inside an
+// element: checked against every tubelet's solid in double, in each joint mode (the inner
+// faces between tubelets, and round joints' spheroids, are where deciding by the first wall
+// hit went wrong), through a slab whose two planes both cut elements.
+TEST(Renderer, CutFacesShowExactlyWhereTheRayStartsInsideAnElement) {
+  int all_faces = 0;
+  for (const std::string name : {"population", "helix", "torus"}) {
+    const DataSet d = demo_scene(name, 2);
+    for (const JointMode mode : {JointMode::miter, JointMode::round, JointMode::gap}) {
+      TubeletSettings ts;
+      ts.joints = mode;
+      const RenderScene scene(test_device(), pointers(d.elements), ts);
+      const Box3d b = scene.bounds();
+      RenderSettings s = small(200, 150);
+      s.clip = clip_band(0.5 * (b.lo + b.hi), {0.4, -1, 0.3}, 0.1 * length(b.hi - b.lo));
+      Camera cam = fit_to_bounds(b, float(s.width) / float(s.height));
+      cam.position = cam.target + 0.6 * (cam.position - cam.target);
+      Framebuffer fb(s.width, s.height);
+      render_frame(scene, cam, s, fb);
+      const CameraRays rays(cam, s.width, s.height, scene.origin());
+      const PlaneBand band = s.clip->shifted(scene.origin());
+      const std::string what = name + " " + std::string(joint_mode_name(mode));
+      std::vector<Box3f> boxes;
+      for (const Tubelet& tb : scene.tubelets()) boxes.push_back(tubelet_bounds(tb));
+      int faces = 0;
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+          const std::size_t p = std::size_t(y) * s.width + x;
+          const Vec3f d_f = rays.plane_direction(x + 0.5f, y + 0.5f);
+          float tnear = 0, tfar = std::numeric_limits<float>::infinity();
+          if (!clip_ray(tnear, tfar, rays.origin(), d_f, band) || !(tnear > 0)) continue;
+          const Vec3d start = Vec3d(rays.origin()) + double(tnear) * Vec3d(d_f);
+          std::uint32_t holder = kNoElement;
+          for (std::size_t i = 0; i < boxes.size(); ++i) {
+            const Box3f& box = boxes[i];
+            if (start.x < box.lo.x || start.y < box.lo.y || start.z < box.lo.z || start.x > box.hi.x ||
+                start.y > box.hi.y || start.z > box.hi.z || !tubelet_contains(scene.tubelets()[i], start))
+              continue;
+            holder = scene.tubelets()[i].element;
+            break;  // tubelets are in element order: the lowest index holds it
+          }
+          const float at_plane = tnear * length(d_f);
+          if (holder != kNoElement) {
+            ++faces;
+            EXPECT_EQ(fb.element()[p], holder) << what << " pixel " << x << ", " << y;
+            EXPECT_NEAR(fb.depth()[p], at_plane, 1e-6f * at_plane) << what << " pixel " << x << ", " << y;
+          } else if (fb.element()[p] != kNoElement) {
+            EXPECT_GT(fb.depth()[p], at_plane * (1 - 1e-6f)) << what << " pixel " << x << ", " << y;
+          }
+        }
+      EXPECT_GT(faces, 5) << what << ": the slab cuts through elements";
+      all_faces += faces;
+    }
+  }
+  EXPECT_GT(all_faces, 300);
+}
+
+// Embree picks its traversal by the CPU (SSE, AVX2, AVX-512: BVH widths, packet widths, the
+// order it visits boxes in); what a frame shows may not depend on it, nor on whether primary
+// rays go as packets or one by one. Each ISA this CPU runs, in one process, through a clipping
+// plane and a slab: the same element, sample pair and depth at every pixel.
+TEST(Renderer, EveryIsaAndPacketWidthGivesTheSameFirstFrame) {
+  std::vector<std::string> isas{"sse4.2"};
+  if (__builtin_cpu_supports("avx2")) isas.push_back("avx2");
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512cd") &&
+      __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl"))
+    isas.push_back("avx512");
+  const DataSet d = demo_scene("population", 2);
+  for (const bool slab : {false, true}) {
+    std::optional<Framebuffer> first;
+    std::string first_name;
+    for (const std::string& isa : isas) {
+      const EmbreeDevice device("isa=" + isa);
+      const RenderScene scene(device, pointers(d.elements), {});
+      const Box3d b = scene.bounds();
+      const Vec3d centre = 0.5 * (b.lo + b.hi);
+      for (const bool packets : {true, false}) {
+        RenderSettings s = small(96, 64);
+        s.packets = packets;
+        s.clip = slab ? clip_band(centre, {1, 0.5, 0}, 6) : clip_band(centre, {0.3, -1, 0.2});
+        Framebuffer fb(s.width, s.height);
+        render_frame(scene, fit_to_bounds(b, 1.5), s, fb);
+        const std::string name = isa + (packets ? " packets" : " single rays") + (slab ? ", slab" : ", plane");
+        if (!first) {
+          first.emplace(std::move(fb));
+          first_name = name;
+          continue;
+        }
+        EXPECT_EQ(fb.element(), first->element()) << name << " against " << first_name;
+        EXPECT_EQ(fb.segment(), first->segment()) << name << " against " << first_name;
+        EXPECT_EQ(fb.depth(), first->depth()) << name << " against " << first_name;
+      }
+    }
+  }
+}
+
+// The colour along an element follows the position between its samples, also where a sample
+// pair is cut into several tubelets (each once coloured from its own start to its end).
+TEST(Renderer, ColourAlongAnElementIsContinuousAcrossSubdividedPairs) {
+  DataSet d;
+  d.elements.push_back(straight_tube(1, 40, 1, 1, 2));
+  d.elements[0].samples[1].r1 = d.elements[0].samples[1].r2 = 6;  // the radius grows: subdivided
+  const RenderScene scene(test_device(), pointers(d.elements), {});
+  ASSERT_GT(scene.tubelets().size(), 2u);
+  RenderSettings s = small(400, 60);
+  s.color_by = ColorBy::sigma;
+  s.ambient = 1;
+  s.diffuse = 0;
+  Camera cam;
+  cam.position = {20, -120, 0};
+  cam.target = {20, 0, 0};
+  cam.up = {0, 0, 1};
+  cam.fovy_degrees = 3.5;
+  Framebuffer fb(s.width, s.height);
+  render_frame(scene, cam, s, fb);
+  // Along the middle row the colour map's value may only change a little from pixel to pixel.
+  const std::vector<float> rgb = fb.rgb();
+  const int y = s.height / 2;
+  float largest_step = 0;
+  int hits = 0;
+  for (int x = 1; x < s.width; ++x) {
+    const std::size_t a = std::size_t(y) * s.width + x - 1, b = a + 1;
+    if (fb.element()[a] == kNoElement || fb.element()[b] == kNoElement) continue;
+    ++hits;
+    for (int ch = 0; ch < 3; ++ch) largest_step = std::max(largest_step, std::fabs(rgb[3 * b + ch] - rgb[3 * a + ch]));
+  }
+  EXPECT_GT(hits, s.width / 2);
+  RecordProperty("largest_step", std::to_string(largest_step));
+  EXPECT_LT(largest_step, 0.05f) << "a jump in colour where one tubelet of the pair meets the next";
 }
 
 TEST(Renderer, RejectsBadSettings) {

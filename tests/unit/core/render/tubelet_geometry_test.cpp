@@ -1,5 +1,7 @@
 // The Embree user geometry: packets of 4, 8 and 16 agree with single rays and leave masked
-// lanes alone; occlusion likewise; filter functions see every candidate and can reject it.
+// lanes alone; occlusion likewise; filter functions see every candidate and can reject it;
+// Embree's traversal (its boxes and its ray bounds, whichever ISA it runs) loses none of the
+// kernel's hits on the stability families.
 #include "core/render/tubelet_geometry.h"
 
 #include <gtest/gtest.h>
@@ -7,9 +9,11 @@
 #include <limits>
 #include <random>
 
+#include "core/geometry/tubelet_intersect.h"
 #include "core/render/render_scene.h"
 #include "core/demo/demo_scenes.h"
 #include "tests/unit/support/render_test_support.h"
+#include "tests/stability/ray_families.h"
 #include "tests/unit/support/test_seed.h"
 
 namespace de {
@@ -103,10 +107,45 @@ TEST(TubeletGeometry, PacketsAgreeWithSingleRaysAndHonourTheValidMask) {
   EXPECT_GT(hits, probes.size() / 20);
 }
 
+// The stiff cases of the stability harness (far from the origin, grazing, parallel, radii to
+// 10⁻⁴, rays starting on the surface, ...) traced through Embree, one tubelet a scene: Embree's
+// box tests and its ray interval may not drop or move a hit the kernel finds on its own, and
+// occlusion agrees. Under each ISA Embree runs here (deploy/test.sh forces each).
+TEST(TubeletGeometry, EmbreeLosesNoHitOfTheKernelInAnyStabilityFamily) {
+  for (const stability::Family f : stability::all_families()) {
+    std::size_t hits = 0, differ = 0;
+    for (const stability::RayCase& c : stability::make_family(f, 1500, test_seed())) {
+      TubeletHit direct;
+      const bool kernel = intersect_tubelet(c.tubelet, c.org, c.dir, c.tnear, c.tfar, direct);
+      const TubeletGeometry geometry(test_device(), {c.tubelet});
+      RTCScene scene = rtcNewScene(test_device().get());
+      rtcAttachGeometry(scene, geometry.handle());
+      rtcCommitScene(scene);
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      RTCRayHit rh{};
+      rh.ray = {c.org.x, c.org.y, c.org.z, c.tnear, c.dir.x, c.dir.y, c.dir.z, 0, c.tfar, 0xFFFFFFFFu, 0, 0};
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &ctx, &rh);
+      RTCRay occ = rh.ray;
+      occ.tfar = c.tfar;
+      rtcOccluded1(scene, &ctx, &occ);
+      rtcReleaseScene(scene);
+      const bool embree = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+      hits += kernel;
+      differ += embree != kernel || (kernel && rh.ray.tfar != direct.t) || (occ.tfar < 0) != kernel;
+    }
+    EXPECT_EQ(differ, 0u) << stability::family_name(f);
+    EXPECT_GT(hits, 50u) << stability::family_name(f) << " hardly hits: it tests nothing";
+  }
+}
+
 TEST(TubeletGeometry, OccludedPacketsAgreeWithSingleRays) {
   const DataSet d = demo_scene("population");
   const RenderScene scene(test_device(), pointers(d.elements), {});
   const auto probes = random_probes(scene.local_bounds(), 2048, test_seed() + 1);
+  // Masked-off lanes stay untouched only where 8 is a native width (see above).
+  const bool native8 = rtcGetDeviceProperty(test_device().get(), RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) != 0;
   for (std::size_t base = 0; base + 8 <= probes.size(); base += 8) {
     alignas(32) int valid[8];
     alignas(32) RTCRay8 r;
@@ -122,7 +161,9 @@ TEST(TubeletGeometry, OccludedPacketsAgreeWithSingleRays) {
     rtcOccluded8(valid, scene.handle(), &ctx, &r);
     for (int i = 0; i < 8; ++i) {
       if (valid[i] == 0) {
-        EXPECT_EQ(r.tfar[i], kInf);
+        if (native8) {
+          EXPECT_EQ(r.tfar[i], kInf);
+        }
         continue;
       }
       const bool hit = single(scene, probes[base + i]).hit.geomID != RTC_INVALID_GEOMETRY_ID;

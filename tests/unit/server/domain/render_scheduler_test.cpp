@@ -1,6 +1,9 @@
-// The scheduler: higher classes first, owners in turn within a class, results and errors back
-// through run(), nothing runs after stop().
+// The scheduler: higher classes first, owners in turn within a class, tasks that waited too
+// long first (by a hand-set clock), results and errors back through run(), nothing runs after
+// stop().
 #include "server/domain/render_scheduler.h"
+
+#include "tests/unit/server/domain/test_doubles.h"
 
 #include <gtest/gtest.h>
 
@@ -17,7 +20,8 @@ namespace {
 // Holds the scheduler's render thread (a batch task of owner 99) until release(), so that tasks
 // can be queued first; note(name) makes a task that records its name when it runs.
 struct HeldScheduler {
-  RenderScheduler s{1};
+  FakeClock clock;
+  RenderScheduler s{1, clock};
   std::promise<void> gate;
   std::mutex lock;
   std::vector<std::string> order;
@@ -130,11 +134,44 @@ TEST(RenderScheduler, ARequestThatWaitedTooLongGoesBeforeInteractiveFrames) {
   RenderScheduler& s = held.s;
   s.post(Priority::request, 1, held.note("request"));
   s.post(Priority::batch, 2, held.note("batch"));
-  std::this_thread::sleep_for(kMaxWait[int(Priority::request)] + std::chrono::milliseconds(50));
+  held.clock.advance(kMaxWait[int(Priority::request)] + std::chrono::milliseconds(1));
   s.post(Priority::interactive, 3, held.note("interactive"));
   held.release();
   s.run(Priority::batch, 2, [] {});
   EXPECT_EQ(held.order, (std::vector<std::string>{"request", "interactive", "batch"}));
+}
+
+// A still frame of 1920×1080 with 200 AO samples on 20,000 elements takes minutes; a 2-frame job
+// queued behind it once waited them all out. Between two parts of a long task, one task of a
+// lower class that has waited past its bound gets in.
+TEST(RenderScheduler, ABatchFrameThatWaitedTooLongGetsInBetweenALongTasksParts) {
+  FakeClock clock;
+  RenderScheduler s(1, clock);
+  std::mutex lock;
+  std::vector<std::string> order;
+  auto note = [&](const std::string& what) {
+    std::lock_guard<std::mutex> g(lock);
+    order.push_back(what);
+  };
+  std::promise<void> started, queued, done;
+  std::shared_future<void> ready = queued.get_future().share();
+  s.post(Priority::refine, 1, [&, ready] {
+    started.set_value();
+    ready.wait();
+    s.run_waiting_above(Priority::refine);  // nothing above; the batch frame has not waited long
+    note("part 2");
+    clock.advance(kMaxWait[int(Priority::batch)] + std::chrono::milliseconds(1));
+    s.run_waiting_above(Priority::refine);  // now it has: one of the job's frames gets in
+    note("part 3");
+    done.set_value();
+  });
+  started.get_future().wait();
+  s.post(Priority::batch, 2, [&] { note("batch 1"); });
+  s.post(Priority::batch, 2, [&] { note("batch 2"); });
+  queued.set_value();
+  done.get_future().wait();
+  s.run(Priority::batch, 3, [] {});
+  EXPECT_EQ(order, (std::vector<std::string>{"part 2", "batch 1", "part 3", "batch 2"}));
 }
 
 TEST(RenderScheduler, StopTellsTheRunningTaskAndDropsTheQueued) {

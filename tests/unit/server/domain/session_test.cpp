@@ -369,6 +369,27 @@ TEST(Session, CloseStopsEverything) {
   EXPECT_TRUE(f.renders.tasks.empty());
 }
 
+// A still frame can take minutes (1920×1080 with 200 AO samples on 20,000 elements): closing
+// the session, or losing its client, stops it within a tile instead of rendering on for no one.
+TEST(Session, CloseAndDetachStopTheFrameBeingRendered) {
+  for (const bool by_detach : {false, true}) {
+    SessionFixture f;
+    f.session->attach(f.sink);
+    f.renders.run_all();
+    f.sink->write_one();  // the first frame is out; a refinement is queued
+    f.renders.during_next_render = [&] {
+      if (by_detach) f.session->detach(f.sink.get());
+      else f.session->close("closed by DELETE");
+    };
+    f.renders.run_all();
+    ASSERT_FALSE(f.renders.orders.empty());
+    ASSERT_NE(f.renders.orders.back().cancel, nullptr);
+    EXPECT_TRUE(f.renders.orders.back().cancel->load()) << (by_detach ? "detach" : "close");
+    EXPECT_EQ(f.sink->frames.size(), 1u) << "nothing more is sent";
+    EXPECT_TRUE(f.renders.tasks.empty());
+  }
+}
+
 TEST(Session, ACloseMessageClosesTheSession) {
   SessionFixture f;
   f.session->attach(f.sink);
