@@ -21,6 +21,13 @@ option(DE_WERROR "Treat warnings as errors" OFF)
 # code gives them hardware FMA, which the robust solvers use in every step.
 option(DE_NATIVE_ARCH "Optimise for the build machine's CPU (-march=native)" ON)
 
+# ccache (deploy/setup.sh installs it) makes every build after the first cheap: the release,
+# sanitizer and fuzz builds of deploy/test.sh, and a fresh build folder on a warm cache.
+find_program(DE_CCACHE ccache)
+if(DE_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${DE_CCACHE})
+endif()
+
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wfloat-conversion)
 # Nothing reads errno after a math call; without this every sqrt carries a branch for it.
 add_compile_options(-fno-math-errno)

@@ -10,6 +10,7 @@ build_dir=${1:-${BUILD_DIR:-build}}
 # One package list; each later capability adds its own line here.
 debian_packages=(
   build-essential cmake ninja-build pkg-config git   # the build
+  ccache                                             # compiler cache: rebuilds of unchanged files are free
   zlib1g-dev                                         # CRC-32 of the .dee file
   nlohmann-json3-dev                                 # JSON (protocol, benchmark reports)
   libembree-dev libtbb-dev                           # ray tracing kernels, parallel tiles

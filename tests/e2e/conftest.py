@@ -54,9 +54,13 @@ def page(browser):
     p = context.new_page()
     # Console lines show in the test's output (-rA, or on failure); an uncaught error, a broken
     # import among them, fails the test even where the page still looks alive.
-    uncaught = []
+    uncaught, missing = [], []
     p.on("console", lambda m: print(f"console.{m.type}: {m.text} ({m.location.get('url', '')})"))
     p.on("pageerror", lambda e: uncaught.append(str(e)))
+    # A file of the page's own that is not there (the icon once was: a 404 on every load) fails
+    # the test too; the API's 404s are answers to what the user asked.
+    p.on("response", lambda r: missing.append(r.url) if r.status == 404 and "/api/" not in r.url else None)
     yield p
     context.close()
     assert not uncaught, f"uncaught errors in the page: {uncaught}"
+    assert not missing, f"the page asked for files that are not served: {missing}"
