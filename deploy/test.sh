@@ -32,6 +32,8 @@ summary() {
 trap summary EXIT
 
 phase "setup" deploy/setup.sh "$build_dir"
+# Python: the lint rules of ruff.toml, over the tests, the clients and the deploy scripts.
+phase "lint (ruff)" "$build_dir/venv/bin/ruff" check --quiet tests protocol deploy
 configure_and_build() {
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
   cmake --build "$build_dir"

@@ -27,7 +27,8 @@ import io
 import json
 import sys
 import time
-from typing import Any, Callable, Iterator, Optional, Union
+from collections.abc import Callable, Iterator
+from typing import Any
 
 import requests
 import websocket
@@ -52,13 +53,13 @@ class RenderResult:
     encode_ms: float
     camera: dict
     rays: dict
-    color: Optional[dict] = None  # {"by", "lo", "hi"}: what the colour map spans (not for colour by id)
+    color: dict | None = None  # {"by", "lo", "hi"}: what the colour map spans (not for colour by id)
 
 
 class DeClient:
     """A connection to one de-server: base URL, access token and the timeout of each request."""
 
-    def __init__(self, base_url: str, token: Optional[str] = None, timeout: float = 120):
+    def __init__(self, base_url: str, token: str | None = None, timeout: float = 120):
         self.base = base_url.rstrip("/")
         self.token = token
         self.session = requests.Session()
@@ -147,7 +148,7 @@ class DeClient:
     def job(self, job_id: str) -> dict:
         return self._json("GET", f"/api/v1/jobs/{job_id}")
 
-    def wait_job(self, job_id: str, progress: Optional[Callable[[dict], None]] = None, poll: float = 0.2,
+    def wait_job(self, job_id: str, progress: Callable[[dict], None] | None = None, poll: float = 0.2,
                  timeout: float = 3600) -> dict:
         """Polls until the job is no longer queued or running; returns its final state."""
         deadline = time.monotonic() + timeout
@@ -161,7 +162,7 @@ class DeClient:
                 raise TimeoutError(f"job {job_id} still {j['state']} after {timeout} s")
             time.sleep(poll)
 
-    def cancel_job(self, job_id: str) -> Optional[dict]:
+    def cancel_job(self, job_id: str) -> dict | None:
         r = self._call("DELETE", f"/api/v1/jobs/{job_id}")
         return r.json() if r.status_code == 200 else None
 
@@ -179,7 +180,7 @@ class Frame:
     Unpacks as (header, image)."""
     __slots__ = ("header", "image", "depth")
 
-    def __init__(self, header: dict, image: Image.Image, depth: Optional[array.array] = None):
+    def __init__(self, header: dict, image: Image.Image, depth: array.array | None = None):
         self.header, self.image, self.depth = header, image, depth
 
     def __iter__(self):
@@ -217,7 +218,7 @@ class SessionError(Exception):
 class SessionClosed(Exception):
     """The server closed a session's socket: the close code (1001 with the session) and the reason."""
 
-    def __init__(self, code: Optional[int], reason: str):
+    def __init__(self, code: int | None, reason: str):
         super().__init__(f"session closed ({code}: {reason})")
         self.code, self.reason = code, reason
 
@@ -226,12 +227,12 @@ class Session:
     """A live view: one session's WebSocket, which takes camera, scene and settings messages and
     sends frames and text messages (protocol/session.md). `hello` is the server's first message."""
 
-    def __init__(self, links: dict, token: Optional[str], timeout: float):
+    def __init__(self, links: dict, token: str | None, timeout: float):
         self.id, self.links, self.timeout = links["id"], links, timeout
         auth = [f"Authorization: Bearer {token}"] if token else []
         self.ws = websocket.create_connection(links["websocket_url"], header=auth, timeout=timeout)
         self.seq = 0
-        self.closed: Optional[SessionClosed] = None
+        self.closed: SessionClosed | None = None
         self.hello = self.receive()
 
     def __enter__(self) -> Session:
@@ -244,7 +245,7 @@ class Session:
         """Sends one client message as JSON."""
         self.ws.send(json.dumps(message))
 
-    def send_camera(self, camera, seq: Optional[int] = None) -> int:
+    def send_camera(self, camera, seq: int | None = None) -> int:
         """Sends a camera ("fit" or {position, target, up, fovy}) with `seq`, by default one more
         than the last; returns the seq sent, which the frames answering it carry."""
         self.seq = self.seq + 1 if seq is None else seq
@@ -260,7 +261,7 @@ class Session:
         """Any of width, height, shadows, ao_samples, ..., moving_scale, moving_budget_ms; the rest keep their values."""
         self.send({"type": "settings", **fields})
 
-    def receive(self, timeout: Optional[float] = None) -> Union[Frame, dict]:
+    def receive(self, timeout: float | None = None) -> Frame | dict:
         """The next message from the server: a Frame, or a text message as a dict. Raises
         SessionClosed once the socket is closed, TimeoutError when nothing comes in time."""
         if self.closed:
@@ -278,7 +279,7 @@ class Session:
             raise self.closed
         return json.loads(data)
 
-    def frames(self, timeout: Optional[float] = None) -> Iterator[Frame]:
+    def frames(self, timeout: float | None = None) -> Iterator[Frame]:
         """The frames as they come, each a (header, image) Frame, until the server closes the
         socket; an error message raises SessionError."""
         while True:

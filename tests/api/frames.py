@@ -7,8 +7,8 @@ import math
 import jsonschema
 from PIL import Image
 
-from server_process import REPO
 from de_client import Frame
+from server_process import REPO
 
 SCHEMA = json.loads((REPO / "protocol" / "session.schema.json").read_text())
 

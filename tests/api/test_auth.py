@@ -1,9 +1,9 @@
 """The access rules: token by header, query or cookie; 401 without; WebSocket token and Origin."""
 import os
 
+import pytest
 import requests
 import websocket
-import pytest
 
 from server_process import start_server, stop_server
 

@@ -2,8 +2,8 @@
 import subprocess
 import sys
 
-from server_process import REPO
 from frames import decoded
+from server_process import REPO
 
 
 def test_render_orbit_example_writes_numbered_pngs(server, tmp_path):

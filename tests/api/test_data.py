@@ -1,6 +1,5 @@
 """Data sets and elements: listing, statistics paging/sorting/filtering, samples, and the errors
 for unknown names, bad query parameters and paths that try to leave the data folder."""
-import requests
 
 
 def test_datasets_list_every_dee_file_and_flag_a_broken_one(client):

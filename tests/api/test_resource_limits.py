@@ -65,7 +65,7 @@ def answer_of(sock: socket.socket, timeout: float = 10) -> bytes:
             if not data:
                 break
             chunks.append(data)
-    except (ConnectionResetError, socket.timeout):
+    except (TimeoutError, ConnectionResetError):
         pass
     return b"".join(chunks)
 
@@ -143,7 +143,7 @@ def test_a_request_sent_a_byte_at_a_time_is_cut_off(limited):
             s.settimeout(1)
             try:
                 closed = s.recv(1024) is not None
-            except socket.timeout:
+            except TimeoutError:
                 closed = False
         assert closed, "a request dripping in is still being read"
         assert time.monotonic() - t0 < REQUEST_SECONDS + 4

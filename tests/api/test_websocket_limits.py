@@ -18,8 +18,8 @@ import pytest
 import requests
 import websocket
 
-from server_process import TOKEN, DeClient, Server, start_server, stop_server
 from metrics_text import metric, parse_metrics
+from server_process import TOKEN, DeClient, Server, start_server, stop_server
 
 HANDSHAKE_TIMEOUT = 10  # seconds: WebSocketServer::Options' defaults
 PER_ADDRESS = 32

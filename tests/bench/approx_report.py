@@ -167,7 +167,8 @@ def write_markdown(path, r, png="report.png"):
     row("avg. line length (ellipses per DE)", lambda d: f"{d['ellipses'] / e['elements']:.2f}")
     row("size [MB]", lambda d: f"{d['bytes'] / 1e6:.3f}")
     row("ratio to full", lambda d: f"{d['ratio_to_full']:.0f}x")
-    row("dense centre-line error max / mean [cells] (the paper's rule bounds midpoints only)", lambda d: f"{d['centre_error_max_cells']:.2f} / {d['centre_error_mean_cells']:.2f}")
+    row("dense centre-line error max / mean [cells] (the paper's rule bounds midpoints only)",
+        lambda d: f"{d['centre_error_max_cells']:.2f} / {d['centre_error_mean_cells']:.2f}")
     row("coverage of trajectory points", lambda d: f"{100 * d['coverage']:.1f}%")
     row("distance to surface p50 / p95 [cells]", lambda d: f"{d['surface_distance_p50_cells']:.2f} / {d['surface_distance_p95_cells']:.2f}")
     row("radius scale k for 50% coverage", lambda d: f"{d['radius_scale_for_coverage'].get('0.50', float('nan')):.2f}")

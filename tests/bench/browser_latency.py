@@ -23,9 +23,10 @@ import sys
 import threading
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from latency import Client  # noqa: E402
-from service_bench import percentile, server_under_test  # noqa: E402
 from playwright.sync_api import sync_playwright  # noqa: E402
+from service_bench import percentile, server_under_test  # noqa: E402
+
+from latency import Client  # noqa: E402
 
 # Records, in the page's clock, each pointer move while a button is down, each camera message
 # and each drawing of the view (live_view.js announces the last two).

@@ -23,8 +23,8 @@ import time
 import requests
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
-from service_bench import server_under_test  # noqa: E402
 from playwright.sync_api import sync_playwright  # noqa: E402
+from service_bench import server_under_test  # noqa: E402
 
 
 def timed_get(url, token, path, params=None):

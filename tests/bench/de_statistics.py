@@ -99,7 +99,7 @@ def markdown(results):
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         cross = " / ".join(str(v) for v in r["crossing_elements"].values())
-        fmt = lambda k: f"{r[k]:.2f}" if r.get(k) is not None else "–"
+        fmt = lambda k, r=r: f"{r[k]:.2f}" if r.get(k) is not None else "–"
         lines.append(f"| {r['name']} | {r.get('re_lambda', float('nan')):.1f} | {r['elements']:,} | {r['l_mean_cells']:.2f} | "
                      f"{fmt('l_mean_over_lambda')} | {fmt('l_mean_over_eta')} | {fmt('l_mean_over_lambda_theta')} | "
                      f"{r['l_std_over_mean']:.2f} | {fmt('dphi_mean_over_theta_rms')} | {r['dphi_std_over_mean']:.2f} | {cross} |")

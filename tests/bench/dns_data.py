@@ -45,7 +45,6 @@ def dns_population(build: pathlib.Path, n: int, seed: int = 1, delta: float = 5)
     field as dns{N}-s{SEED}-{KEY}-d{DELTA}.dee: the paper-scale population the render benchmark
     loads."""
     field, _ = dns_field(build, n, seed)
-    out_dir = build / "bench"
     des, dee = field.with_name(field.stem + "-des.h5"), field.with_name(field.stem + f"-d{delta:g}.dee")
     if not dee.exists():
         if not des.exists():

@@ -34,6 +34,7 @@ import time
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from service_bench import percentile, server_under_test  # noqa: E402
+
 from de_client import DeClient, Frame  # noqa: E402
 
 

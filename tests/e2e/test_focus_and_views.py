@@ -8,10 +8,10 @@ import re
 import urllib.parse
 
 import requests
-
-from browser_server import TOKEN
 from test_client import open_view
 from test_view_overlay import camera_from_hash
+
+from browser_server import TOKEN
 
 
 def sphere(server, dataset, element):

@@ -8,11 +8,11 @@ import re
 import urllib.parse
 
 import requests
-
-from browser_server import TOKEN
 from test_client import canvas_digest, frames, open_view, wait_frames
 from test_statistics import drag_over_plot, open_stats, shown_rows
 from test_view_overlay import camera_from_hash
+
+from browser_server import TOKEN
 
 
 def api(server, path, **params):

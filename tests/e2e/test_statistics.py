@@ -6,9 +6,9 @@ import re
 import urllib.parse
 
 import requests
+from test_client import canvas_digest, frames, open_view, wait_frames
 
 from browser_server import TOKEN
-from test_client import canvas_digest, frames, open_view, wait_frames
 
 
 def open_stats(page, server, hash_="#ds=population"):
