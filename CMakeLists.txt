@@ -51,7 +51,7 @@ enable_testing()
 
 # de_library(): how every library of the project is declared, with the libraries it may use;
 # it checks the layering (ARCHITECTURE.md, "Libraries and layers") at configure time.
-include(deploy/cmake/de_library.cmake)
+include(cmake/de_library.cmake)
 
 # Bottom to top: a library may use only libraries declared before it.
 add_subdirectory(core)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test: installs what is missing, builds, runs ctest (unit tests), then pytest
-# (the command-line tools, the REST/WebSocket API against a started de-server, and the web
-# client in Debian's chromium through Playwright). Prints the seconds of each phase and the total.
+# (the command-line tools, the REST/WebSocket API against a started de-server, the deployment
+# files against Slurm, systemd and Open OnDemand's templates, and the web client in Debian's
+# chromium through Playwright). Prints the seconds of each phase and the total.
 #
 # Usage: deploy/test.sh            (BUILD_DIR=build by default)
 # Set DE_SANITIZE=0 to skip the address/undefined-sanitizer passes, DE_FUZZ_SECONDS=0 to skip the
@@ -91,6 +92,7 @@ pytest_part() {
 }
 phase "pytest tools" pytest_part "$build_dir" tests/tools
 phase "pytest api" pytest_part "$build_dir" tests/api
+phase "pytest deploy" pytest_part "$build_dir" tests/deploy
 phase "pytest e2e" pytest_part "$build_dir" tests/e2e
 
 # The server again, built with the sanitizers: the API tests drive its sockets, sessions and

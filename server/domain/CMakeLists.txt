@@ -7,7 +7,7 @@ find_package(prometheus-cpp CONFIG REQUIRED)
 de_library(de_server_domain
   SOURCES dataset_catalog.cpp element_query.cpp scene_cache.cpp render_scheduler.cpp metrics.cpp frame_renderer.cpp
           server_context.cpp server_render_service.cpp random_id.cpp moving_quality.cpp session.cpp session_manager.cpp
-          job_manager.cpp
+          job.cpp job_archive.cpp job_store.cpp job_manager.cpp
   USES de_protocol
   PUBLIC Threads::Threads
   PRIVATE LibArchive::LibArchive prometheus-cpp::core)

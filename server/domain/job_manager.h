@@ -1,12 +1,13 @@
-// Batch jobs: a render request for every camera of a path (an orbit of N frames, or a list),
-// rendered at batch priority one frame per scheduler task (so interactive frames get in between),
-// each frame written atomically to the job's folder, then all of them into one tar archive
-// (also written atomically). A crash leaves only whole frames and no half archive.
+// Batch jobs, their state machine and scheduling: a render request for every camera of a path
+// (an orbit of N frames, or a list), rendered at batch priority one frame per scheduler task (so
+// interactive frames get in between), each frame written atomically to the job's folder, then
+// all of them into one tar archive (job_archive.h, also written atomically). A crash leaves only
+// whole frames and no half archive.
 //
-// Each job's folder also holds its manifest (job.json: what describe() and the file lookups
-// need), rewritten whenever its state or frames_done changes, so that a server started again on
-// the same folder lists the jobs it had: finished ones as they were, unfinished ones (the
-// process was killed) interrupted with the frames they had finished.
+// Each job's folder also holds its manifest (job_store.h), rewritten whenever its state or
+// frames_done changes, so that a server started again on the same folder lists the jobs it had:
+// finished ones as they were, unfinished ones (the process was killed) interrupted with the
+// frames they had finished.
 #pragma once
 
 #include <atomic>
@@ -21,25 +22,18 @@
 
 #include "protocol/cpp/render_request.h"
 #include "protocol/cpp/responses.h"
-#include "server/domain/clock.h"
+#include "server/domain/job.h"
 #include "server/domain/render_service.h"
 #include "server/domain/server_limits.h"
 
 namespace de {
 
-// A job is queued until its first frame starts, running until its last frame is written or it
-// fails, is cancelled or the server stops (interrupted); the last four are final.
-enum class JobState { queued, running, done, failed, cancelled, interrupted };
-// The state's name in the REST contract ("queued", ...).
-const char* job_state_name(JobState s);
-bool is_final(JobState s);
-
 class JobManager {
  public:
   // limits: max_job_frames and max_jobs. Throws std::runtime_error if `dir` cannot be made.
   // Restores the jobs of an earlier server from `dir` (see restore()). Jobs are ordered by
-  // their number, which survives a restart, so the clock is not needed.
-  JobManager(RenderService& renders, const Clock& clock, const ServerLimits& limits, std::filesystem::path dir);
+  // their number, which survives a restart.
+  JobManager(RenderService& renders, const ServerLimits& limits, std::filesystem::path dir);
   ~JobManager();
 
   // Checks the request against the limits and the data, and queues it; returns the job's id.
@@ -62,8 +56,6 @@ class JobManager {
 
   // Stops every unfinished job (interrupted); a frame being rendered finishes.
   void stop();
-
-  struct Job;
 
  private:
   void run_frame(const std::shared_ptr<Job>& job);
@@ -92,13 +84,5 @@ class JobManager {
   std::uint64_t next_number_ = 1;
   std::atomic<bool> stopping_{false};
 };
-
-// The file name of frame `index` of a job ("frame_00042.png").
-std::string job_frame_name(int index, ImageFormat format);
-// The names of a job's manifest and archive in its folder.
-inline constexpr const char* kJobManifestName = "job.json";
-inline constexpr const char* kJobArchiveName = "frames.tar";
-// The most bytes a manifest may have to be read at all (a real one has a few hundred).
-inline constexpr std::size_t kMaxJobManifestBytes = 64 * 1024;
 
 }  // namespace de

@@ -82,7 +82,7 @@ int serve(const Options& o) {
   SessionManager sessions(renders, metrics, clock, o.limits);
   const std::filesystem::path jobs_dir =
       o.jobs_dir.empty() ? std::filesystem::temp_directory_path() / ("de-server-jobs-" + std::to_string(getpid())) : std::filesystem::path(o.jobs_dir);
-  JobManager jobs(renders, clock, o.limits, jobs_dir);
+  JobManager jobs(renders, o.limits, jobs_dir);
 
   WebSocketServer::Options wso;
   wso.host = host;

@@ -1,5 +1,6 @@
 # Tests of the server's libraries: de_server_domain, de_server_transport.
 target_sources(de_unit_tests PRIVATE
+  domain/dataset_catalog_test.cpp
   domain/element_query_test.cpp
   domain/job_manager_test.cpp
   domain/metrics_test.cpp

@@ -36,9 +36,8 @@ JobRequest orbit_job(int frames, const std::string& dataset = "helix") {
 struct JobFixture {
   TempDir dir;
   FakeRenderService renders;
-  FakeClock clock;
   ServerLimits limits = make_limits();
-  JobManager jobs{renders, clock, limits, dir.path()};
+  JobManager jobs{renders, limits, dir.path()};
 
   static ServerLimits make_limits() {
     ServerLimits l;
@@ -201,10 +200,8 @@ TEST(JobManager, AtTheCapTheOldestFinishedJobMakesRoom) {
   JobFixture f;
   const std::string first = f.jobs.submit(orbit_job(1));
   f.renders.run_all();
-  f.clock.advance(std::chrono::seconds(1));
   const std::string second = f.jobs.submit(orbit_job(1));
   f.renders.run_all();
-  f.clock.advance(std::chrono::seconds(1));
   const std::string third = f.jobs.submit(orbit_job(1));  // over max_jobs: the first goes
   EXPECT_FALSE(f.jobs.describe(first));
   EXPECT_TRUE(f.jobs.describe(second));
@@ -269,7 +266,7 @@ TEST(JobManager, ADoneJobIsRestoredAsItWasByTheNextServer) {
   EXPECT_EQ(saved["frames_done"], 3);
   EXPECT_EQ(saved["format"], "png");
 
-  JobManager again(f.renders, f.clock, f.limits, f.dir.path());
+  JobManager again(f.renders, f.limits, f.dir.path());
   const auto d = again.describe(id);
   ASSERT_TRUE(d);
   EXPECT_EQ(d->state, "done");
@@ -304,7 +301,7 @@ TEST(JobManager, ARunningJobComesBackInterruptedWithItsFinishedFramesAndNoTempor
   ASSERT_EQ(temporaries_in(job_dir).size(), 3u);
 
   // The first manager is never stopped: as if its process had been killed.
-  JobManager again(f.renders, f.clock, f.limits, f.dir.path());
+  JobManager again(f.renders, f.limits, f.dir.path());
   EXPECT_TRUE(temporaries_in(job_dir).empty());
   const auto d = again.describe(id);
   ASSERT_TRUE(d);
@@ -325,11 +322,10 @@ TEST(JobManager, ARunningJobComesBackInterruptedWithItsFinishedFramesAndNoTempor
 TEST(JobManager, JobsOfAStoppedServerComeBackInterruptedAndTheNumberingContinues) {
   TempDir dir;
   FakeRenderService renders;
-  FakeClock clock;
   ServerLimits limits = JobFixture::make_limits();
   std::string queued;
   {
-    JobManager first(renders, clock, limits, dir.path());
+    JobManager first(renders, limits, dir.path());
     const std::string done = first.submit(orbit_job(1));
     renders.run_all();
     queued = first.submit(orbit_job(2));
@@ -338,7 +334,7 @@ TEST(JobManager, JobsOfAStoppedServerComeBackInterruptedAndTheNumberingContinues
     EXPECT_EQ(first.cancel_or_delete(done), JobManager::Removal::deleted);
   }
   renders.tasks.clear();
-  JobManager again(renders, clock, limits, dir.path());
+  JobManager again(renders, limits, dir.path());
   EXPECT_EQ(again.describe(queued)->state, "interrupted");
   EXPECT_EQ(again.describe(queued)->frames_done, 0);
   again.submit(orbit_job(1));
@@ -355,8 +351,7 @@ TEST(JobManager, RestoredJobsBeyondTheLimitAreForgottenOldestFirst) {
     plant(dir.path(), ids.back(), m.dump());
   }
   FakeRenderService renders;
-  FakeClock clock;
-  JobManager jobs(renders, clock, JobFixture::make_limits(), dir.path());  // max_jobs 2
+  JobManager jobs(renders, JobFixture::make_limits(), dir.path());  // max_jobs 2
   EXPECT_TRUE(jobs.describe(ids[0]));
   EXPECT_FALSE(jobs.describe(ids[1])) << "number 3 is the oldest";
   EXPECT_FALSE(fs::exists(dir.path() / ids[1]));
@@ -434,11 +429,10 @@ TEST(JobManager, HostileManifestsAreSkippedAndLeftAlone) {
   plant(dir.path(), good, valid_manifest(good).dump());
 
   FakeRenderService renders;
-  FakeClock clock;
   ServerLimits limits = JobFixture::make_limits();
   limits.max_jobs = 100;
   testing::internal::CaptureStderr();
-  JobManager jobs(renders, clock, limits, dir.path());
+  JobManager jobs(renders, limits, dir.path());
   const std::string log = testing::internal::GetCapturedStderr();
 
   const auto listed = jobs.list();
