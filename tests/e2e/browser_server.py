@@ -30,7 +30,10 @@ class Server:
         self.args = [str(build_dir / "bin" / "de-server"), "--data", str(data), "--web", str(REPO / "web"),
                      "--vendor", str(build_dir / "web-vendor"),
                      "--jobs-dir", str(jobs), "--token", TOKEN, "--threads", "2"]
-        self.port, self.ws_port = free_port(), free_port()
+        # Ports 0 at the first start: the kernel picks free ones and the server prints them; a
+        # restart takes the same ones again, so that a page open on it reconnects. (Ports picked
+        # here beforehand could be taken by another socket before the server binds them.)
+        self.port, self.ws_port = 0, 0
         self.proc = None
 
     @property
@@ -43,7 +46,9 @@ class Server:
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline:
             line = self.proc.stdout.readline()
-            if re.search(r"http://127\.0\.0\.1:\d+/", line):
+            m = re.search(r"http://127\.0\.0\.1:(\d+)/\S* \(WebSocket port (\d+)\)", line)
+            if m:
+                self.port, self.ws_port = int(m.group(1)), int(m.group(2))
                 return
             if self.proc.poll() is not None:
                 break

@@ -1,4 +1,4 @@
-"""Browser tests: a real de-server on fixed free ports (so a restart keeps them) serving web/,
+"""Browser tests: a real de-server on the free ports it was given first (a restart keeps them) serving web/,
 and Playwright driving Debian's chromium. Every test that takes `server` runs twice: against the
 server directly, and through Debian's nginx with TLS under an Open OnDemand-style path prefix
 (deploy/nginx/de-server.conf; the server told its --public-url). Screenshots of the main states
