@@ -69,12 +69,18 @@ phase "unit tests under each Embree ISA" every_isa
 # The file readers, request parsers, geometry kernels and the server's state machines must
 # survive any byte sequence and any interleaving: every unit test runs under ASan and UBSan too,
 # but for those that only repeat numerics at sanitizer speed (the million-ray stability runs, the
-# DNS spin-ups and the extraction of whole fields).
+# dense scans of a solid, the DNS spin-ups and the extraction of whole fields): 139 s for all of
+# them under the sanitizers, about 40 s without those (2-core EPYC).
 san_dir="$build_dir/sanitize"
-sanitizer_exclusions='IntersectStability.*:DnsRun.*:DnsField.*:Extraction.*:ApproximationBatch.*'
+sanitizer_exclusions='IntersectStability.*:TubeletIntersect.JoinedTubeletsAgreeWithADenseScanOfTheSolid'
+sanitizer_exclusions+=':GaussianRandomField.MaximaDensityMatchesBardeen:DnsSolver.*:DnsRun.*:DnsField.*'
+sanitizer_exclusions+=':Extraction.*:ApproximationBatch.*'
 if [ "${DE_SANITIZE:-1}" != 0 ]; then
   build_sanitized() {
-    cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_SANITIZE=ON > /dev/null
+    # -O1 and line tables only (what a sanitizer report needs): half the compile time of -O2 -g
+    # (http_api.cpp: 39 s against 77 s).
+    cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_SANITIZE=ON \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" > /dev/null
     cmake --build "$san_dir" --target de_unit_tests de-server de-scene
   }
   phase "build (sanitizers)" build_sanitized

@@ -19,20 +19,37 @@ cmake -S . -B "$fuzz_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDE_FUZZ=O
 cmake --build "$fuzz_dir" --target "${targets[@]/%/_fuzz}"
 
 mkdir -p "$fuzz_dir/findings"
-status=0
-for t in "${targets[@]}"; do
-  corpus="$fuzz_dir/corpus/$t"
+# fuzz_one TARGET: one bounded run; its report goes to BUILD_DIR/fuzz/TARGET.log.
+fuzz_one() {
+  local t=$1 corpus="$fuzz_dir/corpus/$1" log="$fuzz_dir/$1.log"
   mkdir -p "$corpus"
-  log="$fuzz_dir/$t.log"
   # -timeout: one input taking over 10 s is a finding; -rss_limit_mb bounds memory.
-  if ! "$fuzz_dir/bin/${t}_fuzz" "$corpus" "tests/fuzz/corpus/$t" -max_total_time="$seconds" \
-      -timeout=10 -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$fuzz_dir/findings/$t-" \
-      -print_final_stats=1 > "$log" 2>&1; then
-    echo "fuzz: $t FAILED (see $log and $fuzz_dir/findings/)"
-    tail -30 "$log"
+  "$fuzz_dir/bin/${t}_fuzz" "$corpus" "tests/fuzz/corpus/$t" -max_total_time="$seconds" \
+    -timeout=10 -rss_limit_mb=2048 -max_len=65536 -artifact_prefix="$fuzz_dir/findings/$t-" \
+    -print_final_stats=1 > "$log" 2>&1
+}
+# The targets run side by side, one per core: each is single-threaded.
+parallel=$(nproc)
+pids=() names=()
+status=0
+wait_one() {
+  local i=$1
+  if ! wait "${pids[$i]}"; then
+    echo "fuzz: ${names[$i]} FAILED (see $fuzz_dir/${names[$i]}.log and $fuzz_dir/findings/)"
+    tail -30 "$fuzz_dir/${names[$i]}.log"
     status=1
   fi
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  echo "fuzz: $t: $runs executions in ${seconds} s"
+  local runs
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$fuzz_dir/${names[$i]}.log" | grep -o '[0-9]*$' || echo "?")
+  echo "fuzz: ${names[$i]}: $runs executions in ${seconds} s"
+}
+for t in "${targets[@]}"; do
+  if [ ${#pids[@]} -ge "$parallel" ]; then
+    wait_one 0
+    pids=("${pids[@]:1}") names=("${names[@]:1}")
+  fi
+  fuzz_one "$t" &
+  pids+=($!) names+=("$t")
 done
+for i in "${!pids[@]}"; do wait_one "$i"; done
 exit $status
