@@ -48,6 +48,11 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()), readin
   auto& frames = prometheus::BuildCounter().Name("de_frames_total").Help("Frames rendered, by what asked for them.").Register(*registry_);
   static const char* kFrameKinds[] = {"interactive", "rest", "batch"};
   for (int k = 0; k < 3; ++k) frames_[std::size_t(k)] = &frames.Add({{"kind", kFrameKinds[k]}});
+  auto& abandoned = prometheus::BuildCounter()
+                        .Name("de_frames_abandoned_total")
+                        .Help("Frames stopped before done (the client went away, or the server stops), by what asked for them.")
+                        .Register(*registry_);
+  for (int k = 0; k < 3; ++k) abandoned_[std::size_t(k)] = &abandoned.Add({{"kind", kFrameKinds[k]}});
   auto& rays = prometheus::BuildCounter().Name("de_rays_total").Help("Rays traced, by kind.").Register(*registry_);
   static const char* kRayKinds[] = {"primary", "shadow", "ao"};
   for (int k = 0; k < 3; ++k) rays_[std::size_t(k)] = &rays.Add({{"kind", kRayKinds[k]}});
@@ -79,6 +84,8 @@ void Metrics::frame_rendered(FrameKind kind, double render_ms, const RayCounts& 
   render_ms_->Observe(render_ms);
 }
 
+void Metrics::frame_abandoned(FrameKind kind) { abandoned_[std::size_t(kind)]->Increment(); }
+
 void Metrics::camera_coalesced(std::uint64_t n) { coalesced_->Increment(double(n)); }
 
 void Metrics::moving_frame_preempted() { preempted_->Increment(); }
@@ -94,6 +101,8 @@ std::string Metrics::prometheus_text() const {
 }
 
 std::uint64_t Metrics::frames(FrameKind kind) const { return std::uint64_t(frames_[std::size_t(kind)]->Value()); }
+
+std::uint64_t Metrics::frames_abandoned(FrameKind kind) const { return std::uint64_t(abandoned_[std::size_t(kind)]->Value()); }
 
 std::uint64_t Metrics::cameras_coalesced() const { return std::uint64_t(coalesced_->Value()); }
 

@@ -38,6 +38,8 @@ class Metrics {
   Metrics& operator=(const Metrics&) = delete;
 
   void frame_rendered(FrameKind kind, double render_ms, const RayCounts& rays);
+  // A frame stopped before done: its client went away, or the server stops.
+  void frame_abandoned(FrameKind kind);
   void camera_coalesced(std::uint64_t n = 1);
   void moving_frame_preempted();
   void request(int status);
@@ -53,6 +55,7 @@ class Metrics {
 
   std::string prometheus_text() const;
   std::uint64_t frames(FrameKind kind) const;
+  std::uint64_t frames_abandoned(FrameKind kind) const;
   std::uint64_t cameras_coalesced() const;
   std::uint64_t moving_frames_preempted() const;
 
@@ -61,6 +64,7 @@ class Metrics {
  private:
   std::shared_ptr<prometheus::Registry> registry_;
   std::array<prometheus::Counter*, 3> frames_{};
+  std::array<prometheus::Counter*, 3> abandoned_{};  // by frame kind
   std::array<prometheus::Counter*, 3> rays_{};  // primary, shadow, ao
   prometheus::Counter* coalesced_ = nullptr;
   prometheus::Counter* preempted_ = nullptr;

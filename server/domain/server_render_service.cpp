@@ -34,8 +34,13 @@ RenderedImage ServerRenderService::render(const CachedScene& cached, const Image
     control.part_rays = kRenderPartRays;
   }
   RenderedImage out;
-  static_cast<EncodedImage&>(out) = render_and_encode(scene, camera, order.settings, order.accumulate, order.reset, fb,
-                                                      order.format, order.quality, control);
+  try {
+    static_cast<EncodedImage&>(out) = render_and_encode(scene, camera, order.settings, order.accumulate, order.reset, fb,
+                                                        order.format, order.quality, control);
+  } catch (const RenderCancelled&) {
+    ctx_.metrics.frame_abandoned(order.kind);
+    throw;
+  }
   out.camera = camera;
   out.color_range = color_range(scene, order.settings.color_by);
   ctx_.metrics.frame_rendered(order.kind, out.render_ms, out.rays);

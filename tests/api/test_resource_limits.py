@@ -50,10 +50,18 @@ def limited(build_dir, data_dir, tmp_path_factory):
     assert stop_server(proc) == 0, proc.stderr.read()
 
 
-def health_ms(url: str) -> float:
-    t0 = time.monotonic()
-    assert requests.get(url + "/api/v1/health", timeout=10).status_code == 200
-    return (time.monotonic() - t0) * 1000
+def served(url: str) -> bool:
+    """Health answers (the timeout only stops a hung test: a server with no worker left never answers)."""
+    return requests.get(url + "/api/v1/health", timeout=10).status_code == 200
+
+
+def metric(url: str, line_start: str) -> float:
+    """The value of the metrics line starting with LINE_START (name and labels)."""
+    text = requests.get(url + "/api/v1/metrics", headers=AUTH, timeout=10).text
+    for line in text.splitlines():
+        if line.startswith(line_start + " "):
+            return float(line.split()[-1])
+    raise AssertionError(f"no metric {line_start} in {text}")
 
 
 def answer_of(sock: socket.socket, timeout: float = 10) -> bytes:
@@ -100,7 +108,7 @@ def test_a_chunked_body_over_the_limit_is_not_read(limited, path, token):
     assert status == (413 if token else 401 if path == "/api/v1/render" else 400), answer[:300]
     assert b'"error"' in answer
     assert rss_mb(proc.pid, "VmHWM") - before < 32, "the body was buffered"
-    assert health_ms(url) < 2000
+    assert served(url)
 
 
 def test_a_chunked_body_within_the_limit_is_taken(limited):
@@ -159,6 +167,14 @@ def test_one_address_cannot_take_every_worker(limited):
             s.sendall(b"GET /api/v1/health HTTP/1.1\r\n")
             held.append(s)
             time.sleep(0.005)  # within the listen backlog
+        # The ones kept may be slow; they do not slow anyone else: another address (127.0.0.2
+        # is one, on the loopback) is answered while they are still held.
+        for _ in range(5):
+            with socket.create_connection(("127.0.0.1", port), timeout=5, source_address=("127.0.0.2", 0)) as c:
+                c.sendall(b"GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
+                assert answer_of(c).startswith(b"HTTP/1.1 200")
+        still_held = [s for s in held if not select.select([s], [], [], 0)[0]]
+        assert still_held, "the other address was answered only after the held connections were cut off"
         # Over the cap: 503 at once. Within it: held until the request deadline, then closed.
         refused = closed = 0
         waiting, deadline = list(held), time.monotonic() + REQUEST_SECONDS + 4
@@ -174,21 +190,10 @@ def test_one_address_cannot_take_every_worker(limited):
                 closed += not answer.startswith(b"HTTP/1.1 503")  # cut off at the deadline
         assert refused >= count - 2 * PER_ADDRESS, (refused, closed)
         assert refused + closed == count, (refused, closed)
-        # The ones kept may be slow; they do not slow anyone else: another address (127.0.0.2
-        # is one, on the loopback) is served at once.
-        ms = []
-        for _ in range(5):
-            with socket.create_connection(("127.0.0.1", port), timeout=5, source_address=("127.0.0.2", 0)) as c:
-                c.sendall(b"GET /api/v1/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n")
-                t0 = time.monotonic()
-                assert answer_of(c).startswith(b"HTTP/1.1 200")
-                ms.append((time.monotonic() - t0) * 1000)
-        assert sorted(ms)[2] < 500, ms
     finally:
         for s in held:
             s.close()
-    time.sleep(0.3)
-    assert health_ms(url) < 2000
+    assert served(url)
 
 
 def test_mjpeg_streams_leave_workers_for_the_rest(limited):
@@ -204,7 +209,7 @@ def test_mjpeg_streams_leave_workers_for_the_rest(limited):
         over = requests.get(url + sessions[-1]["mjpeg_url"], headers=AUTH, stream=True, timeout=10)
         assert over.status_code == 429
         assert "MJPEG" in over.json()["error"]["message"]
-        assert health_ms(url) < 2000
+        assert served(url)
     finally:
         for r in streams:
             r.close()
@@ -246,22 +251,21 @@ def test_a_render_over_the_work_limit_is_refused(limited):
     assert s.json()["error"]["field"] == "ao_samples"
 
 
-def small_render_seconds(url: str) -> float:
-    t0 = time.monotonic()
-    r = requests.post(url + "/api/v1/render", json={"dataset": "helix", "width": 64, "height": 48},
-                      headers=AUTH, timeout=60)
-    assert r.status_code == 200
-    return time.monotonic() - t0
-
-
 def test_a_render_whose_client_went_away_is_abandoned(limited):
     _, url, _ = limited
-    alone = small_render_seconds(url)
+    abandoned = 'de_frames_abandoned_total{kind="rest"}'
+    before, done_before = metric(url, abandoned), metric(url, 'de_frames_total{kind="rest"}')
     for _ in range(2):  # two abandoned renders, ~10 s of work each if they ran on
         with pytest.raises(requests.exceptions.ReadTimeout):
             requests.post(url + "/api/v1/render", json=big_render(accumulate=3), headers=AUTH, timeout=0.5)
-    time.sleep(0.5)
-    assert small_render_seconds(url) < alone + 2.0
+    # Both are stopped (not finished) once the server notices the closed connections.
+    deadline = time.monotonic() + 60
+    while metric(url, abandoned) < before + 2 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert metric(url, abandoned) == before + 2
+    assert metric(url, 'de_frames_total{kind="rest"}') == done_before
+    r = requests.post(url + "/api/v1/render", json={"dataset": "helix", "width": 64, "height": 48}, headers=AUTH, timeout=60)
+    assert r.status_code == 200
 
 
 def test_session_frames_get_in_between_a_long_render(limited):
@@ -286,33 +290,30 @@ def test_session_frames_get_in_between_a_long_render(limited):
         long = threading.Thread(target=lambda: requests.post(url + "/api/v1/render", json=body, headers=AUTH, timeout=120))
         long.start()
         time.sleep(1.0)  # the long render is under way
-        waits = []
+        # Five frames, each answering a camera sent after the last arrived, all come while the
+        # long render goes on: none waited for it to finish.
         for seq in range(1, 6):
-            t0 = time.monotonic()
             ws.send(json.dumps({"type": "camera", "seq": seq, "camera": orbit_camera(seq)}))
             next_frame()
-            waits.append(time.monotonic() - t0)
-        assert long.is_alive(), f"the long render was not long enough to test anything (waits {waits})"
-        assert sorted(waits)[2] < 1.0, waits
+            assert long.is_alive(), f"frame {seq} came only after the long render had finished"
     finally:
         ws.close()
         requests.delete(url + f"/api/v1/sessions/{s['id']}", headers=AUTH, timeout=10)
     long.join(timeout=120)
 
 
-def test_sigterm_ends_a_long_render_within_seconds(build_dir, data_dir, tmp_path):
+def test_sigterm_stops_a_long_render_and_the_server(build_dir, data_dir, tmp_path):
     proc, url, _ = start(build_dir, data_dir, tmp_path / "jobs")
     answers = []
     body = big_render(width=1400, height=1000, accumulate=2)  # about 7 s of work
     waiter = threading.Thread(target=lambda: answers.append(requests.post(url + "/api/v1/render", json=body, headers=AUTH,
                                                                           timeout=120)))
     waiter.start()
-    time.sleep(1.5)
-    t0 = time.monotonic()
+    time.sleep(1.5)  # the render under way (were it not yet, it would be refused with 503 as well)
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(timeout=20) == 0, proc.stderr.read()
-    assert time.monotonic() - t0 < 3
     waiter.join(timeout=10)
+    # Stopped, not finished: a finished render would have been answered with its image.
     assert answers and answers[0].status_code == 503, answers
 
 

@@ -13,7 +13,7 @@ bool has_line(const std::string& text, const std::string& line) {
   return ("\n" + text).find("\n" + line + "\n") != std::string::npos;
 }
 
-TEST(Metrics, CountsFramesRaysAndCoalescedCamerasAsCounters) {
+TEST(Metrics, CountsFramesAbandonedFramesRaysAndCoalescedCamerasAsCounters) {
   Metrics m;
   RayCounts rays;
   rays.primary = 100;
@@ -21,13 +21,18 @@ TEST(Metrics, CountsFramesRaysAndCoalescedCamerasAsCounters) {
   m.frame_rendered(FrameKind::rest, 3.0, rays);
   m.frame_rendered(FrameKind::interactive, 30.0, rays);
   m.camera_coalesced(2);
+  m.frame_abandoned(FrameKind::rest);
   EXPECT_EQ(m.frames(FrameKind::rest), 1u);
+  EXPECT_EQ(m.frames_abandoned(FrameKind::rest), 1u);
+  EXPECT_EQ(m.frames_abandoned(FrameKind::interactive), 0u);
   EXPECT_EQ(m.frames(FrameKind::batch), 0u);
   EXPECT_EQ(m.cameras_coalesced(), 2u);
   const std::string text = m.prometheus_text();
   EXPECT_TRUE(has_line(text, "# TYPE de_frames_total counter")) << text;
   EXPECT_TRUE(has_line(text, R"(de_frames_total{kind="rest"} 1)")) << text;
   EXPECT_TRUE(has_line(text, R"(de_frames_total{kind="batch"} 0)")) << text;
+  EXPECT_TRUE(has_line(text, R"(de_frames_abandoned_total{kind="rest"} 1)")) << text;
+  EXPECT_TRUE(has_line(text, R"(de_frames_abandoned_total{kind="batch"} 0)")) << text;
   EXPECT_TRUE(has_line(text, R"(de_rays_total{kind="primary"} 200)")) << text;
   EXPECT_TRUE(has_line(text, R"(de_rays_total{kind="ao"} 0)")) << text;
   EXPECT_TRUE(has_line(text, "# TYPE de_camera_messages_coalesced_total counter")) << text;
