@@ -67,9 +67,15 @@ function currentHash() {
   if (camera.known) h.set("cam", camera.encode());
   return `#${h.toString()}`;
 }
+// Written 150 ms after the last change (a drag changes it at every step); the body's
+// data-hash-pending is "true" until then, for tests that wait for the final hash.
 function writeHash() {
   clearTimeout(hashTimer);
-  hashTimer = setTimeout(() => history.replaceState(null, "", `${location.pathname}${location.search}${currentHash()}`), 150);
+  document.body.dataset.hashPending = "true";
+  hashTimer = setTimeout(() => {
+    history.replaceState(null, "", `${location.pathname}${location.search}${currentHash()}`);
+    document.body.dataset.hashPending = "false";
+  }, 150);
 }
 
 const statusLine = createStatusLine();
@@ -109,7 +115,10 @@ const stream = new FrameStream(api, {
   onState: statusLine.setConnection,
   onServerError: (field, message) => showError(message),
 });
-const send = (message) => stream.send(message);
+const send = (message) => {
+  view.changed();  // the view is settled again only once a frame of what this asks has come
+  stream.send(message);
+};
 
 // The panels call each other only from events, so a panel created later (view) can be named
 // in the callbacks of one created earlier.

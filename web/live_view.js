@@ -4,6 +4,8 @@
 // the view. Every camera message is announced with a "camerasent" event on the view canvas,
 // detail { seq }, and every drawing with a "viewdrawn" event, detail { kind: "frame" |
 // "reprojected", seq (the camera message it shows), render_ms (frames) }: benchmarks time them.
+// The canvas' data-settled is "true" while it shows the last frame the server sends for what was
+// asked (the header's "final", after every message sent): tests and scripts wait for it.
 import { Reprojector, sameCamera } from "./reprojection.js";
 
 const $ = (id) => document.getElementById(id);
@@ -78,9 +80,23 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
     canvas.dataset.frames = String(Number(canvas.dataset.frames || 0) + 1);
     // The camera may have moved on since this frame's camera was sent: show it from there.
     reproject(camera.toJSON(), seq);
+    settle(header);
     announce("frame", header.seq, { render_ms: header.render_ms, width: header.width });
   }
   const canReproject = () => reprojector !== null;
+
+  // Settled: the frame drawn is final (protocol/session.md), answers the latest camera, and came
+  // after the server began afresh from the latest message sent (every message makes the next
+  // frame start a new image, accumulated 1), not a frame of what was shown before still on its way.
+  let restartDue = false;
+  function changed() {
+    restartDue = true;
+    canvas.dataset.settled = "false";
+  }
+  function settle(header) {
+    if (header.accumulated <= 1) restartDue = false;
+    canvas.dataset.settled = String(!restartDue && header.final === true && header.seq === seq);
+  }
 
   // Size: the canvas follows the window (throttled), at a device pixel ratio of at most 1.5 and
   // within the server's pixel limit.
@@ -188,5 +204,5 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
     }
   });
 
-  return { sendCamera, fit, draw, answersFit, forgetFit, canReproject };
+  return { sendCamera, fit, draw, answersFit, forgetFit, canReproject, changed };
 }

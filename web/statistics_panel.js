@@ -88,10 +88,15 @@ export function createStatisticsPanel({ api, onBrush, showError }) {
         { label: "picked", paths: noLine, points: points(12, "transparent", COLORS.picked, 2) },
       ],
       cursor: { drag: { x: true, y: true, setScale: false }, points: { show: false } },
-      hooks: { setSelect: [brushed], draw: [drawMarginals, drawBrushNumbers] },
+      hooks: { setSelect: [brushed], draw: [drawMarginals, drawBrushNumbers, markScales] },
     }, series(), box);
     showBrush();
     summarise();
+  }
+
+  // The scales the plot was last drawn with, as data-scales ("linear,log": x, then y).
+  function markScales() {
+    box.dataset.scales = `${logX() ? "log" : "linear"},${logY() ? "log" : "linear"}`;
   }
 
   // The user let go of a drag: the box in data units (a click is no brush).

@@ -52,7 +52,7 @@ nlohmann::json header_json(const FrameHeader& h) {
   nlohmann::json j{{"type", "frame"},       {"seq", h.seq},       {"frame", h.frame},
                    {"render_ms", h.render_ms}, {"encode_ms", h.encode_ms}, {"quality", h.quality},
                    {"width", h.width},      {"height", h.height}, {"accumulated", h.accumulated},
-                   {"still", h.still},      {"camera", camera_json(h.camera)}};
+                   {"still", h.still},      {"final", h.final},   {"camera", camera_json(h.camera)}};
   if (h.color_range) j["color"] = color_json(h.color_by, *h.color_range);
   return j;
 }

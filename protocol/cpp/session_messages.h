@@ -54,6 +54,7 @@ struct FrameHeader {
   int quality = 0, width = 0, height = 0;
   int accumulated = 1;           // frames averaged into this image
   bool still = false;            // no newer camera arrived while it was rendered
+  bool final = false;            // still and as sharp as the session accumulates: the last frame until something changes
   Camera camera;                 // the camera used (the fitted one for "fit")
   ColorBy color_by = ColorBy::id;
   std::optional<ColorRange> color_range;  // what the colour map spans (not for colour by id)

@@ -226,8 +226,9 @@ void Session::render_once(std::uint64_t ticket) {
     order.cancel = &cancel_;
     RenderedImage image = renders_.render(*scene, order, *fb);
     SessionFrame frame;
-    frame.header = {seq, 0, image.render_ms, image.encode_ms, order.quality, rs.width, rs.height, image.accumulated, false,
-                    image.camera, rs.color_by, image.color_range};
+    frame.header = {.seq = seq, .render_ms = image.render_ms, .encode_ms = image.encode_ms, .quality = order.quality,
+                    .width = rs.width, .height = rs.height, .accumulated = image.accumulated, .camera = image.camera,
+                    .color_by = rs.color_by, .color_range = image.color_range};
     frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
     if (settings.depth) frame.depth = std::make_shared<const FrameDepth>(encode_frame_depth(fb->depth().data(), fb->width(), fb->height()));
 
@@ -239,6 +240,8 @@ void Session::render_once(std::uint64_t ticket) {
     preempted_last_ = false;
     accumulated_ = small ? 0 : image.accumulated;  // a small frame leaves the full image to do
     frame.header.still = !dirty_;
+    // What kick() asks before it renders again: nothing more is sent until something changes.
+    frame.header.final = frame.header.still && accumulated_ >= settings.max_accumulation;
     if (sink_ && !closed_) {
       sink = sink_;
       frame.header.frame = ++frames_sent_;

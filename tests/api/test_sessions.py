@@ -47,6 +47,7 @@ def test_frames_answer_cameras_then_sharpen_and_stop(client):
         answers = [h for h in seen if h["seq"] == 7]
         assert [h["accumulated"] for h in answers] == [1, 2, 3, 4]
         assert answers[0]["quality"] == 60 and answers[-1]["quality"] == 85  # moving, then still
+        assert [h["final"] for h in answers] == [False, False, False, True]  # the last one says so
         assert all(h["render_ms"] > 0 for h in answers)
         frames = [h["frame"] for h in seen]
         assert frames == sorted(frames) and len(set(frames)) == len(frames)

@@ -6,55 +6,19 @@ import re
 from PIL import Image
 
 from browser_server import TOKEN, free_port
-
-
-def frames(page) -> int:
-    return int(page.eval_on_selector("#view", "c => Number(c.dataset.frames || 0)"))
-
-
-def wait_frames(page, more_than: int, timeout=15000):
-    page.wait_for_function(f"Number(document.querySelector('#view').dataset.frames || 0) > {more_than}", timeout=timeout)
-
-
-def canvas_stats(page):
-    """Mean and spread of the canvas' pixels (a blank canvas has no spread)."""
-    return page.evaluate("""() => {
-      const c = document.querySelector('#view');
-      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-      let s = 0, s2 = 0, n = 0;
-      for (let i = 0; i < d.length; i += 4 * 7) { const v = d[i] + d[i + 1] + d[i + 2]; s += v; s2 += v * v; n++; }
-      const m = s / n; return {mean: m, spread: Math.sqrt(s2 / n - m * m)};
-    }""")
-
-
-def canvas_digest(page) -> str:
-    """The tail of the canvas as PNG: it ends in the checksums of all the pixel data, so it changes
-    whenever the image does."""
-    return page.evaluate("() => document.querySelector('#view').toDataURL('image/png').slice(-200)")
-
-
-def hash_part(page, key) -> str:
-    """One field of the URL hash, still percent-encoded."""
-    return re.search(rf"{key}=([^&]*)", page.evaluate("location.hash")).group(1)
-
-
-def open_view(page, server, hash_=""):
-    page.goto(f"{server.url}/?token={TOKEN}{hash_}")
-    wait_frames(page, 0)
-    page.wait_for_function("location.hash.includes('cam=')")
+from page_state import canvas_digest, canvas_stats, frames, hash_part, open_view, wait_frames, wait_hash, wait_settled
 
 
 def test_page_loads_and_shows_a_frame(page, server, shots):
     open_view(page, server, "#ds=population")
     assert canvas_stats(page)["spread"] > 5
     assert re.search(r"fps", page.inner_text("#status"))
-    page.wait_for_timeout(1500)  # let it sharpen
+    wait_settled(page)
     page.screenshot(path=str(shots / "population.png"))
 
 
 def test_dragging_changes_the_image_and_the_url(page, server, shots):
-    open_view(page, server, "#ds=helix")
-    page.wait_for_timeout(800)
+    open_view(page, server, "#ds=helix", settled=True)
     before_hash, before_img, n = page.evaluate("location.hash"), canvas_digest(page), frames(page)
     box = page.locator("#view").bounding_box()
     page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
@@ -64,8 +28,8 @@ def test_dragging_changes_the_image_and_the_url(page, server, shots):
         page.wait_for_timeout(30)
     page.mouse.up()
     wait_frames(page, n)
-    page.wait_for_function(f"location.hash !== {before_hash!r}")
-    page.wait_for_timeout(500)
+    wait_hash(page, f"location.hash !== {before_hash!r}")
+    wait_settled(page)
     assert canvas_digest(page) != before_img
     page.wait_for_function("/latency \\d+ ms/.test(document.querySelector('#status').textContent)")
     cam = re.search(r"cam=([^&]+)", page.evaluate("location.hash")).group(1)
@@ -76,19 +40,17 @@ def test_dragging_changes_the_image_and_the_url(page, server, shots):
     page.goto("about:blank")
     page.goto(link)
     wait_frames(page, 0)
-    page.wait_for_timeout(300)
+    wait_hash(page)
     reopened = re.search(r"cam=([^&]+)", page.evaluate("location.hash")).group(1)
     assert reopened == cam
 
 
 def test_selecting_an_element_changes_the_frame(page, server, shots):
-    open_view(page, server, "#ds=population")
-    page.wait_for_timeout(800)
-    before, n = canvas_digest(page), frames(page)
+    open_view(page, server, "#ds=population", settled=True)
+    before = canvas_digest(page)
     page.locator("#elements tbody tr").nth(3).click()
-    page.wait_for_function("location.hash.includes('el=') && !location.hash.includes('el=all')")
-    wait_frames(page, n)
-    page.wait_for_timeout(600)
+    wait_hash(page, "location.hash.includes('el=') && !location.hash.includes('el=all')")
+    wait_settled(page)
     assert canvas_digest(page) != before
     page.screenshot(path=str(shots / "one-element.png"))
 
@@ -186,14 +148,12 @@ def steer_with_keys(page):
 
 
 def test_keys_steer_the_camera(page, server):
-    open_view(page, server, "#ds=helix")
-    page.wait_for_timeout(500)
+    open_view(page, server, "#ds=helix", settled=True)
     steer_with_keys(page)
 
 
 def test_fit_right_after_steering_brings_the_fitted_camera_back(page, server):
-    open_view(page, server, "#ds=helix")
-    page.wait_for_timeout(500)
+    open_view(page, server, "#ds=helix", settled=True)
     fitted = steer_with_keys(page)
     page.keyboard.press("f")
     page.wait_for_function(f"location.hash.includes('cam={fitted}')", timeout=5000)
@@ -221,11 +181,10 @@ def test_settings_reach_the_server(page, server):
     page.fill("#quality", "50")
     page.dispatch_event("#quality", "change")
     page.wait_for_function("document.querySelector('#status').textContent.includes('q50')")
-    page.wait_for_timeout(800)
-    before, n = canvas_digest(page), frames(page)
+    wait_settled(page)
+    before = canvas_digest(page)
     page.check("#shadows")
-    wait_frames(page, n)
-    page.wait_for_timeout(800)
+    wait_settled(page)
     assert canvas_digest(page) != before
 
 
@@ -237,17 +196,14 @@ def test_joints_and_open_ends_reach_the_server(page, server):
     open_view(page, server, "#ds=straight")
     assert created[-1]["joints"] == "miter" and created[-1]["ends"] == "closed"  # the session starts with the defaults
     scenes = lambda: [m for m in map(json.loads, (p for p in sent if isinstance(p, str))) if m["type"] == "scene"]
-    page.wait_for_timeout(800)
-    before, n = canvas_digest(page), frames(page)
+    wait_settled(page)
+    before = canvas_digest(page)
     page.select_option("#joints", "gap")
-    wait_frames(page, n)
-    page.wait_for_timeout(800)
+    wait_settled(page)
     assert scenes()[-1]["joints"] == "gap" and scenes()[-1]["ends"] == "closed"
     gaps = canvas_digest(page)
     assert gaps != before
-    n = frames(page)
     page.check("#open-ends")
-    wait_frames(page, n)
-    page.wait_for_timeout(800)
+    wait_settled(page)
     assert scenes()[-1]["joints"] == "gap" and scenes()[-1]["ends"] == "open"
     assert canvas_digest(page) != gaps

@@ -8,10 +8,10 @@ import re
 import urllib.parse
 
 import requests
-from test_client import open_view
 from test_view_overlay import camera_from_hash
 
 from browser_server import TOKEN
+from page_state import open_view, wait_hash, wait_settled
 
 
 def sphere(server, dataset, element):
@@ -24,8 +24,7 @@ def sphere(server, dataset, element):
 
 
 def wait_camera_change(page, old):
-    page.wait_for_function(f"!location.hash.includes({old!r})")
-    page.wait_for_timeout(300)  # the hash is written 150 ms after a change
+    wait_hash(page, f"!location.hash.includes({old!r})")
 
 
 def cam_part(page):
@@ -75,8 +74,7 @@ def centre_pixel(page):
 
 
 def test_picking_highlights_the_element_in_the_frames(page, server, shots):
-    open_view(page, server, "#ds=straight")
-    page.wait_for_timeout(800)
+    open_view(page, server, "#ds=straight", settled=True)
     before = centre_pixel(page)
     assert not (before[0] > before[1] > before[2] and before[0] > 150 and before[2] < 60), before  # not orange yet
     box = page.locator("#view").bounding_box()
@@ -101,8 +99,8 @@ def test_picking_highlights_the_element_in_the_frames(page, server, shots):
 def test_a_named_view_link_restores_camera_and_selection(page, server):
     open_view(page, server, "#ds=population")
     page.locator("#elements tbody tr").nth(4).click()
-    page.wait_for_function("!location.hash.includes('el=all') && location.hash.includes('cam=')")  # refitted
-    page.wait_for_timeout(400)
+    wait_settled(page)  # refitted
+    wait_hash(page, "!location.hash.includes('el=all') && location.hash.includes('cam=')")
     old = cam_part(page)
     page.keyboard.press("ArrowRight")
     wait_camera_change(page, old)
@@ -117,7 +115,8 @@ def test_a_named_view_link_restores_camera_and_selection(page, server):
     page.keyboard.press("ArrowLeft")
     link.click()
     page.wait_for_function("Number(document.querySelector('#view').dataset.frames || 0) > 0")
-    page.wait_for_timeout(400)
+    wait_settled(page)
+    wait_hash(page)
     assert urllib.parse.unquote(page.evaluate("location.hash")) == urllib.parse.unquote(saved)
     el = re.search(r"el=([^&]*)", saved).group(1)
     shown = page.eval_on_selector_all("#elements tbody tr.shown", "rs => rs.map(r => r.dataset.id)")

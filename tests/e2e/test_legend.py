@@ -2,10 +2,10 @@
 reports for the shown elements (their least and greatest value, from GET /element-statistics),
 the whole population's and then a brush's, with the server's colour map."""
 import requests
-from test_client import open_view
 from test_statistics import brush_in_url, drag_over_plot
 
 from browser_server import TOKEN
+from page_state import open_view
 
 
 def columns(server, **filters):

@@ -8,11 +8,11 @@ import re
 import urllib.parse
 
 import requests
-from test_client import canvas_digest, frames, open_view, wait_frames
 from test_statistics import drag_over_plot, open_stats, shown_rows
 from test_view_overlay import camera_from_hash
 
 from browser_server import TOKEN
+from page_state import canvas_digest, open_view, wait_hash, wait_settled
 
 
 def api(server, path, **params):
@@ -32,10 +32,10 @@ def wait_rows(page, count):
 
 def test_a_box_selects_exactly_what_the_spatial_query_returns(page, server, shots):
     open_stats(page, server)
-    page.wait_for_timeout(600)
-    before, n = canvas_digest(page), frames(page)
+    wait_settled(page)
+    before = canvas_digest(page)
     page.check("#box-on")
-    page.wait_for_function("location.hash.includes('bx=')")
+    wait_hash(page, "location.hash.includes('bx=')")
     box = box_in_url(page)
     want = set(api(server, "datasets/population/element-statistics", box=box)["id"])
     assert 0 < len(want) < 200
@@ -43,23 +43,20 @@ def test_a_box_selects_exactly_what_the_spatial_query_returns(page, server, shot
     shown, listed = shown_rows(page)
     assert shown == listed == want
     assert "selection" in page.get_attribute("#region-overlay", "data-boxes")
-    wait_frames(page, n)
-    page.wait_for_timeout(800)
+    wait_settled(page)
     assert canvas_digest(page) != before
     page.screenshot(path=str(shots / "box-selection.png"))
     # Moving a corner by number: the selection follows the API's answer for the new box.
     page.fill("#box-hi-x", str(float(page.input_value("#box-hi-x")) + 20))
     page.dispatch_event("#box-hi-x", "change")
-    page.wait_for_function(f"!location.hash.includes({'bx=' + urllib.parse.quote(box, safe='')!r})")
-    page.wait_for_timeout(300)
+    wait_hash(page, f"!location.hash.includes({'bx=' + urllib.parse.quote(box, safe='')!r})")
     box = box_in_url(page)
     want = set(api(server, "datasets/population/element-statistics", box=box)["id"])
     wait_rows(page, len(want))
     assert shown_rows(page)[0] == want
     # With a brush: both apply, as the API's filters and box together.
     drag_over_plot(page, 0.05, 0.05, 0.95, 0.6)
-    page.wait_for_function("location.hash.includes('br=')")
-    page.wait_for_timeout(300)
+    wait_hash(page, "location.hash.includes('br=')")
     l0, l1, d0, d1 = (float(v) for v in urllib.parse.unquote(re.search(r"br=([^&]*)", page.evaluate("location.hash")).group(1)).split(","))
     both = set(api(server, "datasets/population/element-statistics", box=box_in_url(page), min_length=repr(l0),
                    max_length=repr(l1), min_scalar_difference=repr(d0), max_scalar_difference=repr(d1))["id"])
@@ -107,12 +104,11 @@ def centre_pick(page):
 
 
 def test_a_clip_plane_changes_the_frame_and_the_pick_behind_it(page, server, shots):
-    open_view(page, server, "#ds=population")
-    page.wait_for_timeout(800)
+    open_view(page, server, "#ds=population", settled=True)
     element, depth = centre_pick(page)
     assert element is not None, "the fitted view shows an element at its centre"
-    page.wait_for_timeout(600)
-    before, n = canvas_digest(page), frames(page)
+    wait_settled(page)  # the pick's highlight drawn
+    before = canvas_digest(page)
     # A plane across the view direction, just behind the picked point, keeping the far side.
     target, distance, az, el, _ = camera_from_hash(page)
     forward = (-math.cos(el) * math.cos(az), -math.cos(el) * math.sin(az), -math.sin(el))
@@ -126,38 +122,33 @@ def test_a_clip_plane_changes_the_frame_and_the_pick_behind_it(page, server, sho
     page.select_option("#clip-axis", "view")
     page.select_option("#clip-mode", "plane")
     page.evaluate(f"(() => {{ const s = document.querySelector('#clip-at'); s.value = '{at}'; s.dispatchEvent(new Event('input')); }})()")
-    wait_frames(page, n)
-    page.wait_for_timeout(1000)
+    wait_settled(page)
     assert canvas_digest(page) != before
     after, after_depth = centre_pick(page)
     assert after_depth > depth, (element, depth, after, after_depth)
     page.screenshot(path=str(shots / "clip-plane.png"))
     # A link keeps the cut.
-    page.wait_for_function("location.hash.includes('cut=plane')")
-    page.wait_for_timeout(300)
+    wait_hash(page, "location.hash.includes('cut=plane')")
     link = page.evaluate("location.hash")
     page.goto("about:blank")
     open_view(page, server, link)
     assert page.input_value("#clip-mode") == "plane" and page.input_value("#clip-axis") == "view"
-    page.wait_for_timeout(800)
     assert centre_pick(page) == (after, after_depth)
     # Off again: the first surface is back.
     page.select_option("#clip-mode", "none")
-    page.wait_for_timeout(800)
+    wait_settled(page)
     assert centre_pick(page) == (element, depth)
 
 
 def test_box_at_pick_centres_the_box_on_the_picked_point(page, server):
-    open_view(page, server, "#ds=population")
-    page.wait_for_timeout(800)
+    open_view(page, server, "#ds=population", settled=True)
     element, depth = centre_pick(page)
     assert element is not None
     target, distance, az, el, _ = camera_from_hash(page)
     forward = (-math.cos(el) * math.cos(az), -math.cos(el) * math.sin(az), -math.sin(el))
     hit = [target[i] - distance * forward[i] + depth * forward[i] for i in range(3)]
     page.click("#box-at-pick")
-    page.wait_for_function("location.hash.includes('bx=')")
-    page.wait_for_timeout(300)
+    wait_hash(page, "location.hash.includes('bx=')")
     lo = [float(page.input_value(f"#box-lo-{a}")) for a in "xyz"]
     hi = [float(page.input_value(f"#box-hi-{a}")) for a in "xyz"]
     for i in range(3):
@@ -172,13 +163,12 @@ def test_box_at_pick_centres_the_box_on_the_picked_point(page, server):
 def test_the_others_can_be_shown_faint(page, server, shots):
     open_view(page, server, "#ds=population")
     page.check("#box-on")
-    page.wait_for_function("location.hash.includes('bx=')")
-    page.wait_for_timeout(1000)
-    hidden, n = canvas_digest(page), frames(page)
+    wait_hash(page, "location.hash.includes('bx=')")
+    wait_settled(page)
+    hidden = canvas_digest(page)
     page.check("#context-faint")
-    page.wait_for_function("location.hash.includes('ctx=faint')")
-    wait_frames(page, n)
-    page.wait_for_timeout(1000)
+    wait_hash(page, "location.hash.includes('ctx=faint')")
+    wait_settled(page)
     assert canvas_digest(page) != hidden
     page.screenshot(path=str(shots / "faint-context.png"))
 
@@ -240,6 +230,5 @@ def test_the_domain_box_is_drawn_where_the_metadata_gives_it(page, server, shots
     # The helix's metadata gives no domain: nothing drawn.
     page.goto("about:blank")
     open_view(page, server, "#ds=helix")
-    page.check("#domain-box")
-    page.wait_for_timeout(300)
-    assert "domain" not in (page.get_attribute("#region-overlay", "data-boxes") or "")
+    page.check("#domain-box")  # the overlay is redrawn at once (web/view_overlay.js): no box to draw
+    assert page.get_attribute("#region-overlay", "data-boxes") == ""

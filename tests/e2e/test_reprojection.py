@@ -3,7 +3,7 @@ drawn from the new camera with its depth section, in a canvas over the view, and
 replaces it. Checked on the helix: the re-projected view is much closer to the true frame of
 that camera than the old frame was; with the setting off nothing is re-projected and frames come
 without depth."""
-from browser_server import TOKEN
+from page_state import open_view, wait_settled
 
 # Runs in the page: presses a key that orbits the camera (three times at once: one camera message,
 # 16° round the helix) and resolves with the share of pixels that differ clearly (by more than
@@ -46,10 +46,7 @@ MEASURE = """(key) => new Promise((resolve, reject) => {
 
 
 def open_still_view(page, server):
-    page.goto(f"{server.url}/?token={TOKEN}#ds=helix")
-    page.wait_for_function("Number(document.querySelector('#view').dataset.frames || 0) > 0", timeout=15000)
-    page.wait_for_function("location.hash.includes('cam=')")
-    page.wait_for_timeout(1500)  # still and sharp
+    open_view(page, server, "#ds=helix", settled=True)
 
 
 def test_a_moved_camera_sees_the_frame_reprojected_then_the_true_frame(page, server, shots):
@@ -67,8 +64,8 @@ def test_a_moved_camera_sees_the_frame_reprojected_then_the_true_frame(page, ser
 
 def test_reprojection_off_draws_frames_only(page, server):
     open_still_view(page, server)
-    page.uncheck("#reproject")
-    page.wait_for_timeout(500)
+    page.uncheck("#reproject")  # frames without depth from now on
+    wait_settled(page)
     r = page.evaluate(MEASURE, "ArrowLeft")
     assert r["reprojections"] == 0 and r["reprojected"] is None
     assert r["overlayHidden"]

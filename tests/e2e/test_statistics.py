@@ -6,9 +6,9 @@ import re
 import urllib.parse
 
 import requests
-from test_client import canvas_digest, frames, open_view, wait_frames
 
 from browser_server import TOKEN
+from page_state import canvas_digest, open_view, wait_hash, wait_settled
 
 
 def open_stats(page, server, hash_="#ds=population"):
@@ -50,8 +50,8 @@ def shown_rows(page):
 def test_brushing_shows_exactly_what_the_api_filters_return(page, server, shots):
     open_stats(page, server)
     assert page.get_attribute("#stats-plot", "data-count") == "200"
-    page.wait_for_timeout(600)
-    before, n = canvas_digest(page), frames(page)
+    wait_settled(page)
+    before = canvas_digest(page)
     drag_over_plot(page, 0.25, 0.2, 0.7, 0.75)
     page.wait_for_function("location.hash.includes('br=')")
     l0, l1, d0, d1 = brush_in_url(page)
@@ -64,8 +64,7 @@ def test_brushing_shows_exactly_what_the_api_filters_return(page, server, shots)
     assert page.get_attribute("#stats-plot", "data-brushed") == str(len(want))
     assert page.get_attribute("#stats-plot", "data-marked") == str(len(want))
     assert f"{len(want)} of 200" in page.inner_text("#stats-summary")
-    wait_frames(page, n)
-    page.wait_for_timeout(800)
+    wait_settled(page)
     assert canvas_digest(page) != before
     page.screenshot(path=str(shots / "statistics-brush.png"))
 
@@ -73,8 +72,7 @@ def test_brushing_shows_exactly_what_the_api_filters_return(page, server, shots)
 def test_a_link_with_a_brush_restores_it(page, server):
     open_stats(page, server)
     drag_over_plot(page, 0.1, 0.1, 0.5, 0.9)
-    page.wait_for_function("location.hash.includes('br=')")
-    page.wait_for_timeout(300)  # the hash is written 150 ms after a change
+    wait_hash(page, "location.hash.includes('br=')")
     link, brush = page.evaluate("location.hash"), brush_in_url(page)
     want = api_ids(server, *brush)
     page.goto("about:blank")
@@ -121,7 +119,7 @@ def test_log_scales_redraw_with_the_same_points(page, server, shots):
     open_stats(page, server)
     for box in ("#stats-log-x", "#stats-log-y"):
         page.check(box)
-    page.wait_for_timeout(300)
+    page.wait_for_selector("#stats-plot[data-scales='log,log']")
     assert page.get_attribute("#stats-plot", "data-count") == "200"
     drag_over_plot(page, 0.3, 0.3, 0.6, 0.6)
     page.wait_for_function("location.hash.includes('br=')")

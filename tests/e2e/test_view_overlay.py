@@ -5,7 +5,7 @@ import math
 import re
 import urllib.parse
 
-from test_client import open_view
+from page_state import open_view, wait_hash
 
 
 def camera_from_hash(page):
@@ -32,19 +32,17 @@ def triad(page):
 
 
 def wait_for_hash_camera(page, old):
-    page.wait_for_function(f"!location.hash.includes({old!r})")
+    wait_hash(page, f"!location.hash.includes({old!r})")
 
 
 def test_the_triad_follows_an_orbit(page, server, shots):
     open_view(page, server, "#ds=helix")
     page.wait_for_selector("#triad:not([hidden])")
-    page.wait_for_timeout(300)
     for key in (None, "ArrowRight", "ArrowUp"):
         if key:
             old = re.search(r"cam=[^&]*", page.evaluate("location.hash")).group(0)
             page.keyboard.press(key)
             wait_for_hash_camera(page, old)
-            page.wait_for_timeout(300)
         _, _, az, el, _ = camera_from_hash(page)
         want, got = expected_axes(az, el), triad(page)
         for k in "xyz":
@@ -57,7 +55,6 @@ def test_the_triad_follows_an_orbit(page, server, shots):
 def test_the_scale_bar_measures_cells_at_the_target(page, server):
     open_view(page, server, "#ds=helix")
     page.wait_for_selector("#scale-bar:not([hidden])")
-    page.wait_for_timeout(300)
     _, distance, _, _, fovy = camera_from_hash(page)
     height = page.eval_on_selector("#view", "c => c.clientHeight")
     per_pixel = 2 * distance * math.tan(math.radians(fovy) / 2) / height
@@ -68,6 +65,5 @@ def test_the_scale_bar_measures_cells_at_the_target(page, server):
     old = re.search(r"cam=[^&]*", page.evaluate("location.hash")).group(0)
     page.keyboard.press("+")  # zoom in: the same cells take more pixels, or fewer cells are shown
     wait_for_hash_camera(page, old)
-    page.wait_for_timeout(300)
     cells2, px2 = float(page.get_attribute("#scale-bar", "data-cells")), float(page.get_attribute("#scale-bar", "data-px"))
     assert (cells2, px2) != (cells, px) and px2 / cells2 > px / cells

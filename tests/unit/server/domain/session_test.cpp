@@ -85,7 +85,10 @@ TEST(Session, StillCameraAccumulatesUpToTheLimitThenGoesSilent) {
   f.session->attach(f.sink);
   f.settle();
   ASSERT_EQ(f.sink->frames.size(), 4u);  // max_accumulation
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(f.sink->frames[std::size_t(i)].accumulated, i + 1);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(f.sink->frames[std::size_t(i)].accumulated, i + 1);
+    EXPECT_EQ(f.sink->frames[std::size_t(i)].final, i == 3) << i;  // only the last says it is
+  }
   EXPECT_TRUE(f.renders.tasks.empty());
   EXPECT_EQ(f.session->describe().accumulated, 4);
   EXPECT_EQ(f.session->describe().frames_sent, 4u);
