@@ -20,6 +20,7 @@
 #include <future>
 #include <list>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "server/domain/clock.h"
@@ -46,14 +47,18 @@ class RenderScheduler {
   bool post(Priority p, std::uint64_t owner, std::function<void()> task);
 
   // Queues `f` and waits for its result (rethrowing what it throws). Throws std::runtime_error
-  // if the scheduler stops first.
+  // if the scheduler stops before `f` ran (stopped already, or dropped from the queue by stop()).
   template <class F>
   auto run(Priority p, std::uint64_t owner, F f) -> decltype(f()) {
     auto task = std::make_shared<std::packaged_task<decltype(f())()>>(std::move(f));
     auto result = task->get_future();
     // Only the queue holds the task, so that dropping it breaks the promise.
     if (!post(p, owner, [task = std::move(task)] { (*task)(); })) throw std::runtime_error("the server is shutting down");
-    return result.get();
+    try {
+      return result.get();
+    } catch (const std::future_error&) {
+      throw std::runtime_error("the server is shutting down");
+    }
   }
 
   // Runs, on the calling thread, as many tasks as are queued now in classes more urgent than

@@ -145,33 +145,44 @@ struct HttpApi::Impl {
   // --- rendering ---
   std::uint64_t client_owner(const Request& req) const { return std::hash<std::string>{}(req.remote_addr); }
 
-  void render(const Request& req, Response& res) {
-    const RenderRequest r = parse_render_request(parse_json_body(req.body));
-    renders.check_image_size(r.settings.width, r.settings.height);
-    renders.check_work(r.settings, r.accumulate);
-    const auto scene = renders.scene(r.scene);
-    // Abandoned when the client goes away: nobody would read the image.
+  // Runs work(cancel) on the render thread, as a task of this client at `priority` (clients take
+  // turns within it), and waits for its result: REST renders, picks and the scenes they build
+  // queue with sessions and jobs instead of running on the HTTP thread. A
+  // client that goes away meanwhile sets `cancel` (a render polls it); that, and a server that
+  // stops, answer 503. The wait lasts until the task is done or dropped, so `work` may refer to
+  // the handler's locals.
+  template <class Work>
+  auto on_render_thread(const Request& req, Priority priority, Work work)
+      -> decltype(work(std::declval<const std::atomic<bool>&>())) {
+    using Result = decltype(work(std::declval<const std::atomic<bool>&>()));
     auto cancel = std::make_shared<std::atomic<bool>>(false);
-    ImageOrder order = image_order(r, FrameKind::rest);
-    order.cancel = cancel.get();
-    auto task = std::make_shared<std::packaged_task<RenderedImage()>>([this, scene, order, cancel] {
-      Framebuffer fb(order.settings.width, order.settings.height);
-      return renders.render(*scene, order, fb);
-    });
+    auto task = std::make_shared<std::packaged_task<Result()>>([work = std::move(work), cancel] { return work(*cancel); });
     auto result = task->get_future();
     // Only the queue holds the task: dropped by stop(), its future reports a broken promise.
-    if (!ctx.scheduler.post(Priority::request, client_owner(req), [task = std::move(task)] { (*task)(); }))
+    if (!ctx.scheduler.post(priority, client_owner(req), [task = std::move(task)] { (*task)(); }))
       throw Unavailable("", "the server is shutting down");
     while (result.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready)
       if (GuardedHttpServer::client_gone()) cancel->store(true);
-    RenderedImage img;
     try {
-      img = result.get();
+      return result.get();
     } catch (const RenderCancelled&) {
       throw Unavailable("", ctx.scheduler.stopping() ? "the server is shutting down" : "the client went away");
     } catch (const std::future_error&) {  // dropped from the queue by stop()
       throw Unavailable("", "the server is shutting down");
     }
+  }
+
+  void render(const Request& req, Response& res) {
+    const RenderRequest r = parse_render_request(parse_json_body(req.body));
+    renders.check_image_size(r.settings.width, r.settings.height);
+    renders.check_work(r.settings, r.accumulate);
+    const RenderedImage img = on_render_thread(req, Priority::request, [&](const std::atomic<bool>& cancel) {
+      ImageOrder order = image_order(r, FrameKind::rest);
+      order.cancel = &cancel;  // abandoned when the client goes away: nobody would read the image
+      const auto scene = renders.scene(r.scene);
+      Framebuffer fb(order.settings.width, order.settings.height);
+      return renders.render(*scene, order, fb);
+    });
     for (const auto& [name, value] : render_headers(img.camera, img.render_ms, img.encode_ms, img.accumulated, img.rays))
       res.set_header(name, value);
     if (img.color_range) res.set_header("X-Color-Range", json_text(color_json(r.settings.color_by, *img.color_range)));
@@ -181,10 +192,13 @@ struct HttpApi::Impl {
   void pick_pixel(const Request& req, Response& res) {
     const PickRequest p = parse_pick_request(parse_json_body(req.body));
     renders.check_image_size(p.width, p.height);
-    const auto cached = renders.scene(p.scene);
-    const RenderScene& scene = *cached->scene;
-    const Camera camera = resolve_camera(p.camera, scene, p.width, p.height);
-    send_json(res, pick_json(pick(scene, camera, p.width, p.height, p.x, p.y, p.clip), camera));
+    // A click in a view is as urgent as its frames: it gets in between the parts of a long render.
+    send_json(res, on_render_thread(req, Priority::interactive, [&](const std::atomic<bool>&) {
+                const auto cached = renders.scene(p.scene);
+                const RenderScene& scene = *cached->scene;
+                const Camera camera = resolve_camera(p.camera, scene, p.width, p.height);
+                return pick_json(pick(scene, camera, p.width, p.height, p.x, p.y, p.clip), camera);
+              }));
   }
 
   // --- sessions ---

@@ -302,6 +302,22 @@ def test_session_frames_get_in_between_a_long_render(limited):
     long.join(timeout=120)
 
 
+def test_picks_get_in_between_a_long_render(limited):
+    # Picks run on the render thread, as urgent as a view's frames: a click in the page does not
+    # wait for a script's long render to finish.
+    _, url, _ = limited
+    body = big_render(width=1200, height=900, accumulate=2)
+    long = threading.Thread(target=lambda: requests.post(url + "/api/v1/render", json=body, headers=AUTH, timeout=120))
+    long.start()
+    time.sleep(1.0)  # the long render under way
+    for x in (10, 30, 50):
+        r = requests.post(url + "/api/v1/pick", json={"dataset": "helix", "width": 64, "height": 48, "x": x, "y": 24},
+                          headers=AUTH, timeout=60)
+        assert r.status_code == 200, r.text
+        assert long.is_alive(), f"the pick at x={x} was answered only after the long render had finished"
+    long.join(timeout=120)
+
+
 def test_sigterm_stops_a_long_render_and_the_server(build_dir, data_dir, tmp_path):
     proc, url, _ = start(build_dir, data_dir, tmp_path / "jobs")
     answers = []

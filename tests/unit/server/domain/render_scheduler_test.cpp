@@ -188,7 +188,7 @@ TEST(RenderScheduler, StopTellsTheRunningTaskAndDropsTheQueued) {
   while (s.queued(Priority::request) == 0) std::this_thread::yield();
   s.stop();
   EXPECT_TRUE(saw_stop);
-  EXPECT_THROW(dropped.get(), std::future_error);
+  EXPECT_THROW(dropped.get(), std::runtime_error);  // as documented: not the broken promise
 }
 
 }  // namespace
