@@ -59,23 +59,35 @@ if [ ! -f "$stamp" ] || ! cmp -s deploy/requirements.txt "$stamp"; then
   "$venv/bin/python" -m pip install -q --disable-pip-version-check -r deploy/requirements.txt
   cp deploy/requirements.txt "$stamp"
 fi
-# The page's third-party ES modules: pinned in deploy/web-vendor/package.json, installed with npm
-# into BUILD_DIR/npm; the files the page loads are copied to BUILD_DIR/web-vendor, which
-# de-server serves at /vendor/ (--vendor).
+# npm_install PACKAGE_JSON DIR: the packages PACKAGE_JSON pins, into DIR/node_modules;
+# npm_installed PACKAGE_JSON DIR: whether that very file was installed there last.
+npm_installed() { [ -f "$2/.package-installed" ] && cmp -s "$1" "$2/.package-installed"; }
+npm_install() {
+  echo "setup: installing the packages of $1"
+  mkdir -p "$2"
+  cp "$1" "$2/package.json"
+  npm install --prefix "$2" --no-package-lock --no-audit --no-fund --loglevel=error > /dev/null
+  cp "$1" "$2/.package-installed"
+}
+# The page's third-party ES modules: pinned in deploy/web-vendor/package.json, installed into
+# BUILD_DIR/npm; the files the page loads are copied to BUILD_DIR/web-vendor, which de-server
+# serves at /vendor/ (--vendor).
 npm_dir="$build_dir/npm"
 vendor="$build_dir/web-vendor"
-npm_stamp="$npm_dir/.package-installed"
-if [ ! -f "$npm_stamp" ] || ! cmp -s deploy/web-vendor/package.json "$npm_stamp" || [ ! -f "$vendor/uplot/uPlot.esm.js" ]; then
-  echo "setup: installing the page's modules (deploy/web-vendor/package.json)"
-  mkdir -p "$npm_dir"
-  cp deploy/web-vendor/package.json "$npm_dir/package.json"
-  npm install --prefix "$npm_dir" --no-package-lock --no-audit --no-fund --loglevel=error > /dev/null
+if ! npm_installed deploy/web-vendor/package.json "$npm_dir" || [ ! -f "$vendor/uplot/uPlot.esm.js" ]; then
+  npm_install deploy/web-vendor/package.json "$npm_dir"
   rm -rf "$vendor.new"
   mkdir -p "$vendor.new/uplot"
   uplot="$npm_dir/node_modules/uplot"
   cp "$uplot/dist/uPlot.esm.js" "$uplot/dist/uPlot.min.css" "$uplot/LICENSE" "$vendor.new/uplot/"
   rm -rf "$vendor"
   mv "$vendor.new" "$vendor"
-  cp deploy/web-vendor/package.json "$npm_stamp"
 fi
-echo "setup: dependencies present (venv: $venv, page modules: $vendor)"
+# ESLint for web/ and tests/web/: pinned in deploy/web-lint/package.json, installed into
+# BUILD_DIR/npm-lint with its config beside it (so that the config's imports resolve there).
+lint_dir="$build_dir/npm-lint"
+if ! npm_installed deploy/web-lint/package.json "$lint_dir" || [ ! -x "$lint_dir/node_modules/.bin/eslint" ]; then
+  npm_install deploy/web-lint/package.json "$lint_dir"
+fi
+cp deploy/web-lint/eslint.config.mjs "$lint_dir/eslint.config.mjs"
+echo "setup: dependencies present (venv: $venv, page modules: $vendor, ESLint: $lint_dir)"

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test: installs what is missing, builds, runs ctest (unit tests), then pytest
+# Runs every test: installs what is missing, lints (ruff, ESLint), runs the page's unit tests
+# (node), builds, runs ctest (unit tests), then pytest
 # (the command-line tools, the REST/WebSocket API against a started de-server, the deployment
 # files against Slurm, systemd and Open OnDemand's templates, and the web client in Debian's
 # chromium through Playwright). Prints the seconds of each phase and the total.
@@ -35,6 +36,10 @@ trap summary EXIT
 phase "setup" deploy/setup.sh "$build_dir"
 # Python: the lint rules of ruff.toml, over the tests, the clients and the deploy scripts.
 phase "lint (ruff)" "$build_dir/venv/bin/ruff" check --quiet tests protocol deploy
+# The page's modules and their tests: ESLint (deploy/web-lint/eslint.config.mjs), then the unit
+# tests of the modules that need no page (tests/web/, Node's own test runner).
+phase "lint (eslint)" "$build_dir/npm-lint/node_modules/.bin/eslint" --config "$build_dir/npm-lint/eslint.config.mjs" web tests/web
+phase "web unit tests (node --test)" node --test --test-reporter=spec tests/web/*.test.mjs
 configure_and_build() {
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null
   cmake --build "$build_dir"

@@ -35,7 +35,7 @@ export class Api {
         const err = (await res.json()).error;
         field = err.field;
         message = err.message;
-      } catch (_) { /* not JSON: keep the status line */ }
+      } catch { /* not JSON: keep the status line */ }
       throw new ApiError(res.status, field, message);
     }
     return res;

@@ -12,7 +12,10 @@ import { createNamedViews } from "./named_views.js";
 import { createRegionPanel } from "./region_panel.js";
 import { createSettingsPanel } from "./settings_panel.js";
 import { createStatusLine } from "./status_line.js";
-import { cameraBasis, createViewOverlay } from "./view_overlay.js";
+import { cameraBasis } from "./camera_math.js";
+import { $ } from "./dom.js";
+import { formatViewHash, parseViewHash } from "./view_hash.js";
+import { createViewOverlay } from "./view_overlay.js";
 
 const token = new URLSearchParams(location.search).get("token") || "";
 const api = new Api(token);
@@ -35,37 +38,24 @@ let linkedBox = null, linkedFaint = false, linkedCut = null;
 // whether a brush or box is being applied (its selection then keeps them).
 let stats = null, insideBrush = null, applyingSelection = false;
 
-// --- URL hash: ds=NAME&el=all|1,2,3&br=l0,l1,d0,d1&bx=x0,y0,z0,x1,y1,z1&ctx=faint
-// &cut=mode,nx,ny,nz,at,flip,thickness,selects&cam=tx,ty,tz,dist,az,el,fovy (br, bx and a cut's slab
-// that selects: whose elements are shown; then no el) ---
+// --- the URL hash (web/view_hash.js): what a link reopens ---
 function readHash() {
-  const h = new URLSearchParams(location.hash.slice(1));
-  if (h.get("ds")) shared.dataset = h.get("ds");
-  const br = (h.get("br") || "").split(",").map(Number);
-  if (br.length === 4 && br.every(Number.isFinite)) shared.brush = { l0: br[0], l1: br[1], d0: br[2], d1: br[3] };
-  const bx = (h.get("bx") || "").split(",").map(Number);
-  if (bx.length === 6 && bx.every(Number.isFinite)) linkedBox = bx;
-  linkedFaint = h.get("ctx") === "faint";
-  linkedCut = h.get("cut");
-  const el = h.get("el");
-  if (el && el !== "all") {
-    const ids = el.split(",").map(Number).filter((v) => Number.isInteger(v) && v >= 0);
-    if (ids.length) shared.elements = ids;
-  }
-  if (h.get("cam")) camera.decode(h.get("cam"));
+  const v = parseViewHash(location.hash);
+  if (v.dataset) shared.dataset = v.dataset;
+  shared.brush = v.brush;
+  shared.elements = v.elements;
+  linkedBox = v.box;
+  linkedFaint = v.faint;
+  linkedCut = v.cut;
+  if (v.camera) camera.decode(v.camera);
 }
 let hashTimer = 0;
 function currentHash() {
-  const h = new URLSearchParams();
-  h.set("ds", shared.dataset);
-  const box = region.boxParameter();
-  if (shared.brush) h.set("br", [shared.brush.l0, shared.brush.l1, shared.brush.d0, shared.brush.d1].join(","));
-  if (box) h.set("bx", box);
-  if (!shared.brush && !Object.keys(region.query()).length) h.set("el", shared.elements === "all" ? "all" : shared.elements.join(","));
-  if (region.context() === "faint") h.set("ctx", "faint");
-  if (region.cutParameter()) h.set("cut", region.cutParameter());
-  if (camera.known) h.set("cam", camera.encode());
-  return `#${h.toString()}`;
+  return formatViewHash({
+    dataset: shared.dataset, elements: shared.elements, brush: shared.brush, box: region.boxParameter(),
+    selects: Object.keys(region.query()).length > 0, faint: region.context() === "faint", cut: region.cutParameter(),
+    camera: camera.known ? camera.encode() : "",
+  });
 }
 // Written 150 ms after the last change (a drag changes it at every step); the body's
 // data-hash-pending is "true" until then, for tests that wait for the final hash.
@@ -94,7 +84,7 @@ function wireframes() {
   if (region.showDomain() && domain()) out.push({ box: domain(), color: "#9aa4b5", name: "domain" });
   return out;
 }
-const overlay = createViewOverlay({ viewHeight: () => document.getElementById("view").clientHeight, cellSize, boxes: wireframes });
+const overlay = createViewOverlay({ viewHeight: () => $("view").clientHeight, cellSize, boxes: wireframes });
 
 const stream = new FrameStream(api, {
   restore: () => {
@@ -180,7 +170,7 @@ async function createStatistics() {
     insideBrush = module.insideBrush;
     stats = module.createStatisticsPanel({ api, showError, onBrush: (brush) => { shared.brush = brush; applySelection(); } });
   } catch (e) {
-    document.getElementById("stats-summary").textContent =
+    $("stats-summary").textContent =
       `No statistics: the plotting library did not load (${e.message}); start de-server with --vendor BUILD/web-vendor.`;
   }
 }
@@ -250,7 +240,7 @@ const region = createRegionPanel({
   onContext: () => settings.sendScene(),  // the scene message writes the hash
   onChange: () => overlay.redraw(),
 });
-document.getElementById("box-at-pick").addEventListener("click", () => {
+$("box-at-pick").addEventListener("click", () => {
   if (shared.picked) region.moveBoxTo(shared.picked);
   else showError("Pick a point on an element first.");
 });
@@ -284,7 +274,7 @@ async function main() {
     await data.loadDatasets();
     views.list();
     await loadDetail();
-    if (linkedFaint) document.getElementById("context-faint").checked = true;
+    if (linkedFaint) $("context-faint").checked = true;
     if (linkedBox) region.restoreBox(linkedBox);
     if (linkedCut) region.restoreCut(linkedCut);
     if (stats) {

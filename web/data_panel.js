@@ -2,8 +2,7 @@
 // and the details of a picked element, which come from the table's rows. A brush of the
 // statistics panel sets the filters (setFilters), so the table lists what the brush holds.
 import { ApiError } from "./api.js";
-
-const $ = (id) => document.getElementById(id);
+import { $ } from "./dom.js";
 
 // shared: { dataset, elements }; onShow() tells the server the scene changed and refits the view;
 // onMarks(elements, pickedId) tells the statistics panel what to mark; onDataset() follows a
@@ -104,8 +103,8 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
     if (stats) lines.push(`linear length ${stats.linear_length.toFixed(2)}`, `Δφ ${stats.scalar_difference.toFixed(3)}`,
       `${stats.samples} samples`);
     box.append(lines.join(" · "), document.createElement("br"));
-    const action = (label, title, act) => {
-      const b = Object.assign(document.createElement("button"), { textContent: label, title });
+    const action = (label, tooltip, act) => {
+      const b = Object.assign(document.createElement("button"), { textContent: label, title: tooltip });
       b.addEventListener("click", () => act(hit.element));
       return b;
     };

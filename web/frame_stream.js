@@ -119,7 +119,7 @@ export class FrameStream {
       if (res.status === 404) await this.openSession();
       else if (res.ok) this.mode === "mjpeg" ? this.startMjpeg() : this.connect();
       else throw new Error(`${res.status}`);
-    } catch (e) {
+    } catch {
       this.retry("server unreachable");
     }
   }

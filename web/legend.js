@@ -2,7 +2,7 @@
 // the frame's header reports (the shown elements' least and greatest value, over elements or
 // over their samples for a quantity along them), its colours
 // the server's colour map (GET /api/v1/config, color_map), so it cannot drift from the image.
-const $ = (id) => document.getElementById(id);
+import { $ } from "./dom.js";
 
 const TITLES = { length: "linear length l", scalar: "scalar difference Δφ", sigma: "scalar level σ along the element",
   eccentricity: "section eccentricity", curvature: "centre-line curvature κ" };

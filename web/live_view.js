@@ -6,9 +6,9 @@
 // "reprojected", seq (the camera message it shows), render_ms (frames) }: benchmarks time them.
 // The canvas' data-settled is "true" while it shows the last frame the server sends for what was
 // asked (the header's "final", after every message sent): tests and scripts wait for it.
-import { Reprojector, sameCamera } from "./reprojection.js";
-
-const $ = (id) => document.getElementById(id);
+import { sameCamera } from "./camera_math.js";
+import { $ } from "./dom.js";
+import { Reprojector } from "./reprojection.js";
 
 // shared.size is the rendered size in pixels; send(message) goes to the live session;
 // cameraSent(seq) is told of every camera message before it goes; onCameraMoved() follows each

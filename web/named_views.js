@@ -1,6 +1,6 @@
 // Named views: a view (its URL hash: data set, selection or brush, camera) saved under a name
 // in this browser's storage, listed for the data set, each a link that reopens it.
-const $ = (id) => document.getElementById(id);
+import { $ } from "./dom.js";
 const key = (dataset) => `de-views:${dataset}`;
 
 // shared.dataset names the data set; currentHash() is the hash the page would write now.
@@ -9,7 +9,7 @@ export function createNamedViews({ shared, currentHash }) {
     try {
       const v = JSON.parse(localStorage.getItem(key(shared.dataset)) || "[]");
       return Array.isArray(v) ? v.filter((x) => x && typeof x.name === "string" && typeof x.hash === "string") : [];
-    } catch (_) {
+    } catch {
       return [];
     }
   };

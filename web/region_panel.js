@@ -5,7 +5,7 @@
 // point) selects the elements whose centre lines pass through it, and the cut's slab those lying
 // within it, by the element API's spatial query, together with the statistics brush. "Others
 // faint" shows what is not selected lighter and desaturated instead of hiding it.
-const $ = (id) => document.getElementById(id);
+import { $ } from "./dom.js";
 const AXES = { x: [1, 0, 0], y: [0, 1, 0], z: [0, 0, 1] };
 const CORNERS = ["box-lo-x", "box-lo-y", "box-lo-z", "box-hi-x", "box-hi-y", "box-hi-z"];
 

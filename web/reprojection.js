@@ -6,7 +6,8 @@
 // neighbours lie at very different depths (an element's silhouette against what is behind it),
 // so that holes show the background instead of a smear. When WebGL 2 is missing the view stays
 // plain: frames are drawn as they come.
-const DEG = Math.PI / 180;
+import { cameraBasis, halfExtent } from "./camera_math.js";
+
 // Neighbours whose distances differ by more than this share of the nearer one are not joined.
 const MAX_DEPTH_STEP = 0.08;
 // Where the browser has no GPU its WebGL runs on the CPU (SwiftShader, llvmpipe): the mesh then
@@ -51,23 +52,8 @@ uniform sampler2D u_image;
 out vec4 colour;
 void main() { colour = texture(u_image, v_uv); }`;
 
-// The camera's frame of reference as protocol/camera.md defines it.
-function cameraBasis(cam, width, height) {
-  const sub = (a, b) => a.map((v, i) => v - b[i]);
-  const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
-  const unit = (a) => { const l = Math.hypot(...a); return a.map((v) => v / l); };
-  const forward = unit(sub(cam.target, cam.position));
-  const right = unit(cross(forward, cam.up));
-  const up = cross(right, forward);
-  const hh = Math.tan((cam.fovy * DEG) / 2);
-  return { position: cam.position, forward, right, up, hh, hw: (hh * width) / height };
-}
-
-export function sameCamera(a, b) {
-  if (!a || !b) return false;
-  const near = (u, v) => u.every((x, i) => Math.abs(x - v[i]) <= 1e-6 * (1 + Math.abs(x)));
-  return near(a.position, b.position) && near(a.target, b.target) && near(a.up, b.up) && Math.abs(a.fovy - b.fovy) < 1e-9;
-}
+// The camera's frame of reference and image plane, for a width × height image.
+const viewOf = (cam, width, height) => ({ position: cam.position, ...cameraBasis(cam), ...halfExtent(cam, width, height) });
 
 function compile(gl, type, source) {
   const s = gl.createShader(type);
@@ -84,7 +70,7 @@ export class Reprojector {
     if (!gl) return null;
     try {
       return new Reprojector(canvas, gl);
-    } catch (e) {
+    } catch {
       return null;
     }
   }
@@ -141,7 +127,7 @@ export class Reprojector {
     const coarse = pooled(depth, Math.ceil(Math.sqrt((depth.width * depth.height) / this.maxTexels)));
     const { width: tw, height: th, values, near, far } = coarse;
     const W = header.width, H = header.height, block = coarse.block;
-    const b = cameraBasis(header.camera, W, H);
+    const b = viewOf(header.camera, W, H);
     const scale = (far - near) / 65534;
     const distance = new Float32Array(tw * th);
     const pos = new Float32Array(3 * tw * th), uv = new Float32Array(2 * tw * th);
@@ -225,7 +211,7 @@ export class Reprojector {
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
     gl.enable(gl.DEPTH_TEST);
     gl.useProgram(this.program);
-    const b = cameraBasis(cam, this.canvas.width, this.canvas.height);
+    const b = viewOf(cam, this.canvas.width, this.canvas.height);
     gl.uniform3fv(this.loc.u_offset, f.camera.position.map((v, i) => v - cam.position[i]));
     gl.uniform3fv(this.loc.u_right, b.right);
     gl.uniform3fv(this.loc.u_up, b.up);

@@ -1,6 +1,6 @@
 // The settings panel: how the scene is drawn and encoded. It also builds the scene and settings
 // messages, because every other part that talks to the server needs the same fields.
-const $ = (id) => document.getElementById(id);
+import { $ } from "./dom.js";
 
 // shared: { dataset, elements, size, highlight (the picked element's id, or null) }; send(message) goes to the live session; onSceneSent()
 // follows every scene message; fit() refits the camera; canReproject() says whether the view can

@@ -4,9 +4,8 @@
 // (onBrush gets the box in cells and scalar units; the page then shows those elements); the
 // elements shown and the one picked are marked. Drawn with uPlot, served from /vendor/
 // (deploy/web-vendor/package.json).
+import { $ } from "./dom.js";
 import uPlot from "./vendor/uplot/uPlot.esm.js";
-
-const $ = (id) => document.getElementById(id);
 const STRIP = 44;  // CSS px of each marginal histogram, above and right of the points
 const BINS = 40;
 const COLORS = { all: "rgba(150, 162, 184, 0.55)", shown: "#6aa7ff", picked: "#ffd36a", axis: "#8a93a3", grid: "#2c323e" };
@@ -60,8 +59,8 @@ export function createStatisticsPanel({ api, onBrush, showError }) {
     const idx = order.filter(visible);
     const xs = idx.map((i) => columns.linear_length[i] / u);
     const ys = idx.map((i) => columns.scalar_difference[i]);
-    const mark = (keep) => idx.map((i, k) => (keep(columns.id[i]) ? ys[k] : null));
-    return [xs, ys, mark((id) => shown !== null && shown.has(id)), mark((id) => id === picked)];
+    const marked = (keep) => idx.map((i, k) => (keep(columns.id[i]) ? ys[k] : null));
+    return [xs, ys, marked((id) => shown !== null && shown.has(id)), marked((id) => id === picked)];
   }
 
   function draw() {
@@ -131,7 +130,7 @@ export function createStatisticsPanel({ api, onBrush, showError }) {
   // axis's own scale (log or linear), all elements grey, the shown ones over them in blue.
   function drawMarginals(u) {
     const ctx = u.ctx;
-    const { left, top, width, height } = u.bbox;
+    const { left, top, width } = u.bbox;
     const strip = STRIP * devicePixelRatio;
     const [xs, ys] = [u.data[0], u.data[1]];
     const shownAt = u.data[2];

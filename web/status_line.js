@@ -1,6 +1,6 @@
 // The status line under the view and the error banner above it. It also keeps the send times
 // of camera messages, since only the latency readout needs them.
-const $ = (id) => document.getElementById(id);
+import { $ } from "./dom.js";
 
 export function createStatusLine() {
   let connection = "starting";

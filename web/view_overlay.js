@@ -2,41 +2,16 @@
 // camera sees them), a scale bar in cells and physical units, and wireframe boxes (the selection
 // box, the data set's domain), all redrawn from the page's camera as it moves, so they follow
 // the hand before the frame does.
-const $ = (id) => document.getElementById(id);
-
-const sub = (a, b) => a.map((v, i) => v - b[i]);
-const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
-const unit = (a) => {
-  const n = Math.hypot(...a) || 1;
-  return a.map((v) => v / n);
-};
+import { cameraBasis, dot, projectPoint } from "./camera_math.js";
+import { $ } from "./dom.js";
 
 const AXES = [{ name: "x", dir: [1, 0, 0], color: "#ff6b6b" }, { name: "y", dir: [0, 1, 0], color: "#6bdc7a" },
   { name: "z", dir: [0, 0, 1], color: "#6aa7ff" }];
-
-// The camera's right and up in the world (protocol/camera.md: up is re-orthogonalised).
-export function cameraBasis(cam) {
-  const forward = unit(sub(cam.target, cam.position));
-  const right = unit(cross(forward, cam.up));
-  return { forward, right, up: cross(right, forward) };
-}
 
 // The longest "nice" length (1, 2 or 5 times a power of ten) at most `most`.
 export function niceLength(most) {
   const p = 10 ** Math.floor(Math.log10(most));
   return [5, 2, 1].map((k) => k * p).find((v) => v <= most) || p;
-}
-
-// Where a world point appears in a view of width × height CSS pixels (protocol/camera.md: fovy
-// is the vertical angle), or null behind the camera.
-export function projectPoint(cam, p, width, height) {
-  const { forward, right, up } = cameraBasis(cam);
-  const d = sub(p, cam.position);
-  const z = dot(d, forward);
-  if (z <= 1e-6) return null;
-  const f = height / 2 / Math.tan((cam.fovy * Math.PI) / 360);
-  return [width / 2 + (f * dot(d, right)) / z, height / 2 - (f * dot(d, up)) / z];
 }
 
 // The 12 edges of a box {lo, hi}, as pairs of corners.
@@ -100,7 +75,7 @@ export function createViewOverlay({ viewHeight, cellSize = () => 1, boxes = () =
 
   // The scale bar at the target's distance: a nice number of cells about 60 to 150 pixels long.
   function drawScale(cam) {
-    const distance = Math.hypot(...sub(cam.position, cam.target));
+    const distance = Math.hypot(...cam.position.map((v, i) => v - cam.target[i]));
     const perPixel = (2 * distance * Math.tan((cam.fovy * Math.PI) / 360)) / Math.max(1, viewHeight());
     const cells = niceLength(150 * perPixel);
     const px = cells / perPixel;
