@@ -66,7 +66,7 @@ paths:
   /api/v1/metrics:
     get:
       summary: Counters in Prometheus text format
-      description: de_frames_total{kind}, de_frames_abandoned_total{kind} (stopped before done: the client went away or the server stops), de_rays_total{kind}, de_render_milliseconds (histogram), de_camera_messages_coalesced_total, de_http_requests_total{status}, the counters de_scene_builds and de_scene_evictions, and gauges de_sessions, de_websocket_connections, de_scene_cache_bytes, de_scene_cache_scenes, de_render_queue_interactive, de_render_queue_batch.
+      description: de_frames_total{kind}, de_frames_abandoned_total{kind} (stopped before done, because a newer camera came, the client went away or the server stops), de_rays_total{kind}, de_render_milliseconds (histogram), de_camera_messages_coalesced_total, de_http_requests_total{status}, the counters de_scene_builds and de_scene_evictions, and gauges de_sessions, de_websocket_connections, de_scene_cache_bytes, de_scene_cache_scenes, de_render_queue_interactive, de_render_queue_batch.
       responses:
         "200": {description: ok, content: {text/plain: {schema: {type: string}}}}
         "401": {$ref: "#/components/responses/Error"}

@@ -220,28 +220,33 @@ void DnsSolver::restore(const std::array<std::vector<Complex>, 4>& state, double
   cached_.reset();
 }
 
-DnsSolver::Rates DnsSolver::stage(int stage, std::optional<double> fixed_dt) {
+// Each pass of the steps below reads a row's kept prefix and writes zeros beyond it: the
+// transform consumes its input, so the scratch must be written whole every time.
+template <class Formula>
+void DnsSolver::fill_scratch_rows(Formula&& formula) {
+  box_.for_each_row([&](int a, int b, std::size_t begin, std::size_t end) {
+    const std::size_t stop = begin + kept_end(a, b);
+    formula(a, b, begin, stop);
+    std::fill(scratch_.data() + stop, scratch_.data() + end, Complex(0));
+  });
+}
+
+void DnsSolver::velocity_to_grid() {
   const std::array<SpectralArray, 4>& s = state_;
-  std::array<SpectralArray, 4>& r = nonlinear_;
-  // Each pass below reads a row's kept prefix and writes zeros beyond it: the transform
-  // consumes its input, so the scratch must be written whole every time.
-  auto fill_rows = [&](auto&& formula) {
-    box_.for_each_row([&](int a, int b, std::size_t begin, std::size_t end) {
-      const std::size_t stop = begin + kept_end(a, b);
-      formula(a, b, begin, stop);
-      std::fill(scratch_.data() + stop, scratch_.data() + end, Complex(0));
-    });
-  };
   // 1. Velocity on the grid.
   for (int i = 0; i < 3; ++i) {
-    fill_rows([&](int, int, std::size_t begin, std::size_t stop) { std::copy(s[i].data() + begin, s[i].data() + stop, scratch_.data() + begin); });
+    fill_scratch_rows([&](int, int, std::size_t begin, std::size_t stop) { std::copy(s[i].data() + begin, s[i].data() + stop, scratch_.data() + begin); });
     box_.to_physical(scratch_.data(), u_phys_[i].data());
   }
+}
+
+void DnsSolver::vorticity_to_grid() {
+  const std::array<SpectralArray, 4>& s = state_;
   // 2. Vorticity ω = ∇ × u on the grid: ω̂ = i k × û, ω_i = ∂_j u_l − ∂_l u_j for (i, j, l)
   //    cyclic. The wavenumber along x is the index within the row; along y and z, per row.
   for (int i = 0; i < 3; ++i) {
     const int j = (i + 1) % 3, l = (i + 2) % 3;
-    fill_rows([&](int a, int b, std::size_t begin, std::size_t stop) {
+    fill_scratch_rows([&](int a, int b, std::size_t begin, std::size_t stop) {
       const Complex *uj = s[j].data() + begin, *ul = s[l].data() + begin;
       Complex* out = scratch_.data() + begin;
       const std::size_t len = stop - begin;
@@ -259,6 +264,10 @@ DnsSolver::Rates DnsSolver::stage(int stage, std::optional<double> fixed_dt) {
     });
     box_.to_physical(scratch_.data(), work_[i].data());
   }
+}
+
+double DnsSolver::momentum_advection_spectra() {
+  std::array<SpectralArray, 4>& r = nonlinear_;
   // 3. u × ω on the grid, in place of ω; and the largest |u|+|v|+|w| for the CFL step.
   const MaxSpeed speed = box_.sum_real_rows<MaxSpeed>([&](std::size_t begin, std::size_t end) {
     double top = 0;
@@ -274,9 +283,15 @@ DnsSolver::Rates DnsSolver::stage(int stage, std::optional<double> fixed_dt) {
     return MaxSpeed{top};
   });
   for (int i = 0; i < 3; ++i) box_.to_spectral_unnormalised(work_[i].data(), r[i].data());
+  return speed.value;
+}
+
+void DnsSolver::scalar_advection_spectrum() {
+  const std::array<SpectralArray, 4>& s = state_;
+  std::array<SpectralArray, 4>& r = nonlinear_;
   // 4. u·∇θ on the grid, then its spectrum.
   for (int j = 0; j < 3; ++j) {
-    fill_rows([&](int a, int b, std::size_t begin, std::size_t stop) {
+    fill_scratch_rows([&](int a, int b, std::size_t begin, std::size_t stop) {
       const double kj = j == 1 ? box_.ky(b) : j == 2 ? box_.kz(a) : 0;
       for (std::size_t m = begin; m < stop; ++m) scratch_[m] = times_i((j == 0 ? double(m - begin) : kj) * s[3][m]);
     });
@@ -287,8 +302,10 @@ DnsSolver::Rates DnsSolver::stage(int stage, std::optional<double> fixed_dt) {
       work_[0][q] = u_phys_[0][q] * work_[0][q] + u_phys_[1][q] * work_[1][q] + u_phys_[2][q] * work_[2][q];
   });
   box_.to_spectral_unnormalised(work_[0].data(), r[3].data());
-  const double dt = fixed_dt ? *fixed_dt : stable_dt(speed.value);
+}
 
+double DnsSolver::forcing_rate() {
+  const std::array<SpectralArray, 4>& s = state_;
   // 5. Forcing: α on the modes with |k| < forcing_k, from their energy E_f.
   const int kf = int(std::ceil(p_.forcing_k));
   const double kf2 = sq(p_.forcing_k);
@@ -303,7 +320,13 @@ DnsSolver::Rates DnsSolver::stage(int stage, std::optional<double> fixed_dt) {
       }
   const double alpha = forced_energy > 0 ? p_.power / (2 * forced_energy) : 0;
   forced_power_ = forced_energy > 0 ? p_.power : 0;
+  return alpha;
+}
 
+DnsSolver::Rates DnsSolver::assemble_and_update(int stage, double dt, double alpha) {
+  const std::array<SpectralArray, 4>& s = state_;
+  std::array<SpectralArray, 4>& r = nonlinear_;
+  const double kf2 = sq(p_.forcing_k);
   // 6. Per mode: R_u = P(u × ω) − ν k² û + f and R_θ = −(u·∇θ) − G u_x − κ k² θ (truncated),
   //    the rates at this stage's state, then the stage's update q ← A q + dt R, x ← x + B q.
   const double g = p_.mean_gradient, unnormalised = 1.0 / double(box_.real_size());
@@ -347,6 +370,15 @@ DnsSolver::Rates DnsSolver::stage(int stage, std::optional<double> fixed_dt) {
   rates.advection_variance = relative(sums.advect_variance, sums.scalar_norm, sums.advection_norm);
   rates.dt = dt;
   return rates;
+}
+
+DnsSolver::Rates DnsSolver::stage(int stage, std::optional<double> fixed_dt) {
+  velocity_to_grid();
+  vorticity_to_grid();
+  const double max_speed = momentum_advection_spectra();
+  scalar_advection_spectrum();
+  const double dt = fixed_dt ? *fixed_dt : stable_dt(max_speed);
+  return assemble_and_update(stage, dt, forcing_rate());
 }
 
 double DnsSolver::stable_dt(double max_speed) const {

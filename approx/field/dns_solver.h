@@ -139,6 +139,18 @@ class DnsSolver {
   // update, in one pass over the modes; dt from the CFL limit when not given. Returns the
   // rates at the state the stage started from.
   Rates stage(int stage, std::optional<double> dt);
+  // The stage's steps, in order (dns_solver.cpp numbers them): 1. velocity on the grid (u_phys_);
+  // 2. vorticity on the grid (work_); 3. u × ω, its spectra in nonlinear_[0..2], returning the
+  // largest |u|+|v|+|w| for the CFL step; 4. u·∇θ, its spectrum in nonlinear_[3]; 5. the
+  // forcing's α (and forced_power_); 6. per mode the rates and the Runge–Kutta update.
+  void velocity_to_grid();
+  void vorticity_to_grid();
+  double momentum_advection_spectra();
+  void scalar_advection_spectrum();
+  double forcing_rate();
+  Rates assemble_and_update(int stage, double dt, double alpha);
+  template <class Formula>
+  void fill_scratch_rows(Formula&& formula);
   StepBudget advance(std::optional<double> dt);
   double stable_dt(double max_speed) const;
   void truncate_and_project(std::array<SpectralArray, 4>& s) const;

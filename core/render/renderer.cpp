@@ -89,6 +89,114 @@ void pixel_position(int frame, int x, int y, CounterRandom& rng, float& px, floa
   py = float(y) + jy;
 }
 
+// Up to kPacket primary rays of one row of a tile, from column x0: where each is aimed, what the
+// clipping band leaves of it, and what it hit.
+struct PrimaryPacket {
+  int lanes = 0;
+  CounterRandom rng[kPacket];
+  Vec3f dirs[kPacket];
+  float px[kPacket], py[kPacket];
+  bool traced[kPacket];           // handed to Embree (the band leaves part of it, it starts outside)
+  float tnear[kPacket], tfar[kPacket];
+  std::optional<SolidPoint> cut[kPacket];  // starts inside an element at the band: a cut face
+  float t[kPacket], u[kPacket];
+  Vec3f ng[kPacket];
+  unsigned geom[kPacket], prim[kPacket];
+};
+
+// Step 1: each lane's sample position and direction; a ray the clipping band leaves nothing of
+// is not traced, nor one that starts inside an element at the band (it shows a cut face there).
+void aim_packet(const FrameContext& fc, bool needs_random, int x0, int y, int lanes, PrimaryPacket& p) {
+  p.lanes = lanes;
+  for (int i = 0; i < lanes; ++i) {
+    const std::size_t pixel = std::size_t(y) * fc.s.width + x0 + i;
+    if (needs_random) p.rng[i] = CounterRandom(fc.s.seed, std::uint64_t(fc.frame), pixel);
+    pixel_position(fc.frame, x0 + i, y, p.rng[i], p.px[i], p.py[i]);
+    p.dirs[i] = fc.rays.plane_direction(p.px[i], p.py[i]);  // t is then in units of |dir|
+  }
+  for (int i = 0; i < lanes; ++i) {
+    p.tnear[i] = 0;
+    p.tfar[i] = kInf;
+    p.traced[i] = fits_embree(fc.rays.origin(), p.dirs[i]) && clip_ray(p.tnear[i], p.tfar[i], fc.rays.origin(), p.dirs[i], fc.clip);
+    p.cut[i].reset();
+    if (p.traced[i]) p.cut[i] = cut_face(fc.scene, fc.clip, fc.rays.origin(), p.dirs[i], p.tnear[i]);
+    if (p.cut[i]) p.traced[i] = false;
+  }
+}
+
+// Step 2: the traced lanes through Embree, as one packet of 8 (the others masked off) or one by
+// one (RenderSettings::packets).
+void trace_packet(const FrameContext& fc, RTCIntersectContext& ctx, PrimaryPacket& p) {
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const int lanes = p.lanes;
+  if (fc.s.packets) {
+    alignas(32) int valid[kPacket];
+    alignas(32) RTCRayHit8 rh;
+    for (int i = 0; i < kPacket; ++i) {
+      valid[i] = i < lanes && p.traced[i] ? -1 : 0;
+      const Vec3f& d = p.dirs[i < lanes ? i : 0];
+      const Vec3f& o = fc.rays.origin();
+      rh.ray.org_x[i] = o.x; rh.ray.org_y[i] = o.y; rh.ray.org_z[i] = o.z;
+      rh.ray.dir_x[i] = d.x; rh.ray.dir_y[i] = d.y; rh.ray.dir_z[i] = d.z;
+      rh.ray.tnear[i] = i < lanes ? p.tnear[i] : 0; rh.ray.tfar[i] = i < lanes ? p.tfar[i] : kInf; rh.ray.time[i] = 0;
+      rh.ray.mask[i] = 0xFFFFFFFFu; rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, fc.scene.handle(), &ctx, &rh);
+    for (int i = 0; i < lanes; ++i) {
+      p.t[i] = rh.ray.tfar[i];
+      p.u[i] = rh.hit.u[i];
+      p.ng[i] = {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]};
+      p.geom[i] = rh.hit.geomID[i];
+      p.prim[i] = rh.hit.primID[i];
+    }
+  } else {
+    for (int i = 0; i < lanes; ++i) {
+      RTCRayHit rh = primary_ray(fc.rays, p.px[i], p.py[i]);
+      rh.ray.tnear = p.tnear[i];
+      rh.ray.tfar = p.tfar[i];
+      if (p.traced[i]) rtcIntersect1(fc.scene.handle(), &ctx, &rh);
+      p.t[i] = rh.ray.tfar;
+      p.u[i] = rh.hit.u;
+      p.ng[i] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+      p.geom[i] = rh.hit.geomID;
+      p.prim[i] = rh.hit.primID;
+    }
+  }
+}
+
+// Step 3: a lane that starts inside an element at the band hits the cut face there, on the
+// plane with the plane's normal.
+void take_cut_faces(const FrameContext& fc, PrimaryPacket& p, RayCounts& counts) {
+  for (int i = 0; i < p.lanes; ++i) {
+    counts.primary += p.traced[i] || p.cut[i] ? 1 : 0;
+    if (!p.cut[i]) continue;
+    p.t[i] = p.tnear[i];
+    p.u[i] = p.cut[i]->u;
+    p.ng[i] = Vec3f(fc.clip->normal);
+    p.geom[i] = 0;
+    p.prim[i] = p.cut[i]->prim;
+  }
+}
+
+// Step 4: each lane's colour into the framebuffer (and, in the first frame, what it hit).
+void shade_packet(const FrameContext& fc, int x0, int y, bool first, PrimaryPacket& p, Framebuffer& fb, RayCounts& counts) {
+  for (int i = 0; i < p.lanes; ++i) {
+    const std::size_t pixel = std::size_t(y) * fc.s.width + x0 + i;
+    Vec3f c = fc.s.background;
+    HitSource src{kNoElement, 0};
+    if (p.geom[i] != RTC_INVALID_GEOMETRY_ID) {
+      src = fc.scene.source(p.prim[i]);
+      ++counts.hits;
+      c = shade(fc, fc.rays.origin(), p.dirs[i], p.t[i], p.ng[i], src, p.u[i], p.rng[i], counts);
+    }
+    fb.add(pixel, c);
+    if (first) fb.set_hit(pixel, src.element == kNoElement ? kInf : p.t[i] * length(p.dirs[i]), src.element, src.segment);
+  }
+}
+
 }  // namespace
 
 std::string check_settings(const RenderSettings& s) {
@@ -152,90 +260,11 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
       const int x1 = std::min(x0 + kTile, s.width), y1 = std::min(y0 + kTile, s.height);
       for (int y = y0; y < y1; ++y) {
         for (int xs = x0; xs < x1; xs += kPacket) {
-          const int lanes = std::min(kPacket, x1 - xs);
-          CounterRandom rng[kPacket];
-          Vec3f dirs[kPacket];
-          float px_of[kPacket], py_of[kPacket];
-          for (int i = 0; i < lanes; ++i) {
-            const std::size_t pixel = std::size_t(y) * s.width + xs + i;
-            if (needs_random) rng[i] = CounterRandom(s.seed, std::uint64_t(fc.frame), pixel);
-            pixel_position(fc.frame, xs + i, y, rng[i], px_of[i], py_of[i]);
-            dirs[i] = fc.rays.plane_direction(px_of[i], py_of[i]);  // t is then in units of |dir|
-          }
-          // Primary rays: one packet of up to 8 (invalid lanes masked off), or one by one; a
-          // ray the clipping band leaves nothing of is not traced, nor one that starts inside
-          // an element at the band (it shows a cut face there).
-          bool traced[kPacket];
-          float tnear[kPacket], tfar[kPacket];
-          std::optional<SolidPoint> cut[kPacket];
-          for (int i = 0; i < lanes; ++i) {
-            tnear[i] = 0;
-            tfar[i] = kInf;
-            traced[i] = fits_embree(fc.rays.origin(), dirs[i]) && clip_ray(tnear[i], tfar[i], fc.rays.origin(), dirs[i], fc.clip);
-            if (traced[i]) cut[i] = cut_face(scene, fc.clip, fc.rays.origin(), dirs[i], tnear[i]);
-            if (cut[i]) traced[i] = false;
-          }
-          float t[kPacket], u[kPacket];
-          Vec3f ng[kPacket];
-          unsigned geom[kPacket], prim[kPacket];
-          rtcInitIntersectContext(&ctx);
-          ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-          if (s.packets) {
-            alignas(32) int valid[kPacket];
-            alignas(32) RTCRayHit8 rh;
-            for (int i = 0; i < kPacket; ++i) {
-              valid[i] = i < lanes && traced[i] ? -1 : 0;
-              const Vec3f& d = dirs[i < lanes ? i : 0];
-              const Vec3f& o = fc.rays.origin();
-              rh.ray.org_x[i] = o.x; rh.ray.org_y[i] = o.y; rh.ray.org_z[i] = o.z;
-              rh.ray.dir_x[i] = d.x; rh.ray.dir_y[i] = d.y; rh.ray.dir_z[i] = d.z;
-              rh.ray.tnear[i] = i < lanes ? tnear[i] : 0; rh.ray.tfar[i] = i < lanes ? tfar[i] : kInf; rh.ray.time[i] = 0;
-              rh.ray.mask[i] = 0xFFFFFFFFu; rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
-              rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-              rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-            }
-            rtcIntersect8(valid, scene.handle(), &ctx, &rh);
-            for (int i = 0; i < lanes; ++i) {
-              t[i] = rh.ray.tfar[i];
-              u[i] = rh.hit.u[i];
-              ng[i] = {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]};
-              geom[i] = rh.hit.geomID[i];
-              prim[i] = rh.hit.primID[i];
-            }
-          } else {
-            for (int i = 0; i < lanes; ++i) {
-              RTCRayHit rh = primary_ray(fc.rays, px_of[i], py_of[i]);
-              rh.ray.tnear = tnear[i];
-              rh.ray.tfar = tfar[i];
-              if (traced[i]) rtcIntersect1(scene.handle(), &ctx, &rh);
-              t[i] = rh.ray.tfar;
-              u[i] = rh.hit.u;
-              ng[i] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
-              geom[i] = rh.hit.geomID;
-              prim[i] = rh.hit.primID;
-            }
-          }
-          for (int i = 0; i < lanes; ++i) {
-            counts.primary += traced[i] || cut[i] ? 1 : 0;
-            if (!cut[i]) continue;
-            t[i] = tnear[i];
-            u[i] = cut[i]->u;
-            ng[i] = Vec3f(fc.clip->normal);
-            geom[i] = 0;
-            prim[i] = cut[i]->prim;
-          }
-          for (int i = 0; i < lanes; ++i) {
-            const std::size_t pixel = std::size_t(y) * s.width + xs + i;
-            Vec3f c = s.background;
-            HitSource src{kNoElement, 0};
-            if (geom[i] != RTC_INVALID_GEOMETRY_ID) {
-              src = scene.source(prim[i]);
-              ++counts.hits;
-              c = shade(fc, fc.rays.origin(), dirs[i], t[i], ng[i], src, u[i], rng[i], counts);
-            }
-            fb.add(pixel, c);
-            if (first) fb.set_hit(pixel, src.element == kNoElement ? kInf : t[i] * length(dirs[i]), src.element, src.segment);
-          }
+          PrimaryPacket p;
+          aim_packet(fc, needs_random, xs, y, std::min(kPacket, x1 - xs), p);
+          trace_packet(fc, ctx, p);
+          take_cut_faces(fc, p, counts);
+          shade_packet(fc, xs, y, first, p, fb, counts);
         }
       }
     }

@@ -50,7 +50,7 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()), readin
   for (int k = 0; k < 3; ++k) frames_[std::size_t(k)] = &frames.Add({{"kind", kFrameKinds[k]}});
   auto& abandoned = prometheus::BuildCounter()
                         .Name("de_frames_abandoned_total")
-                        .Help("Frames stopped before done (the client went away, or the server stops), by what asked for them.")
+                        .Help("Frames stopped before done (a newer camera came, the client went away, or the server stops), by what asked for them.")
                         .Register(*registry_);
   for (int k = 0; k < 3; ++k) abandoned_[std::size_t(k)] = &abandoned.Add({{"kind", kFrameKinds[k]}});
   auto& rays = prometheus::BuildCounter().Name("de_rays_total").Help("Rays traced, by kind.").Register(*registry_);

@@ -38,7 +38,7 @@ class Metrics {
   Metrics& operator=(const Metrics&) = delete;
 
   void frame_rendered(FrameKind kind, double render_ms, const RayCounts& rays);
-  // A frame stopped before done: its client went away, or the server stops.
+  // A frame stopped before done: a newer camera came, its client went away, or the server stops.
   void frame_abandoned(FrameKind kind);
   void camera_coalesced(std::uint64_t n = 1);
   void moving_frame_preempted();

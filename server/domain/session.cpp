@@ -172,93 +172,104 @@ void Session::fail(const std::string& field, const std::string& message) {
   if (sink) sink->send_text(error_message(field, message));
 }
 
-void Session::render_once(std::uint64_t ticket) {
-  std::unique_lock<std::mutex> l(lock_);
-  if (ticket != ticket_ || running_) return;  // overtaken by a more urgent task
+std::optional<Session::FrameTask> Session::take_frame(std::uint64_t ticket) {
+  std::lock_guard<std::mutex> g(lock_);
+  if (ticket != ticket_ || running_) return std::nullopt;  // overtaken by a more urgent task
   if (closed_ || !scene_) {
     scheduled_ = false;
-    return;
+    return std::nullopt;
   }
   running_ = true;
-  const SceneRequest scene_request = *scene_;
-  const CameraChoice camera_choice = camera_;
-  const SessionSettings settings = settings_;
-  const std::uint64_t seq = seq_;
-  bool reset = dirty_;
-  const bool moving = dirty_;
+  FrameTask t;
+  t.scene = *scene_;
+  t.camera = camera_;
+  t.settings = settings_;
+  t.seq = seq_;
+  t.moving = t.reset = dirty_;
   dirty_ = false;
-  const MovingQuality::Choice choice = moving ? moving_quality_.choose(settings) : MovingQuality::Choice{1, settings.quality};
-  running_moving_ = moving;
+  t.choice = t.moving ? moving_quality_.choose(t.settings) : MovingQuality::Choice{1, t.settings.quality};
+  running_moving_ = t.moving;
   started_ = clock_.now();
-  const double waited_ms = std::chrono::duration<double, std::milli>(started_ - queued_time_).count();
-  expected_ms_ = moving ? moving_quality_.expected_ms(choice.scale) : 0;
+  t.waited_ms = std::chrono::duration<double, std::milli>(started_ - queued_time_).count();
+  expected_ms_ = t.moving ? moving_quality_.expected_ms(t.choice.scale) : 0;
   cancel_ = false;
-  l.unlock();
+  return t;
+}
 
-  try {
-    const std::shared_ptr<const CachedScene> scene = renders_.scene(scene_request);
-    // A moving frame may be rendered smaller (its chosen scale); the full-size image then
-    // starts afresh with the first still frame.
-    const bool small = choice.scale < 1;
-    RenderSettings rs = settings.render;
-    rs.in_focus = scene_request.in_focus;
-    if (small) {
-      rs.width = std::max(1, int(std::lround(rs.width * choice.scale)));
-      rs.height = std::max(1, int(std::lround(rs.height * choice.scale)));
-    }
-    std::unique_ptr<Framebuffer>& fb = small ? small_fb_ : fb_;
-    if (!fb || fb->width() != rs.width || fb->height() != rs.height) {
-      fb = std::make_unique<Framebuffer>(rs.width, rs.height);
-      reset = true;
-    }
-    if (!small && full_image_stale_) reset = true;
-    full_image_stale_ = small;
-    ImageOrder order;
-    order.camera = camera_choice;
-    // The camera is fitted to the full image's aspect, so both sizes show the same view.
-    order.view_width = settings.render.width;
-    order.view_height = settings.render.height;
-    order.settings = rs;
-    order.reset = reset;
-    order.quality = choice.quality;
-    order.kind = FrameKind::interactive;
-    order.priority = moving ? Priority::interactive : Priority::refine;
-    order.cancel = &cancel_;
-    RenderedImage image = renders_.render(*scene, order, *fb);
-    SessionFrame frame;
-    frame.header = {.seq = seq, .render_ms = image.render_ms, .encode_ms = image.encode_ms, .quality = order.quality,
-                    .width = rs.width, .height = rs.height, .accumulated = image.accumulated, .camera = image.camera,
-                    .color_by = rs.color_by, .color_range = image.color_range};
-    frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
-    if (settings.depth) frame.depth = std::make_shared<const FrameDepth>(encode_frame_depth(fb->depth().data(), fb->width(), fb->height()));
+SessionFrame Session::render_frame(FrameTask& t) {
+  const std::shared_ptr<const CachedScene> scene = renders_.scene(t.scene);
+  // A moving frame may be rendered smaller (its chosen scale); the full-size image then starts
+  // afresh with the first still frame.
+  t.small = t.choice.scale < 1;
+  RenderSettings rs = t.settings.render;
+  rs.in_focus = t.scene.in_focus;
+  if (t.small) {
+    rs.width = std::max(1, int(std::lround(rs.width * t.choice.scale)));
+    rs.height = std::max(1, int(std::lround(rs.height * t.choice.scale)));
+  }
+  std::unique_ptr<Framebuffer>& fb = t.small ? small_fb_ : fb_;
+  if (!fb || fb->width() != rs.width || fb->height() != rs.height) {
+    fb = std::make_unique<Framebuffer>(rs.width, rs.height);
+    t.reset = true;
+  }
+  if (!t.small && full_image_stale_) t.reset = true;
+  full_image_stale_ = t.small;
+  ImageOrder order;
+  order.camera = t.camera;
+  // The camera is fitted to the full image's aspect, so both sizes show the same view.
+  order.view_width = t.settings.render.width;
+  order.view_height = t.settings.render.height;
+  order.settings = rs;
+  order.reset = t.reset;
+  order.quality = t.choice.quality;
+  order.kind = FrameKind::interactive;
+  order.priority = t.moving ? Priority::interactive : Priority::refine;
+  order.cancel = &cancel_;
+  RenderedImage image = renders_.render(*scene, order, *fb);
+  t.cost_ms = image.render_ms + image.encode_ms;
+  SessionFrame frame;
+  frame.header = {.seq = t.seq, .render_ms = image.render_ms, .encode_ms = image.encode_ms, .quality = order.quality,
+                  .width = rs.width, .height = rs.height, .accumulated = image.accumulated, .camera = image.camera,
+                  .color_by = rs.color_by, .color_range = image.color_range};
+  frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
+  if (t.settings.depth) frame.depth = std::make_shared<const FrameDepth>(encode_frame_depth(fb->depth().data(), fb->width(), fb->height()));
+  return frame;
+}
 
-    std::shared_ptr<FrameSink> sink;
-    l.lock();
+void Session::deliver(SessionFrame frame, const FrameTask& t) {
+  std::shared_ptr<FrameSink> sink;
+  {
+    std::lock_guard<std::mutex> g(lock_);
     scheduled_ = running_ = false;
-    moving_quality_.measured(choice.scale, image.render_ms + image.encode_ms);
-    if (moving) moving_quality_.waited(waited_ms);
+    moving_quality_.measured(t.choice.scale, t.cost_ms);
+    if (t.moving) moving_quality_.waited(t.waited_ms);
     preempted_last_ = false;
-    accumulated_ = small ? 0 : image.accumulated;  // a small frame leaves the full image to do
+    accumulated_ = t.small ? 0 : frame.header.accumulated;  // a small frame leaves the full image to do
     frame.header.still = !dirty_;
     // What kick() asks before it renders again: nothing more is sent until something changes.
-    frame.header.final = frame.header.still && accumulated_ >= settings.max_accumulation;
-    if (sink_ && !closed_) {
-      sink = sink_;
-      frame.header.frame = ++frames_sent_;
-      in_flight_ = true;
-    }
-    l.unlock();
-    if (!sink) return;
-    std::weak_ptr<Session> self = weak_from_this();
-    const FrameSink* target = sink.get();
-    sink->send_frame(frame, [self, target] {
-      auto s = self.lock();
-      if (!s) return;
-      std::lock_guard<std::mutex> g(s->lock_);
-      if (s->sink_.get() != target) return;  // a frame of a sink since replaced
-      s->in_flight_ = false;
-      s->kick();
-    });
+    frame.header.final = frame.header.still && accumulated_ >= t.settings.max_accumulation;
+    if (!sink_ || closed_) return;
+    sink = sink_;
+    frame.header.frame = ++frames_sent_;
+    in_flight_ = true;
+  }
+  std::weak_ptr<Session> self = weak_from_this();
+  const FrameSink* target = sink.get();
+  sink->send_frame(frame, [self, target] {
+    auto s = self.lock();
+    if (!s) return;
+    std::lock_guard<std::mutex> g(s->lock_);
+    if (s->sink_.get() != target) return;  // a frame of a sink since replaced
+    s->in_flight_ = false;
+    s->kick();
+  });
+}
+
+void Session::render_once(std::uint64_t ticket) {
+  std::optional<FrameTask> task = take_frame(ticket);
+  if (!task) return;
+  try {
+    deliver(render_frame(*task), *task);
   } catch (const RenderCancelled&) {
     // Preempted by a newer camera (or the server stops): nothing to send; the newer camera is
     // rendered next, into a framebuffer started afresh (a moving frame always resets, and a

@@ -54,7 +54,24 @@ class Session : public std::enable_shared_from_this<Session> {
   void kick();     // with lock_ held: schedules a render if one is due
   void preempt();  // with lock_ held: stops a refinement in progress, or a moving frame not yet half done
   void stop_running();  // with lock_ held: stops the frame being rendered, whatever it is
+  // A render task's frame, in three steps: what to render, taken under the lock (nothing when
+  // the task was overtaken or the session closed); the image, rendered without it; the frame,
+  // handed to the sink under it.
+  struct FrameTask {
+    SceneRequest scene;
+    CameraChoice camera;
+    SessionSettings settings;
+    std::uint64_t seq = 0;
+    bool moving = false, reset = false;
+    MovingQuality::Choice choice;
+    double waited_ms = 0;                // in the queue
+    bool small = false;                  // rendered below full size (a moving frame)
+    double cost_ms = 0;                  // render and encoding, once rendered
+  };
   void render_once(std::uint64_t ticket);
+  std::optional<FrameTask> take_frame(std::uint64_t ticket);
+  SessionFrame render_frame(FrameTask& t);
+  void deliver(SessionFrame frame, const FrameTask& t);
   void fail(const std::string& field, const std::string& message);
 
   const std::string id_;
