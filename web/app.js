@@ -186,11 +186,10 @@ function brushIds(brush) {
   const columns = stats.columns();
   return insideBrush(columns, brush).map((i) => columns.id[i]);
 }
-// The brush, the box and the slab together select the elements shown: a brush alone by the
-// statistics' columns, with a box or slab by the element API's spatial query (with the brush's
-// bounds as filters).
-// The filter boxes take the brush's bounds and the table adds the box, so it lists exactly what
-// the API lets through; the view shows those elements. False if nothing is selected.
+// The ids the brush, the box and the slab select together ("all" when none is set): a brush
+// alone by the statistics' columns, with a box or slab by the element API's spatial query with
+// the brush's bounds as filters, so that the table (whose filter boxes take the same bounds)
+// lists exactly what the view shows.
 async function selectedIds() {
   const brush = shared.brush, q = region.query();
   if (!Object.keys(q).length) return brush ? brushIds(brush) : "all";
