@@ -75,7 +75,7 @@ phase "unit tests under each Embree ISA" every_isa
 # survive any byte sequence and any interleaving: every unit test runs under ASan and UBSan too,
 # but for those that only repeat numerics at sanitizer speed (the million-ray stability runs, the
 # dense scans of a solid, the DNS spin-ups and the extraction of whole fields): 139 s for all of
-# them under the sanitizers, about 40 s without those (2-core EPYC).
+# them under the sanitizers, 27 s without those (2-core EPYC).
 san_dir="$build_dir/sanitize"
 sanitizer_exclusions='IntersectStability.*:TubeletIntersect.JoinedTubeletsAgreeWithADenseScanOfTheSolid'
 sanitizer_exclusions+=':GaussianRandomField.MaximaDensityMatchesBardeen:DnsSolver.*:DnsRun.*:DnsField.*'

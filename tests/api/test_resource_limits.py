@@ -14,6 +14,7 @@ import pytest
 import requests
 
 from frames import orbit_camera
+from metrics_text import metric, parse_metrics
 from server_process import TOKEN, start_server, stop_server
 
 AUTH = {"Authorization": f"Bearer {TOKEN}"}
@@ -55,13 +56,10 @@ def served(url: str) -> bool:
     return requests.get(url + "/api/v1/health", timeout=10).status_code == 200
 
 
-def metric(url: str, line_start: str) -> float:
-    """The value of the metrics line starting with LINE_START (name and labels)."""
+def rest_frames(url: str, name: str) -> float:
+    """The REST renders' count `name` (de_frames_total, de_frames_abandoned_total) on the metrics page."""
     text = requests.get(url + "/api/v1/metrics", headers=AUTH, timeout=10).text
-    for line in text.splitlines():
-        if line.startswith(line_start + " "):
-            return float(line.split()[-1])
-    raise AssertionError(f"no metric {line_start} in {text}")
+    return metric(parse_metrics(text), name, kind="rest")
 
 
 def answer_of(sock: socket.socket, timeout: float = 10) -> bytes:
@@ -253,17 +251,16 @@ def test_a_render_over_the_work_limit_is_refused(limited):
 
 def test_a_render_whose_client_went_away_is_abandoned(limited):
     _, url, _ = limited
-    abandoned = 'de_frames_abandoned_total{kind="rest"}'
-    before, done_before = metric(url, abandoned), metric(url, 'de_frames_total{kind="rest"}')
+    before, done_before = rest_frames(url, "de_frames_abandoned_total"), rest_frames(url, "de_frames_total")
     for _ in range(2):  # two abandoned renders, ~10 s of work each if they ran on
         with pytest.raises(requests.exceptions.ReadTimeout):
             requests.post(url + "/api/v1/render", json=big_render(accumulate=3), headers=AUTH, timeout=0.5)
     # Both are stopped (not finished) once the server notices the closed connections.
     deadline = time.monotonic() + 60
-    while metric(url, abandoned) < before + 2 and time.monotonic() < deadline:
+    while rest_frames(url, "de_frames_abandoned_total") < before + 2 and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert metric(url, abandoned) == before + 2
-    assert metric(url, 'de_frames_total{kind="rest"}') == done_before
+    assert rest_frames(url, "de_frames_abandoned_total") == before + 2
+    assert rest_frames(url, "de_frames_total") == done_before
     r = requests.post(url + "/api/v1/render", json={"dataset": "helix", "width": 64, "height": 48}, headers=AUTH, timeout=60)
     assert r.status_code == 200
 
@@ -368,8 +365,7 @@ def test_the_cache_bound_bounds_the_process(build_dir, tmp_path):
             warm = rss_mb(proc.pid)  # the data set's statistics and a full cache
             assert set(pool.map(render, selections[4:])) == {200}
         grown = rss_mb(proc.pid) - warm
-        cached = float(next(line.split()[1] for line in requests.get(url + "/api/v1/metrics", headers=AUTH).text.splitlines()
-                            if line.startswith("de_scene_cache_bytes ")))
+        cached = metric(parse_metrics(requests.get(url + "/api/v1/metrics", headers=AUTH, timeout=10).text), "de_scene_cache_bytes")
         assert cached <= 64 * 2 ** 20, cached
         # Before: about 700 MB more after 60 further scenes; now within the cache's own size.
         assert grown < 96, f"the process grew by {grown:.0f} MB over 60 scenes of 27 MB with a 64 MB cache"

@@ -1,9 +1,9 @@
-// Random cameras for the page's unit tests (a fixed counter-based sequence: the same cameras in
-// every run), and a closeness check that names the numbers.
+// Random numbers and cameras for the page's unit tests (a fixed counter-based sequence: the same
+// ones in every run), and a closeness check that names the numbers.
 import assert from "node:assert/strict";
 
 // A number in [0, 1) from (seed, k): SplitMix32-like mixing of the pair.
-function unit(seed, k) {
+export function unit(seed, k) {
   let h = Math.imul(seed + 1, 0x9e3779b1) ^ Math.imul(k + 1, 0x85ebca77);
   h = Math.imul(h ^ (h >>> 16), 0x7feb352d);
   h = Math.imul(h ^ (h >>> 15), 0x846ca68b);

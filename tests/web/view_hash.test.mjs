@@ -5,14 +5,12 @@ import assert from "node:assert/strict";
 import { test } from "node:test";
 
 import { formatViewHash, parseViewHash } from "../../web/view_hash.js";
+import { unit } from "./random_cameras.mjs";
 
-// A random view from a counter-based sequence (the same views in every run).
+// A random view from the tests' counter-based sequence (the same views in every run).
 function randomView(seed) {
-  let s = seed * 2654435761 + 1;
-  const next = () => {
-    s = (Math.imul(s ^ (s >>> 15), 0x2c1b3c6d) + 0x297a2d39) >>> 0;
-    return s / 4294967296;
-  };
+  let k = 0;
+  const next = () => unit(seed, k++);
   const n = 1 + Math.floor(next() * 6);
   const choice = Math.floor(next() * 4);
   return {
