@@ -12,7 +12,8 @@ configure_file(openapi_yaml.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp 
 
 de_library(de_server_transport
   SOURCES access_policy.cpp content_coding.cpp error_answer.cpp url_values.cpp element_query_parameters.cpp mjpeg_stream.cpp
-          websocket_server.cpp guarded_http_server.cpp http_api.cpp
+          websocket_server.cpp guarded_http_server.cpp request_gate.cpp
+          service_routes.cpp dataset_routes.cpp render_routes.cpp session_routes.cpp job_routes.cpp http_api.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/openapi_yaml.cpp
   USES de_server_domain
   PUBLIC PkgConfig::HTTPLIB Boost::headers)

@@ -16,6 +16,7 @@
 #include "server/domain/session_manager.h"
 #include "server/transport/access_policy.h"
 #include "server/transport/guarded_http_server.h"
+#include "server/transport/route_info.h"
 #include "server/transport/websocket_server.h"
 
 namespace de {
@@ -29,12 +30,6 @@ struct HttpOptions {
   int max_mjpeg_streams = 16;     // each holds a worker thread of the 64
   std::string public_url;         // where a proxy serves the page ("" : clients reach us directly)
   std::string public_websocket_url;  // where it serves the WebSocket port ("": under public_url)
-};
-
-struct RouteInfo {
-  std::string method;  // GET, POST, DELETE
-  std::string path;    // as the OpenAPI spec writes it: /api/v1/jobs/{id}
-  bool public_route;   // served without the token
 };
 
 class HttpApi {

@@ -50,4 +50,20 @@ std::string mjpeg_part(const SessionFrame& frame) {
   return part;
 }
 
+MjpegWriter::Step MjpegWriter::next(const Write& write) {
+  std::function<void()> done;
+  const auto frame = sink_->next(wait_, done);
+  if (!frame) {
+    if (sink_->closed()) return Step::ended;
+    if (last_part_.empty() || std::chrono::steady_clock::now() - last_at_ < resend_) return Step::going_on;
+    last_at_ = std::chrono::steady_clock::now();
+    return write(last_part_.data(), last_part_.size()) ? Step::going_on : Step::failed;
+  }
+  last_part_ = mjpeg_part(*frame);
+  last_at_ = std::chrono::steady_clock::now();
+  const bool ok = write(last_part_.data(), last_part_.size());
+  if (done) done();  // written or not, the session may render again
+  return ok ? Step::going_on : Step::failed;
+}
+
 }  // namespace de

@@ -1,13 +1,15 @@
 // The fallback for a single forwarded port: a session's frames as an MJPEG stream
 // (multipart/x-mixed-replace) on the REST port. The HTTP thread that serves the stream waits
-// here for each frame and tells the session when it has been written.
+// in MjpegWriter for each frame, writes it, and tells the session when it has been written.
 #pragma once
 
 #include <chrono>
 #include <condition_variable>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
+#include <string>
 
 #include "server/domain/frame_sink.h"
 
@@ -35,5 +37,28 @@ class MjpegSink : public FrameSink {
 // One part of the stream: boundary, headers (type, length, the frame header as X-Frame), JPEG.
 std::string mjpeg_part(const SessionFrame& frame);
 inline constexpr const char* kMjpegBoundary = "deframe";
+
+// The writing side of one stream, one step each time the HTTP server asks for the next chunk.
+// A still view sends nothing; every `resend` the last part is sent again, so that a client that
+// went away is noticed (a failed write) and its thread freed.
+class MjpegWriter {
+ public:
+  using Write = std::function<bool(const char* data, std::size_t size)>;
+  enum class Step { going_on, ended, failed };
+
+  explicit MjpegWriter(std::shared_ptr<MjpegSink> sink, std::chrono::milliseconds wait = std::chrono::milliseconds(500),
+                       std::chrono::milliseconds resend = std::chrono::seconds(5))
+      : sink_(std::move(sink)), wait_(wait), resend_(resend) {}
+
+  // Waits up to `wait` for a frame and writes its part (or the last part again, when due).
+  // ended: the session closed the stream; failed: a write failed (the client went away).
+  Step next(const Write& write);
+
+ private:
+  std::shared_ptr<MjpegSink> sink_;
+  const std::chrono::milliseconds wait_, resend_;
+  std::string last_part_;
+  std::chrono::steady_clock::time_point last_at_;
+};
 
 }  // namespace de

@@ -11,5 +11,7 @@ target_sources(de_unit_tests PRIVATE
   transport/access_policy_test.cpp
   transport/content_coding_test.cpp
   transport/error_answer_test.cpp
+  transport/mjpeg_stream_test.cpp
+  transport/request_gate_test.cpp
   transport/url_values_test.cpp
 )
