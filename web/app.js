@@ -14,23 +14,18 @@ import { createSettingsPanel } from "./settings_panel.js";
 import { createStatusLine } from "./status_line.js";
 import { cameraBasis } from "./camera_math.js";
 import { $ } from "./dom.js";
-import { formatViewHash, parseViewHash } from "./view_hash.js";
+import { formatViewHash } from "./view_hash.js";
+import { createViewState } from "./view_state.js";
 import { createViewOverlay } from "./view_overlay.js";
 
 const token = new URLSearchParams(location.search).get("token") || "";
 const api = new Api(token);
 const camera = new OrbitCamera();
 
-// What more than one panel reads or changes.
-const shared = {
-  dataset: "",
-  elements: "all",          // "all" or an array of ids
-  brush: null,              // { l0, l1, d0, d1 }: the statistics brush the elements come from, if any
-  highlight: null,          // id of the element picked (or found), drawn highlighted
-  size: [960, 640],         // rendered pixels
-  detail: null,             // GET /datasets/{name}: bounds of the centres, metadata (its domain)
-  picked: null,             // the last picked point (world), for "box at pick"
-};
+// What more than one panel reads or changes, and the URL hash that reopens it (view_state.js).
+const viewState = createViewState(currentHash);
+const shared = viewState.state;
+const writeHash = viewState.changed;
 // A box, context and cut from a link, applied once the data set's details are in.
 let linkedBox = null, linkedFaint = false, linkedCut = null;
 
@@ -39,8 +34,7 @@ let linkedBox = null, linkedFaint = false, linkedCut = null;
 let stats = null, insideBrush = null, applyingSelection = false;
 
 // --- the URL hash (web/view_hash.js): what a link reopens ---
-function readHash() {
-  const v = parseViewHash(location.hash);
+function readHash(v) {
   if (v.dataset) shared.dataset = v.dataset;
   shared.brush = v.brush;
   shared.elements = v.elements;
@@ -49,23 +43,12 @@ function readHash() {
   linkedCut = v.cut;
   if (v.camera) camera.decode(v.camera);
 }
-let hashTimer = 0;
 function currentHash() {
   return formatViewHash({
     dataset: shared.dataset, elements: shared.elements, brush: shared.brush, box: region.boxParameter(),
     selects: Object.keys(region.query()).length > 0, faint: region.context() === "faint", cut: region.cutParameter(),
     camera: camera.known ? camera.encode() : "",
   });
-}
-// Written 150 ms after the last change (a drag changes it at every step); the body's
-// data-hash-pending is "true" until then, for tests that wait for the final hash.
-function writeHash() {
-  clearTimeout(hashTimer);
-  document.body.dataset.hashPending = "true";
-  hashTimer = setTimeout(() => {
-    history.replaceState(null, "", `${location.pathname}${location.search}${currentHash()}`);
-    document.body.dataset.hashPending = "false";
-  }, 150);
 }
 
 const statusLine = createStatusLine();
@@ -266,32 +249,68 @@ const view = createLiveView({
 const focus = createElementFocus({ shared, api, camera, showError, sendCamera: () => view.sendCamera() });
 const views = createNamedViews({ shared, currentHash });
 
+// The link's box, cut and context, brush and selection, applied to the data set's details
+// (and its statistics loaded when `newDataset`); then what the elements list shows.
+async function applyLinked(newDataset) {
+  $("context-faint").checked = linkedFaint;
+  if (linkedBox) region.restoreBox(linkedBox);
+  else region.switchOffBox();
+  if (linkedCut) region.restoreCut(linkedCut);
+  else region.removeCut();
+  if (stats) {
+    if (newDataset) await stats.load(shared.dataset);
+    stats.setBrush(shared.brush);
+    if (shared.brush && !stats.columns()) shared.brush = null;
+  } else {
+    shared.brush = null;
+  }
+  if (shared.brush || Object.keys(region.query()).length) {
+    const ids = await selectedIds();
+    if (ids.length) shared.elements = ids;
+    else shared.brush = null;
+  }
+  if (stats) stats.mark(shared.elements);
+  await data.setFilters(shared.brush);
+}
+
+// A view opened from outside while the page runs (a named view, the address bar, back): the
+// page takes it as it would at its start, and the running session is told.
+async function openView(v) {
+  if (v.dataset && ![...$("dataset").options].some((o) => o.value === v.dataset && !o.disabled)) {
+    showError(`The link names a data set this server does not have: "${v.dataset}".`);
+    return;
+  }
+  const before = shared.dataset;
+  readHash(v);
+  const newDataset = shared.dataset !== before;
+  if (newDataset) {
+    $("dataset").value = shared.dataset;
+    shared.highlight = null;
+    shared.picked = null;
+    shared.detail = null;
+    region.reset();
+    views.list();
+    await loadDetail();
+  }
+  await applyLinked(newDataset);
+  settings.sendScene();
+  settings.sendSettings();
+  if (v.camera) view.sendCamera();
+  else view.fit();
+}
+let opening = Promise.resolve();
+viewState.onOpen((v) => {
+  opening = opening.then(() => openView(v)).catch((e) => showError(`Cannot open the view: ${e.message}`));
+});
+
 async function main() {
-  readHash();
+  readHash(viewState.linked());
   await createStatistics();
   try {
     await data.loadDatasets();
     views.list();
     await loadDetail();
-    if (linkedFaint) $("context-faint").checked = true;
-    if (linkedBox) region.restoreBox(linkedBox);
-    if (linkedCut) region.restoreCut(linkedCut);
-    if (stats) {
-      await stats.load(shared.dataset);
-      if (shared.brush) {
-        stats.setBrush(shared.brush);
-        if (!stats.columns()) shared.brush = null;
-      }
-    } else {
-      shared.brush = null;
-    }
-    if (shared.brush || Object.keys(region.query()).length) {
-      const ids = await selectedIds();
-      if (ids.length) shared.elements = ids;
-      else shared.brush = null;
-    }
-    if (stats) stats.mark(shared.elements);
-    await data.setFilters(shared.brush);
+    await applyLinked(true);
     await stream.start();
     writeHash();
   } catch (e) {

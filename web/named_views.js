@@ -23,12 +23,7 @@ export function createNamedViews({ shared, currentHash }) {
       const a = document.createElement("a");
       a.href = `${location.pathname}${location.search}${v.hash}`;
       a.textContent = v.name;
-      a.className = "view-link";
-      a.addEventListener("click", (e) => {  // the same page with another hash: open it afresh
-        e.preventDefault();
-        history.replaceState(null, "", a.href);
-        location.reload();
-      });
+      a.className = "view-link";  // the same page with another hash: the page opens it in place (view_state.js)
       const del = Object.assign(document.createElement("button"), { textContent: "×", title: `forget "${v.name}"` });
       del.addEventListener("click", () => {
         store(load().filter((w) => w.name !== v.name));

@@ -134,6 +134,12 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
     $("clip-thickness").disabled = $("slab-select").disabled = mode !== "slab";
     $("slab-select").checked = mode === "slab" && v[6] === 1;
   }
+  // A link without a cut: none (the page's own state, nothing sent).
+  function removeCut() {
+    $("clip-mode").value = "none";
+    $("clip-thickness").disabled = $("slab-select").disabled = true;
+    $("slab-select").checked = false;
+  }
   // A new data set: the box is placed afresh and nothing is selected by place; the cut stays as
   // set (moved over the new extent).
   function reset() {
@@ -176,7 +182,7 @@ export function createRegionPanel({ bounds, viewDirection, onClip, onBox, onCont
   $("clip-thickness").disabled = $("slab-select").disabled = true;
 
   return {
-    clip, box, boxParameter, query, moveBoxTo, restoreBox, switchOffBox, reset, cutParameter, restoreCut,
+    clip, box, boxParameter, query, moveBoxTo, restoreBox, switchOffBox, reset, cutParameter, restoreCut, removeCut,
     context: () => ($("context-faint").checked ? "faint" : "hidden"),
     showDomain: () => $("domain-box").checked,
   };

@@ -2,7 +2,8 @@
 (the camera's target is the centre of the element's bounding sphere, worked out here from its
 samples), a picked element is highlighted in the frames and can be isolated or flown to, an
 unknown id is named; a named view
-is listed for its data set and its link restores camera and selection."""
+is listed for its data set and its link restores camera and selection in the page as it runs
+(no reload), as does a hash changed from outside (the address bar, back)."""
 import math
 import re
 import urllib.parse
@@ -11,7 +12,7 @@ import requests
 from test_view_overlay import camera_from_hash
 
 from browser_server import TOKEN
-from page_state import open_view, wait_hash, wait_settled
+from page_state import hash_part, open_view, wait_hash, wait_settled
 
 
 def sphere(server, dataset, element):
@@ -113,11 +114,13 @@ def test_a_named_view_link_restores_camera_and_selection(page, server):
     page.locator("#elements tbody tr").nth(9).click()
     page.wait_for_function(f"location.hash !== {saved!r}")
     page.keyboard.press("ArrowLeft")
+    page.evaluate("window.pageOpenedOnce = true")  # gone if the page were loaded again
     link.click()
     page.wait_for_function("Number(document.querySelector('#view').dataset.frames || 0) > 0")
     wait_settled(page)
     wait_hash(page)
     assert urllib.parse.unquote(page.evaluate("location.hash")) == urllib.parse.unquote(saved)
+    assert page.evaluate("window.pageOpenedOnce === true"), "the named view reloaded the page"
     el = re.search(r"el=([^&]*)", saved).group(1)
     shown = page.eval_on_selector_all("#elements tbody tr.shown", "rs => rs.map(r => r.dataset.id)")
     assert shown == [el]
@@ -125,3 +128,30 @@ def test_a_named_view_link_restores_camera_and_selection(page, server):
     page.select_option("#dataset", "helix")
     page.wait_for_function("location.hash.includes('ds=helix')")
     assert page.locator("#views a").count() == 0
+
+
+def test_a_hash_changed_from_outside_opens_its_view_in_the_page(page, server):
+    open_view(page, server, "#ds=population", settled=True)
+    wait_hash(page, "location.hash.includes('cam=')")
+    first = page.evaluate("location.hash")
+    page.evaluate("window.pageOpenedOnce = true")
+    # The address bar: another data set, one element, a camera of its own.
+    element = str(requests.get(f"{server.url}/api/v1/datasets/helix/elements", verify=False,
+                               headers={"Authorization": f"Bearer {TOKEN}"}).json()["elements"][0]["id"])
+    cam = "0,0,0,40,0.5,0.3,45"
+    page.evaluate(f"location.hash = '#ds=helix&el={element}&cam={cam}'")
+    page.wait_for_function("document.querySelector('#dataset').value === 'helix'")
+    wait_settled(page)
+    wait_hash(page)
+    assert hash_part(page, "ds") == "helix"
+    assert hash_part(page, "el") == element
+    assert urllib.parse.unquote(hash_part(page, "cam")) == cam
+    shown = page.eval_on_selector_all("#elements tbody tr.shown", "rs => rs.map(r => r.dataset.id)")
+    assert shown == [element]
+    # Back: the first view again, in the same page.
+    page.go_back()
+    page.wait_for_function("document.querySelector('#dataset').value === 'population'")
+    wait_settled(page)
+    wait_hash(page)
+    assert urllib.parse.unquote(page.evaluate("location.hash")) == urllib.parse.unquote(first)
+    assert page.evaluate("window.pageOpenedOnce === true")
