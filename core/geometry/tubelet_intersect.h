@@ -157,202 +157,249 @@ inline bool surely_missed(const Tubelet& tb, const Vec3f& org, const Vec3f& dir,
   return std::max(va, vb) < vlo - m || std::min(va, vb) > vhi + m;
 }
 
+// The ray in the tubelet's frame (the header's h, f, g, e), in Real.
+template <class Real>
+struct FrameRay {
+  Real hx, hy, f;  // origin − c0 across and along the axis
+  Real gx, gy, e;  // direction across and along the axis
+};
+
+template <class Real>
+FrameRay<Real> frame_ray(const Tubelet& tb, const Vec3f& org, const Vec3f& dir) {
+  using V = Vec3<Real>;
+  const V ro = V(org) - V(tb.c0);
+  const V rd(dir), u1(tb.u1), u2(tb.u2), ax(tb.t);
+  return {dot(ro, u1), dot(ro, u2), dot(ro, ax), dot(rd, u1), dot(rd, u2), dot(rd, ax)};
+}
+
+// The nearest hit so far: t, the normal in the frame (across, across, along), v, on a face.
+template <class Real>
+struct FrameHit {
+  Real t = std::numeric_limits<Real>::infinity();
+  Real n[3] = {0, 0, 0};
+  Real v = 0;
+  bool cap = false;
+};
+
+// The section matrix along the axis: interpolated in [0, L], the end sections held beyond.
+template <class Real>
+struct Sections {
+  explicit Sections(const Tubelet& tb) : m0(sym2_cast<Real>(tb.m0)), m1(sym2_cast<Real>(tb.m1)), dm(tb.template slope<Real>()), L(tb.length) {}
+  Sym2<Real> at(Real v) const { return v <= 0 ? m0 : (v >= L ? m1 : m0 + v * dm); }
+  Sym2<Real> m0, m1, dm;
+  Real L;
+};
+
+// Most calls are misses: a ray that passes the axis farther than the radius bound misses the
+// walls and faces (which lie within it), though not a round joint's spheroid.
+template <class Real>
+bool beyond_radius_bound(const Tubelet& tb, const FrameRay<Real>& r) {
+  const Real R = tb.radius_bound, gg = r.gx * r.gx + r.gy * r.gy;
+  const Real hg = r.hx * r.gx + r.hy * r.gy, hh = r.hx * r.hx + r.hy * r.hy;
+  // Squared closest distance to the axis: |h|² − (h·g)²/|g|² (or |h|² for rays along it).
+  return gg > 0 ? (hh * gg - hg * hg > R * R * gg) : (hh > R * R);
+}
+
+// Step 1a: the ray's interval within the clip region, four half-spaces α + t·β ≥ 0: the slab's
+// two faces and the two joint planes (tested only when tilted; a flat one is the slab's face).
+// Faces 0 and 1 close the start, 2 and 3 the end; a span's inner ends are no faces (−1: no cap
+// there) and overlap their neighbours'.
+template <class Real>
+struct ClipRegion {
+  Real lo, hi;
+  int lo_face = -1, hi_face = -1;  // the face the ray enters and leaves by (−1: none)
+  bool empty = false;              // a ray parallel to a face and outside it
+  Real span_lo, span_hi;           // the span's part of the axis, overlap included
+  bool holds_ray() const { return !empty && lo <= hi; }
+};
+
+template <class Real>
+inline ClipRegion<Real> clip_region(const Tubelet& tb, const FrameRay<Real>& r, Real tnear, Real tfar, const TubeletSpan& span) {
+  ClipRegion<Real> c{tnear, tfar, -1, -1, false, Real(tb.vmin), Real(tb.vmax)};
+  auto clip = [&c](Real alpha, Real beta, int face) {
+    if (beta > 0) {
+      const Real t = -alpha / beta;
+      if (t > c.lo) { c.lo = t; c.lo_face = face; }
+    } else if (beta < 0) {
+      const Real t = -alpha / beta;
+      if (t < c.hi) { c.hi = t; c.hi_face = face; }
+    } else if (alpha < 0) {
+      c.empty = true;
+    }
+  };
+  const Real ks[2] = {tb.start.tilt_x, tb.start.tilt_y}, ke[2] = {tb.end.tilt_x, tb.end.tilt_y};
+  clip(r.f - Real(tb.vmin), r.e, 0);
+  if (ks[0] != 0 || ks[1] != 0) clip(r.f - Real(tb.start.offset) - ks[0] * r.hx - ks[1] * r.hy, r.e - ks[0] * r.gx - ks[1] * r.gy, 1);
+  clip(Real(tb.vmax) - r.f, -r.e, 2);
+  if (ke[0] != 0 || ke[1] != 0) clip(Real(tb.end.offset) + ke[0] * r.hx + ke[1] * r.hy - r.f, ke[0] * r.gx + ke[1] * r.gy - r.e, 3);
+  if (!span.first || !span.last) {
+    const Real overlap = Real(kSpanOverlap) * (Real(span.v_hi) - Real(span.v_lo));
+    if (!span.first) clip(r.f - (c.span_lo = Real(span.v_lo) - overlap), r.e, -1);
+    if (!span.last) clip((c.span_hi = Real(span.v_hi) + overlap) - r.f, -r.e, -1);
+  }
+  return c;
+}
+
+// Steps 1b and 1c: where a wall root may lie: the clip region within the bounding cylinder
+// |h + t·g| ≤ R and within the elliptic cylinders of the two end sections, whose union holds
+// every section (tubelet.h): tighter than the circle for eccentric sections.
+template <class Real>
+struct WallWindow {
+  bool open = false;
+  Real lo = 0, hi = 0;
+  Real tc = 0;  // where the ray comes closest to the axis
+  // The crossings of the end sections' elliptic cylinders, relative to tc: beyond [0, L] they
+  // are the wall itself.
+  Real cyl[2][2] = {{std::numeric_limits<Real>::infinity(), -std::numeric_limits<Real>::infinity()},
+                    {std::numeric_limits<Real>::infinity(), -std::numeric_limits<Real>::infinity()}};
+};
+
+template <class Real>
+inline WallWindow<Real> wall_window(const Tubelet& tb, const FrameRay<Real>& r, const ClipRegion<Real>& clip, const Sections<Real>& sections,
+                             Real nearest) {
+  constexpr Real kInf = std::numeric_limits<Real>::infinity();
+  WallWindow<Real> w;
+  if (!clip.holds_ray()) return w;
+  const Real R = tb.radius_bound, gg = r.gx * r.gx + r.gy * r.gy;
+  Real lo = clip.lo, hi = clip.hi;
+  if (gg > 0) {
+    const Real inv_gg = Real(1) / gg;
+    w.tc = -(r.hx * r.gx + r.hy * r.gy) * inv_gg;
+    const Real px = r.hx + w.tc * r.gx, py = r.hy + w.tc * r.gy;  // closest approach to the axis
+    const Real miss2 = R * R - (px * px + py * py);
+    const Real half = miss2 < 0 ? Real(0) : std::sqrt(miss2 * inv_gg);
+    lo = std::max(lo, w.tc - half);
+    hi = std::min(hi, w.tc + half);
+    // Most rays that reach this far pass a neighbour of the tubelet they hit: through its
+    // cylinder but outside its slab. They end here, before the end sections' quadratics.
+    if (miss2 < 0 || lo > hi) return w;
+    // Step 1c, solved about tc, where the offset from the axis is at most R, so the quadratics
+    // are well conditioned.
+    const Real v_ends[2] = {std::clamp(clip.span_lo, Real(0), sections.L), std::clamp(clip.span_hi, Real(0), sections.L)};
+    Real elo = kInf, ehi = -kInf;
+    for (int end = 0; end < 2; ++end) {
+      const Sym2<Real> M = sections.at(v_ends[end]);
+      Real roots[2];
+      if (solve_half_quadratic(M.quad(r.gx, r.gy), M.bilinear(r.gx, r.gy, px, py), M.quad(px, py) - Real(1), roots) == 0) continue;
+      w.cyl[end][0] = roots[0];
+      w.cyl[end][1] = roots[1];
+      elo = std::min(elo, roots[0]);
+      ehi = std::max(ehi, roots[1]);
+    }
+    if (!(elo <= ehi)) return w;
+    const Real pad = Real(1e-9) * (ehi - elo) + Real(4) * std::numeric_limits<Real>::epsilon() * std::fabs(w.tc);
+    lo = std::max(lo, w.tc + elo - pad);
+    hi = std::min(hi, w.tc + ehi + pad);
+  } else if (r.hx * r.hx + r.hy * r.hy > R * R) {
+    return w;
+  }
+  w.open = lo <= hi && lo < nearest;
+  w.lo = lo;
+  w.hi = hi;
+  return w;
+}
+
+// Steps 2 and 3: the nearest root of the wall in the window, part by part in the order the ray
+// meets them (v < 0 and v > L only at mitred ends, with the end sections held constant).
+// Inlined by force: called out of line, it cost 2.4% more instructions in de-render --bench.
+template <class Real, CubicMethod Method>
+[[gnu::always_inline]] inline void nearest_wall_hit(const Tubelet& tb, const FrameRay<Real>& r, const Sections<Real>& sections, const WallWindow<Real>& w,
+                      FrameHit<Real>& best) {
+  const Real L = sections.L, gg = r.gx * r.gx + r.gy * r.gy;
+  Real cuts[4] = {w.lo, w.hi, w.hi, w.hi};
+  int n = 1;
+  if (r.e != 0 && (tb.vmin < 0 || tb.vmax > L)) {  // only a mitred end reaches beyond [0, L]
+    const Real inv_e = Real(1) / r.e;
+    for (const Real vk : {Real(0), L}) {
+      const Real tk = (vk - r.f) * inv_e;
+      if (tk > w.lo && tk < w.hi) cuts[n++] = tk;
+    }
+    if (n == 3 && cuts[2] < cuts[1]) std::swap(cuts[1], cuts[2]);
+  }
+  cuts[n] = w.hi;
+  const Sym2<Real> zero{0, 0, 0};
+  for (int i = 0; i < n && cuts[i] < best.t; ++i) {
+    const Real a = cuts[i], b = std::min(cuts[i + 1], best.t);
+    if (!(b >= a)) continue;
+    const Real t0 = Real(0.5) * (a + b);
+    const Real Hx = r.hx + t0 * r.gx, Hy = r.hy + t0 * r.gy, F0 = r.f + t0 * r.e;
+    const bool interpolated = F0 > 0 && F0 < L;
+    const Sym2<Real> slope = interpolated ? sections.dm : zero;
+    const Sym2<Real> Cm = sections.at(F0);
+    Real s;
+    if (interpolated || gg == 0) {
+      if (!first_wall_root<Real, Method>(r.gx, r.gy, Hx, Hy, Cm, r.e * slope, a - t0, b - t0, t0, s)) continue;
+    } else {
+      // Beyond [0, L] the wall is the end section's elliptic cylinder, already crossed in step
+      // 1c: its first crossing in [a, b].
+      const Real* c = w.cyl[F0 <= 0 ? 0 : 1];
+      const Real c0 = w.tc + c[0], c1 = w.tc + c[1];
+      if (c0 >= a && c0 <= b) s = c0 - t0;
+      else if (c1 >= a && c1 <= b) s = c1 - t0;
+      else continue;
+    }
+    best.t = t0 + s;
+    const Real wx = Hx + s * r.gx, wy = Hy + s * r.gy;
+    best.v = F0 + s * r.e;
+    const Sym2<Real> M = Cm + (s * r.e) * slope;
+    best.n[0] = Real(2) * (M.a * wx + M.b * wy);
+    best.n[1] = Real(2) * (M.b * wx + M.c * wy);
+    best.n[2] = slope.quad(wx, wy);
+    best.cap = false;
+    return;
+  }
+}
+
+// Closed faces: hit where the ray enters or leaves the clip region inside the section.
+template <class Real>
+inline void nearest_face_hit(const Tubelet& tb, const FrameRay<Real>& r, const ClipRegion<Real>& clip, const Sections<Real>& sections,
+                      Real tnear, Real tfar, FrameHit<Real>& best) {
+  if (tb.caps == 0 || !clip.holds_ray()) return;
+  for (const auto& [t_face, face] : {std::pair{clip.lo, clip.lo_face}, std::pair{clip.hi, clip.hi_face}}) {
+    if (face < 0 || !(t_face > tnear && t_face < tfar && t_face < best.t)) continue;
+    if (!(tb.caps & (face < 2 ? Tubelet::kCapAtMin : Tubelet::kCapAtMax))) continue;
+    const Real wx = r.hx + t_face * r.gx, wy = r.hy + t_face * r.gy, vc = r.f + t_face * r.e;
+    if (sections.at(vc).quad(wx, wy) > Real(1)) continue;
+    best.t = t_face;
+    best.v = vc;
+    best.cap = true;
+    // The face's outward normal in the frame: the slab's ±axis, a joint plane's tilted one.
+    const Real n[4][2] = {{0, 0}, {tb.start.tilt_x, tb.start.tilt_y}, {0, 0}, {-Real(tb.end.tilt_x), -Real(tb.end.tilt_y)}};
+    best.n[0] = n[face][0];
+    best.n[1] = n[face][1];
+    best.n[2] = face < 2 ? Real(-1) : Real(1);
+  }
+}
+
 }  // namespace tubelet_detail
 
 // Steps 1–4 (no float pre-test): what intersect_tubelet does once step 0 lets a ray through.
 template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
 bool intersect_tubelet_exact(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
                              TubeletHit& hit, const TubeletSpan& span = TubeletSpan::whole()) {
-  using V = Vec3<Real>;
-  constexpr Real kInf = std::numeric_limits<Real>::infinity();
-  const V ro = V(org) - V(tb.c0);
-  const V rd(dir), u1(tb.u1), u2(tb.u2), ax(tb.t);
-  const Real hx = dot(ro, u1), hy = dot(ro, u2), f = dot(ro, ax);
-  const Real gx = dot(rd, u1), gy = dot(rd, u2), e = dot(rd, ax);
-  const Real vmin = tb.vmin, vmax = tb.vmax, L = tb.length;
+  using namespace tubelet_detail;
+  const FrameRay<Real> r = frame_ray<Real>(tb, org, dir);
+  const bool joint = tb.joint.present() && span.last;
+  if (!joint && beyond_radius_bound(tb, r)) return false;
 
-  // Most calls are misses: reject a ray that passes the axis farther than the radius bound
-  // before anything else (walls and faces lie within it; a round joint's spheroid may not).
-  {
-    const Real R = tb.radius_bound, gg = gx * gx + gy * gy;
-    const Real hg = hx * gx + hy * gy, hh = hx * hx + hy * hy;
-    // Squared closest distance to the axis: |h|² − (h·g)²/|g|² (or |h|² for rays along it).
-    const bool outside = gg > 0 ? (hh * gg - hg * hg > R * R * gg) : (hh > R * R);
-    if (outside && !(tb.joint.present() && span.last)) return false;
-  }
-
-  Real best = kInf;   // the nearest hit so far
-  Real nb[3] = {0, 0, 0};  // its normal in the frame
-  Real v_best = 0;
-  bool cap = false;
-  if (tb.joint.present() && span.last) {
-    Real ts, n[3];
-    if (tubelet_detail::spheroid_hit<Real>(tb, hx, hy, f, gx, gy, e, Real(tnear), Real(tfar), ts, n)) {
-      best = ts;
-      nb[0] = n[0]; nb[1] = n[1]; nb[2] = n[2];
-      v_best = L;
-    }
-  }
-
-  // Step 1a: the clip region, four half-spaces α + t·β ≥ 0: the slab's two faces and the two
-  // joint planes (tested only when tilted; a flat one is the slab's face). Faces 0 and 1 close
-  // the start, 2 and 3 the end.
-  Real lo = tnear, hi = tfar;
-  int lo_face = -1, hi_face = -1;
-  const Real ks[2] = {tb.start.tilt_x, tb.start.tilt_y}, ke[2] = {tb.end.tilt_x, tb.end.tilt_y};
-  const bool start_tilted = ks[0] != 0 || ks[1] != 0, end_tilted = ke[0] != 0 || ke[1] != 0;
-  bool empty = false;
-  auto clip = [&](Real alpha, Real beta, int face) {
-    if (beta > 0) {
-      const Real t = -alpha / beta;
-      if (t > lo) { lo = t; lo_face = face; }
-    } else if (beta < 0) {
-      const Real t = -alpha / beta;
-      if (t < hi) { hi = t; hi_face = face; }
-    } else if (alpha < 0) {
-      empty = true;
-    }
-  };
-  clip(f - vmin, e, 0);
-  if (start_tilted) clip(f - Real(tb.start.offset) - ks[0] * hx - ks[1] * hy, e - ks[0] * gx - ks[1] * gy, 1);
-  clip(vmax - f, -e, 2);
-  if (end_tilted) clip(Real(tb.end.offset) + ke[0] * hx + ke[1] * hy - f, ke[0] * gx + ke[1] * gy - e, 3);
-  // A span's inner ends are no faces (face −1: no cap there), and overlap their neighbours'.
-  Real span_lo = vmin, span_hi = vmax;
-  if (!span.first || !span.last) {
-    const Real overlap = Real(kSpanOverlap) * (Real(span.v_hi) - Real(span.v_lo));
-    if (!span.first) clip(f - (span_lo = Real(span.v_lo) - overlap), e, -1);
-    if (!span.last) clip((span_hi = Real(span.v_hi) + overlap) - f, -e, -1);
-  }
-  const Real clip_lo = lo, clip_hi = hi;
-  const Sym2<Real> m0 = sym2_cast<Real>(tb.m0);
-  const Sym2<Real> dm = tb.template slope<Real>();
-  auto section_at = [&](Real v) {
-    return v <= 0 ? m0 : (v >= L ? sym2_cast<Real>(tb.m1) : m0 + v * dm);
-  };
-  const Real v_lo = std::clamp(span_lo, Real(0), L), v_hi = std::clamp(span_hi, Real(0), L);
-
-  // Step 1b: the bounding cylinder |h + t·g| ≤ R, and where the ray comes closest to the axis.
-  const Real R = tb.radius_bound;
-  const Real gg = gx * gx + gy * gy;
-  bool wall = !empty && lo <= hi;
-  // The crossings of the end sections' elliptic cylinders (relative to tc): beyond [0, L] they
-  // are the wall itself.
-  Real tc = 0, cyl[2][2] = {{kInf, -kInf}, {kInf, -kInf}};
-  if (wall && gg > 0) {
-    const Real inv_gg = Real(1) / gg;
-    tc = -(hx * gx + hy * gy) * inv_gg;
-    const Real px = hx + tc * gx, py = hy + tc * gy;  // closest approach to the axis
-    const Real miss2 = R * R - (px * px + py * py);
-    const Real half = miss2 < 0 ? Real(0) : std::sqrt(miss2 * inv_gg);
-    lo = std::max(lo, tc - half);
-    hi = std::min(hi, tc + half);
-    // Most rays that reach this far pass a neighbour of the tubelet they hit: through its
-    // cylinder but outside its slab. They end here, before the end sections' quadratics.
-    if (miss2 < 0 || lo > hi) {
-      wall = false;
-    } else {
-      // Step 1c: the elliptic cylinders of the two end sections, whose union holds every
-      // section (tubelet.h): tighter than the circle for eccentric sections. Solved about tc,
-      // where the offset from the axis is at most R, so the quadratics are well conditioned.
-      Real elo = kInf, ehi = -kInf;
-      for (int end = 0; end < 2; ++end) {
-        const Sym2<Real> M = section_at(end == 0 ? v_lo : v_hi);
-        Real r[2];
-        if (solve_half_quadratic(M.quad(gx, gy), M.bilinear(gx, gy, px, py), M.quad(px, py) - Real(1), r) == 0) continue;
-        cyl[end][0] = r[0];
-        cyl[end][1] = r[1];
-        elo = std::min(elo, r[0]);
-        ehi = std::max(ehi, r[1]);
-      }
-      if (!(elo <= ehi)) {
-        wall = false;
-      } else {
-        const Real pad = Real(1e-9) * (ehi - elo) + Real(4) * std::numeric_limits<Real>::epsilon() * std::fabs(tc);
-        lo = std::max(lo, tc + elo - pad);
-        hi = std::min(hi, tc + ehi + pad);
-      }
-    }
-  } else if (wall && hx * hx + hy * hy > R * R) {
-    wall = false;
-  }
-  wall = wall && lo <= hi && lo < best;
-
-  // Steps 2 and 3: the nearest root of the hull, part by part in the order the ray meets them
-  // (v < 0 and v > L only at mitred ends, with the end sections held constant).
-  if (wall) {
-    Real cuts[4] = {lo, hi, hi, hi};
-    int n = 1;
-    if (e != 0 && (vmin < 0 || vmax > L)) {  // only a mitred end reaches beyond [0, L]
-      const Real inv_e = Real(1) / e;
-      for (const Real vk : {Real(0), L}) {
-        const Real tk = (vk - f) * inv_e;
-        if (tk > lo && tk < hi) cuts[n++] = tk;
-      }
-      if (n == 3 && cuts[2] < cuts[1]) std::swap(cuts[1], cuts[2]);
-    }
-    cuts[n] = hi;
-    const Sym2<Real> zero{0, 0, 0};
-    for (int i = 0; i < n && cuts[i] < best; ++i) {
-      const Real a = cuts[i], b = std::min(cuts[i + 1], best);
-      if (!(b >= a)) continue;
-      const Real t0 = Real(0.5) * (a + b);
-      const Real Hx = hx + t0 * gx, Hy = hy + t0 * gy, F0 = f + t0 * e;
-      const bool interpolated = F0 > 0 && F0 < L;
-      const Sym2<Real> slope = interpolated ? dm : zero;
-      const Sym2<Real> Cm = section_at(F0);
-      Real s;
-      if (interpolated || gg == 0) {
-        if (!tubelet_detail::first_wall_root<Real, Method>(gx, gy, Hx, Hy, Cm, e * slope, a - t0, b - t0, t0, s)) continue;
-      } else {
-        // Beyond [0, L] the wall is the end section's elliptic cylinder, already crossed in
-        // step 1c: its first crossing in [a, b].
-        const Real* r = cyl[F0 <= 0 ? 0 : 1];
-        const Real c0 = tc + r[0], c1 = tc + r[1];
-        if (c0 >= a && c0 <= b) s = c0 - t0;
-        else if (c1 >= a && c1 <= b) s = c1 - t0;
-        else continue;
-      }
-      best = t0 + s;
-      const Real wx = Hx + s * gx, wy = Hy + s * gy;
-      v_best = F0 + s * e;
-      const Sym2<Real> M = Cm + (s * e) * slope;
-      nb[0] = Real(2) * (M.a * wx + M.b * wy);
-      nb[1] = Real(2) * (M.b * wx + M.c * wy);
-      nb[2] = slope.quad(wx, wy);
-      cap = false;
-      break;
-    }
-  }
-
-  // Closed faces: hit where the ray enters or leaves the clip region inside the section.
-  if (tb.caps != 0 && !empty && clip_lo <= clip_hi) {
-    for (const auto& [t_face, face] : {std::pair{clip_lo, lo_face}, std::pair{clip_hi, hi_face}}) {
-      if (face < 0 || !(t_face > Real(tnear) && t_face < Real(tfar) && t_face < best)) continue;
-      if (!(tb.caps & (face < 2 ? Tubelet::kCapAtMin : Tubelet::kCapAtMax))) continue;
-      const Real wx = hx + t_face * gx, wy = hy + t_face * gy, vc = f + t_face * e;
-      if (section_at(vc).quad(wx, wy) > Real(1)) continue;
-      best = t_face;
-      v_best = vc;
-      cap = true;
-      switch (face) {
-        case 0: nb[0] = 0; nb[1] = 0; nb[2] = -1; break;
-        case 1: nb[0] = ks[0]; nb[1] = ks[1]; nb[2] = -1; break;
-        case 2: nb[0] = 0; nb[1] = 0; nb[2] = 1; break;
-        default: nb[0] = -ke[0]; nb[1] = -ke[1]; nb[2] = 1; break;
-      }
-    }
-  }
-  if (!(best < kInf)) return false;
-  if (!(best > Real(tnear) && best < Real(tfar))) return false;
+  FrameHit<Real> best;
+  if (joint && spheroid_hit<Real>(tb, r.hx, r.hy, r.f, r.gx, r.gy, r.e, Real(tnear), Real(tfar), best.t, best.n))
+    best.v = tb.length;
+  const ClipRegion<Real> clip = clip_region(tb, r, Real(tnear), Real(tfar), span);
+  const Sections<Real> sections(tb);
+  const WallWindow<Real> window = wall_window(tb, r, clip, sections, best.t);
+  if (window.open) nearest_wall_hit<Real, Method>(tb, r, sections, window, best);
+  nearest_face_hit(tb, r, clip, sections, Real(tnear), Real(tfar), best);
+  if (!(best.t > Real(tnear) && best.t < Real(tfar))) return false;  // no hit: best.t is ∞
 
   // Step 4: the normal, back in world space.
-  const V n_world = nb[0] * u1 + nb[1] * u2 + nb[2] * ax;
-  hit.t = float(best);
+  using V = Vec3<Real>;
+  const V n_world = best.n[0] * V(tb.u1) + best.n[1] * V(tb.u2) + best.n[2] * V(tb.t);
+  hit.t = float(best.t);
   if (!(hit.t > tnear && hit.t < tfar)) return false;  // rounding to float may reach an end
   hit.normal = Vec3f(n_world);
-  hit.v = float(v_best);
-  hit.cap = cap;
+  hit.v = float(best.v);
+  hit.cap = best.cap;
   return true;
 }
 
