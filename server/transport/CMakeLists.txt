@@ -18,3 +18,9 @@ de_library(de_server_transport
   USES de_server_domain
   PUBLIC PkgConfig::HTTPLIB Boost::headers)
 target_compile_definitions(de_server_transport PRIVATE DE_VERSION="${PROJECT_VERSION}")
+
+# Boost.Beast's templates under the sanitizers are the sanitizer build's longest compile (about
+# 250 s at -O1 on 2 cores, a third less at -O0); the WebSocket code runs only briefly in tests.
+if(DE_SANITIZE)
+  set_source_files_properties(websocket_server.cpp PROPERTIES COMPILE_OPTIONS -O0)
+endif()
