@@ -393,29 +393,26 @@ void wedge_box(const Tubelet& tb, bool at_start, Vec3d& lo, Vec3d& hi) {
 
 }  // namespace
 
-Box3f tubelet_bounds(const Tubelet& tb, const TubeletSpan& span) {
+Box3f tubelet_bounds(const Tubelet& tb) {
   const Vec3d c0(tb.c0), t(tb.t);
-  // The part within [0, L] (clipped to the slab and the span): the end ellipses swept along
+  // The part within [0, L] (clipped to the slab): the end ellipses swept along
   // the axis; the parts beyond it at a mitred end: their wedges. A joined end reaches past
   // [0, L] by its overlap (the plane's offset on the axis): what of the wedge lies on the other
   // half of the section lies within that reach, so the swept part takes it in.
-  double va = std::max(double(tb.vmin), std::min(0.0, double(tb.start.offset)));
-  double vb = std::min(double(tb.vmax), std::max(double(tb.length), double(tb.end.offset)));
-  const double overlap = kSpanOverlap * (double(span.v_hi) - double(span.v_lo));
-  if (!span.first) va = std::clamp(double(span.v_lo) - overlap, va, vb);
-  if (!span.last) vb = std::clamp(double(span.v_hi) + overlap, va, vb);
+  const double va = std::max(double(tb.vmin), std::min(0.0, double(tb.start.offset)));
+  const double vb = std::min(double(tb.vmax), std::max(double(tb.length), double(tb.end.offset)));
   const Vec3d h = vmax(section_half_extent(tb, tb.section(va)), section_half_extent(tb, tb.section(vb)));
   const Vec3d e0 = c0 + va * t, e1 = c0 + vb * t;
   Vec3d lo = vmin(e0, e1) - h, hi = vmax(e0, e1) + h;
   for (const bool at_start : {true, false}) {
-    const bool beyond = at_start ? tb.vmin < 0 && span.first : tb.vmax > tb.length && span.last;
+    const bool beyond = at_start ? tb.vmin < 0 : tb.vmax > tb.length;
     if (!beyond) continue;
     Vec3d wl, wh;
     wedge_box(tb, at_start, wl, wh);
     lo = vmin(lo, wl);
     hi = vmax(hi, wh);
   }
-  if (tb.joint.present() && span.last) {
+  if (tb.joint.present()) {
     // Half extent of the spheroid along world axis e: sqrt(c² + (a² − c²)(b·e)²).
     const Vec3d b = double(tb.joint.axis_x) * Vec3d(tb.u1) + double(tb.joint.axis_y) * Vec3d(tb.u2);
     const double a2 = double(tb.joint.a) * tb.joint.a, c2 = double(tb.joint.c) * tb.joint.c;
@@ -435,32 +432,6 @@ Box3f tubelet_bounds(const Tubelet& tb, const TubeletSpan& span) {
   auto down = [&](double x) { float f = float(x); return double(f) > x ? std::nextafter(f, -inf) : f; };
   auto up = [&](double x) { float f = float(x); return double(f) < x ? std::nextafter(f, inf) : f; };
   return {{down(lo.x), down(lo.y), down(lo.z)}, {up(hi.x), up(hi.y), up(hi.z)}};
-}
-
-std::vector<TubeletSpan> tubelet_spans(const Tubelet& tb, double max_area_ratio, int max_depth) {
-  auto area = [&](const TubeletSpan& s) {
-    const Box3f b = tubelet_bounds(tb, s);
-    const Vec3d d = Vec3d(b.hi) - Vec3d(b.lo);
-    return d.x * d.y + d.y * d.z + d.z * d.x;
-  };
-  // The axis range that spans cut: the interpolated part within the slab (wedges and the
-  // joint stay with the first and last span).
-  const float va = std::max(tb.vmin, 0.0f), vb = std::min(tb.vmax, tb.length);
-  std::vector<TubeletSpan> done, todo{{va, vb, true, true}};
-  while (!todo.empty()) {
-    const TubeletSpan s = todo.back();
-    todo.pop_back();
-    const float mid = 0.5f * (s.v_lo + s.v_hi);
-    const TubeletSpan a{s.v_lo, mid, s.first, false}, b{mid, s.v_hi, false, s.last};
-    const bool deep = std::log2(double(vb - va) / double(s.v_hi - s.v_lo)) + 0.5 >= max_depth;
-    if (deep || !(mid > s.v_lo && mid < s.v_hi) || !(area(a) + area(b) < max_area_ratio * area(s))) {
-      done.push_back(s);
-      continue;
-    }
-    todo.push_back(b);
-    todo.push_back(a);
-  }
-  return done;
 }
 
 bool tubelet_contains(const Tubelet& tb, const Vec3d& p) {

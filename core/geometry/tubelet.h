@@ -140,30 +140,11 @@ Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1, double
 // fraction of m_mid's radius in any direction: max |ρ_interpolated/ρ_mid − 1|.
 double section_deviation(const Sym2<double>& m_a, const Sym2<double>& m_b, const Sym2<double>& m_mid);
 
-// A part of a tubelet along its axis, for a tighter bounding box: a long tubelet that lies
-// diagonally in the world gets a box mostly empty, which every ray through it pays a kernel
-// call for. A span holds the tubelet's points with v_lo ≤ v ≤ v_hi; the first span of a
-// tubelet also holds everything before v_lo (the mitre wedge at its start), the last everything
-// after v_hi (the end wedge and the round joint). The spans of a tubelet overlap by a hair
-// (kSpanOverlap of a span's length), so that no ray slips between two of them by rounding.
-struct TubeletSpan {
-  float v_lo = 0, v_hi = 0;
-  bool first = true, last = true;
-  static TubeletSpan whole() { return {}; }
-};
-inline constexpr double kSpanOverlap = 1e-4;
-
 // A conservative world-space box: in the local frame every section lies inside the union of
 // the two end sections (a convex combination of positive definite forms exceeds 1 wherever both
 // do, and beyond [0, L] the sections are the end ones), so the end ellipses swept over the slab
-// bound the tubelet; plus the joint spheroid's box. With a span: of that part only.
-Box3f tubelet_bounds(const Tubelet& tb, const TubeletSpan& span = TubeletSpan::whole());
-
-// The spans a tubelet is cut into: halved while the halves' boxes have less than
-// `max_area_ratio` of their parent's surface area (a random ray meets a box in proportion to
-// its area, so this is the share of kernel calls a cut saves), at most 2^max_depth spans.
-// One span (the whole) for a tubelet whose box is already tight.
-std::vector<TubeletSpan> tubelet_spans(const Tubelet& tb, double max_area_ratio, int max_depth);
+// bound the tubelet; plus the joint spheroid's box.
+Box3f tubelet_bounds(const Tubelet& tb);
 
 // Is p (in the tubelet's frame of reference, i.e. relative to the scene origin) inside or on it?
 bool tubelet_contains(const Tubelet& tb, const Vec3d& p);

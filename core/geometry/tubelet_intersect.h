@@ -119,13 +119,12 @@ bool spheroid_hit(const Tubelet& tb, Real hx, Real hy, Real f, Real gx, Real gy,
   return true;
 }
 
-// Step 0: true only if the ray surely misses the part of the slab (and of the span) that lies
+// Step 0: true only if the ray surely misses the part of the slab that lies
 // within the bounding cylinder, in (tnear, tfar). Computed in float with a margin of 10⁻⁵ of
 // the magnitudes involved (about 170 float ulps): it never rejects a ray the double kernel
 // would hit (tests/unit: TubeletIntersect.FloatRejectNeverDropsAHit). Rays nearly along the
 // axis are left to the rest, and so are rays that pass a round joint's bounding sphere.
-inline bool surely_missed(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                          const TubeletSpan& span) {
+inline bool surely_missed(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar) {
   const Vec3f ro = org - tb.c0;
   const float hx = dot(ro, tb.u1), hy = dot(ro, tb.u2), f = dot(ro, tb.t);
   const float gx = dot(dir, tb.u1), gy = dot(dir, tb.u2), e = dot(dir, tb.t);
@@ -133,7 +132,7 @@ inline bool surely_missed(const Tubelet& tb, const Vec3f& org, const Vec3f& dir,
   auto big = [](const Vec3f& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
   const float m = 1e-5f * (big(org) + big(tb.c0) + big(ro) + tb.length + std::fabs(tb.vmin) + std::fabs(tb.vmax) + tb.radius_bound +
                            tb.joint.a + tb.joint.c);
-  if (tb.joint.present() && span.last) {
+  if (tb.joint.present()) {
     // A round joint's spheroid (centre v = L on the axis) lies in a sphere of radius max(a, c):
     // a ray that passes it may still hit the slab part below.
     const float hz = f - tb.length, tj = -(hx * gx + hy * gy + hz * e) / dd;
@@ -149,10 +148,7 @@ inline bool surely_missed(const Tubelet& tb, const Vec3f& org, const Vec3f& dir,
   const float half = std::sqrt(miss2 / gg), pad = m / std::sqrt(dd);
   const float t0 = std::max(tc - half - pad, tnear - pad), t1 = std::min(tc + half + pad, tfar + pad);
   if (!(t0 <= t1)) return true;
-  float vlo = tb.vmin, vhi = tb.vmax;
-  const float overlap = float(kSpanOverlap) * (span.v_hi - span.v_lo);
-  if (!span.first) vlo = std::max(vlo, span.v_lo - overlap);
-  if (!span.last) vhi = std::min(vhi, span.v_hi + overlap);
+  const float vlo = tb.vmin, vhi = tb.vmax;
   const float va = f + t0 * e, vb = f + t1 * e;
   return std::max(va, vb) < vlo - m || std::min(va, vb) > vhi + m;
 }
@@ -202,20 +198,18 @@ bool beyond_radius_bound(const Tubelet& tb, const FrameRay<Real>& r) {
 
 // Step 1a: the ray's interval within the clip region, four half-spaces α + t·β ≥ 0: the slab's
 // two faces and the two joint planes (tested only when tilted; a flat one is the slab's face).
-// Faces 0 and 1 close the start, 2 and 3 the end; a span's inner ends are no faces (−1: no cap
-// there) and overlap their neighbours'.
+// Faces 0 and 1 close the start, 2 and 3 the end.
 template <class Real>
 struct ClipRegion {
   Real lo, hi;
   int lo_face = -1, hi_face = -1;  // the face the ray enters and leaves by (−1: none)
   bool empty = false;              // a ray parallel to a face and outside it
-  Real span_lo, span_hi;           // the span's part of the axis, overlap included
   bool holds_ray() const { return !empty && lo <= hi; }
 };
 
 template <class Real>
-inline ClipRegion<Real> clip_region(const Tubelet& tb, const FrameRay<Real>& r, Real tnear, Real tfar, const TubeletSpan& span) {
-  ClipRegion<Real> c{tnear, tfar, -1, -1, false, Real(tb.vmin), Real(tb.vmax)};
+inline ClipRegion<Real> clip_region(const Tubelet& tb, const FrameRay<Real>& r, Real tnear, Real tfar) {
+  ClipRegion<Real> c{tnear, tfar, -1, -1, false};
   auto clip = [&c](Real alpha, Real beta, int face) {
     if (beta > 0) {
       const Real t = -alpha / beta;
@@ -232,11 +226,6 @@ inline ClipRegion<Real> clip_region(const Tubelet& tb, const FrameRay<Real>& r, 
   if (ks[0] != 0 || ks[1] != 0) clip(r.f - Real(tb.start.offset) - ks[0] * r.hx - ks[1] * r.hy, r.e - ks[0] * r.gx - ks[1] * r.gy, 1);
   clip(Real(tb.vmax) - r.f, -r.e, 2);
   if (ke[0] != 0 || ke[1] != 0) clip(Real(tb.end.offset) + ke[0] * r.hx + ke[1] * r.hy - r.f, ke[0] * r.gx + ke[1] * r.gy - r.e, 3);
-  if (!span.first || !span.last) {
-    const Real overlap = Real(kSpanOverlap) * (Real(span.v_hi) - Real(span.v_lo));
-    if (!span.first) clip(r.f - (c.span_lo = Real(span.v_lo) - overlap), r.e, -1);
-    if (!span.last) clip((c.span_hi = Real(span.v_hi) + overlap) - r.f, -r.e, -1);
-  }
   return c;
 }
 
@@ -275,7 +264,7 @@ inline WallWindow<Real> wall_window(const Tubelet& tb, const FrameRay<Real>& r, 
     if (miss2 < 0 || lo > hi) return w;
     // Step 1c, solved about tc, where the offset from the axis is at most R, so the quadratics
     // are well conditioned.
-    const Real v_ends[2] = {std::clamp(clip.span_lo, Real(0), sections.L), std::clamp(clip.span_hi, Real(0), sections.L)};
+    const Real v_ends[2] = {std::clamp(Real(tb.vmin), Real(0), sections.L), std::clamp(Real(tb.vmax), Real(0), sections.L)};
     Real elo = kInf, ehi = -kInf;
     for (int end = 0; end < 2; ++end) {
       const Sym2<Real> M = sections.at(v_ends[end]);
@@ -376,16 +365,16 @@ inline void nearest_face_hit(const Tubelet& tb, const FrameRay<Real>& r, const C
 // Steps 1–4 (no float pre-test): what intersect_tubelet does once step 0 lets a ray through.
 template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
 bool intersect_tubelet_exact(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                             TubeletHit& hit, const TubeletSpan& span = TubeletSpan::whole()) {
+                             TubeletHit& hit) {
   using namespace tubelet_detail;
   const FrameRay<Real> r = frame_ray<Real>(tb, org, dir);
-  const bool joint = tb.joint.present() && span.last;
+  const bool joint = tb.joint.present();
   if (!joint && beyond_radius_bound(tb, r)) return false;
 
   FrameHit<Real> best;
   if (joint && spheroid_hit<Real>(tb, r.hx, r.hy, r.f, r.gx, r.gy, r.e, Real(tnear), Real(tfar), best.t, best.n))
     best.v = tb.length;
-  const ClipRegion<Real> clip = clip_region(tb, r, Real(tnear), Real(tfar), span);
+  const ClipRegion<Real> clip = clip_region(tb, r, Real(tnear), Real(tfar));
   const Sections<Real> sections(tb);
   const WallWindow<Real> window = wall_window(tb, r, clip, sections, best.t);
   if (window.open) nearest_wall_hit<Real, Method>(tb, r, sections, window, best);
@@ -403,12 +392,12 @@ bool intersect_tubelet_exact(const Tubelet& tb, const Vec3f& org, const Vec3f& d
   return true;
 }
 
-// The nearest hit in (tnear, tfar); with a span (tubelet.h), the nearest within that part.
+// The nearest hit in (tnear, tfar).
 template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
 bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                       TubeletHit& hit, const TubeletSpan& span = TubeletSpan::whole()) {
-  if (tubelet_detail::surely_missed(tb, org, dir, tnear, tfar, span)) return false;
-  return intersect_tubelet_exact<Real, Method>(tb, org, dir, tnear, tfar, hit, span);
+                       TubeletHit& hit) {
+  if (tubelet_detail::surely_missed(tb, org, dir, tnear, tfar)) return false;
+  return intersect_tubelet_exact<Real, Method>(tb, org, dir, tnear, tfar, hit);
 }
 
 }  // namespace de

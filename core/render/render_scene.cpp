@@ -75,7 +75,7 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
   if (kind == GeometryKind::tubelets) {
     std::vector<Tubelet> tubelets = build_tubelets(elements, settings, origin_);
     if (!tubelets.empty()) {
-      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets), build.spans_area_ratio);
+      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets));
       rtcAttachGeometry(scene_, tubelets_->handle());
     }
   } else if (!elements.empty()) {
@@ -120,13 +120,11 @@ struct SolidQuery {
 bool RenderScene::point_query(RTCPointQueryFunctionArguments* args) {
   auto* q = static_cast<SolidQuery*>(args->userPtr);
   const RenderScene& scene = *q->scene;
-  unsigned prim = args->primID;
+  const unsigned prim = args->primID;
   float u = 0;
   bool inside = false;
   if (scene.tubelets_) {
-    std::uint32_t tubelet = 0;
-    inside = scene.tubelets_->contains(args->primID, q->p, tubelet, u);
-    prim = tubelet;
+    inside = scene.tubelets_->contains(prim, q->p, u);
   } else if (scene.curves_) {
     inside = scene.curves_->contains(args->primID, q->p, u);
   }
@@ -154,7 +152,6 @@ std::size_t RenderScene::primitive_count() const {
   return curves_ ? curves_->segment_count() : 0;
 }
 
-std::size_t RenderScene::span_count() const { return tubelets_ ? tubelets_->span_count() : 0; }
 
 void RenderScene::count_kernel_calls(bool on) const {
   if (tubelets_) tubelets_->count_kernel_calls(on);

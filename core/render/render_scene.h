@@ -50,11 +50,9 @@ struct SolidPoint {
 };
 
 // How the BVH is built: Embree's build quality (HIGH: a better tree for long renders, slower to
-// build; MEDIUM/LOW: faster builds for interactive scene changes), and the criterion by which
-// tubelets are cut into spans with boxes of their own (TubeletGeometry; ≥ 1: never cut).
+// build; MEDIUM/LOW: faster builds for interactive scene changes).
 struct SceneBuild {
   RTCBuildQuality quality = RTC_BUILD_QUALITY_HIGH;
-  double spans_area_ratio = TubeletGeometry::kDefaultSpansAreaRatio;
 };
 
 class RenderScene {
@@ -86,8 +84,6 @@ class RenderScene {
   float ray_epsilon() const { return epsilon_; }
   // The tubelets, when kind() is tubelets (empty otherwise).
   const std::vector<Tubelet>& tubelets() const;
-  // Embree's primitives of the tubelets (tubelet spans), 0 for curves.
-  std::size_t span_count() const;
   // Kernel calls of the tubelets (the benchmark's counter; 0 for curves or unless switched on).
   void count_kernel_calls(bool on) const;
   TubeletGeometry::KernelCalls kernel_calls() const;

@@ -47,19 +47,10 @@ void copy_hit_lane(RTCHitN* to, RTCHitN* from, unsigned N, unsigned i) {
 
 }  // namespace
 
-TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, double spans_area_ratio)
-    : tubelets_(std::move(tubelets)) {
-  spans_.reserve(tubelets_.size());
-  for (std::size_t i = 0; i < tubelets_.size(); ++i) {
-    if (spans_area_ratio >= 1) {
-      spans_.push_back({std::uint32_t(i), TubeletSpan::whole()});
-      continue;
-    }
-    for (const TubeletSpan& s : tubelet_spans(tubelets_[i], spans_area_ratio, kMaxSpanDepth)) spans_.push_back({std::uint32_t(i), s});
-  }
+TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets) : tubelets_(std::move(tubelets)) {
   geometry_ = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
   device.check("creating the tubelet geometry");
-  rtcSetGeometryUserPrimitiveCount(geometry_, unsigned(spans_.size()));
+  rtcSetGeometryUserPrimitiveCount(geometry_, unsigned(tubelets_.size()));
   rtcSetGeometryUserData(geometry_, this);
   rtcSetGeometryBoundsFunction(geometry_, &TubeletGeometry::bounds, this);
   rtcSetGeometryIntersectFunction(geometry_, &TubeletGeometry::intersect);
@@ -72,8 +63,7 @@ TubeletGeometry::~TubeletGeometry() { rtcReleaseGeometry(geometry_); }
 
 void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
   const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
-  const Span& s = self->spans_[args->primID];
-  const Box3f b = tubelet_bounds(self->tubelets_[s.tubelet], s.span);
+  const Box3f b = tubelet_bounds(self->tubelets_[args->primID]);
   *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0.0f, b.hi.x, b.hi.y, b.hi.z, 0.0f};
 }
 
@@ -82,8 +72,8 @@ void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
 template <class Args>
 bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate,
                                  Lanes& lanes) const {
-  const Span& s = spans_[args->primID];
-  const Tubelet& tb = tubelets_[s.tubelet];
+  const unsigned primID = args->primID;
+  const Tubelet& tb = tubelets_[primID];
   const unsigned N = args->N;
   bool any = false;
   unsigned tested = 0, exact = 0;
@@ -98,17 +88,17 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits,
     // order Embree visits them in (single rays, packets and each ISA visit them differently).
     // Occlusion needs no winner.
     const bool ties_win = hits && RTCHitN_geomID(hits, N, i) == unsigned(args->geomID) &&
-                          s.tubelet < RTCHitN_primID(hits, N, i) && r.tfar < std::numeric_limits<float>::infinity();
+                          primID < RTCHitN_primID(hits, N, i) && r.tfar < std::numeric_limits<float>::infinity();
     const float tfar = r.tfar;
     if (ties_win) r.tfar = std::nextafter(r.tfar, std::numeric_limits<float>::infinity());
     // Step 0 (float) first; the double kernel only for the rays it cannot reject.
-    if (tubelet_detail::surely_missed(tb, r.org, r.dir, r.tnear, r.tfar, s.span)) continue;
+    if (tubelet_detail::surely_missed(tb, r.org, r.dir, r.tnear, r.tfar)) continue;
     ++exact;
     TubeletHit h;
-    if (!intersect_tubelet_exact(tb, r.org, r.dir, r.tnear, r.tfar, h, s.span)) continue;
+    if (!intersect_tubelet_exact(tb, r.org, r.dir, r.tnear, r.tfar, h)) continue;
     if (!(h.t < tfar || (ties_win && h.t == tfar))) continue;
     r.tfar = tfar;
-    write_hit(candidate.get(), N, i, h, tb, s.tubelet, args->geomID, args->context);
+    write_hit(candidate.get(), N, i, h, tb, primID, args->geomID, args->context);
     lanes.old_tfar[i] = r.tfar;
     RTCRayN_tfar(rays, N, i) = h.t;
     lanes.filter_valid[i] = -1;
@@ -123,11 +113,9 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits,
   return any;
 }
 
-bool TubeletGeometry::contains(unsigned primID, const Vec3d& p, std::uint32_t& tubelet, float& u) const {
-  const Span& s = spans_[primID];
-  const Tubelet& tb = tubelets_[s.tubelet];
+bool TubeletGeometry::contains(unsigned primID, const Vec3d& p, float& u) const {
+  const Tubelet& tb = tubelets_[primID];
   if (!tubelet_contains(tb, p)) return false;
-  tubelet = s.tubelet;
   const double v = dot(p - Vec3d(tb.c0), Vec3d(tb.t));
   u = tb.pair_position(float(std::clamp(v, 0.0, double(tb.length))));
   return true;

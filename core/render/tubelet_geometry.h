@@ -6,13 +6,9 @@
 // valid mask is not −1 untouched, and pass every candidate hit through the geometry's and the
 // context's filter functions before committing it.
 //
-// Embree's primitives are spans of tubelets (tubelet.h): one whole tubelet each by default;
-// with a spans ratio below 1, a tubelet whose box is loose is cut into several with tighter
-// boxes of their own (measured, that did not pay on our scenes; kept for the benchmark).
-//
 // Hit attributes: Ng is the outward normal, u the position along the tubelet's sample pair (0
 // at the first sample, 1 at the next; Tubelet::pair_position), v is 1 on a cap and 0 on the
-// wall; primID indexes tubelets() (not the spans).
+// wall; primID indexes tubelets(), one Embree primitive each.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -29,20 +25,18 @@ namespace de {
 class TubeletGeometry {
  public:
   // Creates and commits the geometry. The tubelets are kept here: Embree calls back into them.
-  // spans_area_ratio: tubelet_spans's criterion (≥ 1: one span a tubelet, the whole).
-  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, double spans_area_ratio = kDefaultSpansAreaRatio);
+  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets);
   ~TubeletGeometry();
   TubeletGeometry(const TubeletGeometry&) = delete;
   TubeletGeometry& operator=(const TubeletGeometry&) = delete;
 
   RTCGeometry handle() const { return geometry_; }
   const std::vector<Tubelet>& tubelets() const { return tubelets_; }
-  std::size_t span_count() const { return spans_.size(); }
-  // Whether Embree's primitive `primID` (a span) holds point p (the scene's local frame, on
-  // the surface included); if so, which tubelet and the position along its sample pair there.
-  bool contains(unsigned primID, const Vec3d& p, std::uint32_t& tubelet, float& u) const;
+  // Whether tubelet `primID` holds point p (the scene's local frame, on the surface included);
+  // if so, the position along its sample pair there.
+  bool contains(unsigned primID, const Vec3d& p, float& u) const;
 
-  // Counting kernel calls (ray–span tests) for the benchmark; off unless switched on. `exact`
+  // Counting kernel calls (ray–tubelet tests) for the benchmark; off unless switched on. `exact`
   // counts the calls that the float step 0 could not decide and left to the double kernel.
   struct KernelCalls {
     std::uint64_t tested = 0, exact = 0;
@@ -50,10 +44,6 @@ class TubeletGeometry {
   void count_kernel_calls(bool on) { counting_ = on; }
   KernelCalls kernel_calls() const;
   void reset_kernel_calls();
-
-  // Off by default: measured, the cut boxes did not pay (see ARCHITECTURE.md, "Tubelets").
-  static constexpr double kDefaultSpansAreaRatio = 1.0;
-  static constexpr int kMaxSpanDepth = 3;  // at most 8 spans a tubelet
 
  private:
   // Embree hands packets of at most 16 rays to user geometry callbacks.
@@ -76,12 +66,7 @@ class TubeletGeometry {
   static void intersect(const RTCIntersectFunctionNArguments* args);
   static void occluded(const RTCOccludedFunctionNArguments* args);
 
-  struct Span {
-    std::uint32_t tubelet;
-    TubeletSpan span;
-  };
-  std::vector<Tubelet> tubelets_;
-  std::vector<Span> spans_;  // Embree's primitives
+  std::vector<Tubelet> tubelets_;  // Embree's primitives
   bool counting_ = false;
   mutable tbb::enumerable_thread_specific<KernelCalls> calls_;
   RTCGeometry geometry_ = nullptr;

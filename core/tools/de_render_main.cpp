@@ -39,7 +39,6 @@ struct Options {
   bool shadows = false, open_ends = false, bench = false, json = false, no_packets = false;
   int ao = 0, accumulate = 1, quality = 90, warmup = 100, frames = 100, repeats = 10;
   std::string build_quality = "high";
-  double spans_ratio = TubeletGeometry::kDefaultSpansAreaRatio;
   std::uint64_t seed = 0, demo_seed = 1;
 };
 
@@ -121,7 +120,6 @@ std::vector<const Element*> pointers(const std::vector<Element>& v) {
 SceneBuild scene_build(const Options& o) {
   SceneBuild b;
   b.quality = o.build_quality == "low" ? RTC_BUILD_QUALITY_LOW : o.build_quality == "medium" ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_HIGH;
-  b.spans_area_ratio = o.spans_ratio;
   return b;
 }
 
@@ -235,7 +233,7 @@ int bench(const Options& o) {
     std::string name;
     std::unique_ptr<RenderScene> scene;
     double build_ms = 0;
-    std::int64_t bytes = 0;  // Embree's (BVH, buffers) and ours (tubelets, spans)
+    std::int64_t bytes = 0;  // Embree's (BVH, buffers) and ours (tubelets)
     std::vector<double> ms;
     RayCounts rays;
     double kernel_calls_per_hit = 0;
@@ -248,8 +246,7 @@ int bench(const Options& o) {
     const auto t0 = std::chrono::steady_clock::now();
     auto scene = std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), kind, RTC_SCENE_FLAG_NONE, build);
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const std::int64_t bytes = device.bytes_in_use() - before +
-                               std::int64_t(scene->tubelets().size() * sizeof(Tubelet) + scene->span_count() * (sizeof(std::uint32_t) + sizeof(TubeletSpan)));
+    const std::int64_t bytes = device.bytes_in_use() - before + std::int64_t(scene->tubelets().size() * sizeof(Tubelet));
     all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, 0, 0});
   };
   for (const JointMode m : modes) add(std::string(joint_mode_name(m)), m, GeometryKind::tubelets);
@@ -291,7 +288,6 @@ int bench(const Options& o) {
                            {{"primary", c.rays.primary / o.frames}, {"primary_hits", c.rays.hits / o.frames},
                             {"shadow", c.rays.shadow / o.frames}, {"ao", c.rays.ao / o.frames}}}};
     if (c.scene->kind() == GeometryKind::tubelets) {
-      j["spans"] = c.scene->span_count();
       j["kernel_calls_per_hit_pixel"] = c.kernel_calls_per_hit;
       j["float_fallback_share"] = c.exact_share;
     }
@@ -309,7 +305,6 @@ int bench(const Options& o) {
                      {"repeats", o.repeats},
                      {"cores", cores},
                      {"build_quality", o.build_quality},
-                     {"spans_area_ratio", o.spans_ratio},
                      {"joints", tubes.name},
                      {"tubelets", entry(tubes)},
                      {"round_curves", entry(all.back())},
@@ -338,8 +333,7 @@ int bench(const Options& o) {
                   label.c_str(), c.scene->primitive_count(), m, m * cores, m / cm, c.build_ms,
                   double(c.bytes) / double(std::max<std::size_t>(1, c.scene->primitive_count())));
       if (c.scene->kind() == GeometryKind::tubelets)
-        std::printf(", %zu spans, %.2f kernel calls per hit pixel (%.0f%% past the float test)", c.scene->span_count(), c.kernel_calls_per_hit,
-                  100 * c.exact_share);
+        std::printf(", %.2f kernel calls per hit pixel (%.0f%% past the float test)", c.kernel_calls_per_hit, 100 * c.exact_share);
       std::printf("\n");
     }
   }
@@ -374,8 +368,6 @@ int main(int argc, char** argv) {
   app.add_flag("--no-packets", o.no_packets, "trace primary rays one by one");
   app.add_option("--build-quality", o.build_quality, "BVH build: high (better tree), medium or low (faster build)")
       ->check(CLI::IsMember({"low", "medium", "high"}));
-  app.add_option("--spans-ratio", o.spans_ratio, "cut a tubelet's box while the halves' area falls below this share (1: never)")
-      ->check(CLI::Range(0.05, 1.0));  // 1 (the default): never
   app.add_flag("--bench", o.bench, "benchmark with the paper's protocol against Embree's round curves");
   app.add_option("--warmup", o.warmup, "bench: warm-up frames");
   app.add_option("--frames", o.frames, "bench: frames per orbit");

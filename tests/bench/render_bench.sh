@@ -9,12 +9,12 @@
 # fails on time.
 #
 # Each report also gives the scene's build time (tubelets + BVH) and bytes (Embree's memory
-# monitor plus the tubelets and spans), and the kernel calls per primary hit (all rays), counted
+# monitor plus the tubelets), and the kernel calls per primary hit (all rays), counted
 # in an extra orbit outside the timed ones, and the share of them that the float test (step 0)
 # could not decide and left to the double kernel (the float path's fall-back share).
 #
 # Usage: tests/bench/render_bench.sh [--warmup N --frames N --repeats N] [--build-quality low|medium|high]
-#                                    [--spans-ratio R]   (BUILD_DIR=build)
+#                                    (BUILD_DIR=build)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build_dir=${BUILD_DIR:-build}
@@ -47,7 +47,7 @@ print(f"{r['scene']}: round curves {c['ms_per_frame_median']:.2f} ms/frame ({c['
       f"BVH {r['build_quality']}")
 for mode, t in r["joint_modes"].items():
     print(f"  tubelets {mode:>5}: {t['ms_per_frame_median']:.2f} ms/frame ({t['core_ms_per_frame']:.1f} core-ms, "
-          f"{t['primitives']} prims in {t['spans']} spans, build {t['build_ms']:.1f} ms, {t['bytes_per_primitive']:.0f} B/tubelet, "
+          f"{t['primitives']} prims, build {t['build_ms']:.1f} ms, {t['bytes_per_primitive']:.0f} B/tubelet, "
           f"{t['kernel_calls_per_hit_pixel']:.2f} kernel calls per hit pixel, {100 * t['float_fallback_share']:.0f}% past the float test), ratio to gap {t['ratio_to_gap']:.2f}, "
           f"to curves {t['ratio_to_curves']:.2f}")
 PY

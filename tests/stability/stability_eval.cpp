@@ -44,7 +44,7 @@ FamilyStats evaluate(Family f, const std::vector<RayCase>& cases, const std::vec
     const RayCase& c = cases[i];
     const ReferenceResult& r = refs[i];
     TubeletHit hit;
-    const bool got = v.fn(c.tubelet, c.org, c.dir, c.tnear, c.tfar, hit, TubeletSpan::whole());
+    const bool got = v.fn(c.tubelet, c.org, c.dir, c.tnear, c.tfar, hit);
     if (r.robust_hit()) {
       ++s.robust_hits;
       if (!got) ++s.false_misses;
@@ -74,7 +74,7 @@ FamilyStats evaluate(Family f, const std::vector<RayCase>& cases, const std::vec
       float acc = 0;
       for (const RayCase& c : cases) {
         TubeletHit hit;
-        if (v.fn(c.tubelet, c.org, c.dir, c.tnear, c.tfar, hit, TubeletSpan::whole())) acc += hit.t;
+        if (v.fn(c.tubelet, c.org, c.dir, c.tnear, c.tfar, hit)) acc += hit.t;
       }
       const auto t1 = std::chrono::steady_clock::now();
       sink = sink + acc;

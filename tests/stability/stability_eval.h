@@ -14,7 +14,7 @@ namespace de::stability {
 // Hull tolerance of the reference's grown and shrunk tubelets (see reference_intersect.h).
 inline constexpr long double kAmbiguityEta = 1e-5L;
 
-using Intersector = bool (*)(const Tubelet&, const Vec3f&, const Vec3f&, float, float, TubeletHit&, const TubeletSpan&);
+using Intersector = bool (*)(const Tubelet&, const Vec3f&, const Vec3f&, float, float, TubeletHit&);
 
 struct Variant {
   std::string name;  // "<precision>/<solver>", e.g. "double/blinn"

@@ -55,7 +55,7 @@ TEST(IntersectStability, ConstantSectionQuadratic) { check_family(Family::consta
 
 // The harness itself must be able to fail: a deliberately wrong intersector (t off by 1e-4,
 // or missing every tenth hit) has to break the bounds.
-bool sloppy(const Tubelet& tb, const Vec3f& o, const Vec3f& d, float tn, float tf, TubeletHit& h, const TubeletSpan&) {
+bool sloppy(const Tubelet& tb, const Vec3f& o, const Vec3f& d, float tn, float tf, TubeletHit& h) {
   static int calls = 0;
   if (!intersect_tubelet(tb, o, d, tn, tf, h)) return false;
   h.t *= 1.0001f;

@@ -27,7 +27,6 @@ Tubelet along_x(double L, double r1, double r2, double e1, double e2, double vmi
 
 template <class Fn>
 void for_each_variant(Fn&& fn) {
-  // Whole tubelets (no span).
   fn("double/blinn", [](const Tubelet& tb, const Vec3f& o, const Vec3f& d, float tn, float tf, TubeletHit& h) {
     return intersect_tubelet<double, CubicMethod::blinn>(tb, o, d, tn, tf, h);
   });
@@ -281,66 +280,16 @@ TEST(TubeletIntersect, JoinedTubeletsAgreeWithADenseScanOfTheSolid) {
   RecordProperty("slivers_the_scan_missed", std::to_string(slivers));
 }
 
-// A tubelet cut into spans is hit where the whole is: the nearest hit over its spans has the
-// whole's distance (to rounding) and normal, and no ray hits one but not the other, on fresh
-// random bent elements in every joint mode with rays aimed into their boxes.
-TEST(TubeletIntersect, SpansTogetherHitWhatTheWholeHits) {
-  std::mt19937_64 rng(test_seed());
-  std::uniform_real_distribution<double> u(0, 1);
-  std::normal_distribution<double> g(0, 1);
-  int hits = 0, cut = 0;
-  for (const JointMode mode : {JointMode::miter, JointMode::round, JointMode::gap}) {
-    TubeletSettings s;
-    s.joints = mode;
-    for (int n = 0; n < 30; ++n) {
-      const double bend = 150 * u(rng) * std::numbers::pi / 180, r1 = 0.5 + 2 * u(rng), r2 = r1 / (1 + 19 * u(rng));
-      const double L = (3 + 20 * u(rng)) * r1;
-      const Element e = element_along(1, {{-L, 0.3 * L, 0.2 * L}, {0, 0, 0}, {L * std::cos(bend), L * std::sin(bend), 0.5 * L}},
-                                      {std::numbers::pi * u(rng), 0.1, 0.15}, {r1, 1.3 * r1, r1}, {r2, r2, 1.2 * r2});
-      std::vector<Tubelet> tubes;
-      append_tubelets(e, 0, s, tubes);
-      for (const Tubelet& tb : tubes) {
-        const std::vector<TubeletSpan> spans = tubelet_spans(tb, 0.99, 3);
-        cut += spans.size() > 1;
-        const Box3f box = tubelet_bounds(tb);
-        const Vec3d lo(box.lo), hi(box.hi), ext = hi - lo;
-        const double size = length(ext);
-        for (int r = 0; r < 300; ++r) {
-          const Vec3d aim{lo.x + u(rng) * ext.x, lo.y + u(rng) * ext.y, lo.z + u(rng) * ext.z};
-          const Vec3d d = normalize(Vec3d{g(rng), g(rng), g(rng)});
-          const Vec3f org(aim - 2 * size * d), dir(d);
-          TubeletHit whole, part, best;
-          const bool hit_whole = intersect_tubelet(tb, org, dir, 0.0f, kInf, whole);
-          bool hit_parts = false;
-          for (const TubeletSpan& sp : spans)
-            if (intersect_tubelet(tb, org, dir, 0.0f, hit_parts ? best.t : kInf, part, sp)) {
-              best = part;
-              hit_parts = true;
-            }
-          ASSERT_EQ(hit_whole, hit_parts) << joint_mode_name(mode) << " tubelet of " << spans.size() << " spans, ray " << r;
-          if (!hit_whole) continue;
-          ++hits;
-          EXPECT_NEAR(best.t, whole.t, 1e-6 * size) << joint_mode_name(mode);
-          EXPECT_GT(dot(normalize(best.normal), normalize(whole.normal)), 0.9999f) << joint_mode_name(mode);
-          EXPECT_EQ(best.cap, whole.cap);
-        }
-      }
-    }
-  }
-  EXPECT_GT(hits, 10000);
-  EXPECT_GT(cut, 20);
-}
-
 // Step 0's float test only drops rays the double kernel misses: on every stability family
 // (radius ratios to 10⁴, eccentricities to 10³, centres 10⁵ out, lengths 10⁻³ to 10³, grazing
-// rays, rays along the axis, rays from the surface) and on rays aimed at cut spans of bent elements, no ray
+// rays, rays along the axis, rays from the surface) and on rays aimed into the boxes of bent elements' tubelets, no ray
 // that intersect_tubelet_exact hits is rejected, and the test rejects a good share of misses.
 TEST(TubeletIntersect, FloatRejectNeverDropsAHit) {
   std::size_t hits = 0, misses = 0, rejected = 0;
-  auto check = [&](const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar, const TubeletSpan& sp) {
+  auto check = [&](const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar) {
     TubeletHit h;
-    const bool hit = intersect_tubelet_exact(tb, org, dir, tnear, tfar, h, sp);
-    const bool dropped = tubelet_detail::surely_missed(tb, org, dir, tnear, tfar, sp);
+    const bool hit = intersect_tubelet_exact(tb, org, dir, tnear, tfar, h);
+    const bool dropped = tubelet_detail::surely_missed(tb, org, dir, tnear, tfar);
     ASSERT_FALSE(hit && dropped) << "a hit at t " << h.t << " rejected";
     hits += hit;
     misses += !hit;
@@ -348,7 +297,7 @@ TEST(TubeletIntersect, FloatRejectNeverDropsAHit) {
   };
   for (const stability::Family family : stability::all_families())
     for (const auto& c : stability::make_family(family, 20000, test_seed() + unsigned(family)))
-      check(c.tubelet, c.org, c.dir, c.tnear, c.tfar, TubeletSpan::whole());
+      check(c.tubelet, c.org, c.dir, c.tnear, c.tfar);
   std::mt19937_64 rng(test_seed());
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> g(0, 1);
@@ -360,16 +309,15 @@ TEST(TubeletIntersect, FloatRejectNeverDropsAHit) {
     append_tubelets(element_along(1, {{-L, 0.3 * L, 0.2 * L}, {0, 0, 0}, {L * std::cos(bend), L * std::sin(bend), 0.5 * L}},
                                   {std::numbers::pi * u(rng), 0.1, 0.15}, {r1, 1.3 * r1, r1}, {r2, r2, 1.2 * r2}),
                     0, s, tubes);
-    for (const Tubelet& tb : tubes)
-      for (const TubeletSpan& sp : tubelet_spans(tb, 0.99, 3)) {
-        const Box3f box = tubelet_bounds(tb, sp);
-        const Vec3d lo(box.lo), ext = Vec3d(box.hi) - lo;
-        for (int r = 0; r < 200; ++r) {
-          const Vec3d aim{lo.x + u(rng) * ext.x, lo.y + u(rng) * ext.y, lo.z + u(rng) * ext.z};
-          const Vec3d d = normalize(Vec3d{g(rng), g(rng), g(rng)});
-          check(tb, Vec3f(aim - 2 * length(ext) * d), Vec3f(d), 0.0f, kInf, sp);
-        }
+    for (const Tubelet& tb : tubes) {
+      const Box3f box = tubelet_bounds(tb);
+      const Vec3d lo(box.lo), ext = Vec3d(box.hi) - lo;
+      for (int r = 0; r < 400; ++r) {
+        const Vec3d aim{lo.x + u(rng) * ext.x, lo.y + u(rng) * ext.y, lo.z + u(rng) * ext.z};
+        const Vec3d d = normalize(Vec3d{g(rng), g(rng), g(rng)});
+        check(tb, Vec3f(aim - 2 * length(ext) * d), Vec3f(d), 0.0f, kInf);
       }
+    }
   }
   RecordProperty("rejected_share_of_misses", std::to_string(double(rejected) / double(misses)));
   EXPECT_GT(hits, 50000u);

@@ -101,34 +101,26 @@ TEST(Renderer, PacketsAndSingleRaysGiveTheSameImage) {
   EXPECT_EQ(a.element(), b.element());
 }
 
-// Tubelets cut into spans with boxes of their own (SceneBuild::spans_area_ratio) are the same
-// surfaces: the first frame shows the same element at every pixel at the same depth, with
-// shadows and AO; and the counters see the kernel calls and the primary hits.
-TEST(Renderer, TubeletsCutIntoSpansGiveTheSameImage) {
+// The benchmark's counters see the kernel calls and the primary hits, and only when asked.
+TEST(Renderer, KernelCountersSeeTheCallsAndThePrimaryHits) {
   const DataSet d = demo_scene("population");
-  SceneBuild cut;
-  cut.spans_area_ratio = 0.9;
-  const RenderScene whole(test_device(), pointers(d.elements), {});
-  const RenderScene spans(test_device(), pointers(d.elements), {}, GeometryKind::tubelets, RTC_SCENE_FLAG_NONE, cut);
-  ASSERT_EQ(whole.span_count(), whole.primitive_count());
-  ASSERT_GT(spans.span_count(), spans.primitive_count());
+  const RenderScene counted(test_device(), pointers(d.elements), {});
+  const RenderScene uncounted(test_device(), pointers(d.elements), {});
   RenderSettings s = small(120, 90);
   s.ao_samples = 1;
   s.shadows = true;
-  const Camera cam = fit_to_bounds(whole.bounds(), float(s.width) / float(s.height));
+  const Camera cam = fit_to_bounds(counted.bounds(), float(s.width) / float(s.height));
   Framebuffer a(s.width, s.height), b(s.width, s.height);
-  spans.count_kernel_calls(true);
-  const RayCounts rays = render_frame(whole, cam, s, a);
-  render_frame(spans, cam, s, b);
+  counted.count_kernel_calls(true);
+  const RayCounts rays = render_frame(counted, cam, s, a);
+  render_frame(uncounted, cam, s, b);
   EXPECT_EQ(a.element(), b.element());
   EXPECT_EQ(rays.hits, hit_pixels(a));
-  const TubeletGeometry::KernelCalls calls = spans.kernel_calls();
+  const TubeletGeometry::KernelCalls calls = counted.kernel_calls();
   EXPECT_GT(calls.tested, rays.hits);
-  EXPECT_GT(calls.exact, rays.hits / 2);      // at least the primary hits pass the float test ...
-  EXPECT_LT(calls.exact, calls.tested);       // ... and it rejects some calls
-  EXPECT_EQ(whole.kernel_calls().tested, 0u);  // not counting
-  for (std::size_t i = 0; i < a.depth().size(); ++i)
-    if (a.element()[i] != kNoElement) ASSERT_NEAR(a.depth()[i], b.depth()[i], 1e-5f * a.depth()[i]) << "pixel " << i;
+  EXPECT_GT(calls.exact, rays.hits / 2);         // at least the primary hits pass the float test ...
+  EXPECT_LT(calls.exact, calls.tested);          // ... and it rejects some calls
+  EXPECT_EQ(uncounted.kernel_calls().tested, 0u);  // not counting
 }
 
 TEST(Renderer, AFrameInPartsIsTheSameImage) {
