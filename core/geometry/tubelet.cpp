@@ -271,84 +271,105 @@ double section_deviation(const Sym2<double>& m_a, const Sym2<double>& m_b, const
   return std::max(std::fabs(std::sqrt(l_hi) - 1), std::fabs(std::sqrt(std::max(l_lo, 0.0)) - 1));
 }
 
+namespace {
+
+// What every piece of one segment shares.
+struct SegmentCut {
+  const Segment& g;
+  const TubeletSettings& s;
+  std::uint32_t element_index;
+  double eps;                       // gap mode renders the segment's u ∈ [ε, 1 − ε]
+  double overlap;                   // joined faces overlap their neighbour's (kJoinOverlap)
+  bool joined_start, joined_end;    // meets the previous / next segment (not in gap mode)
+  double least_change;              // radii closer than this never call for a subdivision
+};
+
+// The piece u ∈ [ua, ub] of the segment (its own parameter, 0 to 1) between sections sa and sb;
+// nothing where gap mode leaves it out.
+std::optional<Tubelet> segment_piece(const SegmentCut& c, double ua, const Section& sa, double ub, const Section& sb) {
+  const Segment& g = c.g;
+  const double lo = std::max(ua, c.eps), hi = std::min(ub, 1 - c.eps);
+  if (!(hi > lo)) return std::nullopt;
+  const double L = (ub - ua) * g.length;
+  const Vec3d u1 = std::cos(sa.theta) * g.u1 + std::sin(sa.theta) * g.u2;
+  const Vec3d u2 = cross(g.t, u1);
+  Tubelet tb;
+  tb.c0 = Vec3f(g.c + (ua * g.length) * g.t);
+  tb.u1 = Vec3f(u1);
+  tb.u2 = Vec3f(u2);
+  tb.t = Vec3f(g.t);
+  tb.length = float(L);
+  const Sym2<double> m0{1 / (sa.r1 * sa.r1), 0, 1 / (sa.r2 * sa.r2)};
+  const Sym2<double> m1 = ellipse_form(sb.theta - sa.theta, sb.r1, sb.r2);
+  tb.m0 = positive_definite_float(m0);
+  tb.m1 = positive_definite_float(m1);
+  // The slab: the piece's part of the segment, reaching over a joined face by the overlap.
+  double vmin = (lo - ua) * g.length, vmax = (hi - ua) * g.length;
+  const bool joined_min = lo == ua && (ua > 0 || c.joined_start), joined_max = hi == ub && (ub < 1 || c.joined_end);
+  if (joined_min) vmin -= c.overlap;
+  if (joined_max) vmax += c.overlap;
+  // The joint planes hold for every piece of the segment (a short first piece may not reach
+  // across the whole of a tilted plane); the slab of the first and last piece reaches as far
+  // beyond its end as the plane does over the end section.
+  const double seg_start = -ua * g.length - c.overlap, seg_end = (1 - ua) * g.length + c.overlap;
+  if (g.start_mitred) tb.start = clip_plane(g.start_normal, u1, u2, g.t, seg_start);
+  if (g.end_mitred) tb.end = clip_plane(g.end_normal, u1, u2, g.t, seg_end);
+  tb.vmin = float(vmin);
+  tb.vmax = float(vmax);
+  if (!g.start_mitred) tb.start = {tb.vmin, 0, 0};
+  if (!g.end_mitred) tb.end = {tb.vmax, 0, 0};
+  if (g.end_round && ub == 1) tb.joint = bend_spheroid(m1, dot(g.bend_axis, u1), dot(g.bend_axis, u2));
+  // Closed ends close every face: inner ones close any crack between neighbours. Open, the
+  // inside of the tube shows through the element's ends (and, in gap mode, the gaps).
+  tb.caps = c.s.closed_ends ? Tubelet::kCapAtMin | Tubelet::kCapAtMax : 0;
+  tb.element = c.element_index;
+  tb.segment = std::uint32_t(g.k);
+  tb.pair_u0 = float(ua);
+  tb.pair_du = float(ub - ua);
+  if (g.start_mitred && ua == 0) tb.vmin = float(-(plane_reach(tb.start.tilt_x, tb.start.tilt_y, m0) + c.overlap) * (1 + 1e-5));
+  if (g.end_mitred && ub == 1) tb.vmax = float(L + (plane_reach(tb.end.tilt_x, tb.end.tilt_y, m1) + c.overlap) * (1 + 1e-5));
+  return finish(tb);
+}
+
+// The paper's rules: a piece whose end sections differ too much in radius (ratio and absolute
+// change), orientation or the pinch of their interpolation is halved.
+bool too_different(const SegmentCut& c, const Section& sa, const Section& sb) {
+  const TubeletSettings& s = c.s;
+  auto grows = [&](double a, double b) { return ratio(a, b) > s.max_radius_ratio && std::fabs(a - b) > c.least_change; };
+  return grows(sa.r1, sb.r1) || grows(sa.r2, sb.r2) || std::fabs(sb.theta - sa.theta) > s.max_rotation ||
+         turning_pinch(sa, sb) > s.max_section_deviation;
+}
+
+// The pieces of u ∈ [ua, ub], halved at the paper's midpoint (interpolated orientation and radii)
+// while too different, to the settings' depth.
+void cut_segment(const SegmentCut& c, double ua, const Section& sa, double ub, const Section& sb, int depth,
+                 std::vector<Tubelet>& out) {
+  if (!c.s.subdivide || depth >= c.s.max_subdivision_depth || !too_different(c, sa, sb)) {
+    if (auto tb = segment_piece(c, ua, sa, ub, sb)) out.push_back(*tb);
+    return;
+  }
+  const Section sm{0.5 * (sa.theta + sb.theta), 0.5 * (sa.r1 + sb.r1), 0.5 * (sa.r2 + sb.r2)};
+  const double um = 0.5 * (ua + ub);
+  cut_segment(c, ua, sa, um, sm, depth + 1, out);
+  cut_segment(c, um, sm, ub, sb, depth + 1, out);
+}
+
+}  // namespace
+
 void append_tubelets(const Element& e, std::uint32_t element_index, const TubeletSettings& s,
                      std::vector<Tubelet>& out, const Vec3d& origin) {
   std::vector<Segment> segs = segments_of(e, s, origin);
   plan_joints(segs, s);
   const bool gap = s.joints == JointMode::gap;
-  const double eps = gap ? std::clamp(s.gap_shorten, 0.0, 0.5) : 0.0;
-  const std::uint8_t both = Tubelet::kCapAtMin | Tubelet::kCapAtMax;
   double largest = 0;
-  for (const Segment& g : segs) largest = std::max({largest, g.start.r1, g.start.r2, g.end.r1, g.end.r2});
-  const double least_change = s.min_radius_change * largest;
-  auto grows = [&](double a, double b) { return ratio(a, b) > s.max_radius_ratio && std::fabs(a - b) > least_change; };
+  for (const Segment& g : segs) largest = std::max(largest, largest_radius(g));
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const Segment& g = segs[i];
-    // Joined faces overlap their neighbour's (kJoinOverlap): a segment's ends where it meets the
-    // next (not in gap mode, not at the element's ends), and the faces between its own pieces.
     const double overlap = kJoinOverlap * (std::fabs(g.c.x) + std::fabs(g.c.y) + std::fabs(g.c.z) + 2 * g.length +
                                            4 * largest_radius(g));
-    const bool joined_start = !gap && i > 0, joined_end = !gap && i + 1 < segs.size();
-    // Pieces in the segment's own parameter u ∈ [0, 1]; gap mode renders [ε, 1 − ε].
-    auto emit = [&](double ua, const Section& sa, double ub, const Section& sb) {
-      const double lo = std::max(ua, eps), hi = std::min(ub, 1 - eps);
-      if (!(hi > lo)) return;
-      const double L = (ub - ua) * g.length;
-      const Vec3d u1 = std::cos(sa.theta) * g.u1 + std::sin(sa.theta) * g.u2;
-      const Vec3d u2 = cross(g.t, u1);
-      Tubelet tb;
-      tb.c0 = Vec3f(g.c + (ua * g.length) * g.t);
-      tb.u1 = Vec3f(u1);
-      tb.u2 = Vec3f(u2);
-      tb.t = Vec3f(g.t);
-      tb.length = float(L);
-      const Sym2<double> m0{1 / (sa.r1 * sa.r1), 0, 1 / (sa.r2 * sa.r2)};
-      const Sym2<double> m1 = ellipse_form(sb.theta - sa.theta, sb.r1, sb.r2);
-      tb.m0 = positive_definite_float(m0);
-      tb.m1 = positive_definite_float(m1);
-      double vmin = (lo - ua) * g.length, vmax = (hi - ua) * g.length;
-      const bool joined_min = lo == ua && (ua > 0 || joined_start), joined_max = hi == ub && (ub < 1 || joined_end);
-      if (joined_min) vmin -= overlap;
-      if (joined_max) vmax += overlap;
-      // The joint planes hold for every piece of the segment (a short first piece may not reach
-      // across the whole of a tilted plane); the slab of the first and last piece reaches as far
-      // beyond its end as the plane does over the end section.
-      const double seg_start = -ua * g.length - overlap, seg_end = (1 - ua) * g.length + overlap;
-      if (g.start_mitred) tb.start = clip_plane(g.start_normal, u1, u2, g.t, seg_start);
-      if (g.end_mitred) tb.end = clip_plane(g.end_normal, u1, u2, g.t, seg_end);
-      tb.vmin = float(vmin);
-      tb.vmax = float(vmax);
-      if (!g.start_mitred) tb.start = {tb.vmin, 0, 0};
-      if (!g.end_mitred) tb.end = {tb.vmax, 0, 0};
-      if (g.end_round && ub == 1) tb.joint = bend_spheroid(m1, dot(g.bend_axis, u1), dot(g.bend_axis, u2));
-      // Closed ends close every face: inner ones close any crack between neighbours. Open, the
-      // inside of the tube shows through the element's ends (and, in gap mode, the gaps).
-      tb.caps = s.closed_ends ? both : 0;
-      tb.element = element_index;
-      tb.segment = std::uint32_t(g.k);
-      tb.pair_u0 = float(ua);
-      tb.pair_du = float(ub - ua);
-      if (g.start_mitred && ua == 0)
-        tb.vmin = float(-(plane_reach(tb.start.tilt_x, tb.start.tilt_y, m0) + overlap) * (1 + 1e-5));
-      if (g.end_mitred && ub == 1)
-        tb.vmax = float(L + (plane_reach(tb.end.tilt_x, tb.end.tilt_y, m1) + overlap) * (1 + 1e-5));
-      out.push_back(finish(tb));
-    };
-    auto split = [&](auto&& self, double ua, const Section& sa, double ub, const Section& sb, int depth) -> void {
-      // The paper's midpoint: interpolated orientation and radii at the piece's centre.
-      const Section sm{0.5 * (sa.theta + sb.theta), 0.5 * (sa.r1 + sb.r1), 0.5 * (sa.r2 + sb.r2)};
-      const bool too_different =
-          grows(sa.r1, sb.r1) || grows(sa.r2, sb.r2) ||
-          std::fabs(sb.theta - sa.theta) > s.max_rotation || turning_pinch(sa, sb) > s.max_section_deviation;
-      if (!s.subdivide || depth >= s.max_subdivision_depth || !too_different) {
-        emit(ua, sa, ub, sb);
-        return;
-      }
-      const double um = 0.5 * (ua + ub);
-      self(self, ua, sa, um, sm, depth + 1);
-      self(self, um, sm, ub, sb, depth + 1);
-    };
-    split(split, 0.0, g.start, 1.0, g.end, 0);
+    const SegmentCut cut{g, s, element_index, gap ? std::clamp(s.gap_shorten, 0.0, 0.5) : 0.0, overlap,
+                         !gap && i > 0, !gap && i + 1 < segs.size(), s.min_radius_change * largest};
+    cut_segment(cut, 0.0, g.start, 1.0, g.end, 0, out);
   }
 }
 
