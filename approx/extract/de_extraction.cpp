@@ -73,8 +73,7 @@ void trace_level(const GradientField& g, const ExtractionSettings& s, int stride
 // ExtractionSettings::merge_levels): each level only reads the ends of the levels before it,
 // which are complete, so the ends do not depend on the threads. The merged trajectories and
 // the steps taken go into `result`.
-std::vector<GridPointEnds> trace_all_grid_points(const GradientField& g, const ExtractionSettings& s,
-                                                 ExtractionResult& result) {
+std::vector<GridPointEnds> trace_all_grid_points(const GradientField& g, const ExtractionSettings& s, ExtractionResult& result) {
   const ScalarField& f = g.field();
   std::vector<GridPointEnds> ends(f.size());
   TraceCounts counts;
@@ -199,7 +198,8 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
     e.periods = {key.p0, key.p1, key.p2};
     const Extremum& lo = result.extrema[key.min];
     const Extremum& hi = result.extrema[key.max];
-    const Vec3d hi_unwrapped = hi.position + Vec3d{double(key.p0) * f.dims[0], double(key.p1) * f.dims[1], double(key.p2) * f.dims[2]};
+    const Vec3d hi_unwrapped =
+        hi.position + Vec3d{double(key.p0) * f.dims[0], double(key.p1) * f.dims[1], double(key.p2) * f.dims[2]};
     e.min_position = physical(f, lo.position);
     e.max_position = physical(f, hi_unwrapped);
     e.phi_min = lo.value;
@@ -232,9 +232,8 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
   return result;
 }
 
-std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed,
-                                              const ExtractionResult& r, std::int32_t element,
-                                              const TrajectorySettings& s, double spacing) {
+std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed, const ExtractionResult& r,
+                                              std::int32_t element, const TrajectorySettings& s, double spacing) {
   const ScalarField& f = g.field();
   const Vec3d start{double(seed[0]), double(seed[1]), double(seed[2])};
   const std::uint64_t key = seed_key(f, seed[0], seed[1], seed[2]);

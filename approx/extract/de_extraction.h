@@ -19,9 +19,9 @@ namespace de {
 
 struct ExtractionSettings {
   TrajectorySettings trajectory;
-  double merge_radius = 0.2;          // end points closer than this (cells) are one extremum
-  std::optional<double> crossing;     // keep only DEs with φ_min < crossing < φ_max
-  int threads = 0;                    // 0: all cores
+  double merge_radius = 0.2;       // end points closer than this (cells) are one extremum
+  std::optional<double> crossing;  // keep only DEs with φ_min < crossing < φ_max
+  int threads = 0;                 // 0: all cores
   // Trajectory merging (known_end_cells.h): the grid is traced coarse to fine in this many
   // levels, the coarsest (every 2^(levels−1)-th point on each axis) in full; a finer level's
   // trajectory stops in a cell of the level above whose corners' trajectories all ended at one
@@ -48,7 +48,7 @@ struct DissipationElement {
   std::array<int, 3> periods{0, 0, 0};                // whole periods from the min's image to the max's
   Vec3d min_position, max_position;                   // physical; the max in the min's frame
   double phi_min = 0, phi_max = 0;
-  double linear_length = 0;                           // |max − min|, physical
+  double linear_length = 0;  // |max − min|, physical
   std::uint64_t grid_points = 0;
   double scalar_difference() const { return phi_max - phi_min; }
 };
@@ -75,9 +75,8 @@ struct TrajectoryPoint {
   double phi;
 };
 using Trajectory = std::vector<TrajectoryPoint>;
-std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed,
-                                              const ExtractionResult& r, std::int32_t element,
-                                              const TrajectorySettings& s, double spacing);
+std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed, const ExtractionResult& r,
+                                              std::int32_t element, const TrajectorySettings& s, double spacing);
 
 // The seed used for kicks at grid point (i, j, k): the same for both passes of extraction.
 std::uint64_t seed_key(const ScalarField& f, int i, int j, int k);

@@ -24,7 +24,6 @@ ExtractionStatistics extraction_statistics(const ScalarField& f, const Extractio
   return s;
 }
 
-
 namespace {
 
 // Two extractions place one extremum at the first end point that reached it; where the Newton

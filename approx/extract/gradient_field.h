@@ -48,11 +48,10 @@ class GradientField {
    private:
     const GradientField& g_;
     std::size_t cell_ = std::size_t(-1);  // grid index of the kept cell's first corner
-    Corners corners_{};  // (zeroed only to keep -Wmaybe-uninitialized quiet: read after the first gather)
+    Corners corners_{};                   // (zeroed only to keep -Wmaybe-uninitialized quiet: read after the first gather)
   };
 
  private:
-
   const ScalarField& f_;
   std::vector<float> g_;  // 3 per grid point, x fastest
 };

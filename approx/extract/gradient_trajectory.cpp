@@ -32,11 +32,14 @@ Vec3d refine_critical_point(const GradientField& g, const Vec3d& start) {
     // Cramer's rule for J·Δ = −r.
     const double b0 = -r.x, b1 = -r.y, b2 = -r.z;
     const Vec3d step{(b0 * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (b1 * J[2][2] - J[1][2] * b2) +
-                      J[0][2] * (b1 * J[2][1] - J[1][1] * b2)) / det,
+                      J[0][2] * (b1 * J[2][1] - J[1][1] * b2)) /
+                         det,
                      (J[0][0] * (b1 * J[2][2] - J[1][2] * b2) - b0 * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-                      J[0][2] * (J[1][0] * b2 - b1 * J[2][0])) / det,
+                      J[0][2] * (J[1][0] * b2 - b1 * J[2][0])) /
+                         det,
                      (J[0][0] * (J[1][1] * b2 - b1 * J[2][1]) - J[0][1] * (J[1][0] * b2 - b1 * J[2][0]) +
-                      b0 * (J[1][0] * J[2][1] - J[1][1] * J[2][0])) / det};
+                      b0 * (J[1][0] * J[2][1] - J[1][1] * J[2][0])) /
+                         det};
     if (!isfinite(step) || length(step) > 0.5) break;
     p += step;
     if (length(step) < 1e-10) break;
@@ -84,10 +87,10 @@ namespace {
 // with a critical point, until done().
 class Stepper {
  public:
-  Stepper(const GradientField& g, const Vec3d& start, int direction, const TrajectorySettings& s,
-          std::uint64_t kick_seed, std::vector<Vec3d>* path, double spacing, const KnownEnds* known)
-      : g_(g), f_(g.field()), s_(s), direction_(direction), kick_seed_(kick_seed), path_(path), spacing_(spacing),
-        known_(known), sampler_(g), p_(start) {
+  Stepper(const GradientField& g, const Vec3d& start, int direction, const TrajectorySettings& s, std::uint64_t kick_seed,
+          std::vector<Vec3d>* path, double spacing, const KnownEnds* known)
+      : g_(g), f_(g.field()), s_(s), direction_(direction), kick_seed_(kick_seed), path_(path), spacing_(spacing), known_(known),
+        sampler_(g), p_(start) {
     const double cell = std::min({f_.spacing.x, f_.spacing.y, f_.spacing.z});
     inv_h_ = {1 / f_.spacing.x, 1 / f_.spacing.y, 1 / f_.spacing.z};
     h0_ = s.step * cell;
@@ -105,8 +108,7 @@ class Stepper {
     const bool moving = have_k1_ ? (k1 = k1_next_, true) : velocity(p_, k1);
     have_k1_ = false;
     if (!moving) return critical_point();  // exactly critical (or a plateau)
-    if (!velocity(p_ + (0.5 * step_) * k1, k2) || !velocity(p_ + (0.5 * step_) * k2, k3) ||
-        !velocity(p_ + step_ * k3, k4))
+    if (!velocity(p_ + (0.5 * step_) * k1, k2) || !velocity(p_ + (0.5 * step_) * k2, k3) || !velocity(p_ + step_ * k3, k4))
       return halve(false);
     // Accept the step unless it overshoots: where the flow at its end (or at an RK4 stage)
     // points backwards, the extremum lies inside it. (The gradient field's zero, not the
@@ -123,8 +125,9 @@ class Stepper {
   // flow loses its outward component (projected gradient flow), so a trajectory that meets the
   // boundary slides along it to a constrained extremum instead of pushing into it in place.
   Vec3d keep(const Vec3d& p) const {
-    if (!f_.periodic) return Vec3d{std::clamp(p.x, 0.0, f_.dims[0] - 1.0), std::clamp(p.y, 0.0, f_.dims[1] - 1.0),
-                                   std::clamp(p.z, 0.0, f_.dims[2] - 1.0)};
+    if (!f_.periodic)
+      return Vec3d{std::clamp(p.x, 0.0, f_.dims[0] - 1.0), std::clamp(p.y, 0.0, f_.dims[1] - 1.0),
+                   std::clamp(p.z, 0.0, f_.dims[2] - 1.0)};
     return p;
   }
 

@@ -123,8 +123,8 @@ void TrajectoryFileWriter::finish(const ExtractionResult& r) {
     h5_write(ex.get(), "position", H5T_NATIVE_DOUBLE, {X, 3}, flatten(ext_pos).data());
     h5_write(ex.get(), "value", H5T_NATIVE_DOUBLE, {X}, ext_value.data());
     h5_write(ex.get(), "is_max", H5T_NATIVE_INT8, {X}, ext_is_max.data());
-    h5_write(file_.get(), "labels", H5T_NATIVE_INT32,
-             {hsize_t(field_.dims[2]), hsize_t(field_.dims[1]), hsize_t(field_.dims[0])}, r.labels.data());
+    h5_write(file_.get(), "labels", H5T_NATIVE_INT32, {hsize_t(field_.dims[2]), hsize_t(field_.dims[1]), hsize_t(field_.dims[0])},
+             r.labels.data());
     points_.reset();
     starts_.reset();
     if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail(path_, "cannot flush");
@@ -145,8 +145,7 @@ TrajectoryFile::TrajectoryFile(const std::string& path) : path_(path) {
     if (!h5_attr_exists(f, "format") || h5_attr_read_string(f, "format") != kTrajectoryFormat)
       fail(path, std::string("not a trajectory file (no format attribute '") + kTrajectoryFormat + "')");
     const auto version = h5_attr_read_doubles(f, "version");
-    if (version.size() != 1 || version[0] != kTrajectoryFormatVersion)
-      fail(path, "unsupported trajectory file version");
+    if (version.size() != 1 || version[0] != kTrajectoryFormatVersion) fail(path, "unsupported trajectory file version");
     const auto dims = h5_attr_read_doubles(f, "dims"), spacing = h5_attr_read_doubles(f, "spacing");
     if (dims.size() != 3 || spacing.size() != 3) fail(path, "attributes 'dims' and 'spacing' must hold 3 numbers");
     dims_ = {int(dims[0]), int(dims[1]), int(dims[2])};
@@ -193,8 +192,15 @@ TrajectoryFile::TrajectoryFile(const std::string& path) : path_(path) {
     for (std::size_t i = 0; i < E; ++i) {
       StoredElement& e = elements_[i];
       if (est[i + 1] < est[i]) fail(path, "element #" + std::to_string(i) + ": trajectory range out of order");
-      e = {id[i], {minp[3 * i], minp[3 * i + 1], minp[3 * i + 2]}, {maxp[3 * i], maxp[3 * i + 1], maxp[3 * i + 2]},
-           pmin[i], pmax[i], len[i], grid[i], est[i], est[i + 1] - est[i]};
+      e = {id[i],
+           {minp[3 * i], minp[3 * i + 1], minp[3 * i + 2]},
+           {maxp[3 * i], maxp[3 * i + 1], maxp[3 * i + 2]},
+           pmin[i],
+           pmax[i],
+           len[i],
+           grid[i],
+           est[i],
+           est[i + 1] - est[i]};
       if (!isfinite(e.min_position) || !isfinite(e.max_position) || !std::isfinite(e.phi_min) || !std::isfinite(e.phi_max) ||
           !std::isfinite(e.linear_length))
         fail(path, "element #" + std::to_string(i) + " (id " + std::to_string(e.id) + "): a statistic is NaN or infinite");

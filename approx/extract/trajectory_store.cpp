@@ -63,15 +63,14 @@ StorageSummary store_trajectories(const std::string& path, const ScalarField& f,
   std::size_t next = 0;
   tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::parallel_pipeline(
-        std::size_t(4 * arena.max_concurrency()),
-        tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
-                                            [&](tbb::flow_control& control) -> std::size_t {
-                                              if (next == seeds.size()) control.stop();
-                                              return next++;
-                                            }) &
-            tbb::make_filter<std::size_t, Traced>(tbb::filter_mode::parallel, trace) &
-            tbb::make_filter<Traced, void>(tbb::filter_mode::serial_in_order, write));
+    tbb::parallel_pipeline(std::size_t(4 * arena.max_concurrency()),
+                           tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
+                                                               [&](tbb::flow_control& control) -> std::size_t {
+                                                                 if (next == seeds.size()) control.stop();
+                                                                 return next++;
+                                                               }) &
+                               tbb::make_filter<std::size_t, Traced>(tbb::filter_mode::parallel, trace) &
+                               tbb::make_filter<Traced, void>(tbb::filter_mode::serial_in_order, write));
   });
   writer.finish(r);
   return summary;

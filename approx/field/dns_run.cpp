@@ -46,8 +46,8 @@ bool near(double a, double b, double tolerance) { return std::abs(a - b) <= tole
 std::vector<double> fingerprint(const DnsParameters& p) {
   return {double(p.n), p.nu(), p.kappa(), p.power, p.forcing_k, p.mean_gradient, p.cfl};
 }
-const char* const kFingerprintNames[] = {"grid size", "viscosity", "diffusivity", "energy input", "forcing wavenumber",
-                                         "mean gradient", "CFL number"};
+const char* const kFingerprintNames[] = {"grid size",          "viscosity",     "diffusivity", "energy input",
+                                         "forcing wavenumber", "mean gradient", "CFL number"};
 
 }  // namespace
 
@@ -58,9 +58,10 @@ void write_dns_checkpoint(const std::string& path, const DnsSolver& dns, const s
       const H5Handle file = h5_create_file(tmp);
       const SpectralBox& box = dns.box();
       std::vector<Complex> state(4 * box.spectral_size());
-      for (int f = 0; f < 4; ++f) std::copy(dns.state()[f].data(), dns.state()[f].data() + box.spectral_size(), state.begin() + f * box.spectral_size());
-      h5_write(file.get(), "state", H5T_NATIVE_DOUBLE,
-               {4, hsize_t(box.n()), hsize_t(box.n()), hsize_t(box.half()), 2}, state.data());
+      for (int f = 0; f < 4; ++f)
+        std::copy(dns.state()[f].data(), dns.state()[f].data() + box.spectral_size(), state.begin() + f * box.spectral_size());
+      h5_write(file.get(), "state", H5T_NATIVE_DOUBLE, {4, hsize_t(box.n()), hsize_t(box.n()), hsize_t(box.half()), 2},
+               state.data());
       std::vector<double> rows;
       for (const DnsSample& s : history) rows.insert(rows.end(), {s.time, s.turnovers, s.dissipation, s.scalar_dissipation});
       h5_write(file.get(), "history", H5T_NATIVE_DOUBLE, {hsize_t(history.size()), 4}, rows.data());
@@ -83,19 +84,21 @@ std::vector<DnsSample> read_dns_checkpoint(const std::string& path, DnsSolver& d
     if (have.size() != want.size()) throw H5Error("its parameters attribute has the wrong length");
     for (std::size_t i = 0; i < want.size(); ++i)
       if (have[i] != want[i])
-        throw H5Error("it was made with " + std::string(kFingerprintNames[i]) + " " + std::to_string(have[i]) + ", this run has " +
-                      std::to_string(want[i]));
+        throw H5Error("it was made with " + std::string(kFingerprintNames[i]) + " " + std::to_string(have[i]) +
+                      ", this run has " + std::to_string(want[i]));
     const SpectralBox& box = dns.box();
     std::vector<Complex> state(4 * box.spectral_size());
     h5_read(file.get(), "state", H5T_NATIVE_DOUBLE, state.data(), 2 * state.size());
     for (const Complex& z : state)
       if (!std::isfinite(z.real()) || !std::isfinite(z.imag())) throw H5Error("its state holds a non-finite value");
     const auto rows_dims = h5_dims(file.get(), "history");
-    if (rows_dims.size() != 2 || rows_dims[1] != 4 || rows_dims[0] > (hsize_t(1) << 28)) throw H5Error("its history has the wrong shape");
+    if (rows_dims.size() != 2 || rows_dims[1] != 4 || rows_dims[0] > (hsize_t(1) << 28))
+      throw H5Error("its history has the wrong shape");
     std::vector<double> rows(rows_dims[0] * 4);
     h5_read(file.get(), "history", H5T_NATIVE_DOUBLE, rows.data(), rows.size());
     const std::vector<double> time = h5_attr_read_doubles(file.get(), "time"), steps = h5_attr_read_doubles(file.get(), "steps");
-    if (time.size() != 1 || steps.size() != 1 || !std::isfinite(time[0]) || !(steps[0] >= 0)) throw H5Error("its time or step count is unreadable");
+    if (time.size() != 1 || steps.size() != 1 || !std::isfinite(time[0]) || !(steps[0] >= 0))
+      throw H5Error("its time or step count is unreadable");
     std::array<std::vector<Complex>, 4> parts;
     for (int f = 0; f < 4; ++f)
       parts[f].assign(state.begin() + f * box.spectral_size(), state.begin() + (f + 1) * box.spectral_size());
@@ -111,7 +114,8 @@ std::vector<DnsSample> read_dns_checkpoint(const std::string& path, DnsSolver& d
 DnsRunResult run_dns(DnsSolver& dns, const DnsRunSettings& s) {
   if (!(s.window_turnovers > 0 && s.min_turnovers >= 0 && s.max_turnovers > 0 && s.tolerance > 0))
     throw std::invalid_argument("DNS run: windows, lengths and tolerance must be positive");
-  if (s.turnovers && !(*s.turnovers > 0 && std::isfinite(*s.turnovers))) throw std::invalid_argument("DNS run: turnovers must be > 0");
+  if (s.turnovers && !(*s.turnovers > 0 && std::isfinite(*s.turnovers)))
+    throw std::invalid_argument("DNS run: turnovers must be > 0");
   if (s.resume && s.checkpoint_path.empty()) throw std::invalid_argument("DNS run: resuming needs a checkpoint path");
   const auto t0 = Clock::now();
   DnsRunResult r;

@@ -30,10 +30,10 @@ struct DnsRunSettings {
   double min_turnovers = 4;
   double window_turnovers = 1.5;
   double tolerance = 0.1;
-  double max_turnovers = 40;     // then written anyway, marked not stationary
-  std::string checkpoint_path;   // "" : no checkpoints
+  double max_turnovers = 40;    // then written anyway, marked not stationary
+  std::string checkpoint_path;  // "" : no checkpoints
   double checkpoint_seconds = 300;
-  bool resume = false;           // continue from checkpoint_path
+  bool resume = false;  // continue from checkpoint_path
   // Stop after this many steps of this process, leaving a checkpoint (tests of resuming).
   std::optional<std::int64_t> stop_after_steps;
   // Asked between steps: true stops the run, leaving a checkpoint (a signal, a time limit).
@@ -47,8 +47,8 @@ struct DnsSample {
 };
 
 struct DnsRunResult {
-  bool finished = false;    // reached its length or a verdict (not stopped early)
-  bool interrupted = false; // stopped because `interrupted` said so
+  bool finished = false;     // reached its length or a verdict (not stopped early)
+  bool interrupted = false;  // stopped because `interrupted` said so
   bool stationary = false;
   double turnovers = 0;
   double mean_dissipation = 0, mean_scalar_dissipation = 0;  // over the last window

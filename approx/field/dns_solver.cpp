@@ -1,9 +1,9 @@
 #include "approx/field/dns_solver.h"
 
 #include <cmath>
-#include <sstream>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -49,8 +49,8 @@ struct MaxSpeed {
 
 struct AssemblySums {
   double dissipation = 0, production = 0, scalar_dissipation = 0;
-  double advect_energy = 0, velocity_norm = 0, nonlinear_norm = 0;       // ⟨u, N⟩, ⟨u, u⟩, ⟨N, N⟩
-  double advect_variance = 0, scalar_norm = 0, advection_norm = 0;     // the same for θ and u·∇θ
+  double advect_energy = 0, velocity_norm = 0, nonlinear_norm = 0;  // ⟨u, N⟩, ⟨u, u⟩, ⟨N, N⟩
+  double advect_variance = 0, scalar_norm = 0, advection_norm = 0;  // the same for θ and u·∇θ
   AssemblySums& operator+=(const AssemblySums& o) {
     dissipation += o.dissipation, production += o.production, scalar_dissipation += o.scalar_dissipation;
     advect_energy += o.advect_energy, velocity_norm += o.velocity_norm, nonlinear_norm += o.nonlinear_norm;
@@ -94,8 +94,8 @@ std::string check_dns_parameters(const DnsParameters& p) {
     // A viscosity the grid cannot resolve makes no turbulence: too small, and the smallest
     // scales fall between grid points (a Kolmogorov scale of 0 cells); too large, and the flow
     // is laminar and never becomes stationary (a run that never ends).
-    const double resolution = p.kmax() * std::sqrt(std::sqrt(sq(*p.viscosity) * *p.viscosity / p.power)) /
-                              std::sqrt(std::max(1.0, p.schmidt));
+    const double resolution =
+        p.kmax() * std::sqrt(std::sqrt(sq(*p.viscosity) * *p.viscosity / p.power)) / std::sqrt(std::max(1.0, p.schmidt));
     if (!(resolution >= kMinKmaxEta && resolution <= kMaxKmaxEta)) {
       std::ostringstream m;
       m.precision(3);
@@ -106,7 +106,8 @@ std::string check_dns_parameters(const DnsParameters& p) {
   }
   if (!(p.cfl > 0 && p.cfl <= 1.5)) return "CFL number must lie in (0, 1.5]";
   if (!positive(p.initial_energy) || !positive(p.initial_peak_k)) return "initial energy and peak wavenumber must be > 0";
-  if (!(std::isfinite(p.initial_scalar_variance) && p.initial_scalar_variance >= 0)) return "initial scalar variance must be >= 0";
+  if (!(std::isfinite(p.initial_scalar_variance) && p.initial_scalar_variance >= 0))
+    return "initial scalar variance must be >= 0";
   if (p.threads < 0) return "threads must be >= 0";
   return "";
 }
@@ -163,7 +164,8 @@ DnsSolver::DnsSolver(const DnsParameters& p) : p_(p), box_(p.n, p.threads) {
     for (std::size_t m = begin; m < end; ++m) acc += box_.multiplicity(int(m - begin)) * norm2(state_[0][m]);
     return acc;
   });
-  const double theta_per_u = p_.mean_gradient != 0 && ux2 > 0 ? -std::copysign(std::sqrt(p_.initial_scalar_variance / ux2), p_.mean_gradient) : 0;
+  const double theta_per_u =
+      p_.mean_gradient != 0 && ux2 > 0 ? -std::copysign(std::sqrt(p_.initial_scalar_variance / ux2), p_.mean_gradient) : 0;
   box_.for_each_row([&](int, int, std::size_t begin, std::size_t end) {
     for (std::size_t m = begin; m < end; ++m) state_[3][m] = theta_per_u * state_[0][m];
   });
@@ -235,7 +237,9 @@ void DnsSolver::velocity_to_grid() {
   const std::array<SpectralArray, 4>& s = state_;
   // 1. Velocity on the grid.
   for (int i = 0; i < 3; ++i) {
-    fill_scratch_rows([&](int, int, std::size_t begin, std::size_t stop) { std::copy(s[i].data() + begin, s[i].data() + stop, scratch_.data() + begin); });
+    fill_scratch_rows([&](int, int, std::size_t begin, std::size_t stop) {
+      std::copy(s[i].data() + begin, s[i].data() + stop, scratch_.data() + begin);
+    });
     box_.to_physical(scratch_.data(), u_phys_[i].data());
   }
 }
@@ -252,7 +256,7 @@ void DnsSolver::vorticity_to_grid() {
       const std::size_t len = stop - begin;
       const double ky = box_.ky(b), kz = box_.kz(a);
       switch (i) {  // one loop per component, so each is a plain vectorisable loop
-        case 0:  // ω_x = ∂_y w − ∂_z v
+        case 0:     // ω_x = ∂_y w − ∂_z v
           for (std::size_t c = 0; c < len; ++c) out[c] = times_i(ky * ul[c] - kz * uj[c]);
           break;
         case 1:  // ω_y = ∂_z u − ∂_x w

@@ -32,9 +32,9 @@ inline constexpr double kMinDnsViscosity = 1e-8, kMaxDnsViscosity = 10;
 inline constexpr double kMaxDnsPower = 1e6;
 
 struct DnsParameters {
-  int n = 64;                      // grid points per side
-  double power = 1.0;              // energy input P_in (= ε once stationary); 0: decaying
-  double forcing_k = 2.5;          // forced modes: 0 < |k| < forcing_k
+  int n = 64;              // grid points per side
+  double power = 1.0;      // energy input P_in (= ε once stationary); 0: decaying
+  double forcing_k = 2.5;  // forced modes: 0 < |k| < forcing_k
   // Resolution: with no viscosity given, ν is the smallest for which k_max·η_B ≥ kmax_eta at
   // ε = P_in (η_B = η/√Sc the Batchelor scale; η for Sc ≤ 1): the highest Reynolds number
   // the grid resolves. DEs need more than k_max·η ≈ 1, the usual DNS margin: at 1.1 the scalar's
@@ -42,18 +42,18 @@ struct DnsParameters {
   // length has settled (l_m = 30.0 η and 30.1 η, 879 and 287 DEs).
   double kmax_eta = 1.5;
   std::optional<double> viscosity;
-  double schmidt = 1.0;            // κ = ν / Sc
-  double mean_gradient = 1.0;      // G
-  double cfl = 0.6;                // dt · max(|u|+|v|+|w|) / Δx (the scheme is stable to about 0.8)
-  double initial_energy = 2.0;     // of the random start, spectrum ∝ k⁴ exp(−2 (k/k_p)²); near
-                                   // the stationary energy at P_in = 1, so the spin-up is short
-  double initial_peak_k = 4.0;     // k_p
+  double schmidt = 1.0;                  // κ = ν / Sc
+  double mean_gradient = 1.0;            // G
+  double cfl = 0.6;                      // dt · max(|u|+|v|+|w|) / Δx (the scheme is stable to about 0.8)
+  double initial_energy = 2.0;           // of the random start, spectrum ∝ k⁴ exp(−2 (k/k_p)²); near
+                                         // the stationary energy at P_in = 1, so the spin-up is short
+  double initial_peak_k = 4.0;           // k_p
   double initial_scalar_variance = 2.0;  // ⟨θ²⟩ of the start (θ ∝ −G u_x), near the stationary one
   std::uint64_t seed = 1;
-  int threads = 0;                 // 0: all cores
+  int threads = 0;  // 0: all cores
 
   double kmax() const { return n / 3.0; }
-  double nu() const;               // the viscosity in use
+  double nu() const;  // the viscosity in use
   double kappa() const { return nu() / schmidt; }
 };
 
@@ -64,21 +64,21 @@ std::string check_dns_parameters(const DnsParameters& p);
 struct DnsStatistics {
   double time = 0;
   std::int64_t steps = 0;
-  double energy = 0;                // E = ½⟨|u|²⟩
-  double dissipation = 0;           // ε = ν⟨|∇u|²⟩
-  double scalar_variance = 0;       // ⟨θ²⟩
-  double scalar_dissipation = 0;    // χ = 2κ⟨|∇θ|²⟩
-  double scalar_production = 0;     // −2G⟨u_x θ⟩: the source of ⟨θ²⟩
-  double u_rms = 0;                 // u' = √(2E/3)
-  double taylor_scale = 0;          // λ = √(15 ν u'² / ε)
-  double reynolds_lambda = 0;       // Re_λ = u' λ / ν
-  double kolmogorov_scale = 0;      // η = (ν³/ε)^¼
-  double batchelor_scale = 0;       // η / √Sc
-  double integral_scale = 0;        // L = (π / 2u'²) ∫ E(k)/k dk
-  double turnover_time = 0;         // T_L = L / u'
-  double scalar_taylor_scale = 0;   // λ_θ = √(3⟨θ²⟩ / ⟨|∇θ|²⟩)
-  double kmax_eta = 0;              // k_max · min(η, η_B)
-  double cell = 0;                  // Δx = 2π/n, to give the scales in cells
+  double energy = 0;               // E = ½⟨|u|²⟩
+  double dissipation = 0;          // ε = ν⟨|∇u|²⟩
+  double scalar_variance = 0;      // ⟨θ²⟩
+  double scalar_dissipation = 0;   // χ = 2κ⟨|∇θ|²⟩
+  double scalar_production = 0;    // −2G⟨u_x θ⟩: the source of ⟨θ²⟩
+  double u_rms = 0;                // u' = √(2E/3)
+  double taylor_scale = 0;         // λ = √(15 ν u'² / ε)
+  double reynolds_lambda = 0;      // Re_λ = u' λ / ν
+  double kolmogorov_scale = 0;     // η = (ν³/ε)^¼
+  double batchelor_scale = 0;      // η / √Sc
+  double integral_scale = 0;       // L = (π / 2u'²) ∫ E(k)/k dk
+  double turnover_time = 0;        // T_L = L / u'
+  double scalar_taylor_scale = 0;  // λ_θ = √(3⟨θ²⟩ / ⟨|∇θ|²⟩)
+  double kmax_eta = 0;             // k_max · min(η, η_B)
+  double cell = 0;                 // Δx = 2π/n, to give the scales in cells
 };
 
 // What one step changed, beside what the rates at its stages say it should have (the

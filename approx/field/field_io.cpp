@@ -56,11 +56,13 @@ ScalarField read_raw(const std::string& path) {
     return meta[key];
   };
   const json& dims = need("dims");
-  if (!dims.is_array() || dims.size() != 3 || !std::all_of(dims.begin(), dims.end(), [](const json& v) { return v.is_number_integer(); }))
+  if (!dims.is_array() || dims.size() != 3 ||
+      !std::all_of(dims.begin(), dims.end(), [](const json& v) { return v.is_number_integer(); }))
     fail(sidecar, "'dims' must be three integers [nx, ny, nz]");
   const std::array<std::int64_t, 3> d = {dims[0].get<std::int64_t>(), dims[1].get<std::int64_t>(), dims[2].get<std::int64_t>()};
   const json& dtype = need("dtype");
-  if (!dtype.is_string() || (dtype != "float32" && dtype != "float64")) fail(sidecar, "'dtype' must be \"float32\" or \"float64\"");
+  if (!dtype.is_string() || (dtype != "float32" && dtype != "float64"))
+    fail(sidecar, "'dtype' must be \"float32\" or \"float64\"");
   const json order = meta.value("order", json("F"));
   if (order != "C" && order != "F") fail(sidecar, "'order' must be \"C\" or \"F\"");
   Vec3d spacing{1, 1, 1};
@@ -108,12 +110,13 @@ ScalarField read_h5(const std::string& path, std::string dataset) {
     if (dataset.empty()) {
       // The only 3-D dataset at the root.
       std::vector<std::string> found;
-      H5Literate(file.get(), H5_INDEX_NAME, H5_ITER_NATIVE, nullptr,
-                 [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
-                   static_cast<std::vector<std::string>*>(data)->push_back(name);
-                   return 0;
-                 },
-                 &found);
+      H5Literate(
+          file.get(), H5_INDEX_NAME, H5_ITER_NATIVE, nullptr,
+          [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+            static_cast<std::vector<std::string>*>(data)->push_back(name);
+            return 0;
+          },
+          &found);
       std::vector<std::string> three_d;
       for (const std::string& n : found) {
         H5Handle set(H5Dopen2(file.get(), n.c_str(), H5P_DEFAULT), H5Dclose);  // groups fail to open
@@ -121,7 +124,8 @@ ScalarField read_h5(const std::string& path, std::string dataset) {
       }
       // A DNS file holds the scalar "phi" beside its dissipation "chi": the scalar is the field.
       if (std::find(three_d.begin(), three_d.end(), "phi") != three_d.end()) three_d = {"phi"};
-      if (three_d.size() != 1) fail(path, "has " + std::to_string(three_d.size()) + " 3-D datasets at its root; name one (FILE.h5 with --dataset NAME)");
+      if (three_d.size() != 1)
+        fail(path, "has " + std::to_string(three_d.size()) + " 3-D datasets at its root; name one (FILE.h5 with --dataset NAME)");
       dataset = three_d[0];
     }
     if (!h5_exists(file.get(), dataset)) fail(path, "has no dataset '" + dataset + "'");

@@ -25,7 +25,9 @@ struct ScalarField {
   std::vector<double> values;
 
   std::size_t size() const { return std::size_t(dims[0]) * dims[1] * dims[2]; }
-  std::size_t index(int i, int j, int k) const { return std::size_t(i) + std::size_t(dims[0]) * (std::size_t(j) + std::size_t(dims[1]) * k); }
+  std::size_t index(int i, int j, int k) const {
+    return std::size_t(i) + std::size_t(dims[0]) * (std::size_t(j) + std::size_t(dims[1]) * k);
+  }
   double at(int i, int j, int k) const { return values[index(i, j, k)]; }
 };
 

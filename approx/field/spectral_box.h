@@ -9,8 +9,8 @@
 // u(x) = Σ_k û_k e^{i k·x}, so to_spectral divides by n³ and to_physical does not multiply.
 #pragma once
 
-#include <complex>
 #include <algorithm>
+#include <complex>
 #include <cstddef>
 #include <memory>
 #include <mutex>
@@ -124,7 +124,10 @@ class SpectralBox {
       return tbb::parallel_deterministic_reduce(
           tbb::blocked_range<int>(0, n_ * n_, grain()), T{},
           [&](const tbb::blocked_range<int>& r, T acc) { return body(r.begin(), r.end(), std::move(acc)); },
-          [](T x, const T& y) { x += y; return x; });
+          [](T x, const T& y) {
+            x += y;
+            return x;
+          });
     });
   }
   template <class F>

@@ -11,10 +11,10 @@
 namespace de {
 
 struct GrfParameters {
-  int n = 128;                 // grid points per side (periodic n³ box)
-  double k0 = 0.1;             // spectral peak scale, radians per cell (wavelength ~63 cells)
+  int n = 128;      // grid points per side (periodic n³ box)
+  double k0 = 0.1;  // spectral peak scale, radians per cell (wavelength ~63 cells)
   // (at 128³ these give a Taylor scale near 10.5 cells and about 1,300 DEs)
-  double eta = 2.05;           // dissipation (Kolmogorov-like) length, cells
+  double eta = 2.05;  // dissipation (Kolmogorov-like) length, cells
   std::uint64_t seed = 7;
 };
 

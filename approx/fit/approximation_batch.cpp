@@ -100,12 +100,12 @@ std::string approximation_metadata(const std::string& source, double delta, cons
     m["section_coverage"] = s.section_coverage;
   }
   if (taylor_scale_cells > 0) m["taylor_scale_cells"] = taylor_scale_cells;
-  if (domain) m["domain"] = {{"lo", {domain->lo.x, domain->lo.y, domain->lo.z}}, {"hi", {domain->hi.x, domain->hi.y, domain->hi.z}}};
+  if (domain)
+    m["domain"] = {{"lo", {domain->lo.x, domain->lo.y, domain->lo.z}}, {"hi", {domain->hi.x, domain->hi.y, domain->hi.z}}};
   return m.dump();
 }
 
-BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s,
-                             const std::function<void(double)>& progress) {
+BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s, const std::function<void(double)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   BatchResult r;
   r.source = file.path();
@@ -118,7 +118,8 @@ BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s,
     OutputTotals o;
     o.delta_e = d;
     o.file = output_for(s.output_pattern, d);
-    writers.push_back(std::make_unique<DeeWriter>(o.file, r.cell, approximation_metadata(r.source, d, s.base, file.taylor_scale_cells(), field_domain(file))));
+    writers.push_back(std::make_unique<DeeWriter>(
+        o.file, r.cell, approximation_metadata(r.source, d, s.base, file.taylor_scale_cells(), field_domain(file))));
     r.outputs.push_back(std::move(o));
   }
   const std::size_t E = file.elements().size();
@@ -126,9 +127,8 @@ BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s,
   for (std::size_t first = 0; first < E; first += kBatch) {
     const std::size_t last = std::min(E, first + kBatch);
     std::vector<ElementWork> work(last - first);
-    arena.execute([&] {
-      tbb::parallel_for(first, last, [&](std::size_t e) { work[e - first] = approximate_one(file, e, s, r.cell); });
-    });
+    arena.execute(
+        [&] { tbb::parallel_for(first, last, [&](std::size_t e) { work[e - first] = approximate_one(file, e, s, r.cell); }); });
     // In file order, so the files and rows do not depend on the thread count.
     for (std::size_t e = first; e < last; ++e) {
       const ElementWork& w = work[e - first];
@@ -156,9 +156,14 @@ BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s,
 }
 
 nlohmann::json batch_summary(const BatchResult& r, bool metrics) {
-  nlohmann::json summary{{"trajectories", r.source},     {"elements", r.elements}, {"skipped", r.skipped},
-                         {"problems", r.problems},       {"seconds", r.seconds},   {"trajectory_points", r.trajectory_points},
-                         {"sections", std::string(section_radii_name(r.sections))}, {"outputs", nlohmann::json::array()}};
+  nlohmann::json summary{{"trajectories", r.source},
+                         {"elements", r.elements},
+                         {"skipped", r.skipped},
+                         {"problems", r.problems},
+                         {"seconds", r.seconds},
+                         {"trajectory_points", r.trajectory_points},
+                         {"sections", std::string(section_radii_name(r.sections))},
+                         {"outputs", nlohmann::json::array()}};
   if (r.sections == SectionRadii::calibrated) summary["section_coverage"] = r.section_coverage;
   const double kept = double(std::max<std::uint64_t>(1, r.elements));
   const std::uint64_t full = kFullGeometryBytesPerPoint * r.trajectory_points;

@@ -6,8 +6,8 @@
 
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,10 +24,10 @@ inline constexpr std::uint64_t kFullGeometryBytesPerPoint = 16;
 
 struct BatchSettings {
   std::vector<double> deltas{5};  // δ_e, cell edge lengths
-  ApproximationSettings base;      // delta_e and cell are set per output
-  std::string output_pattern;      // "{delta}" is replaced by each δ_e
-  bool metrics = false;            // measure every element
-  int threads = 0;                 // 0: all cores
+  ApproximationSettings base;     // delta_e and cell are set per output
+  std::string output_pattern;     // "{delta}" is replaced by each δ_e
+  bool metrics = false;           // measure every element
+  int threads = 0;                // 0: all cores
 };
 
 // `pattern` with "{delta}" replaced by δ_e (printed as %g prints it).

@@ -14,17 +14,16 @@ namespace de {
 inline constexpr int kDenseLevels = 256;
 
 struct ElementMetrics {
-  double centre_error_max = 0;   // physical
+  double centre_error_max = 0;  // physical
   double centre_error_mean = 0;
-  double coverage = 0;           // fraction of trajectory points inside the tube
+  double coverage = 0;                                        // fraction of trajectory points inside the tube
   double surface_distance_p50 = 0, surface_distance_p95 = 0;  // physical, unsigned
-  std::size_t points = 0;        // trajectory points measured
+  std::size_t points = 0;                                     // trajectory points measured
   std::size_t ellipses = 0;
   // Per trajectory point, the radius scale k (r = k·√λ) at which the tube would contain it
   // (+∞ beyond the tube's ends): its quantile q is the k that covers a fraction q of the points.
   std::vector<float> scale_to_cover;
 };
-
 
 // The approximation's centre at level σ: linear between the samples that bracket σ.
 Vec3d approximated_centre(const Element& e, double sigma);

@@ -21,9 +21,9 @@ class ApproximationError : public std::runtime_error {
 };
 
 struct ApproximationSettings {
-  double delta_e = 5;               // centre-line error bound δ_e, in cell edge lengths
+  double delta_e = 5;                      // centre-line error bound δ_e, in cell edge lengths
   double min_level_interval = 1.0 / 1024;  // floor on τ − σ: refinement stops there
-  double cell = 1;                  // physical length of a cell edge (δ_e is multiplied by it)
+  double cell = 1;                         // physical length of a cell edge (δ_e is multiplied by it)
   // Beyond the paper, each off by default (off, with paper sections, reproduces the paper exactly):
   bool strict = false;                  // also hold the centre-line error to δ_e at 256 dense levels
   bool orientation_continuity = false;  // choose the axes' sign/swap that turns least

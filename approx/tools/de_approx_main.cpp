@@ -90,10 +90,9 @@ int main(int argc, char** argv) {
       std::cout << batch_summary(r, s.metrics).dump(2) << "\n";
     } else {
       for (const OutputTotals& o : r.outputs)
-        std::printf("%s: δ_e = %g, %llu elements, %llu ellipses\n", o.file.c_str(), o.delta_e,
-                    (unsigned long long)r.elements, (unsigned long long)o.ellipses);
-      if (r.skipped)
-        std::printf("%llu elements skipped, e.g. %s\n", (unsigned long long)r.skipped, r.problems.front().c_str());
+        std::printf("%s: δ_e = %g, %llu elements, %llu ellipses\n", o.file.c_str(), o.delta_e, (unsigned long long)r.elements,
+                    (unsigned long long)o.ellipses);
+      if (r.skipped) std::printf("%llu elements skipped, e.g. %s\n", (unsigned long long)r.skipped, r.problems.front().c_str());
       std::printf("%.1f s\n", r.seconds);
     }
     return 0;

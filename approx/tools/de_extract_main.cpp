@@ -12,11 +12,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "core/tools/cli_main.h"
-#include "approx/field/field_io.h"
-#include "approx/field/synthetic_fields.h"
 #include "approx/extract/extraction_statistics.h"
 #include "approx/extract/trajectory_store.h"
+#include "approx/field/field_io.h"
+#include "approx/field/synthetic_fields.h"
+#include "core/tools/cli_main.h"
 
 using namespace de;
 
@@ -51,7 +51,8 @@ int main(int argc, char** argv) {
   auto* cross = app.add_option("--crossing", crossing, "keep only DEs whose scalar range contains this value");
   app.add_option("--store-stride", ss.stride, "store every S-th grid point's trajectory per DE")->check(CLI::Range(1, 1 << 20));
   app.add_option("--max-traj-per-de", ss.max_per_element, "at most M stored trajectories per DE")->check(CLI::Range(0, 1 << 20));
-  app.add_option("--point-spacing", ss.point_spacing, "stored points at least this far apart, cells")->check(CLI::Range(0.01, 100.0));
+  app.add_option("--point-spacing", ss.point_spacing, "stored points at least this far apart, cells")
+      ->check(CLI::Range(0.01, 100.0));
   app.add_option("--merge-levels", es.merge_levels,
                  "trace coarse to fine in L levels, finer trajectories stopping where coarser ones agree (1: trace all in full)")
       ->check(CLI::Range(1, 8));
@@ -73,25 +74,26 @@ int main(int argc, char** argv) {
     const auto t3 = std::chrono::steady_clock::now();
     auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
     const ExtractionStatistics st = extraction_statistics(f, r);
-    nlohmann::json summary{{"field", in},
-                           {"dims", {f.dims[0], f.dims[1], f.dims[2]}},
-                           {"elements", st.elements},
-                           {"maxima", st.maxima},
-                           {"minima", st.minima},
-                           {"unassigned_grid_points", st.unassigned_grid_points},
-                           {"taylor_scale_cells", st.taylor_scale_cells},
-                           {"linear_length_mean_taylor", st.linear_length_mean_taylor},
-                           {"linear_length_std_taylor", st.linear_length_std_taylor},
-                           {"stored_trajectories", stored.trajectories},
-                           {"stored_points", stored.points},
-                           {"points_per_trajectory", stored.trajectories ? double(stored.points) / double(stored.trajectories) : 0.0},
-                           {"trajectories_per_element", r.elements.empty() ? 0.0 : double(stored.trajectories) / double(r.elements.size())},
-                           {"seconds_read", sec(t0, t1)},
-                           {"seconds_extract", sec(t1, t2)},
-                           {"seconds_store", sec(t2, t3)},
-                           {"trajectories_per_second", double(r.trajectories) / sec(t1, t2)},
-                           {"merged_trajectories", r.merged},
-                           {"trajectory_steps", r.steps}};
+    nlohmann::json summary{
+        {"field", in},
+        {"dims", {f.dims[0], f.dims[1], f.dims[2]}},
+        {"elements", st.elements},
+        {"maxima", st.maxima},
+        {"minima", st.minima},
+        {"unassigned_grid_points", st.unassigned_grid_points},
+        {"taylor_scale_cells", st.taylor_scale_cells},
+        {"linear_length_mean_taylor", st.linear_length_mean_taylor},
+        {"linear_length_std_taylor", st.linear_length_std_taylor},
+        {"stored_trajectories", stored.trajectories},
+        {"stored_points", stored.points},
+        {"points_per_trajectory", stored.trajectories ? double(stored.points) / double(stored.trajectories) : 0.0},
+        {"trajectories_per_element", r.elements.empty() ? 0.0 : double(stored.trajectories) / double(r.elements.size())},
+        {"seconds_read", sec(t0, t1)},
+        {"seconds_extract", sec(t1, t2)},
+        {"seconds_store", sec(t2, t3)},
+        {"trajectories_per_second", double(r.trajectories) / sec(t1, t2)},
+        {"merged_trajectories", r.merged},
+        {"trajectory_steps", r.steps}};
     if (compare_full) {
       ExtractionSettings full = es;
       full.merge_levels = 1;
@@ -113,22 +115,25 @@ int main(int argc, char** argv) {
     if (json) {
       std::cout << summary.dump(2) << "\n";
     } else {
-      std::printf("%s: %zu DEs from %zu maxima and %zu minima (%llu grid points unassigned) in %.1f s; "
-                  "%llu trajectories stored (%.0f per DE, %.0f points each)\n",
-                  out.c_str(), st.elements, st.maxima, st.minima, (unsigned long long)st.unassigned_grid_points,
-                  sec(t1, t3), (unsigned long long)stored.trajectories, summary["trajectories_per_element"].get<double>(),
-                  summary["points_per_trajectory"].get<double>());
+      std::printf(
+          "%s: %zu DEs from %zu maxima and %zu minima (%llu grid points unassigned) in %.1f s; "
+          "%llu trajectories stored (%.0f per DE, %.0f points each)\n",
+          out.c_str(), st.elements, st.maxima, st.minima, (unsigned long long)st.unassigned_grid_points, sec(t1, t3),
+          (unsigned long long)stored.trajectories, summary["trajectories_per_element"].get<double>(),
+          summary["points_per_trajectory"].get<double>());
       std::printf("Taylor scale %.2f cells; linear length %.2f ± %.2f Taylor scales\n", st.taylor_scale_cells,
                   st.linear_length_mean_taylor, st.linear_length_std_taylor);
       if (compare_full) {
         const auto& c = summary["full_trace"];
-        std::printf("full trace: %zu DEs in %.1f s; %llu labels differ (%.4f%%); %zu DEs only merged (largest %llu grid "
-                    "points), %zu only in full (largest %llu)\n",
-                    c["elements"].get<std::size_t>(), c["seconds_extract"].get<double>(),
-                    (unsigned long long)c["labels_changed"].get<std::uint64_t>(), 100 * c["labels_changed_share"].get<double>(),
-                    c["elements_only_merged"].get<std::size_t>(),
-                    (unsigned long long)c["largest_only_merged_grid_points"].get<std::uint64_t>(),
-                    c["elements_only_full"].get<std::size_t>(), (unsigned long long)c["largest_only_full_grid_points"].get<std::uint64_t>());
+        std::printf(
+            "full trace: %zu DEs in %.1f s; %llu labels differ (%.4f%%); %zu DEs only merged (largest %llu grid "
+            "points), %zu only in full (largest %llu)\n",
+            c["elements"].get<std::size_t>(), c["seconds_extract"].get<double>(),
+            (unsigned long long)c["labels_changed"].get<std::uint64_t>(), 100 * c["labels_changed_share"].get<double>(),
+            c["elements_only_merged"].get<std::size_t>(),
+            (unsigned long long)c["largest_only_merged_grid_points"].get<std::uint64_t>(),
+            c["elements_only_full"].get<std::size_t>(),
+            (unsigned long long)c["largest_only_full_grid_points"].get<std::uint64_t>());
       }
     }
     return 0;

@@ -17,11 +17,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "core/tools/cli_main.h"
 #include "approx/field/dns_run.h"
 #include "approx/field/field_io.h"
 #include "approx/field/field_statistics.h"
 #include "approx/field/synthetic_fields.h"
+#include "core/tools/cli_main.h"
 
 using namespace de;
 
@@ -52,9 +52,9 @@ std::function<void(const DnsProgress&)> dns_progress(int n) {
     if (!tty && p.wall_seconds - last < 30) return;
     if (tty && p.wall_seconds - last < 0.2) return;
     last = p.wall_seconds;
-    std::fprintf(stderr, "%sDNS %d³ step %lld, %.2f of %s%.1f turnovers, ε %.3f, Re_λ %.1f, k_max·η %.2f, ETA %s%s", tty ? "\r" : "", n,
-                 static_cast<long long>(p.statistics.steps), p.turnovers, p.target_known ? "" : "≥", p.target_turnovers,
-                 p.statistics.dissipation, p.statistics.reynolds_lambda, p.statistics.kmax_eta,
+    std::fprintf(stderr, "%sDNS %d³ step %lld, %.2f of %s%.1f turnovers, ε %.3f, Re_λ %.1f, k_max·η %.2f, ETA %s%s",
+                 tty ? "\r" : "", n, static_cast<long long>(p.statistics.steps), p.turnovers, p.target_known ? "" : "≥",
+                 p.target_turnovers, p.statistics.dissipation, p.statistics.reynolds_lambda, p.statistics.kmax_eta,
                  p.turnovers >= p.target_turnovers && !p.target_known ? "until stationary" : clock_text(p.eta_seconds).c_str(),
                  tty ? "   " : "\n");
     std::fflush(stderr);
@@ -79,7 +79,8 @@ int run_dns_command(const DnsParameters& params, DnsRunSettings run, const std::
     return 1;
   }
   if (!r.finished) {
-    std::cerr << "de-synth: stopped after the requested steps; checkpoint " << run.checkpoint_path << " (continue with --resume)\n";
+    std::cerr << "de-synth: stopped after the requested steps; checkpoint " << run.checkpoint_path
+              << " (continue with --resume)\n";
     return 0;
   }
   write_dns_field(out, dns, r, with_chi);
@@ -111,9 +112,9 @@ int run_dns_command(const DnsParameters& params, DnsRunSettings run, const std::
                               {"scalar_spectrum", spectra.scalar}};
     std::cout << j.dump() << "\n";
   } else {
-    std::cout << out << ": DNS " << params.n << "³, " << (r.stationary ? "stationary" : "not stationary") << " after " << r.turnovers
-              << " turnovers (" << st.steps << " steps, " << r.wall_seconds << " s), Re_λ " << st.reynolds_lambda << ", k_max·η "
-              << st.kmax_eta << ", Taylor scale " << st.taylor_scale / st.cell << " cells, Kolmogorov scale "
+    std::cout << out << ": DNS " << params.n << "³, " << (r.stationary ? "stationary" : "not stationary") << " after "
+              << r.turnovers << " turnovers (" << st.steps << " steps, " << r.wall_seconds << " s), Re_λ " << st.reynolds_lambda
+              << ", k_max·η " << st.kmax_eta << ", Taylor scale " << st.taylor_scale / st.cell << " cells, Kolmogorov scale "
               << st.kolmogorov_scale / st.cell << " cells\n";
   }
   return 0;
@@ -163,7 +164,10 @@ int main(int argc, char** argv) {
   cs->add_option("--a", a, "amplitude along x")->check(CLI::Range(-1e6, 1e6));
   cs->add_option("--b", b, "amplitude along y")->check(CLI::Range(-1e6, 1e6));
   cs->add_option("--c", c, "amplitude along z")->check(CLI::Range(-1e6, 1e6));
-  cs->add_option("--scale", scale, "stretch of the box per axis: sx,sy,sz")->delimiter(',')->expected(3)->check(CLI::Range(1e-3, 1e3));
+  cs->add_option("--scale", scale, "stretch of the box per axis: sx,sy,sz")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(CLI::Range(1e-3, 1e3));
   cs->add_option("-o,--output", out, "output field (.h5, or raw with a .json sidecar)")->required();
   cs->add_option("--dtype", dtype, "raw output: float32 or float64")->check(CLI::IsMember({"float32", "float64"}));
 
@@ -172,23 +176,29 @@ int main(int argc, char** argv) {
   double turnovers = 0, viscosity = 0, checkpoint_minutes = 5;
   long long stop_after = 0;
   bool with_chi = false, json = false, print_parameters = false;
-  auto* d = app.add_subcommand("dns", "DNS of forced isotropic turbulence with a passive scalar under a mean gradient; writes the scalar's fluctuation");
+  auto* d = app.add_subcommand(
+      "dns", "DNS of forced isotropic turbulence with a passive scalar under a mean gradient; writes the scalar's fluctuation");
   d->add_option("--n", dns.n, "grid points per side (even)")->check(CLI::Range(16, 512));
   d->add_option("--seed", dns.seed, "random seed of the initial velocity");
-  auto* turn = d->add_option("--turnovers", turnovers, "run this many large-eddy turnover times (default: until stationary)")->check(CLI::Range(0.01, 1000.0));
+  auto* turn = d->add_option("--turnovers", turnovers, "run this many large-eddy turnover times (default: until stationary)")
+                   ->check(CLI::Range(0.01, 1000.0));
   d->add_option("--kmax-eta", dns.kmax_eta, "resolution k_max·η that sets the viscosity (default 1.5)")
       ->check(CLI::Range(kMinKmaxEta, kMaxKmaxEta));
-  auto* visc = d->add_option("--viscosity", viscosity, "viscosity in box units (overrides --kmax-eta; k_max·η must stay in [0.5, 10])")
-                   ->check(CLI::Range(kMinDnsViscosity, kMaxDnsViscosity));
+  auto* visc =
+      d->add_option("--viscosity", viscosity, "viscosity in box units (overrides --kmax-eta; k_max·η must stay in [0.5, 10])")
+          ->check(CLI::Range(kMinDnsViscosity, kMaxDnsViscosity));
   d->add_option("--schmidt", dns.schmidt, "Schmidt number ν/κ")->check(CLI::Range(0.1, 10.0));
   d->add_option("--power", dns.power, "energy input, box units (ε at stationarity)")->check(CLI::Range(1e-6, kMaxDnsPower));
   d->add_option("--mean-gradient", dns.mean_gradient, "mean scalar gradient along x")->check(CLI::Range(-1e6, 1e6));
   d->add_option("--cfl", dns.cfl, "CFL number (default 0.6)")->check(CLI::Range(0.05, 0.8));
-  d->add_option("--max-turnovers", run.max_turnovers, "stop waiting for stationarity after this many")->check(CLI::Range(1.0, 1000.0));
+  d->add_option("--max-turnovers", run.max_turnovers, "stop waiting for stationarity after this many")
+      ->check(CLI::Range(1.0, 1000.0));
   d->add_option("--threads", dns.threads, "threads (0: all cores)")->check(CLI::Range(0, 1024));
-  d->add_option("--checkpoint-minutes", checkpoint_minutes, "minutes between checkpoints (OUT.checkpoint.h5)")->check(CLI::Range(0.0, 1e4));
+  d->add_option("--checkpoint-minutes", checkpoint_minutes, "minutes between checkpoints (OUT.checkpoint.h5)")
+      ->check(CLI::Range(0.0, 1e4));
   d->add_flag("--resume", run.resume, "continue from OUT.checkpoint.h5");
-  d->add_option("--stop-after-steps", stop_after, "stop after this many steps, leaving a checkpoint")->check(CLI::Range(1LL, 1LL << 40));
+  d->add_option("--stop-after-steps", stop_after, "stop after this many steps, leaving a checkpoint")
+      ->check(CLI::Range(1LL, 1LL << 40));
   d->add_flag("--with-chi", with_chi, "also write the scalar dissipation 2κ|∇θ|² (dataset chi)");
   d->add_flag("--json", json, "print the run's statistics and spectra as one JSON object");
   d->add_flag("--print-parameters", print_parameters, "print the resolved parameters as JSON and exit (no run, no output)");
@@ -210,8 +220,8 @@ int main(int argc, char** argv) {
     }
     const ScalarField f = g->parsed() ? gaussian_random_field(grf) : cosine_field(cos_n, a, b, c, {scale[0], scale[1], scale[2]});
     write_field(out, f, dtype == "float32" ? RawType::float32 : RawType::float64);
-    std::cout << out << ": " << f.dims[0] << "x" << f.dims[1] << "x" << f.dims[2] << ", Taylor scale "
-              << taylor_scale_cells(f) << " cells\n";
+    std::cout << out << ": " << f.dims[0] << "x" << f.dims[1] << "x" << f.dims[2] << ", Taylor scale " << taylor_scale_cells(f)
+              << " cells\n";
     return 0;
   });
 }

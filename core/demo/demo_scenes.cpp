@@ -1,8 +1,8 @@
 #include "core/demo/demo_scenes.h"
 
 #include <cmath>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 
@@ -47,8 +47,8 @@ Element element_along(std::uint64_t id, const std::vector<Vec3d>& centres, const
 Element straight_tube(std::uint64_t id, double length, double r1, double r2, int samples) {
   std::vector<Vec3d> c(samples);
   for (int k = 0; k < samples; ++k) c[k] = {length * k / (samples - 1), 0, 0};
-  Element e = element_along(id, c, std::vector<double>(samples, 0.0), std::vector<double>(samples, r1),
-                            std::vector<double>(samples, r2));
+  Element e =
+      element_along(id, c, std::vector<double>(samples, 0.0), std::vector<double>(samples, r1), std::vector<double>(samples, r2));
   // Axes along y and z exactly, whatever frame the transport picked.
   for (Sample& s : e.samples) {
     s.q1 = {0, 1, 0};
@@ -57,8 +57,7 @@ Element straight_tube(std::uint64_t id, double length, double r1, double r2, int
   return e;
 }
 
-Element helix(std::uint64_t id, double R, double pitch, double turns, double r1, double r2,
-              double section_turns, int samples) {
+Element helix(std::uint64_t id, double R, double pitch, double turns, double r1, double r2, double section_turns, int samples) {
   std::vector<Vec3d> c(samples);
   std::vector<double> a(samples), ra(samples, r1), rb(samples, r2);
   for (int k = 0; k < samples; ++k) {
@@ -87,10 +86,10 @@ DataSet random_population(int count, std::uint64_t seed, double extent) {
   DataSet d;
   // The box the population is drawn in (walks start in its middle and may wander out), given as a
   // field's domain is.
-  d.metadata = nlohmann::json{{"scene", "population"},
-                              {"seed", seed},
-                              {"domain", {{"lo", {0.0, 0.0, 0.0}}, {"hi", {extent, extent, extent}}}}}
-                   .dump();
+  d.metadata =
+      nlohmann::json{
+          {"scene", "population"}, {"seed", seed}, {"domain", {{"lo", {0.0, 0.0, 0.0}}, {"hi", {extent, extent, extent}}}}}
+          .dump();
   for (int i = 0; i < count; ++i) {
     // A smooth random walk: the direction turns a little each step.
     const int n = 6 + int(uni(rng) * 14);

@@ -15,8 +15,7 @@ Element straight_tube(std::uint64_t id, double length, double r1, double r2, int
 
 // A helix around +z (major radius R, rise per turn `pitch`) whose elliptical section (r1, r2)
 // turns `section_turns` times about the centre line over the whole helix.
-Element helix(std::uint64_t id, double R, double pitch, double turns, double r1, double r2,
-              double section_turns, int samples);
+Element helix(std::uint64_t id, double R, double pitch, double turns, double r1, double r2, double section_turns, int samples);
 
 // A closed ring of major radius R in the z = 0 plane with a circular section of radius r.
 Element torus(std::uint64_t id, double R, double r, int samples);

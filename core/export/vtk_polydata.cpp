@@ -15,7 +15,8 @@ namespace {
 // the values as they are in memory).
 class AppendedData {
  public:
-  template <class T> std::size_t add(const std::vector<T>& values) {
+  template <class T>
+  std::size_t add(const std::vector<T>& values) {
     const std::size_t offset = bytes_.size();
     const std::uint64_t n = values.size() * sizeof(T);
     append(&n, sizeof n);
@@ -69,11 +70,13 @@ std::string check_cells(const std::vector<std::int64_t>& connectivity, const std
 
 std::string check_arrays(const std::vector<VtkArray>& arrays, std::size_t tuples, const char* what) {
   for (const VtkArray& a : arrays) {
-    if (a.name.empty() || a.name.find_first_of("<>&\"") != std::string::npos) return std::string(what) + " array: bad name '" + a.name + "'";
+    if (a.name.empty() || a.name.find_first_of("<>&\"") != std::string::npos)
+      return std::string(what) + " array: bad name '" + a.name + "'";
     if (a.components < 1) return std::string(what) + " array " + a.name + ": no components";
     const std::size_t n = a.integer ? a.integers.size() : a.reals.size();
     if (n != tuples * std::size_t(a.components))
-      return std::string(what) + " array " + a.name + ": " + std::to_string(n) + " values for " + std::to_string(tuples) + " tuples";
+      return std::string(what) + " array " + a.name + ": " + std::to_string(n) + " values for " + std::to_string(tuples) +
+             " tuples";
   }
   return {};
 }

@@ -14,8 +14,8 @@ namespace de {
 struct VtkArray {
   std::string name;
   int components = 1;
-  bool integer = false;            // Int64 values (else Float64)
-  std::vector<double> reals;       // components × tuples
+  bool integer = false;       // Int64 values (else Float64)
+  std::vector<double> reals;  // components × tuples
   std::vector<std::int64_t> integers;
   std::size_t tuples() const { return (integer ? integers.size() : reals.size()) / std::size_t(components); }
 };

@@ -19,7 +19,8 @@
 namespace de {
 
 // a·b − c·d with one rounding error (Kahan's algorithm with FMA), as in pbrt-v4.
-template <class T> T difference_of_products(T a, T b, T c, T d) {
+template <class T>
+T difference_of_products(T a, T b, T c, T d) {
   const T cd = c * d;
   const T err = std::fma(-c, d, cd);
   const T dop = std::fma(a, b, -cd);
@@ -29,7 +30,8 @@ template <class T> T difference_of_products(T a, T b, T c, T d) {
 // a·x² + 2h·x + c = 0 with a ≠ 0: the form ray–quadric set-ups give (h is half the linear
 // coefficient, so the discriminant is h² − a·c, formed with one rounding). Returns 0 or 2 real
 // roots, ascending in r (a double root twice).
-template <class T> int solve_half_quadratic(T a, T h, T c, T r[2]) {
+template <class T>
+int solve_half_quadratic(T a, T h, T c, T r[2]) {
   const T disc = difference_of_products(h, h, a, c);
   if (!(disc >= 0) || a == 0) return 0;
   // q has no cancellation; the two roots are q/a and c/q.
@@ -44,7 +46,8 @@ template <class T> int solve_half_quadratic(T a, T h, T c, T r[2]) {
 
 // a·x² + b·x + c = 0 (any degree ≤ 2). Returns the number of real roots, ascending in r.
 // A double root is reported once per multiplicity (two equal entries).
-template <class T> int solve_quadratic(T a, T b, T c, T r[2]) {
+template <class T>
+int solve_quadratic(T a, T b, T c, T r[2]) {
   if (a == 0) {
     if (b == 0) return 0;
     r[0] = -c / b;
@@ -54,13 +57,14 @@ template <class T> int solve_quadratic(T a, T b, T c, T r[2]) {
 }
 
 // a3·x³ + a2·x² + a1·x + a0 = 0. Returns the number of finite real roots, ascending in r.
-template <class T> int solve_cubic_blinn(T a3, T a2, T a1, T a0, T r[3]) {
+template <class T>
+int solve_cubic_blinn(T a3, T a2, T a1, T a0, T r[3]) {
   if (a3 == 0) return solve_quadratic(a2, a1, a0, r);
   // Blinn's form A x³ + 3B x² + 3C x + D with homogeneous roots (x, w).
   const T A = a3, B = a2 / T(3), C = a1 / T(3), D = a0;
-  const T d1 = difference_of_products(A, C, B, B);   // δ1 = AC − B²
-  const T d2 = difference_of_products(A, D, B, C);   // δ2 = AD − BC
-  const T d3 = difference_of_products(B, D, C, C);   // δ3 = BD − C²
+  const T d1 = difference_of_products(A, C, B, B);               // δ1 = AC − B²
+  const T d2 = difference_of_products(A, D, B, C);               // δ2 = AD − BC
+  const T d3 = difference_of_products(B, D, C, C);               // δ3 = BD − C²
   const T disc = difference_of_products(T(4) * d1, d3, d2, d2);  // Δ = 4δ1δ3 − δ2²
   int n = 0;
   auto emit = [&](T x, T w) {
@@ -117,16 +121,19 @@ template <class T> int solve_cubic_blinn(T a3, T a2, T a1, T a0, T r[3]) {
 }
 
 // Value and derivative of the cubic at x (Horner).
-template <class T> T cubic_value(T a3, T a2, T a1, T a0, T x) {
+template <class T>
+T cubic_value(T a3, T a2, T a1, T a0, T x) {
   return std::fma(std::fma(std::fma(a3, x, a2), x, a1), x, a0);
 }
-template <class T> T cubic_slope(T a3, T a2, T a1, T x) {
+template <class T>
+T cubic_slope(T a3, T a2, T a1, T x) {
   return std::fma(std::fma(T(3) * a3, x, T(2) * a2), x, a1);
 }
 
 // One Newton step on the cubic, kept only if it lowers |p|. Repairs the last bits that a
 // closed-form formula loses to rounding.
-template <class T> T polish_cubic_root(T a3, T a2, T a1, T a0, T x) {
+template <class T>
+T polish_cubic_root(T a3, T a2, T a1, T a0, T x) {
   const T fx = cubic_value(a3, a2, a1, a0, x);
   const T dfx = cubic_slope(a3, a2, a1, x);
   if (dfx == 0 || fx == 0) return x;
@@ -136,13 +143,17 @@ template <class T> T polish_cubic_root(T a3, T a2, T a1, T a0, T x) {
 
 // The smallest root of the cubic in [lo, hi], if any (returns false otherwise), to within tol.
 // Roots of even multiplicity without a sign change (exact tangency) are not reported.
-template <class T> bool first_root_bracketed(T a3, T a2, T a1, T a0, T lo, T hi, T tol, T& root) {
+template <class T>
+bool first_root_bracketed(T a3, T a2, T a1, T a0, T lo, T hi, T tol, T& root) {
   if (!(lo <= hi)) return false;
   if (a3 == 0) {  // a quadratic (or less): closed form, no iteration
     T q[2];
     const int m = solve_quadratic(a2, a1, a0, q);
     for (int k = 0; k < m; ++k)
-      if (q[k] >= lo && q[k] <= hi) { root = q[k]; return true; }
+      if (q[k] >= lo && q[k] <= hi) {
+        root = q[k];
+        return true;
+      }
     return false;
   }
   // Split [lo, hi] at the critical points (roots of the derivative) into monotonic pieces.
@@ -160,8 +171,14 @@ template <class T> bool first_root_bracketed(T a3, T a2, T a1, T a0, T lo, T hi,
     const T x1 = cuts[i];
     const T f1 = cubic_value(a3, a2, a1, a0, x1);
     if (f0 == 0 || (f0 < 0) != (f1 < 0) || f1 == 0) {
-      if (f0 == 0) { root = x0; return true; }
-      if (f1 == 0 && (f0 < 0) == (f1 < 0)) { root = x1; return true; }
+      if (f0 == 0) {
+        root = x0;
+        return true;
+      }
+      if (f1 == 0 && (f0 < 0) == (f1 < 0)) {
+        root = x1;
+        return true;
+      }
       // Monotonic on [a, b] with a sign change: Newton kept inside the bracket (bisection when
       // a step would leave it) until a step is below tol. It starts from the root of the
       // quadratic part when that lies in the bracket (the cubic term is small on tubelets that
@@ -170,13 +187,21 @@ template <class T> bool first_root_bracketed(T a3, T a2, T a1, T a0, T lo, T hi,
       T x = a;
       T q[2];
       for (int k = 0, m = solve_quadratic(a2, a1, a0, q); k < m; ++k)
-        if (q[k] > a && q[k] < b) { x = q[k]; break; }
+        if (q[k] > a && q[k] < b) {
+          x = q[k];
+          break;
+        }
       if (x == a) x = a - f0 * (b - a) / (f1 - f0);
       if (!(x > a && x < b)) x = T(0.5) * (a + b);
       for (int it = 0; it < 64; ++it) {
         const T fx = cubic_value(a3, a2, a1, a0, x);
         if (fx == 0) break;
-        if ((fx < 0) == (fa < 0)) { a = x; fa = fx; } else { b = x; }
+        if ((fx < 0) == (fa < 0)) {
+          a = x;
+          fa = fx;
+        } else {
+          b = x;
+        }
         const T dfx = cubic_slope(a3, a2, a1, x);
         T next = x - fx / dfx;
         if (!(next > a && next < b)) next = T(0.5) * (a + b);  // also catches dfx == 0

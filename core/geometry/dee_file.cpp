@@ -21,12 +21,14 @@ namespace {
 
 using namespace de::dee;
 
-template <class T> T get(const unsigned char* p, std::size_t offset) {
+template <class T>
+T get(const unsigned char* p, std::size_t offset) {
   T v;
   std::memcpy(&v, p + offset, sizeof v);
   return v;
 }
-template <class T> void put(unsigned char* p, std::size_t offset, T v) {
+template <class T>
+void put(unsigned char* p, std::size_t offset, T v) {
   std::memcpy(p + offset, &v, sizeof v);
 }
 
@@ -42,11 +44,20 @@ bool valid_utf8(const std::string& s) {
     const unsigned c = p[i];
     std::size_t len = 0;
     std::uint32_t cp = 0;
-    if (c < 0x80) { ++i; continue; }
-    if ((c & 0xE0) == 0xC0) { len = 2; cp = c & 0x1F; }
-    else if ((c & 0xF0) == 0xE0) { len = 3; cp = c & 0x0F; }
-    else if ((c & 0xF8) == 0xF0) { len = 4; cp = c & 0x07; }
-    else return false;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    if ((c & 0xE0) == 0xC0) {
+      len = 2;
+      cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3;
+      cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4;
+      cp = c & 0x07;
+    } else return false;
     if (i + len > n) return false;
     for (std::size_t k = 1; k < len; ++k) {
       if ((p[i + k] & 0xC0) != 0x80) return false;
@@ -84,7 +95,8 @@ std::vector<unsigned char> encode_block(const Element& e, const Vec3d& origin) {
     rounded.samples[k].c = origin + Vec3d(rel[k]);
   }
   bool centres_distinct = n >= 2;
-  for (std::size_t k = 0; k + 1 < n; ++k) centres_distinct = centres_distinct && !(rounded.samples[k].c == rounded.samples[k + 1].c);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    centres_distinct = centres_distinct && !(rounded.samples[k].c == rounded.samples[k + 1].c);
   std::vector<unsigned char> block(n * kSampleBytes);
   for (std::size_t k = 0; k < n; ++k) {
     const Sample& s = e.samples[k];
@@ -171,19 +183,17 @@ void DeeReader::read_header_and_index() {
 
   // Header.
   if (file_size_ < kHeaderBytes) {
-    fail("truncated: " + std::to_string(file_size_) + " bytes, shorter than the " +
-         std::to_string(kHeaderBytes) + "-byte header");
+    fail("truncated: " + std::to_string(file_size_) + " bytes, shorter than the " + std::to_string(kHeaderBytes) +
+         "-byte header");
   }
   unsigned char h[kHeaderBytes];
   read_exact(0, h, kHeaderBytes, "header");
-  if (std::memcmp(h + header::magic, kMagic.data(), kMagic.size()) != 0)
-    fail("not a .dee file (wrong magic bytes)");
+  if (std::memcmp(h + header::magic, kMagic.data(), kMagic.size()) != 0) fail("not a .dee file (wrong magic bytes)");
   if (const auto v = get<std::uint32_t>(h, header::version); v != kVersion)
     fail("unsupported version " + std::to_string(v) + " (this reader knows " + std::to_string(kVersion) + ")");
   if (const auto hb = get<std::uint32_t>(h, header::header_bytes); hb != kHeaderBytes)
     fail("header: header_bytes is " + std::to_string(hb) + ", expected " + std::to_string(kHeaderBytes));
-  if (crc(h, header::header_crc) != get<std::uint32_t>(h, header::header_crc))
-    fail("header: checksum mismatch (header damaged)");
+  if (crc(h, header::header_crc) != get<std::uint32_t>(h, header::header_crc)) fail("header: checksum mismatch (header damaged)");
 
   const auto element_count = get<std::uint64_t>(h, header::element_count);
   sample_count_ = get<std::uint64_t>(h, header::sample_count);
@@ -198,33 +208,30 @@ void DeeReader::read_header_and_index() {
     fail("header: metadata_bytes " + std::to_string(metadata_bytes) + " exceeds the 1 MiB limit");
   const std::uint64_t body = file_size_ - kHeaderBytes;
   if (element_count > body / kIndexEntryBytes)
-    fail("header: element_count " + std::to_string(element_count) + " cannot fit in a " +
-         std::to_string(file_size_) + "-byte file (truncated?)");
+    fail("header: element_count " + std::to_string(element_count) + " cannot fit in a " + std::to_string(file_size_) +
+         "-byte file (truncated?)");
   if (sample_count_ > body / kSampleBytes)
-    fail("header: sample_count " + std::to_string(sample_count_) + " cannot fit in a " +
-         std::to_string(file_size_) + "-byte file (truncated?)");
+    fail("header: sample_count " + std::to_string(sample_count_) + " cannot fit in a " + std::to_string(file_size_) +
+         "-byte file (truncated?)");
   const std::uint64_t index_bytes = element_count * kIndexEntryBytes;
   const std::uint64_t data_begin = kHeaderBytes + metadata_bytes;
   if (data_begin + sample_count_ * kSampleBytes + index_bytes > file_size_)
-    fail("truncated: header promises " + std::to_string(element_count) + " elements and " +
-         std::to_string(sample_count_) + " samples, the file has only " + std::to_string(file_size_) + " bytes");
+    fail("truncated: header promises " + std::to_string(element_count) + " elements and " + std::to_string(sample_count_) +
+         " samples, the file has only " + std::to_string(file_size_) + " bytes");
   if (index_offset < data_begin || index_offset > file_size_ || file_size_ - index_offset != index_bytes)
-    fail("header: the element index (offset " + std::to_string(index_offset) + ", " +
-         std::to_string(index_bytes) + " bytes) does not end at the end of the file (" +
-         std::to_string(file_size_) + " bytes): truncated or padded");
+    fail("header: the element index (offset " + std::to_string(index_offset) + ", " + std::to_string(index_bytes) +
+         " bytes) does not end at the end of the file (" + std::to_string(file_size_) + " bytes): truncated or padded");
 
   // Metadata.
   metadata_.resize(metadata_bytes);
   read_exact(kHeaderBytes, metadata_.data(), metadata_bytes, "metadata");
-  if (crc(metadata_.data(), metadata_bytes) != get<std::uint32_t>(h, header::metadata_crc))
-    fail("metadata: checksum mismatch");
+  if (crc(metadata_.data(), metadata_bytes) != get<std::uint32_t>(h, header::metadata_crc)) fail("metadata: checksum mismatch");
   if (!valid_utf8(metadata_)) fail("metadata: not valid UTF-8");
 
   // Element index.
   std::vector<unsigned char> raw(index_bytes);
   read_exact(index_offset, raw.data(), raw.size(), "element index");
-  if (crc(raw.data(), raw.size()) != get<std::uint32_t>(h, header::index_crc))
-    fail("element index: checksum mismatch");
+  if (crc(raw.data(), raw.size()) != get<std::uint32_t>(h, header::index_crc)) fail("element index: checksum mismatch");
   index_.resize(element_count);
   std::uint64_t samples_seen = 0;
   for (std::size_t i = 0; i < element_count; ++i) {
@@ -239,17 +246,17 @@ void DeeReader::read_header_and_index() {
     e.origin = {get<double>(p, entry::origin), get<double>(p, entry::origin + 8), get<double>(p, entry::origin + 16)};
     e.grid_points = get<std::uint64_t>(p, entry::grid_points);
     if (i > 0 && e.id <= index_[i - 1].id) {
-      fail_element(i, e.id == index_[i - 1].id ? "duplicate element id"
-                                                : "index not sorted by increasing id (previous id " +
-                                                      std::to_string(index_[i - 1].id) + ")");
+      fail_element(i, e.id == index_[i - 1].id
+                          ? "duplicate element id"
+                          : "index not sorted by increasing id (previous id " + std::to_string(index_[i - 1].id) + ")");
     }
     if (e.sample_count < kMinSamplesPerElement)
       fail_element(i, "sample_count " + std::to_string(e.sample_count) + " is below the minimum of " +
                           std::to_string(kMinSamplesPerElement));
     const std::uint64_t block_bytes = std::uint64_t(e.sample_count) * kSampleBytes;
     if (e.block_offset < data_begin || e.block_offset > index_offset || index_offset - e.block_offset < block_bytes)
-      fail_element(i, "sample block (offset " + std::to_string(e.block_offset) + ", " +
-                          std::to_string(block_bytes) + " bytes) lies outside the data area");
+      fail_element(i, "sample block (offset " + std::to_string(e.block_offset) + ", " + std::to_string(block_bytes) +
+                          " bytes) lies outside the data area");
     if (!isfinite(e.origin)) fail_element(i, "origin is not finite");
     if (!std::isfinite(e.phi_min) || !std::isfinite(e.phi_max)) fail_element(i, "phi_min/phi_max not finite");
     if (e.phi_min > e.phi_max) fail_element(i, "phi_min > phi_max");
@@ -293,8 +300,8 @@ void DeeReader::read_exact(std::uint64_t offset, void* dst, std::size_t bytes, c
 }
 
 std::optional<std::size_t> DeeReader::find(std::uint64_t id) const {
-  const auto it = std::lower_bound(index_.begin(), index_.end(), id,
-                                   [](const DeeElementInfo& e, std::uint64_t v) { return e.id < v; });
+  const auto it =
+      std::lower_bound(index_.begin(), index_.end(), id, [](const DeeElementInfo& e, std::uint64_t v) { return e.id < v; });
   if (it == index_.end() || it->id != id) return std::nullopt;
   return std::size_t(it - index_.begin());
 }
@@ -356,8 +363,7 @@ void DeeWriter::add(const Element& e) {
   const std::string elem = "element id " + std::to_string(e.id) + ": ";
   if (ids_.count(e.id)) throw DeeError(path_ + ": " + elem + "duplicate element id");
   if (e.samples.size() > UINT32_MAX) throw DeeError(path_ + ": " + elem + "too many samples");
-  if (std::string bad = check_element(e, AxisCheck::q1_and_q2); !bad.empty())
-    throw DeeError(path_ + ": " + elem + bad);
+  if (std::string bad = check_element(e, AxisCheck::q1_and_q2); !bad.empty()) throw DeeError(path_ + ": " + elem + bad);
   // What a reader will see must pass the reader's checks too (float rounding can merge centres).
   DeeElementInfo info = info_of(e);
   info.block_offset = file_->size();

@@ -23,8 +23,8 @@ std::string where(std::size_t k, const char* field) {
 }
 
 bool finite(const Sample& s) {
-  return isfinite(s.c) && isfinite(s.q1) && isfinite(s.q2) && std::isfinite(s.r1) &&
-         std::isfinite(s.r2) && std::isfinite(s.sigma);
+  return isfinite(s.c) && isfinite(s.q1) && isfinite(s.q2) && std::isfinite(s.r1) && std::isfinite(s.r2) &&
+         std::isfinite(s.sigma);
 }
 
 }  // namespace

@@ -17,24 +17,24 @@ namespace de {
 // q2 = tangent × q1. The tangent at sample k is that of the segment starting there
 // (c[k+1] − c[k]); the last sample takes the previous one's.
 struct Sample {
-  Vec3d c;          // centre
-  Vec3d q1, q2;     // ellipse axes (unit, ⊥ tangent)
-  double r1 = 0;    // radius along q1 (≥ 0)
-  double r2 = 0;    // radius along q2 (≥ 0)
-  double sigma = 0; // scalar level, normalised per element to [0, 1], non-decreasing along the element
+  Vec3d c;           // centre
+  Vec3d q1, q2;      // ellipse axes (unit, ⊥ tangent)
+  double r1 = 0;     // radius along q1 (≥ 0)
+  double r2 = 0;     // radius along q2 (≥ 0)
+  double sigma = 0;  // scalar level, normalised per element to [0, 1], non-decreasing along the element
 };
 
 struct Element {
-  std::uint64_t id = 0;          // unique within a data set
-  double phi_min = 0;            // scalar value at the minimum (σ = 0)
-  double phi_max = 0;            // scalar value at the maximum (σ = 1)
-  std::uint64_t grid_points = 0; // grid points labelled with this element (0: unknown)
-  std::vector<Sample> samples;   // at least two, consecutive centres distinct
+  std::uint64_t id = 0;           // unique within a data set
+  double phi_min = 0;             // scalar value at the minimum (σ = 0)
+  double phi_max = 0;             // scalar value at the maximum (σ = 1)
+  std::uint64_t grid_points = 0;  // grid points labelled with this element (0: unknown)
+  std::vector<Sample> samples;    // at least two, consecutive centres distinct
 };
 
 struct DataSet {
-  double cell_size = 1.0;   // physical length of one grid cell edge
-  std::string metadata;     // free UTF-8 text (JSON by convention): provenance, settings
+  double cell_size = 1.0;  // physical length of one grid cell edge
+  std::string metadata;    // free UTF-8 text (JSON by convention): provenance, settings
   std::vector<Element> elements;
 };
 

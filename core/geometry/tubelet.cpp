@@ -59,7 +59,7 @@ Section least_turning(const Section& from, Section to) {
   auto wrap = [](double a, double period) { return a - period * std::round(a / period); };
   const double d = wrap(to.theta - from.theta, std::numbers::pi);  // (−π/2, π/2]
   const Section same{from.theta + d, to.r1, to.r2};
-  const double ds = d - std::copysign(std::numbers::pi / 2, d);    // the swapped representation
+  const double ds = d - std::copysign(std::numbers::pi / 2, d);  // the swapped representation
   const Section swapped{from.theta + ds, to.r2, to.r1};
   auto change = [&](const Section& s) {
     return std::max(std::fabs(std::log(s.r1 / from.r1)), std::fabs(std::log(s.r2 / from.r2)));
@@ -82,7 +82,6 @@ Sym2<float> positive_definite_float(const Sym2<double>& m) {
     f.b = std::nextafter(f.b, 0.0f) * (1 - 1e-6f);
   return f;
 }
-
 
 // The rotation about t_from × t_to that takes unit t_from to unit t_to (the minimal one; about
 // any axis ⊥ t_from when they are opposite), applied to x. This is how a section is carried from
@@ -139,10 +138,10 @@ double turning_pinch(const Section& a, const Section& b) {
 // Everything of one segment (sample pair k, k+1) the pieces need.
 struct Segment {
   std::size_t k = 0;
-  Vec3d c;              // start, relative to the scene origin
-  Vec3d t, u1, u2;      // axis and the start ellipse's frame
+  Vec3d c;          // start, relative to the scene origin
+  Vec3d t, u1, u2;  // axis and the start ellipse's frame
   double length = 0;
-  Section start, end;   // end: the next sample's ellipse carried into this frame, least turning
+  Section start, end;  // end: the next sample's ellipse carried into this frame, least turning
   // The joints at its ends: mitred (a tilted plane with unit normal n), round (a spheroid at the
   // end) or flat.
   bool start_mitred = false, end_mitred = false, end_round = false;
@@ -235,8 +234,8 @@ Tubelet finish(Tubelet tb) {
 
 }  // namespace
 
-Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1_in, double length, double r1,
-                     double r2, const Sym2<double>& m_end, double vmin, double vmax, std::uint8_t caps) {
+Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1_in, double length, double r1, double r2,
+                     const Sym2<double>& m_end, double vmin, double vmax, std::uint8_t caps) {
   const Vec3d t = normalize(axis);
   const Vec3d u1 = normalize(u1_in - dot(u1_in, t) * t);
   const Vec3d u2 = cross(t, u1);
@@ -278,10 +277,10 @@ struct SegmentCut {
   const Segment& g;
   const TubeletSettings& s;
   std::uint32_t element_index;
-  double eps;                       // gap mode renders the segment's u ∈ [ε, 1 − ε]
-  double overlap;                   // joined faces overlap their neighbour's (kJoinOverlap)
-  bool joined_start, joined_end;    // meets the previous / next segment (not in gap mode)
-  double least_change;              // radii closer than this never call for a subdivision
+  double eps;                     // gap mode renders the segment's u ∈ [ε, 1 − ε]
+  double overlap;                 // joined faces overlap their neighbour's (kJoinOverlap)
+  bool joined_start, joined_end;  // meets the previous / next segment (not in gap mode)
+  double least_change;            // radii closer than this never call for a subdivision
 };
 
 // The piece u ∈ [ua, ub] of the segment (its own parameter, 0 to 1) between sections sa and sb;
@@ -356,8 +355,8 @@ void cut_segment(const SegmentCut& c, double ua, const Section& sa, double ub, c
 
 }  // namespace
 
-void append_tubelets(const Element& e, std::uint32_t element_index, const TubeletSettings& s,
-                     std::vector<Tubelet>& out, const Vec3d& origin) {
+void append_tubelets(const Element& e, std::uint32_t element_index, const TubeletSettings& s, std::vector<Tubelet>& out,
+                     const Vec3d& origin) {
   std::vector<Segment> segs = segments_of(e, s, origin);
   plan_joints(segs, s);
   const bool gap = s.joints == JointMode::gap;
@@ -365,10 +364,16 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
   for (const Segment& g : segs) largest = std::max(largest, largest_radius(g));
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const Segment& g = segs[i];
-    const double overlap = kJoinOverlap * (std::fabs(g.c.x) + std::fabs(g.c.y) + std::fabs(g.c.z) + 2 * g.length +
-                                           4 * largest_radius(g));
-    const SegmentCut cut{g, s, element_index, gap ? std::clamp(s.gap_shorten, 0.0, 0.5) : 0.0, overlap,
-                         !gap && i > 0, !gap && i + 1 < segs.size(), s.min_radius_change * largest};
+    const double overlap =
+        kJoinOverlap * (std::fabs(g.c.x) + std::fabs(g.c.y) + std::fabs(g.c.z) + 2 * g.length + 4 * largest_radius(g));
+    const SegmentCut cut{g,
+                         s,
+                         element_index,
+                         gap ? std::clamp(s.gap_shorten, 0.0, 0.5) : 0.0,
+                         overlap,
+                         !gap && i > 0,
+                         !gap && i + 1 < segs.size(),
+                         s.min_radius_change * largest};
     cut_segment(cut, 0.0, g.start, 1.0, g.end, 0, out);
   }
 }
@@ -403,7 +408,8 @@ void wedge_box(const Tubelet& tb, bool at_start, Vec3d& lo, Vec3d& hi) {
     // The flat half at v = face, and the tilted half at v = offset + k·w.
     const double flat_x = u1[j], flat_y = u2[j];
     const double tilt_x = u1[j] + t[j] * p.tilt_x, tilt_y = u2[j] + t[j] * p.tilt_y;
-    for (const auto& [cx, cy, base] : {std::tuple{flat_x, flat_y, face * t[j]}, std::tuple{tilt_x, tilt_y, double(p.offset) * t[j]}}) {
+    for (const auto& [cx, cy, base] :
+         {std::tuple{flat_x, flat_y, face * t[j]}, std::tuple{tilt_x, tilt_y, double(p.offset) * t[j]}}) {
       h = std::max(h, base + half_ellipse_max(m, cx, cy, p.tilt_x, p.tilt_y, side));
       l = std::min(l, base - half_ellipse_max(m, -cx, -cy, p.tilt_x, p.tilt_y, side));
     }
@@ -444,14 +450,20 @@ Box3f tubelet_bounds(const Tubelet& tb) {
     hi = vmax(hi, centre + hs);
   }
   // Pad for the float rounding of the kernels: relative to the coordinates' magnitude.
-  const double scale = std::max({std::fabs(lo.x), std::fabs(lo.y), std::fabs(lo.z), std::fabs(hi.x),
-                                 std::fabs(hi.y), std::fabs(hi.z), double(tb.radius_bound)});
+  const double scale = std::max({std::fabs(lo.x), std::fabs(lo.y), std::fabs(lo.z), std::fabs(hi.x), std::fabs(hi.y),
+                                 std::fabs(hi.z), double(tb.radius_bound)});
   const double pad = 4 * std::numeric_limits<float>::epsilon() * scale;
   lo -= Vec3d{pad, pad, pad};
   hi += Vec3d{pad, pad, pad};
   const float inf = std::numeric_limits<float>::infinity();
-  auto down = [&](double x) { float f = float(x); return double(f) > x ? std::nextafter(f, -inf) : f; };
-  auto up = [&](double x) { float f = float(x); return double(f) < x ? std::nextafter(f, inf) : f; };
+  auto down = [&](double x) {
+    float f = float(x);
+    return double(f) > x ? std::nextafter(f, -inf) : f;
+  };
+  auto up = [&](double x) {
+    float f = float(x);
+    return double(f) < x ? std::nextafter(f, inf) : f;
+  };
   return {{down(lo.x), down(lo.y), down(lo.z)}, {up(hi.x), up(hi.y), up(hi.z)}};
 }
 

@@ -57,7 +57,10 @@ Sym2<double> ellipse_form(double theta, double r1, double r2);
 // A plane across the axis, in the tubelet frame: v = offset + tilt_x·w_x + tilt_y·w_y.
 struct ClipPlane {
   float offset = 0, tilt_x = 0, tilt_y = 0;
-  template <class T> T v_at(T wx, T wy) const { return T(offset) + T(tilt_x) * wx + T(tilt_y) * wy; }
+  template <class T>
+  T v_at(T wx, T wy) const {
+    return T(offset) + T(tilt_x) * wx + T(tilt_y) * wy;
+  }
 };
 
 // A spheroid at the tubelet's end (v = L on the axis): semi-axis a along the in-plane unit
@@ -68,26 +71,29 @@ struct JointSpheroid {
 };
 
 struct Tubelet {
-  Vec3f c0;                      // centre line at v = 0, relative to the scene's origin
-  Vec3f u1, u2, t;               // orthonormal, right-handed frame: t = u1 × u2
-  float length = 0;              // L: the sections are interpolated over v ∈ [0, L]
-  float vmin = 0, vmax = 0;      // the slab of the clip region (beyond [0, L] only at a mitred joint)
-  ClipPlane start{0, 0, 0};      // the clip region's start and end planes
+  Vec3f c0;                  // centre line at v = 0, relative to the scene's origin
+  Vec3f u1, u2, t;           // orthonormal, right-handed frame: t = u1 × u2
+  float length = 0;          // L: the sections are interpolated over v ∈ [0, L]
+  float vmin = 0, vmax = 0;  // the slab of the clip region (beyond [0, L] only at a mitred joint)
+  ClipPlane start{0, 0, 0};  // the clip region's start and end planes
   ClipPlane end{0, 0, 0};
-  Sym2<float> m0, m1;            // section forms at v = 0 and v = L (in u1, u2 coordinates)
-  float radius_bound = 0;        // ≥ every semi-axis of every section in the clip region
-  JointSpheroid joint;           // a round joint at v = L
-  std::uint32_t element = 0;     // position of the element in its data set
-  std::uint32_t segment = 0;     // which sample pair (k, k+1) of the element it comes from
+  Sym2<float> m0, m1;         // section forms at v = 0 and v = L (in u1, u2 coordinates)
+  float radius_bound = 0;     // ≥ every semi-axis of every section in the clip region
+  JointSpheroid joint;        // a round joint at v = L
+  std::uint32_t element = 0;  // position of the element in its data set
+  std::uint32_t segment = 0;  // which sample pair (k, k+1) of the element it comes from
   // Where it lies along that pair (a subdivided pair has several tubelets): axis position v is
   // at u = pair_u0 + (v / length)·pair_du, u = 0 at sample k and 1 at sample k+1.
   float pair_u0 = 0, pair_du = 1;
-  std::uint8_t caps = 0;         // kCapAtMin | kCapAtMax: the start and end faces are closed
+  std::uint8_t caps = 0;  // kCapAtMin | kCapAtMax: the start and end faces are closed
 
   static constexpr std::uint8_t kCapAtMin = 1, kCapAtMax = 2;
 
   // dm = (m1 − m0)/L, and the section M(v) = m0 + v·dm, constant beyond [0, L].
-  template <class T> Sym2<T> slope() const { return (T(1) / T(length)) * (sym2_cast<T>(m1) - sym2_cast<T>(m0)); }
+  template <class T>
+  Sym2<T> slope() const {
+    return (T(1) / T(length)) * (sym2_cast<T>(m1) - sym2_cast<T>(m0));
+  }
   float pair_position(float v) const { return pair_u0 + (v / length) * pair_du; }
   Sym2<double> section(double v) const {
     if (v <= 0) return sym2_cast<double>(m0);
@@ -106,35 +112,35 @@ struct Box3f {
 
 struct TubeletSettings {
   JointMode joints = kDefaultJoints;
-  bool closed_ends = true;              // close each element's ends (gap: each segment's) with flat faces
-  double gap_shorten = 0.1;             // ε of gap joints: each segment keeps v ∈ [εL, (1−ε)L]
+  bool closed_ends = true;                       // close each element's ends (gap: each segment's) with flat faces
+  double gap_shorten = 0.1;                      // ε of gap joints: each segment keeps v ∈ [εL, (1−ε)L]
   double max_miter_bend = std::numbers::pi / 2;  // sharper bends are joined round (miter mode)
-  double min_radius = 1e-4;             // floor on radii, in cells (radii at extrema may be 0)
+  double min_radius = 1e-4;                      // floor on radii, in cells (radii at extrema may be 0)
   // Sections thinner than 1/max_eccentricity of their width are thickened to it: a flat ribbon
   // (a radius of 0) that turns would otherwise need ever more pieces to keep its width, for a
   // thickness no one can see.
   double max_eccentricity = 200;
-  bool subdivide = true;                // split where the section changes too much
-  double max_radius_ratio = 1.5;        // ... where a radius changes by more than this factor,
+  bool subdivide = true;          // split where the section changes too much
+  double max_radius_ratio = 1.5;  // ... where a radius changes by more than this factor,
   // unless the change is below this share of the element's largest radius: radii run to zero at
   // the extrema, and the ratio rule alone cut each tip into a dozen pieces too thin to see
   // (half the tubelets of a DNS population).
   double min_radius_change = 0.02;
   double max_rotation = std::numbers::pi / 16;  // ... or the ellipse turns by more than this
-  double max_section_deviation = 0.05;  // ... or the interpolated section strays from the turning ellipse
-  int max_subdivision_depth = 16;       // each level halves a piece
+  double max_section_deviation = 0.05;          // ... or the interpolated section strays from the turning ellipse
+  int max_subdivision_depth = 16;               // each level halves a piece
 };
 
 // The tubelets of one element (at position `element_index` in its data set), appended to out,
 // with coordinates relative to `origin` (the scene's local frame; differences taken in double).
-void append_tubelets(const Element& e, std::uint32_t element_index, const TubeletSettings& s,
-                     std::vector<Tubelet>& out, const Vec3d& origin = {0, 0, 0});
+void append_tubelets(const Element& e, std::uint32_t element_index, const TubeletSettings& s, std::vector<Tubelet>& out,
+                     const Vec3d& origin = {0, 0, 0});
 
 // Assembles one tubelet from its end sections: frame (u1 along the start ellipse's first axis),
 // start radii, and the end form in that frame; computes the radius bound. Flat ends at vmin and
 // vmax; exposed so tests can build exact tubelets (e.g. M_τ = M_σ) without going through samples.
-Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1, double length, double r1,
-                     double r2, const Sym2<double>& m_end, double vmin, double vmax, std::uint8_t caps);
+Tubelet make_tubelet(const Vec3d& c0, const Vec3d& axis, const Vec3d& u1, double length, double r1, double r2,
+                     const Sym2<double>& m_end, double vmin, double vmax, std::uint8_t caps);
 
 // The largest deviation of the interpolated section (m_a + m_b)/2 from the ellipse m_mid, as a
 // fraction of m_mid's radius in any direction: max |ρ_interpolated/ρ_mid − 1|.

@@ -53,8 +53,8 @@ inline constexpr CubicMethod kDefaultCubicMethod = CubicMethod::bracketed;
 
 struct TubeletHit {
   float t = 0;
-  Vec3f normal;    // outward geometric normal in world space, not normalised
-  float v = 0;     // where along the axis (tubelet frame)
+  Vec3f normal;  // outward geometric normal in world space, not normalised
+  float v = 0;   // where along the axis (tubelet frame)
   bool cap = false;
 };
 
@@ -62,8 +62,8 @@ namespace tubelet_detail {
 
 // The first root in [slo, shi] of (s·g + H)ᵀ (s·B + C) (s·g + H) = 1 (ray re-centred, step 2).
 template <class Real, CubicMethod Method>
-bool first_wall_root(Real gx, Real gy, Real Hx, Real Hy, const Sym2<Real>& Cm, const Sym2<Real>& Bm, Real slo,
-                     Real shi, Real t0, Real& root) {
+bool first_wall_root(Real gx, Real gy, Real Hx, Real Hy, const Sym2<Real>& Cm, const Sym2<Real>& Bm, Real slo, Real shi, Real t0,
+                     Real& root) {
   const Real a3 = Bm.quad(gx, gy);
   const Real a2 = Real(2) * Bm.bilinear(gx, gy, Hx, Hy) + Cm.quad(gx, gy);
   const Real a1 = Bm.quad(Hx, Hy) + Real(2) * Cm.bilinear(gx, gy, Hx, Hy);
@@ -88,8 +88,8 @@ bool first_wall_root(Real gx, Real gy, Real Hx, Real Hy, const Sym2<Real>& Cm, c
 
 // The nearer crossing with the round joint's spheroid (centre v = L on the axis) in (tnear, tfar).
 template <class Real>
-bool spheroid_hit(const Tubelet& tb, Real hx, Real hy, Real f, Real gx, Real gy, Real e, Real tnear, Real tfar,
-                  Real& t_hit, Real n[3]) {
+bool spheroid_hit(const Tubelet& tb, Real hx, Real hy, Real f, Real gx, Real gy, Real e, Real tnear, Real tfar, Real& t_hit,
+                  Real n[3]) {
   const Real bx = tb.joint.axis_x, by = tb.joint.axis_y;
   const Real ic2 = Real(1) / (Real(tb.joint.c) * tb.joint.c);
   const Real kappa = Real(1) / (Real(tb.joint.a) * tb.joint.a) - ic2;
@@ -130,8 +130,8 @@ inline bool surely_missed(const Tubelet& tb, const Vec3f& org, const Vec3f& dir,
   const float gx = dot(dir, tb.u1), gy = dot(dir, tb.u2), e = dot(dir, tb.t);
   const float gg = gx * gx + gy * gy, dd = gg + e * e;
   auto big = [](const Vec3f& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); };
-  const float m = 1e-5f * (big(org) + big(tb.c0) + big(ro) + tb.length + std::fabs(tb.vmin) + std::fabs(tb.vmax) + tb.radius_bound +
-                           tb.joint.a + tb.joint.c);
+  const float m = 1e-5f * (big(org) + big(tb.c0) + big(ro) + tb.length + std::fabs(tb.vmin) + std::fabs(tb.vmax) +
+                           tb.radius_bound + tb.joint.a + tb.joint.c);
   if (tb.joint.present()) {
     // A round joint's spheroid (centre v = L on the axis) lies in a sphere of radius max(a, c):
     // a ray that passes it may still hit the slab part below.
@@ -180,7 +180,8 @@ struct FrameHit {
 // The section matrix along the axis: interpolated in [0, L], the end sections held beyond.
 template <class Real>
 struct Sections {
-  explicit Sections(const Tubelet& tb) : m0(sym2_cast<Real>(tb.m0)), m1(sym2_cast<Real>(tb.m1)), dm(tb.template slope<Real>()), L(tb.length) {}
+  explicit Sections(const Tubelet& tb)
+      : m0(sym2_cast<Real>(tb.m0)), m1(sym2_cast<Real>(tb.m1)), dm(tb.template slope<Real>()), L(tb.length) {}
   Sym2<Real> at(Real v) const { return v <= 0 ? m0 : (v >= L ? m1 : m0 + v * dm); }
   Sym2<Real> m0, m1, dm;
   Real L;
@@ -213,19 +214,27 @@ inline ClipRegion<Real> clip_region(const Tubelet& tb, const FrameRay<Real>& r, 
   auto clip = [&c](Real alpha, Real beta, int face) {
     if (beta > 0) {
       const Real t = -alpha / beta;
-      if (t > c.lo) { c.lo = t; c.lo_face = face; }
+      if (t > c.lo) {
+        c.lo = t;
+        c.lo_face = face;
+      }
     } else if (beta < 0) {
       const Real t = -alpha / beta;
-      if (t < c.hi) { c.hi = t; c.hi_face = face; }
+      if (t < c.hi) {
+        c.hi = t;
+        c.hi_face = face;
+      }
     } else if (alpha < 0) {
       c.empty = true;
     }
   };
   const Real ks[2] = {tb.start.tilt_x, tb.start.tilt_y}, ke[2] = {tb.end.tilt_x, tb.end.tilt_y};
   clip(r.f - Real(tb.vmin), r.e, 0);
-  if (ks[0] != 0 || ks[1] != 0) clip(r.f - Real(tb.start.offset) - ks[0] * r.hx - ks[1] * r.hy, r.e - ks[0] * r.gx - ks[1] * r.gy, 1);
+  if (ks[0] != 0 || ks[1] != 0)
+    clip(r.f - Real(tb.start.offset) - ks[0] * r.hx - ks[1] * r.hy, r.e - ks[0] * r.gx - ks[1] * r.gy, 1);
   clip(Real(tb.vmax) - r.f, -r.e, 2);
-  if (ke[0] != 0 || ke[1] != 0) clip(Real(tb.end.offset) + ke[0] * r.hx + ke[1] * r.hy - r.f, ke[0] * r.gx + ke[1] * r.gy - r.e, 3);
+  if (ke[0] != 0 || ke[1] != 0)
+    clip(Real(tb.end.offset) + ke[0] * r.hx + ke[1] * r.hy - r.f, ke[0] * r.gx + ke[1] * r.gy - r.e, 3);
   return c;
 }
 
@@ -244,8 +253,8 @@ struct WallWindow {
 };
 
 template <class Real>
-inline WallWindow<Real> wall_window(const Tubelet& tb, const FrameRay<Real>& r, const ClipRegion<Real>& clip, const Sections<Real>& sections,
-                             Real nearest) {
+inline WallWindow<Real> wall_window(const Tubelet& tb, const FrameRay<Real>& r, const ClipRegion<Real>& clip,
+                                    const Sections<Real>& sections, Real nearest) {
   constexpr Real kInf = std::numeric_limits<Real>::infinity();
   WallWindow<Real> w;
   if (!clip.holds_ray()) return w;
@@ -269,7 +278,8 @@ inline WallWindow<Real> wall_window(const Tubelet& tb, const FrameRay<Real>& r, 
     for (int end = 0; end < 2; ++end) {
       const Sym2<Real> M = sections.at(v_ends[end]);
       Real roots[2];
-      if (solve_half_quadratic(M.quad(r.gx, r.gy), M.bilinear(r.gx, r.gy, px, py), M.quad(px, py) - Real(1), roots) == 0) continue;
+      if (solve_half_quadratic(M.quad(r.gx, r.gy), M.bilinear(r.gx, r.gy, px, py), M.quad(px, py) - Real(1), roots) == 0)
+        continue;
       w.cyl[end][0] = roots[0];
       w.cyl[end][1] = roots[1];
       elo = std::min(elo, roots[0]);
@@ -292,8 +302,8 @@ inline WallWindow<Real> wall_window(const Tubelet& tb, const FrameRay<Real>& r, 
 // meets them (v < 0 and v > L only at mitred ends, with the end sections held constant).
 // Inlined by force: called out of line, it cost 2.4% more instructions in de-render --bench.
 template <class Real, CubicMethod Method>
-[[gnu::always_inline]] inline void nearest_wall_hit(const Tubelet& tb, const FrameRay<Real>& r, const Sections<Real>& sections, const WallWindow<Real>& w,
-                      FrameHit<Real>& best) {
+[[gnu::always_inline]] inline void nearest_wall_hit(const Tubelet& tb, const FrameRay<Real>& r, const Sections<Real>& sections,
+                                                    const WallWindow<Real>& w, FrameHit<Real>& best) {
   const Real L = sections.L, gg = r.gx * r.gx + r.gy * r.gy;
   Real cuts[4] = {w.lo, w.hi, w.hi, w.hi};
   int n = 1;
@@ -341,8 +351,8 @@ template <class Real, CubicMethod Method>
 
 // Closed faces: hit where the ray enters or leaves the clip region inside the section.
 template <class Real>
-inline void nearest_face_hit(const Tubelet& tb, const FrameRay<Real>& r, const ClipRegion<Real>& clip, const Sections<Real>& sections,
-                      Real tnear, Real tfar, FrameHit<Real>& best) {
+inline void nearest_face_hit(const Tubelet& tb, const FrameRay<Real>& r, const ClipRegion<Real>& clip,
+                             const Sections<Real>& sections, Real tnear, Real tfar, FrameHit<Real>& best) {
   if (tb.caps == 0 || !clip.holds_ray()) return;
   for (const auto& [t_face, face] : {std::pair{clip.lo, clip.lo_face}, std::pair{clip.hi, clip.hi_face}}) {
     if (face < 0 || !(t_face > tnear && t_face < tfar && t_face < best.t)) continue;
@@ -364,8 +374,7 @@ inline void nearest_face_hit(const Tubelet& tb, const FrameRay<Real>& r, const C
 
 // Steps 1–4 (no float pre-test): what intersect_tubelet does once step 0 lets a ray through.
 template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
-bool intersect_tubelet_exact(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                             TubeletHit& hit) {
+bool intersect_tubelet_exact(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar, TubeletHit& hit) {
   using namespace tubelet_detail;
   const FrameRay<Real> r = frame_ray<Real>(tb, org, dir);
   const bool joint = tb.joint.present();
@@ -394,8 +403,7 @@ bool intersect_tubelet_exact(const Tubelet& tb, const Vec3f& org, const Vec3f& d
 
 // The nearest hit in (tnear, tfar).
 template <class Real = double, CubicMethod Method = kDefaultCubicMethod>
-bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                       TubeletHit& hit) {
+bool intersect_tubelet(const Tubelet& tb, const Vec3f& org, const Vec3f& dir, float tnear, float tfar, TubeletHit& hit) {
   if (tubelet_detail::surely_missed(tb, org, dir, tnear, tfar)) return false;
   return intersect_tubelet_exact<Real, Method>(tb, org, dir, tnear, tfar, hit);
 }

@@ -13,9 +13,7 @@ constexpr double kDegrees = std::numbers::pi / 180;
 
 std::string check_camera(const Camera& c) {
   if (!isfinite(c.position) || !isfinite(c.target) || !isfinite(c.up)) return "camera position, target and up must be finite";
-  auto within = [](const Vec3d& v) {
-    return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}) <= kMaxCameraCoordinate;
-  };
+  auto within = [](const Vec3d& v) { return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)}) <= kMaxCameraCoordinate; };
   if (!within(c.position) || !within(c.target) || !within(c.up))
     return "camera position, target and up must lie within ±1e12 cells";
   if (!(c.fovy_degrees >= kMinFovyDegrees && c.fovy_degrees <= kMaxFovyDegrees))

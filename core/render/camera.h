@@ -40,9 +40,7 @@ class CameraRays {
   CameraRays(const Camera& c, int width, int height, const Vec3d& frame_origin = {0, 0, 0});
   // Direction of the ray through image position (x, y): to the image plane at distance 1, so
   // not of unit length (normalise it, or scale distances by its length).
-  Vec3f plane_direction(float x, float y) const {
-    return forward_ + (x * inv_w_ * 2 - 1) * right_ + (1 - y * inv_h_ * 2) * up_;
-  }
+  Vec3f plane_direction(float x, float y) const { return forward_ + (x * inv_w_ * 2 - 1) * right_ + (1 - y * inv_h_ * 2) * up_; }
   // Unit direction of the ray through image position (x, y).
   Vec3f direction(float x, float y) const { return normalize(plane_direction(x, y)); }
   const Vec3f& origin() const { return origin_; }
@@ -54,8 +52,8 @@ class CameraRays {
 
 // The camera looking at the box's centre from `view_direction` (pointing from the camera to
 // the target), as close as it can be with the box's bounding sphere inside the view frustum.
-Camera fit_to_bounds(const Box3d& box, double aspect, double fovy_degrees = 45,
-                     Vec3d view_direction = {-1, -0.75, -0.6}, Vec3d up = {0, 0, 1});
+Camera fit_to_bounds(const Box3d& box, double aspect, double fovy_degrees = 45, Vec3d view_direction = {-1, -0.75, -0.6},
+                     Vec3d up = {0, 0, 1});
 
 // The camera turned by `angle` radians about the line through its target along its up vector.
 Camera orbit(const Camera& c, double angle);

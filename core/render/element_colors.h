@@ -51,7 +51,7 @@ struct PaletteOptions {
                  const std::vector<std::uint64_t>* in_focus_ = nullptr)
       : by(by_), highlight(highlight_), in_focus(in_focus_) {}
   ColorBy by = ColorBy::id;
-  std::optional<std::uint64_t> highlight;  // this element in kHighlightColor
+  std::optional<std::uint64_t> highlight;                // this element in kHighlightColor
   const std::vector<std::uint64_t>* in_focus = nullptr;  // set (sorted ids): the others faint
 };
 
@@ -70,8 +70,8 @@ class ElementPalette {
   const RenderScene& scene_;
   const std::vector<float>* samples_ = nullptr;  // set: colour by this quantity along the elements
   std::optional<ColorRange> range_;
-  std::vector<Vec3f> colours_;      // per element (when not by samples)
-  std::vector<std::uint8_t> faint_;  // per element, when some are out of focus
+  std::vector<Vec3f> colours_;                // per element (when not by samples)
+  std::vector<std::uint8_t> faint_;           // per element, when some are out of focus
   std::optional<std::uint32_t> highlighted_;  // position of the highlighted element
 };
 

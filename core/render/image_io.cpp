@@ -83,8 +83,8 @@ std::vector<unsigned char> encode_jpeg(const unsigned char* rgb, int width, int 
   TjHandle tj(tjInitCompress());
   unsigned char* buffer = nullptr;
   unsigned long size = 0;
-  if (tjCompress2(tj.h, rgb, width, 0, height, TJPF_RGB, &buffer, &size, tj_subsampling(options.subsampling),
-                  options.quality, TJFLAG_FASTDCT) != 0) {
+  if (tjCompress2(tj.h, rgb, width, 0, height, TJPF_RGB, &buffer, &size, tj_subsampling(options.subsampling), options.quality,
+                  TJFLAG_FASTDCT) != 0) {
     const std::string why = tjGetErrorStr2(tj.h);
     tjFree(buffer);
     throw ImageError("JPEG encoding failed: " + why);

@@ -28,8 +28,12 @@ inline bool fits_embree(const Vec3f& o, const Vec3f& d) {
 
 inline RTCRay embree_ray(const Vec3f& o, const Vec3f& d, float tfar) {
   RTCRay r{};
-  r.org_x = o.x; r.org_y = o.y; r.org_z = o.z;
-  r.dir_x = d.x; r.dir_y = d.y; r.dir_z = d.z;
+  r.org_x = o.x;
+  r.org_y = o.y;
+  r.org_z = o.z;
+  r.dir_x = d.x;
+  r.dir_y = d.y;
+  r.dir_z = d.z;
   r.tnear = 0;
   r.tfar = tfar;
   r.mask = 0xFFFFFFFFu;

@@ -49,8 +49,8 @@ std::vector<Tubelet> build_tubelets(const std::vector<const Element*>& elements,
 
 }  // namespace
 
-RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Element*>& elements,
-                         const TubeletSettings& settings, GeometryKind kind, RTCSceneFlags flags, const SceneBuild& build)
+RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Element*>& elements, const TubeletSettings& settings,
+                         GeometryKind kind, RTCSceneFlags flags, const SceneBuild& build)
     : kind_(kind), origin_(frame_origin(elements)) {
   elements_.reserve(elements.size());
   std::size_t samples = 0;
@@ -152,12 +152,13 @@ std::size_t RenderScene::primitive_count() const {
   return curves_ ? curves_->segment_count() : 0;
 }
 
-
 void RenderScene::count_kernel_calls(bool on) const {
   if (tubelets_) tubelets_->count_kernel_calls(on);
 }
 
-TubeletGeometry::KernelCalls RenderScene::kernel_calls() const { return tubelets_ ? tubelets_->kernel_calls() : TubeletGeometry::KernelCalls{}; }
+TubeletGeometry::KernelCalls RenderScene::kernel_calls() const {
+  return tubelets_ ? tubelets_->kernel_calls() : TubeletGeometry::KernelCalls{};
+}
 
 void RenderScene::reset_kernel_calls() const {
   if (tubelets_) tubelets_->reset_kernel_calls();

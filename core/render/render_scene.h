@@ -15,10 +15,10 @@
 #include <optional>
 #include <vector>
 
+#include "core/geometry/tubelet.h"
 #include "core/render/camera.h"
 #include "core/render/embree_device.h"
 #include "core/render/round_curve_geometry.h"
-#include "core/geometry/tubelet.h"
 #include "core/render/tubelet_geometry.h"
 
 namespace de {
@@ -28,8 +28,8 @@ enum class GeometryKind { tubelets, round_curves };
 // What the renderer and picking need to know of each element in the scene.
 struct SceneElement {
   std::uint64_t id = 0;
-  double linear_length = 0;      // distance between the first and last centre (the extrema)
-  double scalar_difference = 0;  // phi_max − phi_min
+  double linear_length = 0;        // distance between the first and last centre (the extrema)
+  double scalar_difference = 0;    // phi_max − phi_min
   std::uint32_t first_sample = 0;  // where its samples start in the scene's per-sample quantities
 };
 

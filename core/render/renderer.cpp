@@ -55,8 +55,8 @@ bool occluded(const FrameContext& fc, const Vec3f& o, const Vec3f& d, float tfar
 // Embree calls a user geometry for every active lane of a packet that reaches a leaf, whether
 // or not that lane's ray meets the box (GRF population: 18 → 30 kernel calls per hit pixel,
 // 119 → 161 ms a frame; shadow rays alone: 20 calls, 123 ms).
-Vec3f shade(const FrameContext& fc, const Vec3f& org, const Vec3f& dir, float t, const Vec3f& ng, const HitSource& src,
-            float u, CounterRandom& rng, RayCounts& counts) {
+Vec3f shade(const FrameContext& fc, const Vec3f& org, const Vec3f& dir, float t, const Vec3f& ng, const HitSource& src, float u,
+            CounterRandom& rng, RayCounts& counts) {
   Vec3f n = normalize(ng);
   if (dot(n, dir) > 0) n = -n;  // seen from inside (through an open end): light the side we see
   const Vec3f p = org + t * dir + fc.scene.ray_epsilon() * n;
@@ -96,7 +96,7 @@ struct PrimaryPacket {
   CounterRandom rng[kPacket];
   Vec3f dirs[kPacket];
   float px[kPacket], py[kPacket];
-  bool traced[kPacket];           // handed to Embree (the band leaves part of it, it starts outside)
+  bool traced[kPacket];  // handed to Embree (the band leaves part of it, it starts outside)
   float tnear[kPacket], tfar[kPacket];
   std::optional<SolidPoint> cut[kPacket];  // starts inside an element at the band: a cut face
   float t[kPacket], u[kPacket];
@@ -117,7 +117,8 @@ void aim_packet(const FrameContext& fc, bool needs_random, int x0, int y, int la
   for (int i = 0; i < lanes; ++i) {
     p.tnear[i] = 0;
     p.tfar[i] = kInf;
-    p.traced[i] = fits_embree(fc.rays.origin(), p.dirs[i]) && clip_ray(p.tnear[i], p.tfar[i], fc.rays.origin(), p.dirs[i], fc.clip);
+    p.traced[i] =
+        fits_embree(fc.rays.origin(), p.dirs[i]) && clip_ray(p.tnear[i], p.tfar[i], fc.rays.origin(), p.dirs[i], fc.clip);
     p.cut[i].reset();
     if (p.traced[i]) p.cut[i] = cut_face(fc.scene, fc.clip, fc.rays.origin(), p.dirs[i], p.tnear[i]);
     if (p.cut[i]) p.traced[i] = false;
@@ -137,10 +138,18 @@ void trace_packet(const FrameContext& fc, RTCIntersectContext& ctx, PrimaryPacke
       valid[i] = i < lanes && p.traced[i] ? -1 : 0;
       const Vec3f& d = p.dirs[i < lanes ? i : 0];
       const Vec3f& o = fc.rays.origin();
-      rh.ray.org_x[i] = o.x; rh.ray.org_y[i] = o.y; rh.ray.org_z[i] = o.z;
-      rh.ray.dir_x[i] = d.x; rh.ray.dir_y[i] = d.y; rh.ray.dir_z[i] = d.z;
-      rh.ray.tnear[i] = i < lanes ? p.tnear[i] : 0; rh.ray.tfar[i] = i < lanes ? p.tfar[i] : kInf; rh.ray.time[i] = 0;
-      rh.ray.mask[i] = 0xFFFFFFFFu; rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
+      rh.ray.org_x[i] = o.x;
+      rh.ray.org_y[i] = o.y;
+      rh.ray.org_z[i] = o.z;
+      rh.ray.dir_x[i] = d.x;
+      rh.ray.dir_y[i] = d.y;
+      rh.ray.dir_z[i] = d.z;
+      rh.ray.tnear[i] = i < lanes ? p.tnear[i] : 0;
+      rh.ray.tfar[i] = i < lanes ? p.tfar[i] : kInf;
+      rh.ray.time[i] = 0;
+      rh.ray.mask[i] = 0xFFFFFFFFu;
+      rh.ray.id[i] = 0;
+      rh.ray.flags[i] = 0;
       rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     }
@@ -212,10 +221,10 @@ std::string check_settings(const RenderSettings& s) {
   if (!isfinite(s.background)) return "background must be finite";
   if (std::max({std::fabs(s.light_direction.x), std::fabs(s.light_direction.y), std::fabs(s.light_direction.z)}) > 1e30f)
     return "light direction components must lie within ±1e30";
-  if (s.clip && (!isfinite(s.clip->point) || !isfinite(s.clip->normal) || std::fabs(length(s.clip->normal) - 1) > 1e-9 ||
-                 std::max({std::fabs(s.clip->point.x), std::fabs(s.clip->point.y), std::fabs(s.clip->point.z)}) >
-                     kMaxCameraCoordinate ||
-                 std::isnan(s.clip->lo) || std::isnan(s.clip->hi) || !(s.clip->lo <= s.clip->hi)))
+  if (s.clip &&
+      (!isfinite(s.clip->point) || !isfinite(s.clip->normal) || std::fabs(length(s.clip->normal) - 1) > 1e-9 ||
+       std::max({std::fabs(s.clip->point.x), std::fabs(s.clip->point.y), std::fabs(s.clip->point.z)}) > kMaxCameraCoordinate ||
+       std::isnan(s.clip->lo) || std::isnan(s.clip->hi) || !(s.clip->lo <= s.clip->hi)))
     return "clip must have a point within ±1e12 cells, a unit normal and lo <= hi";
   return {};
 }

@@ -28,8 +28,8 @@ inline constexpr int kMaxAoSamples = 256;
 struct RenderSettings {
   int width = 1024, height = 768;
   bool shadows = false;
-  int ao_samples = 0;                     // ambient-occlusion rays per pixel and frame
-  float ao_distance = 0;                  // reach of AO rays; 0: a tenth of the scene's diagonal
+  int ao_samples = 0;     // ambient-occlusion rays per pixel and frame
+  float ao_distance = 0;  // reach of AO rays; 0: a tenth of the scene's diagonal
   ColorBy color_by = ColorBy::id;
   std::optional<std::uint64_t> highlight;  // this element (by id) is drawn in the highlight colour
   // Set: only these element ids (sorted) in full colour, the others faint (lighter, desaturated).
@@ -38,11 +38,11 @@ struct RenderSettings {
   // coordinates: a clipping plane or slab cuts into the elements.
   std::optional<PlaneBand> clip;
   Vec3f light_direction{0.35f, 0.45f, 1.0f};  // towards the light, world space
-  float ambient = 0.35f;                  // ambient light intensity
-  float diffuse = 0.75f;                  // directional light intensity
+  float ambient = 0.35f;                      // ambient light intensity
+  float diffuse = 0.75f;                      // directional light intensity
   Vec3f background{0.09f, 0.10f, 0.12f};
   std::uint64_t seed = 0;
-  bool packets = true;                    // trace primary rays as packets of 8
+  bool packets = true;  // trace primary rays as packets of 8
 };
 
 // "" when the settings are usable, else what is wrong (naming the field).

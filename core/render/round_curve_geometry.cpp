@@ -5,8 +5,8 @@
 
 namespace de {
 
-RoundCurveGeometry::RoundCurveGeometry(const EmbreeDevice& device, const std::vector<const Element*>& elements,
-                                       double min_radius, const Vec3d& origin) {
+RoundCurveGeometry::RoundCurveGeometry(const EmbreeDevice& device, const std::vector<const Element*>& elements, double min_radius,
+                                       const Vec3d& origin) {
   std::size_t vertices = 0, segments = 0;
   for (const Element* e : elements) {
     vertices += e->samples.size();
@@ -18,8 +18,8 @@ RoundCurveGeometry::RoundCurveGeometry(const EmbreeDevice& device, const std::ve
       rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), vertices));
   auto* index = static_cast<unsigned*>(
       rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned), segments));
-  auto* flags = static_cast<unsigned char*>(
-      rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, 1, segments));
+  auto* flags =
+      static_cast<unsigned char*>(rtcSetNewGeometryBuffer(geometry_, RTC_BUFFER_TYPE_FLAGS, 0, RTC_FORMAT_UCHAR, 1, segments));
   device.check("allocating the round-curve buffers");
   element_.reserve(segments);
   segment_.reserve(segments);

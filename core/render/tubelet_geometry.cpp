@@ -22,8 +22,8 @@ RayLane read_lane(RTCRayN* rays, unsigned N, unsigned i) {
           RTCRayN_tfar(rays, N, i)};
 }
 
-void write_hit(RTCHitN* hits, unsigned N, unsigned i, const TubeletHit& h, const Tubelet& tb, unsigned primID,
-               unsigned geomID, const RTCIntersectContext* context) {
+void write_hit(RTCHitN* hits, unsigned N, unsigned i, const TubeletHit& h, const Tubelet& tb, unsigned primID, unsigned geomID,
+               const RTCIntersectContext* context) {
   RTCHitN_Ng_x(hits, N, i) = h.normal.x;
   RTCHitN_Ng_y(hits, N, i) = h.normal.y;
   RTCHitN_Ng_z(hits, N, i) = h.normal.z;
@@ -70,8 +70,7 @@ void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
 // Tests every valid lane and fills `candidate` (lanes that hit get filter_valid = −1 and their
 // tfar set to the hit, as filters expect); returns whether any lane hit.
 template <class Args>
-bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate,
-                                 Lanes& lanes) const {
+bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate, Lanes& lanes) const {
   const unsigned primID = args->primID;
   const Tubelet& tb = tubelets_[primID];
   const unsigned N = args->N;
@@ -87,8 +86,8 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits,
     // index, so that which of two tubelets meeting at one point wins does not depend on the
     // order Embree visits them in (single rays, packets and each ISA visit them differently).
     // Occlusion needs no winner.
-    const bool ties_win = hits && RTCHitN_geomID(hits, N, i) == unsigned(args->geomID) &&
-                          primID < RTCHitN_primID(hits, N, i) && r.tfar < std::numeric_limits<float>::infinity();
+    const bool ties_win = hits && RTCHitN_geomID(hits, N, i) == unsigned(args->geomID) && primID < RTCHitN_primID(hits, N, i) &&
+                          r.tfar < std::numeric_limits<float>::infinity();
     const float tfar = r.tfar;
     if (ties_win) r.tfar = std::nextafter(r.tfar, std::numeric_limits<float>::infinity());
     // Step 0 (float) first; the double kernel only for the rays it cannot reject.

@@ -17,8 +17,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/render/embree_device.h"
 #include "core/geometry/tubelet.h"
+#include "core/render/embree_device.h"
 
 namespace de {
 

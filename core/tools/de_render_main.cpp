@@ -14,19 +14,19 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "core/tools/cli_main.h"
+#include "core/demo/demo_scenes.h"
 #include "core/geometry/dee_file.h"
 #include "core/render/image_format.h"
 #include "core/render/image_io.h"
 #include "core/render/renderer.h"
-#include "core/demo/demo_scenes.h"
+#include "core/tools/cli_main.h"
 #include "core/util/quantile.h"
 
 namespace {
@@ -119,7 +119,9 @@ std::vector<const Element*> pointers(const std::vector<Element>& v) {
 
 SceneBuild scene_build(const Options& o) {
   SceneBuild b;
-  b.quality = o.build_quality == "low" ? RTC_BUILD_QUALITY_LOW : o.build_quality == "medium" ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_HIGH;
+  b.quality = o.build_quality == "low"      ? RTC_BUILD_QUALITY_LOW
+              : o.build_quality == "medium" ? RTC_BUILD_QUALITY_MEDIUM
+                                            : RTC_BUILD_QUALITY_HIGH;
   return b;
 }
 
@@ -185,8 +187,9 @@ int render(const Options& o) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   JpegOptions jpeg;
   jpeg.quality = o.quality;
-  jpeg.subsampling = o.subsampling == "444" ? ChromaSubsampling::s444
-                     : o.subsampling == "422" ? ChromaSubsampling::s422 : ChromaSubsampling::s420;
+  jpeg.subsampling = o.subsampling == "444"   ? ChromaSubsampling::s444
+                     : o.subsampling == "422" ? ChromaSubsampling::s422
+                                              : ChromaSubsampling::s420;
   if (format_of_path(o.output) == ImageFormat::exr) write_linear_exr(o.output, fb.width(), fb.height(), fb.rgb());
   else write_image(o.output, {fb.width(), fb.height(), fb.rgb8()}, jpeg);
   if (!o.depth.empty()) write_depth_exr(o.depth, fb.width(), fb.height(), fb.depth());
@@ -201,15 +204,15 @@ int render(const Options& o) {
     write_id_exr(o.ids, fb.width(), fb.height(), ids, fb.segment());
   }
   std::cout << o.output << ": " << settings.width << "x" << settings.height << ", " << elements.size() << " elements, "
-            << scene.primitive_count() << (o.geometry == "curves" ? " curve segments" : " tubelets") << ", "
-            << o.accumulate << " frame(s) in " << ms << " ms; rays: " << total.primary << " primary, " << total.shadow
-            << " shadow, " << total.ao << " ao\n";
+            << scene.primitive_count() << (o.geometry == "curves" ? " curve segments" : " tubelets") << ", " << o.accumulate
+            << " frame(s) in " << ms << " ms; rays: " << total.primary << " primary, " << total.shadow << " shadow, " << total.ao
+            << " ao\n";
   return 0;
 }
 
 // One timed run of the paper's protocol on a scene: the mean ms per frame of a full orbit.
-double orbit_ms_per_frame(const RenderScene& scene, const Camera& start, const RenderSettings& s, int frames,
-                          Framebuffer& fb, RayCounts& counts) {
+double orbit_ms_per_frame(const RenderScene& scene, const Camera& start, const RenderSettings& s, int frames, Framebuffer& fb,
+                          RayCounts& counts) {
   counts = {};
   const auto t0 = std::chrono::steady_clock::now();
   for (int f = 0; f < frames; ++f) {
@@ -244,7 +247,8 @@ int bench(const Options& o) {
   auto add = [&](std::string name, JointMode m, GeometryKind kind) {
     const std::int64_t before = device.bytes_in_use();
     const auto t0 = std::chrono::steady_clock::now();
-    auto scene = std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), kind, RTC_SCENE_FLAG_NONE, build);
+    auto scene =
+        std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), kind, RTC_SCENE_FLAG_NONE, build);
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t bytes = device.bytes_in_use() - before + std::int64_t(scene->tubelets().size() * sizeof(Tubelet));
     all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, 0, 0});
@@ -277,16 +281,19 @@ int bench(const Options& o) {
   const std::string scene_name = o.demo.empty() ? o.file : o.demo;
   auto entry = [&](const Contender& c) {
     const double m = median(c.ms);
-    nlohmann::json j{{"primitives", c.scene->primitive_count()},
-                          {"build_ms", c.build_ms},
-                          {"bytes", c.bytes},
-                          {"bytes_per_primitive", c.scene->primitive_count() ? double(c.bytes) / double(c.scene->primitive_count()) : 0.0},
-                          {"ms_per_frame_median", m},
-                          {"ms_per_frame_repeats", c.ms},
-                          {"core_ms_per_frame", m * cores},
-                          {"rays_per_frame",
-                           {{"primary", c.rays.primary / o.frames}, {"primary_hits", c.rays.hits / o.frames},
-                            {"shadow", c.rays.shadow / o.frames}, {"ao", c.rays.ao / o.frames}}}};
+    nlohmann::json j{
+        {"primitives", c.scene->primitive_count()},
+        {"build_ms", c.build_ms},
+        {"bytes", c.bytes},
+        {"bytes_per_primitive", c.scene->primitive_count() ? double(c.bytes) / double(c.scene->primitive_count()) : 0.0},
+        {"ms_per_frame_median", m},
+        {"ms_per_frame_repeats", c.ms},
+        {"core_ms_per_frame", m * cores},
+        {"rays_per_frame",
+         {{"primary", c.rays.primary / o.frames},
+          {"primary_hits", c.rays.hits / o.frames},
+          {"shadow", c.rays.shadow / o.frames},
+          {"ao", c.rays.ao / o.frames}}}};
     if (c.scene->kind() == GeometryKind::tubelets) {
       j["kernel_calls_per_hit_pixel"] = c.kernel_calls_per_hit;
       j["float_fallback_share"] = c.exact_share;
@@ -333,7 +340,8 @@ int bench(const Options& o) {
                   label.c_str(), c.scene->primitive_count(), m, m * cores, m / cm, c.build_ms,
                   double(c.bytes) / double(std::max<std::size_t>(1, c.scene->primitive_count())));
       if (c.scene->kind() == GeometryKind::tubelets)
-        std::printf(", %.2f kernel calls per hit pixel (%.0f%% past the float test)", c.kernel_calls_per_hit, 100 * c.exact_share);
+        std::printf(", %.2f kernel calls per hit pixel (%.0f%% past the float test)", c.kernel_calls_per_hit,
+                    100 * c.exact_share);
       std::printf("\n");
     }
   }

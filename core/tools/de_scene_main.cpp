@@ -46,9 +46,9 @@ int inspect(const std::string& file, const TubeletSettings& settings) {
   std::size_t segments = 0, round_joints = 0;
   for (std::size_t i = 0; i < reader.index().size(); ++i) segments += reader.index()[i].sample_count - 1;
   for (const Tubelet& tb : tubelets) round_joints += tb.joint.present();
-  std::cout << file << ": valid, " << reader.index().size() << " elements, " << samples << " samples, "
-            << tubelets.size() << " tubelets after subdivision (" << double(tubelets.size()) / double(segments)
-            << " per segment), " << round_joints << " round joints (" << ms << " ms to read and build)\n";
+  std::cout << file << ": valid, " << reader.index().size() << " elements, " << samples << " samples, " << tubelets.size()
+            << " tubelets after subdivision (" << double(tubelets.size()) / double(segments) << " per segment), " << round_joints
+            << " round joints (" << ms << " ms to read and build)\n";
   return 0;
 }
 
@@ -61,7 +61,8 @@ int main(int argc, char** argv) {
   std::string name, out;
   std::uint64_t seed = 1;
   CLI::App* make_cmd = app.add_subcommand("make", "write a built-in scene");
-  make_cmd->add_option("name", name, "straight, helix, torus or population")->required()
+  make_cmd->add_option("name", name, "straight, helix, torus or population")
+      ->required()
       ->check(CLI::IsMember(demo_scene_names()));
   make_cmd->add_option("-o,--output", out, "the .dee file to write")->required();
   make_cmd->add_option("--seed", seed, "seed of the random population");

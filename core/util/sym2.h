@@ -21,10 +21,22 @@ struct Sym2 {
     return {c / d, -b / d, a / d};
   }
 };
-template <class T> Sym2<T> operator+(const Sym2<T>& m, const Sym2<T>& n) { return {m.a + n.a, m.b + n.b, m.c + n.c}; }
-template <class T> Sym2<T> operator-(const Sym2<T>& m, const Sym2<T>& n) { return {m.a - n.a, m.b - n.b, m.c - n.c}; }
-template <class T, class U> Sym2<T> sym2_cast(const Sym2<U>& m) { return {T(m.a), T(m.b), T(m.c)}; }
-template <class T> Sym2<T> operator*(T s, const Sym2<T>& m) { return {s * m.a, s * m.b, s * m.c}; }
+template <class T>
+Sym2<T> operator+(const Sym2<T>& m, const Sym2<T>& n) {
+  return {m.a + n.a, m.b + n.b, m.c + n.c};
+}
+template <class T>
+Sym2<T> operator-(const Sym2<T>& m, const Sym2<T>& n) {
+  return {m.a - n.a, m.b - n.b, m.c - n.c};
+}
+template <class T, class U>
+Sym2<T> sym2_cast(const Sym2<U>& m) {
+  return {T(m.a), T(m.b), T(m.c)};
+}
+template <class T>
+Sym2<T> operator*(T s, const Sym2<T>& m) {
+  return {s * m.a, s * m.b, s * m.c};
+}
 
 // Eigenvalues large ≥ small of a symmetric 2×2 matrix, and the angle θ ∈ [−π/2, π/2] of the
 // eigenvector of `large` ((cos θ, sin θ); that of `small` is at θ + π/2). Closed form:

@@ -12,12 +12,12 @@
 namespace de {
 
 inline constexpr int kDepthBlock = 4;
-inline constexpr std::uint16_t kDepthNone = 0;     // no element in the block
+inline constexpr std::uint16_t kDepthNone = 0;        // no element in the block
 inline constexpr std::uint16_t kDepthLevels = 65534;  // values 1 … 65535 span [near, far]
 
 struct FrameDepth {
-  int width = 0, height = 0;  // ⌈frame width / kDepthBlock⌉ × ⌈frame height / kDepthBlock⌉
-  float near = 0, far = 0;    // distance range of the values (world units, from the camera)
+  int width = 0, height = 0;          // ⌈frame width / kDepthBlock⌉ × ⌈frame height / kDepthBlock⌉
+  float near = 0, far = 0;            // distance range of the values (world units, from the camera)
   std::vector<std::uint16_t> values;  // row-major, rows top-down as the image
 };
 

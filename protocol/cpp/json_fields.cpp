@@ -66,15 +66,13 @@ double JsonFields::number(const std::string& key, double lo, double hi, std::opt
   return json_number(*v, path_of(key), lo, hi);
 }
 
-std::int64_t JsonFields::integer(const std::string& key, std::int64_t lo, std::int64_t hi,
-                                 std::optional<std::int64_t> fallback) {
+std::int64_t JsonFields::integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::optional<std::int64_t> fallback) {
   const nlohmann::json* v = need(key, fallback.has_value());
   if (!v) return *fallback;
   return json_integer(*v, path_of(key), lo, hi);
 }
 
-std::string JsonFields::choice(const std::string& key, const std::set<std::string>& words,
-                               std::optional<std::string> fallback) {
+std::string JsonFields::choice(const std::string& key, const std::set<std::string>& words, std::optional<std::string> fallback) {
   const std::string s = string(key, std::move(fallback));
   if (words.count(s)) return s;
   std::string list;
@@ -92,8 +90,8 @@ double json_number(const nlohmann::json& v, const std::string& path, double lo, 
   const double d = v.get<double>();
   if (!std::isfinite(d)) throw RequestError(path, "expected a finite number");
   if (d < lo || d > hi) {
-    throw RequestError(path, nlohmann::json(d).dump() + " is outside [" + nlohmann::json(lo).dump() + ", " +
-                                 nlohmann::json(hi).dump() + "]");
+    throw RequestError(
+        path, nlohmann::json(d).dump() + " is outside [" + nlohmann::json(lo).dump() + ", " + nlohmann::json(hi).dump() + "]");
   }
   return d;
 }

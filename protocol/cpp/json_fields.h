@@ -18,8 +18,8 @@ namespace de {
 class RequestError : public std::runtime_error {
  public:
   RequestError(std::string field, const std::string& message)
-      : std::runtime_error((field.empty() ? std::string("request") : field) + ": " + message),
-        field_(std::move(field)), text_((field_.empty() ? std::string("request") : field_) + ": " + message) {}
+      : std::runtime_error((field.empty() ? std::string("request") : field) + ": " + message), field_(std::move(field)),
+        text_((field_.empty() ? std::string("request") : field_) + ": " + message) {}
   const std::string& field() const { return field_; }
   // what() as a std::string: the whole of it, where a NUL byte from outside ends what().
   const std::string& text() const { return text_; }
@@ -54,11 +54,9 @@ class JsonFields {
   bool boolean(const std::string& key, std::optional<bool> fallback = {});
   double number(const std::string& key, double lo, double hi, std::optional<double> fallback = {});
   // An integer in [lo, hi] (a JSON number with no fractional part).
-  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi,
-                       std::optional<std::int64_t> fallback = {});
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi, std::optional<std::int64_t> fallback = {});
   // One of the given words.
-  std::string choice(const std::string& key, const std::set<std::string>& words,
-                     std::optional<std::string> fallback = {});
+  std::string choice(const std::string& key, const std::set<std::string>& words, std::optional<std::string> fallback = {});
 
   std::string path_of(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   void finish() const;

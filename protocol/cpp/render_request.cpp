@@ -52,7 +52,8 @@ PlaneBand parse_clip(const nlohmann::json& v, const std::string& path) {
   JsonFields f(v, path);
   const Vec3d point = parse_vec3(f.raw("point"), f.path_of("point"), kMaxCameraCoordinate);
   const Vec3d normal = parse_vec3(f.raw("normal"), f.path_of("normal"), kMaxDirectionComponent);
-  if (!(length(normal) > 1e-30) || !std::isfinite(length(normal))) throw RequestError(f.path_of("normal"), "must be a non-zero vector");
+  if (!(length(normal) > 1e-30) || !std::isfinite(length(normal)))
+    throw RequestError(f.path_of("normal"), "must be a non-zero vector");
   const double thickness = f.number("thickness", 0, 1e30, std::numeric_limits<double>::infinity());
   if (!(thickness > 0)) throw RequestError(f.path_of("thickness"), "must be greater than 0");
   f.finish();
@@ -113,7 +114,8 @@ void parse_render_settings(JsonFields& f, RenderSettings& s) {
   if (f.null("clip")) s.clip.reset();
   else if (f.has("clip")) s.clip = parse_clip(f.raw("clip"), f.path_of("clip"));
   if (f.null("highlight")) s.highlight.reset();
-  else if (f.has("highlight")) s.highlight = std::uint64_t(json_integer(f.raw("highlight"), f.path_of("highlight"), 0, INT64_MAX));
+  else if (f.has("highlight"))
+    s.highlight = std::uint64_t(json_integer(f.raw("highlight"), f.path_of("highlight"), 0, INT64_MAX));
   if (const std::string bad = check_settings(s); !bad.empty()) throw RequestError("", bad);
 }
 

@@ -62,7 +62,7 @@ struct RenderRequest {
   RenderSettings settings;  // width, height and shading
   int accumulate = 1;       // frames averaged into the image
   ImageFormat format = ImageFormat::jpeg;
-  int quality = 90;         // JPEG quality
+  int quality = 90;  // JPEG quality
 };
 RenderRequest parse_render_request(const nlohmann::json& body);
 
@@ -71,16 +71,16 @@ struct PickRequest {
   SceneRequest scene;
   CameraChoice camera;
   int width = 1024, height = 768;
-  double x = 0, y = 0;  // image position in pixels (protocol/camera.md); a pixel's centre is (i + ½, j + ½)
+  double x = 0, y = 0;            // image position in pixels (protocol/camera.md); a pixel's centre is (i + ½, j + ½)
   std::optional<PlaneBand> clip;  // the render's clipping band, if any: a pick sees what the image shows
 };
 PickRequest parse_pick_request(const nlohmann::json& body);
 
 // POST /jobs: a render request for each camera of a path.
 struct JobRequest {
-  RenderRequest frame;          // camera ignored: the path gives them
+  RenderRequest frame;                // camera ignored: the path gives them
   std::vector<CameraChoice> cameras;  // a list ...
-  int orbit_frames = 0;         // ... or an orbit of this many frames around `orbit_start`
+  int orbit_frames = 0;               // ... or an orbit of this many frames around `orbit_start`
   CameraChoice orbit_start;
 };
 JobRequest parse_job_request(const nlohmann::json& body);

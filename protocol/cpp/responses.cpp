@@ -28,16 +28,16 @@ json version_json(const std::string& version, const std::string& api) {
 
 json config_json(int websocket_port, bool auth, const PublishedLimits& l, const std::string& public_url) {
   json j{{"websocket_port", websocket_port},
-          {"websocket_path", "/api/v1/sessions/{id}/ws"},
-          {"auth", auth},
-          {"limits",
-           {{"max_pixels", l.max_pixels},
-            {"max_image_side", kMaxImageSide},
-            {"max_sessions", l.max_sessions},
-            {"max_body_bytes", l.max_body_bytes},
-            {"max_job_frames", l.max_job_frames},
-            {"max_jobs", l.max_jobs}}},
-          {"color_map", color_map_stops_srgb8()}};
+         {"websocket_path", "/api/v1/sessions/{id}/ws"},
+         {"auth", auth},
+         {"limits",
+          {{"max_pixels", l.max_pixels},
+           {"max_image_side", kMaxImageSide},
+           {"max_sessions", l.max_sessions},
+           {"max_body_bytes", l.max_body_bytes},
+           {"max_job_frames", l.max_job_frames},
+           {"max_jobs", l.max_jobs}}},
+         {"color_map", color_map_stops_srgb8()}};
   if (!public_url.empty()) j["public_url"] = public_url;
   return j;
 }
@@ -134,7 +134,8 @@ std::optional<double> metadata_taylor_scale_cells(const std::string& metadata) {
 json element_json(const ElementStats& stats, const Element& element) {
   json samples = json::array();
   for (const Sample& s : element.samples)
-    samples.push_back({{"c", vec_json(s.c)}, {"q1", vec_json(s.q1)}, {"q2", vec_json(s.q2)}, {"r1", s.r1}, {"r2", s.r2}, {"sigma", s.sigma}});
+    samples.push_back(
+        {{"c", vec_json(s.c)}, {"q1", vec_json(s.q1)}, {"q2", vec_json(s.q2)}, {"r1", s.r1}, {"r2", s.r2}, {"sigma", s.sigma}});
   json j = element_stats_json(stats);
   j["samples_data"] = samples;
   return j;

@@ -16,8 +16,7 @@ void parse_session_settings(JsonFields& f, SessionSettings& s) {
 
 }  // namespace
 
-void parse_session_fields(JsonFields& f, std::optional<SceneRequest>& scene, CameraChoice& camera,
-                          SessionSettings& settings) {
+void parse_session_fields(JsonFields& f, std::optional<SceneRequest>& scene, CameraChoice& camera, SessionSettings& settings) {
   if (f.has("dataset")) scene = parse_scene_fields(f);
   else if (f.has("elements")) throw RequestError("elements", "needs a 'dataset'");
   if (f.has("camera")) camera = parse_camera_choice(f.raw("camera"), "camera");
@@ -49,10 +48,18 @@ ClientMessage parse_client_message(const std::string& text, const SessionSetting
 }
 
 nlohmann::json header_json(const FrameHeader& h) {
-  nlohmann::json j{{"type", "frame"},       {"seq", h.seq},       {"frame", h.frame},
-                   {"render_ms", h.render_ms}, {"encode_ms", h.encode_ms}, {"quality", h.quality},
-                   {"width", h.width},      {"height", h.height}, {"accumulated", h.accumulated},
-                   {"still", h.still},      {"final", h.final},   {"camera", camera_json(h.camera)}};
+  nlohmann::json j{{"type", "frame"},
+                   {"seq", h.seq},
+                   {"frame", h.frame},
+                   {"render_ms", h.render_ms},
+                   {"encode_ms", h.encode_ms},
+                   {"quality", h.quality},
+                   {"width", h.width},
+                   {"height", h.height},
+                   {"accumulated", h.accumulated},
+                   {"still", h.still},
+                   {"final", h.final},
+                   {"camera", camera_json(h.camera)}};
   if (h.color_range) j["color"] = color_json(h.color_by, *h.color_range);
   return j;
 }
@@ -62,7 +69,7 @@ std::string pack_frame(const FrameHeader& h, const std::vector<unsigned char>& j
   j["jpeg_bytes"] = jpeg.size();
   if (depth)
     j["depth"] = {{"width", depth->width}, {"height", depth->height}, {"block", kDepthBlock},
-                  {"near", depth->near}, {"far", depth->far}, {"bytes", 2 * depth->values.size()}};
+                  {"near", depth->near},   {"far", depth->far},       {"bytes", 2 * depth->values.size()}};
   const std::string header = json_text(j);
   const auto n = std::uint32_t(header.size());
   std::string out;

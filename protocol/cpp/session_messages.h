@@ -17,15 +17,15 @@ namespace de {
 
 // Interactive image settings: the shading of RenderSettings plus how frames are sent.
 struct SessionSettings {
-  RenderSettings render;       // width 1024 x height 768 unless set
-  int quality = 85;            // JPEG quality of a still (sharpened) frame
-  int moving_quality = 60;     // JPEG quality while the camera moves
-  int max_accumulation = 16;   // frames accumulated once the camera is still, then none are sent
-  double moving_scale = 1.0;   // moving frames are rendered at this fraction of width and height, at most
+  RenderSettings render;      // width 1024 x height 768 unless set
+  int quality = 85;           // JPEG quality of a still (sharpened) frame
+  int moving_quality = 60;    // JPEG quality while the camera moves
+  int max_accumulation = 16;  // frames accumulated once the camera is still, then none are sent
+  double moving_scale = 1.0;  // moving frames are rendered at this fraction of width and height, at most
   // A moving frame's time budget (render and encoding): the session lowers the moving frame's
   // scale (down to a quarter) and JPEG quality to fit it (moving_quality.h). 0: always moving_scale.
   double moving_budget_ms = kDefaultMovingBudgetMs;
-  bool depth = false;          // frames carry a depth section (frame_depth.h), for reprojection
+  bool depth = false;  // frames carry a depth section (frame_depth.h), for reprojection
   static constexpr double kDefaultMovingBudgetMs = 33, kMaxMovingBudgetMs = 10000;
 };
 
@@ -34,28 +34,27 @@ inline constexpr std::int64_t kMaxCameraSeq = (std::int64_t(1) << 53) - 1;
 
 struct ClientMessage {
   enum class Kind { camera, scene, settings, close } kind = Kind::close;
-  std::uint64_t seq = 0;                // camera
-  CameraChoice camera;                  // camera
-  std::optional<SceneRequest> scene;    // scene
+  std::uint64_t seq = 0;                    // camera
+  CameraChoice camera;                      // camera
+  std::optional<SceneRequest> scene;        // scene
   std::optional<SessionSettings> settings;  // settings: the full new settings
 };
 
 // Parses one client message; `current` supplies the values a settings message leaves out.
 ClientMessage parse_client_message(const std::string& text, const SessionSettings& current);
 // The session fields of POST /sessions (scene, camera, settings: all optional).
-void parse_session_fields(JsonFields& f, std::optional<SceneRequest>& scene, CameraChoice& camera,
-                          SessionSettings& settings);
+void parse_session_fields(JsonFields& f, std::optional<SceneRequest>& scene, CameraChoice& camera, SessionSettings& settings);
 
 // What precedes each JPEG in a frame.
 struct FrameHeader {
-  std::uint64_t seq = 0;         // the camera message this frame answers
-  std::uint64_t frame = 0;       // frames sent by this session so far (1, 2, ...)
+  std::uint64_t seq = 0;    // the camera message this frame answers
+  std::uint64_t frame = 0;  // frames sent by this session so far (1, 2, ...)
   double render_ms = 0, encode_ms = 0;
   int quality = 0, width = 0, height = 0;
-  int accumulated = 1;           // frames averaged into this image
-  bool still = false;            // no newer camera arrived while it was rendered
-  bool final = false;            // still and as sharp as the session accumulates: the last frame until something changes
-  Camera camera;                 // the camera used (the fitted one for "fit")
+  int accumulated = 1;  // frames averaged into this image
+  bool still = false;   // no newer camera arrived while it was rendered
+  bool final = false;   // still and as sharp as the session accumulates: the last frame until something changes
+  Camera camera;        // the camera used (the fitted one for "fit")
   ColorBy color_by = ColorBy::id;
   std::optional<ColorRange> color_range;  // what the colour map spans (not for colour by id)
 };

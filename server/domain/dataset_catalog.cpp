@@ -107,9 +107,8 @@ std::optional<AxisBox> Dataset::centre_bounds() const {
 
 bool is_dataset_name(const std::string& name) {
   if (name.empty() || name.size() > 200 || name[0] == '.') return false;
-  return std::all_of(name.begin(), name.end(), [](unsigned char c) {
-    return std::isalnum(c) || c == '.' || c == '_' || c == '-';
-  });
+  return std::all_of(name.begin(), name.end(),
+                     [](unsigned char c) { return std::isalnum(c) || c == '.' || c == '_' || c == '-'; });
 }
 
 DatasetCatalog::DatasetCatalog(fs::path dir) : dir_(std::move(dir)) {
@@ -176,7 +175,8 @@ std::vector<std::shared_ptr<const Dataset>> DatasetCatalog::list() const {
 std::shared_ptr<const Dataset> DatasetCatalog::find_listed(const std::string& name) const {
   if (!is_dataset_name(name)) return nullptr;
   std::lock_guard<std::mutex> g(lock_);
-  const auto it = std::lower_bound(sets_.begin(), sets_.end(), name, [](const auto& d, const std::string& n) { return d->name() < n; });
+  const auto it =
+      std::lower_bound(sets_.begin(), sets_.end(), name, [](const auto& d, const std::string& n) { return d->name() < n; });
   return it != sets_.end() && (*it)->name() == name ? *it : nullptr;
 }
 

@@ -98,7 +98,7 @@ class DatasetCatalog {
   std::filesystem::path dir_, canonical_dir_;
   mutable std::mutex lock_;
   std::vector<std::shared_ptr<const Dataset>> sets_;  // sorted by name
-  std::set<std::string> reported_;                      // skipped files already reported
+  std::set<std::string> reported_;                    // skipped files already reported
 };
 
 }  // namespace de

@@ -22,8 +22,8 @@ class DomainError : public std::runtime_error {
   };
 
   DomainError(Kind kind, std::string field, std::string message)
-      : std::runtime_error((field.empty() ? std::string("request") : field) + ": " + message),
-        kind_(kind), field_(std::move(field)), message_(std::move(message)),
+      : std::runtime_error((field.empty() ? std::string("request") : field) + ": " + message), kind_(kind),
+        field_(std::move(field)), message_(std::move(message)),
         text_((field_.empty() ? std::string("request") : field_) + ": " + message_) {}
   Kind kind() const { return kind_; }
   const std::string& field() const { return field_; }

@@ -42,7 +42,8 @@ ElementPage answer_element_query(const ElementQuery& q, const std::vector<Elemen
   page.total = chosen.size();
   const auto offset = std::uint64_t(std::max<std::int64_t>(q.offset, 0));
   if (offset < chosen.size()) {
-    const std::uint64_t count = std::min<std::uint64_t>(std::uint64_t(std::max<std::int64_t>(q.limit, 0)), chosen.size() - offset);
+    const std::uint64_t count =
+        std::min<std::uint64_t>(std::uint64_t(std::max<std::int64_t>(q.limit, 0)), chosen.size() - offset);
     page.elements.assign(chosen.begin() + std::ptrdiff_t(offset), chosen.begin() + std::ptrdiff_t(offset + count));
   }
   return page;

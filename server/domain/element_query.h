@@ -47,12 +47,12 @@ struct ElementQuery {
   ElementSortKey sort = ElementSortKey::id;
   SortOrder order = SortOrder::ascending;
   ElementFilters filters;
-  std::int64_t offset = 0;  // ≥ 0
+  std::int64_t offset = 0;   // ≥ 0
   std::int64_t limit = 100;  // ≥ 1
 };
 
 struct ElementPage {
-  std::size_t total = 0;                       // elements that pass the filters
+  std::size_t total = 0;                      // elements that pass the filters
   std::vector<const ElementStats*> elements;  // of those, the page (pointers into the statistics)
 };
 

@@ -38,9 +38,8 @@ std::vector<unsigned char> encode_framebuffer(const Framebuffer& fb, ImageFormat
   throw std::invalid_argument(std::string("cannot encode a frame as ") + format_info(format).name);
 }
 
-EncodedImage render_and_encode(const RenderScene& scene, const Camera& camera, const RenderSettings& settings,
-                               int accumulate, bool reset, Framebuffer& fb, ImageFormat format, int quality,
-                               const RenderControl& control) {
+EncodedImage render_and_encode(const RenderScene& scene, const Camera& camera, const RenderSettings& settings, int accumulate,
+                               bool reset, Framebuffer& fb, ImageFormat format, int quality, const RenderControl& control) {
   EncodedImage out;
   if (reset) fb.reset();
   const auto t0 = std::chrono::steady_clock::now();

@@ -23,9 +23,8 @@ Camera resolve_camera(const CameraChoice& c, const RenderScene& scene, int width
 // Renders `accumulate` frames into fb (resetting it first if `reset`) and encodes the result.
 // `control` steers every frame (and is asked between frames too); a cancelled render throws
 // RenderCancelled and leaves fb to be reset.
-EncodedImage render_and_encode(const RenderScene& scene, const Camera& camera, const RenderSettings& settings,
-                               int accumulate, bool reset, Framebuffer& fb, ImageFormat format, int quality,
-                               const RenderControl& control = {});
+EncodedImage render_and_encode(const RenderScene& scene, const Camera& camera, const RenderSettings& settings, int accumulate,
+                               bool reset, Framebuffer& fb, ImageFormat format, int quality, const RenderControl& control = {});
 // Encodes what fb holds.
 std::vector<unsigned char> encode_framebuffer(const Framebuffer& fb, ImageFormat format, int quality);
 

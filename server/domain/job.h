@@ -32,7 +32,7 @@ struct Job {
   std::string error;
   int done = 0;
   std::shared_ptr<const CachedScene> scene;  // held from the first frame to the last
-  std::int64_t created = 0;                   // wall-clock seconds since 1970, for the manifest
+  std::int64_t created = 0;                  // wall-clock seconds since 1970, for the manifest
   double render_ms = 0;
   bool forgotten = false;  // no longer listed, its folder removed or being removed
   std::mutex folder_lock;  // writes into the folder and its removal take turns (JobManager)

@@ -39,8 +39,8 @@ void write_job_archive(const fs::path& target, const fs::path& dir, int frames, 
     archive_entry_set_filetype(e, AE_IFREG);
     archive_entry_set_perm(e, 0644);
     archive_entry_set_mtime(e, std::time(nullptr), 0);
-    const bool ok = archive_write_header(a, e) == ARCHIVE_OK &&
-                    archive_write_data(a, bytes.data(), bytes.size()) == la_ssize_t(bytes.size());
+    const bool ok =
+        archive_write_header(a, e) == ARCHIVE_OK && archive_write_data(a, bytes.data(), bytes.size()) == la_ssize_t(bytes.size());
     archive_entry_free(e);
     if (!ok) fail("cannot add " + name);
   }

@@ -297,7 +297,8 @@ void JobManager::keep_within_limit(std::vector<std::shared_ptr<Job>>& restored) 
     restored[i]->forgotten = true;  // not shared with any thread yet
     remove_folder(*restored[i]);
   }
-  std::fprintf(stderr, "de-server: jobs dir: forgot the %zu oldest job(s) beyond the limit of %zu\n", restored.size() - keep, keep);
+  std::fprintf(stderr, "de-server: jobs dir: forgot the %zu oldest job(s) beyond the limit of %zu\n", restored.size() - keep,
+               keep);
   restored.resize(keep);
 }
 

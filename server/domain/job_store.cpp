@@ -52,12 +52,11 @@ std::string one_line(std::string s) {
   return s;
 }
 
-
 // random_hex_id()'s format: 32 lowercase hex digits. Nothing else in the folder is a job's.
 bool is_job_id(const std::string& s) {
-  return s.size() == 32 && std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+  return s.size() == 32 &&
+         std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
 }
-
 
 // Removes what a killed process left half-written in a job's folder; returns the names of the
 // regular files that remain (symbolic links are not followed, nor counted).

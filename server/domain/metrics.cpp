@@ -45,12 +45,15 @@ class Metrics::Readings : public prometheus::Collectable {
 };
 
 Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()), readings_(std::make_unique<Readings>()) {
-  auto& frames = prometheus::BuildCounter().Name("de_frames_total").Help("Frames rendered, by what asked for them.").Register(*registry_);
+  auto& frames =
+      prometheus::BuildCounter().Name("de_frames_total").Help("Frames rendered, by what asked for them.").Register(*registry_);
   static const char* kFrameKinds[] = {"interactive", "rest", "batch"};
   for (int k = 0; k < 3; ++k) frames_[std::size_t(k)] = &frames.Add({{"kind", kFrameKinds[k]}});
   auto& abandoned = prometheus::BuildCounter()
                         .Name("de_frames_abandoned_total")
-                        .Help("Frames stopped before done (a newer camera came, the client went away, or the server stops), by what asked for them.")
+                        .Help(
+                            "Frames stopped before done (a newer camera came, the client went away, or the server stops), by "
+                            "what asked for them.")
                         .Register(*registry_);
   for (int k = 0; k < 3; ++k) abandoned_[std::size_t(k)] = &abandoned.Add({{"kind", kFrameKinds[k]}});
   auto& rays = prometheus::BuildCounter().Name("de_rays_total").Help("Rays traced, by kind.").Register(*registry_);
@@ -71,7 +74,8 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()), readin
                     .Help("Time to render one frame (all kinds).")
                     .Register(*registry_)
                     .Add({}, prometheus::Histogram::BucketBoundaries(kRenderMsBuckets.begin(), kRenderMsBuckets.end()));
-  requests_ = &prometheus::BuildCounter().Name("de_http_requests_total").Help("HTTP requests answered, by status.").Register(*registry_);
+  requests_ =
+      &prometheus::BuildCounter().Name("de_http_requests_total").Help("HTTP requests answered, by status.").Register(*registry_);
 }
 
 Metrics::~Metrics() = default;

@@ -65,7 +65,7 @@ class Metrics {
   std::shared_ptr<prometheus::Registry> registry_;
   std::array<prometheus::Counter*, 3> frames_{};
   std::array<prometheus::Counter*, 3> abandoned_{};  // by frame kind
-  std::array<prometheus::Counter*, 3> rays_{};  // primary, shadow, ao
+  std::array<prometheus::Counter*, 3> rays_{};       // primary, shadow, ao
   prometheus::Counter* coalesced_ = nullptr;
   prometheus::Counter* preempted_ = nullptr;
   prometheus::Histogram* render_ms_ = nullptr;

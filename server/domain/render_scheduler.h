@@ -32,8 +32,7 @@ inline constexpr int kPriorityCount = 4;
 // How long a task of each class may wait before it goes first (zero: no bound; refinement
 // waits while its own sessions move).
 inline constexpr std::array<std::chrono::milliseconds, kPriorityCount> kMaxWait{
-    std::chrono::milliseconds(0), std::chrono::milliseconds(250), std::chrono::milliseconds(0),
-    std::chrono::milliseconds(2000)};
+    std::chrono::milliseconds(0), std::chrono::milliseconds(250), std::chrono::milliseconds(0), std::chrono::milliseconds(2000)};
 
 class RenderScheduler {
  public:
@@ -88,7 +87,7 @@ class RenderScheduler {
   void loop();
   bool take(std::function<void()>& task, int classes = kPriorityCount);  // with lock_ held; from the first `classes`
   int overdue_class(int from, int to) const;  // with lock_ held: a class in [from, to) whose next task waited too long, or −1
-  void take_from(int p, std::function<void()>& task);                     // with lock_ held
+  void take_from(int p, std::function<void()>& task);  // with lock_ held
   void run(const std::function<void()>& task);
 
   int threads_;

@@ -22,15 +22,15 @@ namespace de {
 // One image to render.
 struct ImageOrder {
   CameraChoice camera;
-  std::optional<float> orbit_angle;  // then the camera turned about its target by this angle (radians)
+  std::optional<float> orbit_angle;     // then the camera turned about its target by this angle (radians)
   int view_width = 0, view_height = 0;  // "fit" fits the camera to this aspect (the full view's)
   RenderSettings settings;              // the image's own size and its shading
   int accumulate = 1;                   // frames added to fb
   bool reset = true;                    // start fb afresh first
   ImageFormat format = ImageFormat::jpeg;
   int quality = 90;
-  FrameKind kind = FrameKind::rest;     // what the metrics count it as
-  Priority priority = Priority::request;  // its queue: more urgent frames waiting run between its parts
+  FrameKind kind = FrameKind::rest;           // what the metrics count it as
+  Priority priority = Priority::request;      // its queue: more urgent frames waiting run between its parts
   const std::atomic<bool>* cancel = nullptr;  // set: abandon the image (render throws RenderCancelled)
 };
 
@@ -47,12 +47,14 @@ inline ImageOrder image_order(const RenderRequest& r, FrameKind kind) {
   order.format = r.format;
   order.quality = r.quality;
   order.kind = kind;
-  order.priority = kind == FrameKind::batch ? Priority::batch : kind == FrameKind::rest ? Priority::request : Priority::interactive;
+  order.priority = kind == FrameKind::batch  ? Priority::batch
+                   : kind == FrameKind::rest ? Priority::request
+                                             : Priority::interactive;
   return order;
 }
 
 struct RenderedImage : EncodedImage {
-  Camera camera;  // the one used (the fitted one for "fit")
+  Camera camera;                          // the one used (the fitted one for "fit")
   std::optional<ColorRange> color_range;  // what the colour map spans (element_colors.h)
 };
 

@@ -27,7 +27,7 @@ SceneCache::SceneCache(const EmbreeDevice& device, TubeletSettings tubelets, std
     : device_(device), tubelets_(tubelets), max_bytes_(max_bytes) {}
 
 std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const Dataset>& dataset,
-                                                      const ElementSelection& selection, const TubeletOptions& options) const {
+                                                     const ElementSelection& selection, const TubeletOptions& options) const {
   const auto t0 = std::chrono::steady_clock::now();
   const DeeReader& reader = dataset->reader();
   std::vector<Element> elements;
@@ -55,13 +55,14 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
   // memory monitor); each sample has three quantities for colouring.
   constexpr std::size_t kBvhBytesPerPrimitive = 80;
   out->bytes = out->scene->primitive_count() * (sizeof(Tubelet) + kBvhBytesPerPrimitive) +
-               sizeof(SceneElement) * elements.size() + 3 * sizeof(float) * out->scene->sample_values(SampleQuantity::sigma).size();
+               sizeof(SceneElement) * elements.size() +
+               3 * sizeof(float) * out->scene->sample_values(SampleQuantity::sigma).size();
   out->build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 
 std::shared_ptr<const CachedScene> SceneCache::get(const std::shared_ptr<const Dataset>& dataset,
-                                                    const ElementSelection& selection, const TubeletOptions& options) {
+                                                   const ElementSelection& selection, const TubeletOptions& options) {
   // Per version of the file: a changed file is built afresh, never mixed with the old one.
   const std::string key = selection_key(dataset->name() + "@" + std::to_string(dataset->version()), selection, options);
   std::promise<std::shared_ptr<const CachedScene>> promise;

@@ -35,8 +35,8 @@ RenderedImage ServerRenderService::render(const CachedScene& cached, const Image
   }
   RenderedImage out;
   try {
-    static_cast<EncodedImage&>(out) = render_and_encode(scene, camera, order.settings, order.accumulate, order.reset, fb,
-                                                        order.format, order.quality, control);
+    static_cast<EncodedImage&>(out) =
+        render_and_encode(scene, camera, order.settings, order.accumulate, order.reset, fb, order.format, order.quality, control);
   } catch (const RenderCancelled&) {
     ctx_.metrics.frame_abandoned(order.kind);
     throw;

@@ -228,11 +228,19 @@ SessionFrame Session::render_frame(FrameTask& t) {
   RenderedImage image = renders_.render(*scene, order, *fb);
   t.cost_ms = image.render_ms + image.encode_ms;
   SessionFrame frame;
-  frame.header = {.seq = t.seq, .render_ms = image.render_ms, .encode_ms = image.encode_ms, .quality = order.quality,
-                  .width = rs.width, .height = rs.height, .accumulated = image.accumulated, .camera = image.camera,
-                  .color_by = rs.color_by, .color_range = image.color_range};
+  frame.header = {.seq = t.seq,
+                  .render_ms = image.render_ms,
+                  .encode_ms = image.encode_ms,
+                  .quality = order.quality,
+                  .width = rs.width,
+                  .height = rs.height,
+                  .accumulated = image.accumulated,
+                  .camera = image.camera,
+                  .color_by = rs.color_by,
+                  .color_range = image.color_range};
   frame.jpeg = std::make_shared<const std::vector<unsigned char>>(std::move(image.bytes));
-  if (t.settings.depth) frame.depth = std::make_shared<const FrameDepth>(encode_frame_depth(fb->depth().data(), fb->width(), fb->height()));
+  if (t.settings.depth)
+    frame.depth = std::make_shared<const FrameDepth>(encode_frame_depth(fb->depth().data(), fb->width(), fb->height()));
   return frame;
 }
 

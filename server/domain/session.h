@@ -51,8 +51,8 @@ class Session : public std::enable_shared_from_this<Session> {
   Clock::time_point last_active() const;
 
  private:
-  void kick();     // with lock_ held: schedules a render if one is due
-  void preempt();  // with lock_ held: stops a refinement in progress, or a moving frame not yet half done
+  void kick();          // with lock_ held: schedules a render if one is due
+  void preempt();       // with lock_ held: stops a refinement in progress, or a moving frame not yet half done
   void stop_running();  // with lock_ held: stops the frame being rendered, whatever it is
   // A render task's frame, in three steps: what to render, taken under the lock (nothing when
   // the task was overtaken or the session closed); the image, rendered without it; the frame,
@@ -64,9 +64,9 @@ class Session : public std::enable_shared_from_this<Session> {
     std::uint64_t seq = 0;
     bool moving = false, reset = false;
     MovingQuality::Choice choice;
-    double waited_ms = 0;                // in the queue
-    bool small = false;                  // rendered below full size (a moving frame)
-    double cost_ms = 0;                  // render and encoding, once rendered
+    double waited_ms = 0;  // in the queue
+    bool small = false;    // rendered below full size (a moving frame)
+    double cost_ms = 0;    // render and encoding, once rendered
   };
   void render_once(std::uint64_t ticket);
   std::optional<FrameTask> take_frame(std::uint64_t ticket);
@@ -85,20 +85,20 @@ class Session : public std::enable_shared_from_this<Session> {
   CameraChoice camera_;
   std::uint64_t seq_ = 0;
   SessionSettings settings_;
-  bool dirty_ = true;        // something changed since the last frame: start a new image
-  bool scheduled_ = false;   // a render is queued or running
-  bool running_ = false;     // ... and it is running
+  bool dirty_ = true;       // something changed since the last frame: start a new image
+  bool scheduled_ = false;  // a render is queued or running
+  bool running_ = false;    // ... and it is running
   Priority queued_at_ = Priority::interactive;
   Clock::time_point queued_time_;  // when the render task was queued
-  std::uint64_t ticket_ = 0; // of the render task that counts: one replaced by a more urgent one does nothing
-  bool in_flight_ = false;   // a frame was handed to the sink and is not written yet
-  bool failed_ = false;      // the last render failed: wait for a new message
+  std::uint64_t ticket_ = 0;       // of the render task that counts: one replaced by a more urgent one does nothing
+  bool in_flight_ = false;         // a frame was handed to the sink and is not written yet
+  bool failed_ = false;            // the last render failed: wait for a new message
   bool closed_ = false;
-  int accumulated_ = 0;      // frames in the current image
+  int accumulated_ = 0;  // frames in the current image
   std::uint64_t frames_sent_ = 0, cameras_received_ = 0;
   std::shared_ptr<FrameSink> sink_;
   Clock::time_point last_active_;
-  MovingQuality moving_quality_;   // what frames cost: the moving frame's scale and quality
+  MovingQuality moving_quality_;  // what frames cost: the moving frame's scale and quality
   // The frame being rendered, when it is a moving one: since when, how long it should take (0:
   // unknown), and the flag that stops it.
   bool running_moving_ = false;
@@ -110,7 +110,7 @@ class Session : public std::enable_shared_from_this<Session> {
   bool preempted_last_ = false;
   // Touched only by the render task (scheduled_ keeps it to one at a time).
   std::unique_ptr<Framebuffer> fb_, small_fb_;  // full size; moving frames below it
-  bool full_image_stale_ = false;                 // fb_ does not show the newest camera
+  bool full_image_stale_ = false;               // fb_ does not show the newest camera
 };
 
 }  // namespace de

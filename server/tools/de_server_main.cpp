@@ -81,7 +81,8 @@ int serve(const Options& o) {
   const Clock& clock = steady_clock();
   SessionManager sessions(renders, metrics, clock, o.limits);
   const std::filesystem::path jobs_dir =
-      o.jobs_dir.empty() ? std::filesystem::temp_directory_path() / ("de-server-jobs-" + std::to_string(getpid())) : std::filesystem::path(o.jobs_dir);
+      o.jobs_dir.empty() ? std::filesystem::temp_directory_path() / ("de-server-jobs-" + std::to_string(getpid()))
+                         : std::filesystem::path(o.jobs_dir);
   JobManager jobs(renders, o.limits, jobs_dir);
 
   WebSocketServer::Options wso;
@@ -105,14 +106,18 @@ int serve(const Options& o) {
 
   using Type = Metrics::ReadingType;
   metrics.add_reading({Type::gauge, "de_sessions", "Open interactive sessions.", [&] { return double(sessions.count()); }});
-  metrics.add_reading({Type::gauge, "de_websocket_connections", "Open WebSocket connections.", [&] { return double(ws.connections()); }});
-  metrics.add_reading({Type::gauge, "de_scene_cache_bytes", "Estimated bytes of cached scenes.", [&] { return double(scenes.bytes()); }});
+  metrics.add_reading(
+      {Type::gauge, "de_websocket_connections", "Open WebSocket connections.", [&] { return double(ws.connections()); }});
+  metrics.add_reading(
+      {Type::gauge, "de_scene_cache_bytes", "Estimated bytes of cached scenes.", [&] { return double(scenes.bytes()); }});
   metrics.add_reading({Type::gauge, "de_scene_cache_scenes", "Cached scenes.", [&] { return double(scenes.size()); }});
   metrics.add_reading({Type::counter, "de_scene_builds", "Scenes built since start.", [&] { return double(scenes.builds()); }});
-  metrics.add_reading({Type::counter, "de_scene_evictions", "Scenes evicted since start.", [&] { return double(scenes.evictions()); }});
+  metrics.add_reading(
+      {Type::counter, "de_scene_evictions", "Scenes evicted since start.", [&] { return double(scenes.evictions()); }});
   metrics.add_reading({Type::gauge, "de_render_queue_interactive", "Queued interactive frames.",
                        [&] { return double(scheduler.queued(Priority::interactive)); }});
-  metrics.add_reading({Type::gauge, "de_render_queue_batch", "Queued batch frames.", [&] { return double(scheduler.queued(Priority::batch)); }});
+  metrics.add_reading(
+      {Type::gauge, "de_render_queue_batch", "Queued batch frames.", [&] { return double(scheduler.queued(Priority::batch)); }});
 
   std::cout << "de-server: " << catalog.list().size() << " data set(s) in " << o.data << ", " << scheduler.threads()
             << " render thread(s)\n"
@@ -201,7 +206,8 @@ int main(int argc, char** argv) {
   app.add_option("--cache-mb", o.cache_mb, "memory bound of the scene cache")->check(CLI::Range(1.0, 1e7));
   app.add_option("--jobs-dir", o.jobs_dir, "where batch jobs write their frames (default: a new temporary folder)");
   app.add_option("--web", o.web, "folder of the web page");
-  app.add_option("--vendor", o.vendor, "folder of the page's third-party modules, served at /vendor/ (deploy/setup.sh fills BUILD/web-vendor)");
+  app.add_option("--vendor", o.vendor,
+                 "folder of the page's third-party modules, served at /vendor/ (deploy/setup.sh fills BUILD/web-vendor)");
   app.add_option("--allow-origin", o.origins, "a further page origin allowed to open WebSockets");
   app.add_option("--public-url", o.public_url,
                  "where a proxy serves the page (https://host/prefix/): the WebSocket is reached through it, "
@@ -238,7 +244,8 @@ int main(int argc, char** argv) {
     if (int(o.no_auth) + int(!o.token.empty()) + int(!o.token_file.empty()) > 1)
       throw CLI::ValidationError("give one of --token, --token-file and --no-auth");
     if (!o.token_file.empty()) o.token = read_token_file(o.token_file);
-    for (const auto& [name, value] : {std::pair{"--public-url", &o.public_url}, std::pair{"--public-websocket-url", &o.public_websocket_url}})
+    for (const auto& [name, value] :
+         {std::pair{"--public-url", &o.public_url}, std::pair{"--public-websocket-url", &o.public_websocket_url}})
       if (!value->empty())
         if (const std::string bad = check_public_url(*value); !bad.empty()) throw CLI::ValidationError(name, bad);
     if (!o.public_websocket_url.empty() && o.public_url.empty())

@@ -15,7 +15,8 @@ void AccessPolicy::allow_origin(const std::string& origin) {
 
 bool AccessPolicy::carries_token(const Credentials& c) const {
   static const std::string kBearer = "Bearer ";
-  if (c.authorization.compare(0, kBearer.size(), kBearer) == 0 && equal_in_constant_time(c.authorization.substr(kBearer.size()), token_))
+  if (c.authorization.compare(0, kBearer.size(), kBearer) == 0 &&
+      equal_in_constant_time(c.authorization.substr(kBearer.size()), token_))
     return true;
   for (const std::string* t : {&c.query_token, &c.cookie_token})
     if (!t->empty() && equal_in_constant_time(*t, token_)) return true;

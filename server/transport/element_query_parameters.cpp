@@ -8,7 +8,8 @@ namespace de {
 
 ElementQuery parse_element_query(const QueryParameters& p) {
   // The words in the order the error message lists them; the first is the default.
-  static const std::vector<std::string> kSortWords = {"id", "linear_length", "scalar_difference", "samples", "centre_line_length"};
+  static const std::vector<std::string> kSortWords = {"id", "linear_length", "scalar_difference", "samples",
+                                                      "centre_line_length"};
   static const ElementSortKey kSortKeys[] = {ElementSortKey::id, ElementSortKey::linear_length, ElementSortKey::scalar_difference,
                                              ElementSortKey::samples, ElementSortKey::centre_line_length};
   static const std::vector<std::string> kOrderWords = {"asc", "desc"};

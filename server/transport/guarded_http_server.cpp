@@ -118,9 +118,10 @@ thread_local CurrentConnection current;
 // A refusal sent without waiting: the client may not be reading.
 void refuse_busy(int sock, const std::string& message) {
   const std::string body = error_body("", message);
-  const std::string answer = "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\nRetry-After: 5\r\n"
-                             "Connection: close\r\nContent-Length: " +
-                             std::to_string(body.size()) + "\r\n\r\n" + body;
+  const std::string answer =
+      "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\nRetry-After: 5\r\n"
+      "Connection: close\r\nContent-Length: " +
+      std::to_string(body.size()) + "\r\n\r\n" + body;
   [[maybe_unused]] const ssize_t sent = ::send(sock, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
   // Closing with unread bytes would reset the connection, and the client could lose the answer.
   ::shutdown(sock, SHUT_WR);

@@ -17,10 +17,10 @@
 namespace de {
 
 struct ConnectionLimits {
-  int per_address = 32;          // open connections from one client address
-  int request_seconds = 10;      // to receive one request, head and body
-  int keep_alive_seconds = 5;    // an idle connection waits this long for its next request
-  int keep_alive_requests = 100; // requests on one connection
+  int per_address = 32;           // open connections from one client address
+  int request_seconds = 10;       // to receive one request, head and body
+  int keep_alive_seconds = 5;     // an idle connection waits this long for its next request
+  int keep_alive_requests = 100;  // requests on one connection
 };
 
 class GuardedHttpServer : public httplib::Server {

@@ -75,10 +75,13 @@ void HttpApi::Impl::install() {
       headers.erase("Accept-Encoding");
       headers.emplace("Accept-Encoding", served_content_coding(list));
     }
-    const GateVerdict v = gate.check({req.method, req.path, has_body(req), req.get_header_value("Content-Encoding"),
-                                      {req.get_header_value("Authorization"),
-                                       req.has_param("token") ? req.get_param_value("token") : "",
-                                       cookie_token(req.get_header_value("Cookie"))}});
+    const GateVerdict v =
+        gate.check({req.method,
+                    req.path,
+                    has_body(req),
+                    req.get_header_value("Content-Encoding"),
+                    {req.get_header_value("Authorization"), req.has_param("token") ? req.get_param_value("token") : "",
+                     cookie_token(req.get_header_value("Cookie"))}});
     if (v.admitted) {
       if (!v.set_cookie.empty()) res.set_header("Set-Cookie", v.set_cookie);
       return httplib::Server::HandlerResponse::Unhandled;
@@ -96,21 +99,23 @@ void HttpApi::Impl::install() {
     else if (r.info.method == "POST") {
       // The body is read here, within the limit whatever its framing (cpp-httplib checks only
       // Content-Length), then handed on as cpp-httplib would have: in req.body.
-      server.Post(pattern, [this, max_body_bytes, h = r.handler](const Request& req, Response& res, const httplib::ContentReader& read) {
-        std::string body;
-        bool over = false;
-        if (has_body(req) && !read([&](const char* data, std::size_t n) {
-              over = body.size() + n > max_body_bytes;
-              if (!over) body.append(data, n);
-              return !over;
-            })) {
-          GuardedHttpServer::close_after_response();
-          if (over || res.status == 413) return send_error(res, 413, "", "the request body is over this server's limit");
-          return send_error(res, 400, "", "the request body could not be read");
-        }
-        const_cast<Request&>(req).body = std::move(body);  // the one request object, owned by cpp-httplib
-        guarded(h, req, res);
-      });
+      server.Post(pattern,
+                  [this, max_body_bytes, h = r.handler](const Request& req, Response& res, const httplib::ContentReader& read) {
+                    std::string body;
+                    bool over = false;
+                    if (has_body(req) && !read([&](const char* data, std::size_t n) {
+                          over = body.size() + n > max_body_bytes;
+                          if (!over) body.append(data, n);
+                          return !over;
+                        })) {
+                      GuardedHttpServer::close_after_response();
+                      if (over || res.status == 413)
+                        return send_error(res, 413, "", "the request body is over this server's limit");
+                      return send_error(res, 400, "", "the request body could not be read");
+                    }
+                    const_cast<Request&>(req).body = std::move(body);  // the one request object, owned by cpp-httplib
+                    guarded(h, req, res);
+                  });
     }
   }
   if (!options.vendor_dir.empty() && std::filesystem::is_directory(options.vendor_dir))
@@ -129,9 +134,8 @@ void HttpApi::Impl::install() {
   }));
   // An exception that escapes a handler (none should) answers 500 without its text: cpp-httplib
   // would otherwise copy what() into a response header.
-  server.set_exception_handler([](const Request&, Response& res, std::exception_ptr) {
-    send_error(res, 500, "", "internal error");
-  });
+  server.set_exception_handler(
+      [](const Request&, Response& res, std::exception_ptr) { send_error(res, 500, "", "internal error"); });
   server.set_logger([this](const Request&, const Response& res) { api.ctx.metrics.request(res.status); });
 }
 

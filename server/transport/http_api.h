@@ -23,12 +23,12 @@ namespace de {
 
 struct HttpOptions {
   std::string host = "127.0.0.1";
-  int port = 8080;  // 0: any free port
-  std::filesystem::path web_dir;  // served at / when it exists
+  int port = 8080;                   // 0: any free port
+  std::filesystem::path web_dir;     // served at / when it exists
   std::filesystem::path vendor_dir;  // the page's third-party modules, served at /vendor/ when it exists
   ConnectionLimits connections;
-  int max_mjpeg_streams = 16;     // each holds a worker thread of the 64
-  std::string public_url;         // where a proxy serves the page ("" : clients reach us directly)
+  int max_mjpeg_streams = 16;        // each holds a worker thread of the 64
+  std::string public_url;            // where a proxy serves the page ("" : clients reach us directly)
   std::string public_websocket_url;  // where it serves the WebSocket port ("": under public_url)
 };
 

@@ -43,8 +43,9 @@ std::optional<SessionFrame> MjpegSink::next(std::chrono::milliseconds timeout, s
 }
 
 std::string mjpeg_part(const SessionFrame& frame) {
-  std::string part = std::string("--") + kMjpegBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
-                     std::to_string(frame.jpeg->size()) + "\r\nX-Frame: " + json_text(header_json(frame.header)) + "\r\n\r\n";
+  std::string part = std::string("--") + kMjpegBoundary +
+                     "\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(frame.jpeg->size()) +
+                     "\r\nX-Frame: " + json_text(header_json(frame.header)) + "\r\n\r\n";
   part.append(reinterpret_cast<const char*>(frame.jpeg->data()), frame.jpeg->size());
   part += "\r\n";
   return part;

@@ -23,9 +23,7 @@ GateVerdict admitted(std::string set_cookie = {}) {
 
 }  // namespace
 
-std::string route_regex(const std::string& path) {
-  return std::regex_replace(path, std::regex(R"(\{[a-z_]+\})"), "([^/]+)");
-}
+std::string route_regex(const std::string& path) { return std::regex_replace(path, std::regex(R"(\{[a-z_]+\})"), "([^/]+)"); }
 
 std::string cookie_token(const std::string& cookie_header) {
   static const std::regex kToken(R"((?:^|;\s*)de_token=([^;]*))");

@@ -17,8 +17,8 @@ namespace de {
 struct RequestHead {
   std::string method;
   std::string path;
-  bool has_body = false;          // however it is framed (Content-Length or Transfer-Encoding)
-  std::string content_encoding;   // the Content-Encoding header
+  bool has_body = false;         // however it is framed (Content-Length or Transfer-Encoding)
+  std::string content_encoding;  // the Content-Encoding header
   Credentials credentials;
 };
 

@@ -16,8 +16,9 @@ void version(ApiContext&, const Request&, Response& res) { send_json(res, versio
 
 void config(ApiContext& api, const Request&, Response& res) {
   const ServerLimits& l = api.ctx.limits;
-  send_json(res, config_json(api.ws.port(), api.access.required(),
-                             {l.max_pixels, l.max_sessions, l.max_body_bytes, l.max_job_frames, l.max_jobs}, api.options.public_url));
+  send_json(res,
+            config_json(api.ws.port(), api.access.required(),
+                        {l.max_pixels, l.max_sessions, l.max_body_bytes, l.max_job_frames, l.max_jobs}, api.options.public_url));
 }
 
 void openapi(ApiContext&, const Request&, Response& res) { res.set_content(kOpenApiYaml, "application/yaml"); }
@@ -30,10 +31,8 @@ void metrics(ApiContext& api, const Request&, Response& res) {
 
 std::vector<ApiRoute> service_routes() {
   return {
-      {{"GET", "/api/v1/health", true}, health},
-      {{"GET", "/api/v1/version", false}, version},
-      {{"GET", "/api/v1/config", false}, config},
-      {{"GET", "/api/v1/openapi.yaml", false}, openapi},
+      {{"GET", "/api/v1/health", true}, health},    {{"GET", "/api/v1/version", false}, version},
+      {{"GET", "/api/v1/config", false}, config},   {{"GET", "/api/v1/openapi.yaml", false}, openapi},
       {{"GET", "/api/v1/metrics", false}, metrics},
   };
 }

@@ -98,7 +98,8 @@ void session_mjpeg(ApiContext& api, const Request& req, Response& res) {
   const int most = api.options.max_mjpeg_streams;
   if (api.mjpeg_streams.fetch_add(1) >= most) {
     --api.mjpeg_streams;
-    throw Busy("", "this server already sends its maximum of " + std::to_string(most) + " MJPEG streams; use the WebSocket (websocket_url)");
+    throw Busy("", "this server already sends its maximum of " + std::to_string(most) +
+                       " MJPEG streams; use the WebSocket (websocket_url)");
   }
   auto sink = std::make_shared<MjpegSink>();
   session->attach(sink);

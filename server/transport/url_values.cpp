@@ -53,7 +53,7 @@ double QueryParameters::number(const std::string& key, double lo, double hi, dou
 }
 
 std::optional<std::vector<double>> QueryParameters::numbers(const std::string& key, std::size_t count, double lo,
-                                                           double hi) const {
+                                                            double hi) const {
   const auto text = lookup_(key);
   if (!text) return std::nullopt;
   std::vector<std::string> parts;

@@ -115,15 +115,16 @@ int main(int argc, char** argv) {
     const nlohmann::json measure = fftw_alone(n, t, FFTW_MEASURE, std::max(4, 3 * repeats));
     const double step = median(step_ms);
     const DnsStatistics st = dns.statistics();
-    report["results"].push_back({{"n", n},
-                                 {"threads", t},
-                                 {"step_ms_median", step},
-                                 {"step_ms", step_ms},
-                                 {"fftw_estimate", estimate},
-                                 {"fftw_measure", measure},
-                                 {"overhead_over_transforms", step / estimate["step_transforms_ms"].get<double>()},
-                                 {"transform_ms_per_fft", (27 * estimate["c2r_ms"].get<double>() + 12 * estimate["r2c_ms"].get<double>()) / 39},
-                                 {"reynolds_lambda_after", st.reynolds_lambda}});
+    report["results"].push_back(
+        {{"n", n},
+         {"threads", t},
+         {"step_ms_median", step},
+         {"step_ms", step_ms},
+         {"fftw_estimate", estimate},
+         {"fftw_measure", measure},
+         {"overhead_over_transforms", step / estimate["step_transforms_ms"].get<double>()},
+         {"transform_ms_per_fft", (27 * estimate["c2r_ms"].get<double>() + 12 * estimate["r2c_ms"].get<double>()) / 39},
+         {"reynolds_lambda_after", st.reynolds_lambda}});
     const auto& r = report["results"].back();
     if (!json_out)
       std::cout << "n=" << n << " threads=" << t << ": step " << step << " ms (median of " << repeats << "), FFTW estimate "

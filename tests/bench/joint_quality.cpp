@@ -67,7 +67,9 @@ int main(int argc, char** argv) {
   }
   const double bends[] = {0, 10, 20, 30, 45, 60, 75, 90, 105, 120, 135, 150, 165, 175};
   const double eccentricities[] = {1, 4, 20};
-  nlohmann::json out{{"seed", seed}, {"elements_per_case", elements}, {"rays_per_element", rays},
+  nlohmann::json out{{"seed", seed},
+                     {"elements_per_case", elements},
+                     {"rays_per_element", rays},
                      {"default_joints", std::string(joint_mode_name(kDefaultJoints))}};
   nlohmann::json modes = nlohmann::json::object();
   std::uint64_t default_failures = 0;
@@ -100,8 +102,9 @@ int main(int argc, char** argv) {
                           {"round_joints", c.round_joints}});
           if (mode == kDefaultJoints && closed) default_failures += c.see_through + c.back_face;
           if (!json)
-            std::printf("  %-10s  %4.0f  %4.0f  %14.1f %12.1f %14llu\n", joint_aim_name(aim), bend, ecc, c.per_million(c.see_through),
-                        c.per_million(c.back_face), static_cast<unsigned long long>(c.round_joints));
+            std::printf("  %-10s  %4.0f  %4.0f  %14.1f %12.1f %14llu\n", joint_aim_name(aim), bend, ecc,
+                        c.per_million(c.see_through), c.per_million(c.back_face),
+                        static_cast<unsigned long long>(c.round_joints));
         }
       }
     }
@@ -110,7 +113,8 @@ int main(int argc, char** argv) {
   out["modes"] = modes;
   out["default_failures"] = default_failures;
   if (json) std::cout << out.dump(2) << "\n";
-  else std::printf("\ndefault (%s): %llu rays saw through or hit a back face first\n",
-                   std::string(joint_mode_name(kDefaultJoints)).c_str(), static_cast<unsigned long long>(default_failures));
+  else
+    std::printf("\ndefault (%s): %llu rays saw through or hit a back face first\n",
+                std::string(joint_mode_name(kDefaultJoints)).c_str(), static_cast<unsigned long long>(default_failures));
   return check && default_failures > 0 ? 1 : 0;
 }

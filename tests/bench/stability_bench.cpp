@@ -64,7 +64,10 @@ int main(int argc, char** argv) {
       for (std::string name; std::getline(list, name, ',');) {
         bool found = false;
         for (Family f : all_families())
-          if (family_name(f) == name) { families.push_back(f); found = true; }
+          if (family_name(f) == name) {
+            families.push_back(f);
+            found = true;
+          }
         if (!found) return usage("unknown family '" + name + "'");
       }
     } else if (a == "--json") {
@@ -83,10 +86,10 @@ int main(int argc, char** argv) {
   out["default_variant"] = variants().front().name;
   out["results"] = nlohmann::json::array();
   if (!json) {
-    std::printf("ray-tubelet stability, seed %llu (ambiguity band eta = %.0e; ns/ray on one thread)\n",
-                (unsigned long long)seed, double(kAmbiguityEta));
-    std::printf("%-17s %-17s %9s %9s %7s %10s %10s %10s %10s %10s %8s\n", "family", "variant", "rays", "hits",
-                "ambig", "falseHit/M", "falseMis/M", "relT_med", "relT_p99", "relT_max", "ns/ray");
+    std::printf("ray-tubelet stability, seed %llu (ambiguity band eta = %.0e; ns/ray on one thread)\n", (unsigned long long)seed,
+                double(kAmbiguityEta));
+    std::printf("%-17s %-17s %9s %9s %7s %10s %10s %10s %10s %10s %8s\n", "family", "variant", "rays", "hits", "ambig",
+                "falseHit/M", "falseMis/M", "relT_med", "relT_p99", "relT_max", "ns/ray");
   }
   for (Family f : families) {
     const std::size_t n = f == Family::random ? rays : family_rays;
@@ -95,20 +98,26 @@ int main(int argc, char** argv) {
     for (const Variant& v : variants()) {
       const FamilyStats s = evaluate(f, cases, refs, v, true);
       if (json) {
-        out["results"].push_back({{"family", s.family}, {"description", family_description(f)},
-                                  {"variant", s.variant}, {"rays", s.rays}, {"robust_hits", s.robust_hits},
-                                  {"robust_misses", s.robust_misses}, {"ambiguous", s.ambiguous},
-                                  {"false_hits", s.false_hits}, {"false_misses", s.false_misses},
+        out["results"].push_back({{"family", s.family},
+                                  {"description", family_description(f)},
+                                  {"variant", s.variant},
+                                  {"rays", s.rays},
+                                  {"robust_hits", s.robust_hits},
+                                  {"robust_misses", s.robust_misses},
+                                  {"ambiguous", s.ambiguous},
+                                  {"false_hits", s.false_hits},
+                                  {"false_misses", s.false_misses},
                                   {"false_hits_per_million", s.false_hits_per_million()},
                                   {"false_misses_per_million", s.false_misses_per_million()},
-                                  {"t_compared", s.t_compared}, {"rel_t_err_median", s.rel_t_err_median},
-                                  {"rel_t_err_p99", s.rel_t_err_p99}, {"rel_t_err_max", s.rel_t_err_max},
+                                  {"t_compared", s.t_compared},
+                                  {"rel_t_err_median", s.rel_t_err_median},
+                                  {"rel_t_err_p99", s.rel_t_err_p99},
+                                  {"rel_t_err_max", s.rel_t_err_max},
                                   {"ns_per_intersection", s.ns_per_ray}});
       } else {
-        std::printf("%-17s %-17s %9zu %9zu %7zu %10.2f %10.2f %10.2e %10.2e %10.2e %8.1f\n", s.family.c_str(),
-                    s.variant.c_str(), s.rays, s.robust_hits, s.ambiguous, s.false_hits_per_million(),
-                    s.false_misses_per_million(), s.rel_t_err_median, s.rel_t_err_p99, s.rel_t_err_max,
-                    s.ns_per_ray);
+        std::printf("%-17s %-17s %9zu %9zu %7zu %10.2f %10.2f %10.2e %10.2e %10.2e %8.1f\n", s.family.c_str(), s.variant.c_str(),
+                    s.rays, s.robust_hits, s.ambiguous, s.false_hits_per_million(), s.false_misses_per_million(),
+                    s.rel_t_err_median, s.rel_t_err_p99, s.rel_t_err_max, s.ns_per_ray);
         std::fflush(stdout);
       }
     }

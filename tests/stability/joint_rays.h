@@ -38,9 +38,9 @@ const char* joint_aim_name(JointAim a);
 
 struct JointCounts {
   std::uint64_t rays = 0;
-  std::uint64_t see_through = 0;  // no hit before the target point
-  std::uint64_t back_face = 0;    // the first hit's normal faces along the ray
-  std::uint64_t round_joints = 0; // tubelets with a round joint, over all elements built
+  std::uint64_t see_through = 0;   // no hit before the target point
+  std::uint64_t back_face = 0;     // the first hit's normal faces along the ray
+  std::uint64_t round_joints = 0;  // tubelets with a round joint, over all elements built
   double per_million(std::uint64_t n) const { return rays ? 1e6 * double(n) / double(rays) : 0; }
 };
 

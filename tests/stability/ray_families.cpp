@@ -45,10 +45,9 @@ struct Shape {
 Tubelet place(Gen& g, const Shape& s, const Vec3d& c0) {
   const Vec3d axis = g.unit();
   const Vec3d u1 = g.perpendicular(axis);
-  const Sym2<double> m_end = s.constant ? Sym2<double>{1 / (s.r1 * s.r1), 0, 1 / (s.r2 * s.r2)}
-                                        : ellipse_form(s.theta_end, s.r1_end, s.r2_end);
-  return make_tubelet(c0, axis, u1, s.length, s.r1, s.r2, m_end, s.shorten * s.length,
-                      (1 - s.shorten) * s.length, 0);
+  const Sym2<double> m_end =
+      s.constant ? Sym2<double>{1 / (s.r1 * s.r1), 0, 1 / (s.r2 * s.r2)} : ellipse_form(s.theta_end, s.r1_end, s.r2_end);
+  return make_tubelet(c0, axis, u1, s.length, s.r1, s.r2, m_end, s.shorten * s.length, (1 - s.shorten) * s.length, 0);
 }
 
 // A moderate shape: what subdivision on import leaves (ratio ≤ 1.5, rotation ≤ π/16).
@@ -97,9 +96,7 @@ RayCase aimed(Gen& g, const Tubelet& tb, const Vec3d& target, double dist) {
   return {tb, Vec3f(target - dist * d), Vec3f(d), 0.0f, kInf};
 }
 
-double view_distance(Gen& g, const Tubelet& tb) {
-  return (double(tb.radius_bound) + double(tb.length)) * g.log_uni(0.3, 3);
-}
+double view_distance(Gen& g, const Tubelet& tb) { return (double(tb.radius_bound) + double(tb.length)) * g.log_uni(0.3, 3); }
 
 RayCase make_case(Family f, Gen& g) {
   switch (f) {
@@ -114,7 +111,10 @@ RayCase make_case(Family f, Gen& g) {
       const double ecc = g.log_uni(0, 0.3);
       const bool big_at_start = g.coin();
       const double ra = big_at_start ? small * ratio : small, rb = big_at_start ? small : small * ratio;
-      s.r1 = ra; s.r2 = ra / ecc; s.r1_end = rb; s.r2_end = rb / ecc;
+      s.r1 = ra;
+      s.r2 = ra / ecc;
+      s.r1_end = rb;
+      s.r2_end = rb / ecc;
       const Tubelet tb = place(g, s, {g.uni(-50, 50), g.uni(-50, 50), g.uni(-50, 50)});
       return aimed(g, tb, near_point(g, tb), view_distance(g, tb));
     }
@@ -152,8 +152,7 @@ RayCase make_case(Family f, Gen& g) {
       Vec3d d = forward ? Vec3d(tb.t) : -Vec3d(tb.t);
       if (g.coin()) d = normalize(d + g.log_uni(-9, -3) * g.perpendicular(d));
       const double rho = g.uni(0, 1.2) * tb.radius_bound, phi = g.uni(0, 2 * kPi);
-      const double v0 = forward ? double(tb.vmin) - g.log_uni(-2, 1) * tb.length
-                                : double(tb.vmax) + g.log_uni(-2, 1) * tb.length;
+      const double v0 = forward ? double(tb.vmin) - g.log_uni(-2, 1) * tb.length : double(tb.vmax) + g.log_uni(-2, 1) * tb.length;
       const Vec3d o = to_world(tb, rho * std::cos(phi), rho * std::sin(phi), v0);
       return {tb, Vec3f(o), Vec3f(d), 0.0f, kInf};
     }
@@ -188,9 +187,9 @@ RayCase make_case(Family f, Gen& g) {
 }  // namespace
 
 const std::vector<Family>& all_families() {
-  static const std::vector<Family> f = {Family::random,   Family::radius_ratio,  Family::eccentric,
-                                        Family::far_origin, Family::length,      Family::parallel,
-                                        Family::grazing,  Family::surface_start, Family::constant_section};
+  static const std::vector<Family> f = {Family::random,     Family::radius_ratio,  Family::eccentric,
+                                        Family::far_origin, Family::length,        Family::parallel,
+                                        Family::grazing,    Family::surface_start, Family::constant_section};
   return f;
 }
 

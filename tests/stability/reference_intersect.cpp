@@ -40,7 +40,12 @@ LD bisect(const Local& L, LD level, LD a, LD b, LD fa) {
     if (m <= a || m >= b) break;
     const LD fm = L.F(m, level);
     if (fm == 0) return m;
-    if ((fm < 0) == (fa < 0)) { a = m; fa = fm; } else { b = m; }
+    if ((fm < 0) == (fa < 0)) {
+      a = m;
+      fa = fm;
+    } else {
+      b = m;
+    }
   }
   return a + (b - a) / 2;
 }
@@ -50,10 +55,16 @@ LD bisect(const Local& L, LD level, LD a, LD b, LD fa) {
 ReferenceHit reference_intersect(const RayCase& ray, LD eta) {
   const Tubelet& tb = ray.tubelet;
   const V ro = V(ray.org) - V(tb.c0), rd(ray.dir), u1(tb.u1), u2(tb.u2), ax(tb.t);
-  Local L{dot(ro, u1), dot(ro, u2), dot(ro, ax), dot(rd, u1), dot(rd, u2), dot(rd, ax),
+  Local L{dot(ro, u1),
+          dot(ro, u2),
+          dot(ro, ax),
+          dot(rd, u1),
+          dot(rd, u2),
+          dot(rd, ax),
           {tb.m0.a, tb.m0.b, tb.m0.c},
           {(LD(tb.m1.a) - tb.m0.a) / tb.length, (LD(tb.m1.b) - tb.m0.b) / tb.length, (LD(tb.m1.c) - tb.m0.c) / tb.length},
-          tb.vmin, tb.vmax};
+          tb.vmin,
+          tb.vmax};
   const LD level = 1 + eta;
   const LD span = LD(tb.vmax) - LD(tb.vmin);
   const LD eta_axis = eta / 100;
@@ -93,7 +104,9 @@ ReferenceHit reference_intersect(const RayCase& ray, LD eta) {
     const LD Hx = L.hx + t0 * L.gx, Hy = L.hy + t0 * L.gy, F0 = L.f + t0 * L.e;
     const Form C = L.M(F0);
     const Form B{L.e * L.dm.a, L.e * L.dm.b, L.e * L.dm.c};
-    auto bil = [](const Form& m, LD ux, LD uy, LD wx, LD wy) { return m.a * ux * wx + m.b * (ux * wy + uy * wx) + m.c * uy * wy; };
+    auto bil = [](const Form& m, LD ux, LD uy, LD wx, LD wy) {
+      return m.a * ux * wx + m.b * (ux * wy + uy * wx) + m.c * uy * wy;
+    };
     const LD a3 = B.quad(L.gx, L.gy);
     const LD a2 = 2 * bil(B, L.gx, L.gy, Hx, Hy) + C.quad(L.gx, L.gy);
     const LD a1 = B.quad(Hx, Hy) + 2 * bil(C, L.gx, L.gy, Hx, Hy);
@@ -123,9 +136,18 @@ ReferenceHit reference_intersect(const RayCase& ray, LD eta) {
       const LD a = cuts[i], b = cuts[i + 1];
       const LD fb = L.F(b, level);
       const bool in_open = [&](LD t) { return t > LD(ray.tnear) && t < LD(ray.tfar); }(a);
-      if (fa == 0 && in_open) { best = {true, a}; break; }
-      if ((fa < 0) != (fb < 0) && fb != 0) { best = {true, bisect(L, level, a, b, fa)}; break; }
-      if (fb == 0 && b > LD(ray.tnear) && b < LD(ray.tfar)) { best = {true, b}; break; }
+      if (fa == 0 && in_open) {
+        best = {true, a};
+        break;
+      }
+      if ((fa < 0) != (fb < 0) && fb != 0) {
+        best = {true, bisect(L, level, a, b, fa)};
+        break;
+      }
+      if (fb == 0 && b > LD(ray.tnear) && b < LD(ray.tfar)) {
+        best = {true, b};
+        break;
+      }
       fa = fb;
     }
   }
@@ -136,8 +158,7 @@ ReferenceHit reference_intersect(const RayCase& ray, LD eta) {
       const LD vc = end == 0 ? va : vb;
       const LD tcap = (vc - L.f) / L.e;
       if (!(tcap > LD(ray.tnear) && tcap < LD(ray.tfar)) || tcap >= best.t) continue;
-      if (L.M(std::clamp(vc, L.vmin, L.vmax)).quad(L.hx + tcap * L.gx, L.hy + tcap * L.gy) <= level)
-        best = {true, tcap};
+      if (L.M(std::clamp(vc, L.vmin, L.vmax)).quad(L.hx + tcap * L.gx, L.hy + tcap * L.gy) <= level) best = {true, tcap};
     }
   }
   if (!best.hit) best.t = 0;

@@ -32,8 +32,8 @@ std::vector<ReferenceResult> reference_all(const std::vector<RayCase>& cases) {
   return refs;
 }
 
-FamilyStats evaluate(Family f, const std::vector<RayCase>& cases, const std::vector<ReferenceResult>& refs,
-                     const Variant& v, bool timed) {
+FamilyStats evaluate(Family f, const std::vector<RayCase>& cases, const std::vector<ReferenceResult>& refs, const Variant& v,
+                     bool timed) {
   FamilyStats s;
   s.family = family_name(f);
   s.variant = v.name;

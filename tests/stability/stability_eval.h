@@ -38,7 +38,7 @@ struct FamilyStats {
 // The reference for every case (uses all cores).
 std::vector<ReferenceResult> reference_all(const std::vector<RayCase>& cases);
 
-FamilyStats evaluate(Family f, const std::vector<RayCase>& cases, const std::vector<ReferenceResult>& refs,
-                     const Variant& v, bool timed);
+FamilyStats evaluate(Family f, const std::vector<RayCase>& cases, const std::vector<ReferenceResult>& refs, const Variant& v,
+                     bool timed);
 
 }  // namespace de::stability

@@ -96,7 +96,9 @@ TEST(FrameDepth, PackedAfterTheJpeg) {
   EXPECT_EQ(header["depth"]["far"], 4.0);
   ASSERT_EQ(packed.size(), 4 + n + 4 + 8);
   EXPECT_EQ(packed.substr(4 + n, 4), std::string("\xFF\xD8\xFF\xD9", 4));
-  auto value = [&](int i) { return std::uint16_t(std::uint8_t(packed[4 + n + 4 + 2 * i]) | std::uint8_t(packed[4 + n + 5 + 2 * i]) << 8); };
+  auto value = [&](int i) {
+    return std::uint16_t(std::uint8_t(packed[4 + n + 4 + 2 * i]) | std::uint8_t(packed[4 + n + 5 + 2 * i]) << 8);
+  };
   EXPECT_EQ(value(0), 1);  // near
   EXPECT_EQ(value(1), kDepthNone);
   EXPECT_EQ(value(2), kDepthNone);

@@ -47,9 +47,11 @@ TEST(RenderRequest, EveryBadFieldIsNamed) {
   EXPECT_EQ(field_of({{"dataset", "d"}, {"width", 18446744073709551615ull}}), "width");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"ao_distance", -1}}), "ao_distance");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"elements", json::array({1, "2"})}}), "elements[1]");
-  EXPECT_EQ(field_of({{"dataset", "d"}, {"camera", {{"position", {0, 0, 0}}, {"target", {1, 0, 0}}, {"zoom", 2}}}}), "camera.zoom");
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"camera", {{"position", {0, 0, 0}}, {"target", {1, 0, 0}}, {"zoom", 2}}}}),
+            "camera.zoom");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"camera", {{"position", {0, 0, 0}}, {"target", {0, 0, 0}}}}}), "camera");
-  EXPECT_EQ(field_of({{"dataset", "d"}, {"camera", {{"position", {0, 0, 0}}, {"target", {1, 0, 0}}, {"up", {1, 0, 0}}}}}), "camera");
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"camera", {{"position", {0, 0, 0}}, {"target", {1, 0, 0}}, {"up", {1, 0, 0}}}}}),
+            "camera");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"extra", true}}), "extra");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"format", "bmp"}}), "format");
 }
@@ -74,7 +76,8 @@ TEST(RenderRequest, ClipIsAPlaneOrASlabOrNull) {
   EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0, 0}}, {"normal", {0, 0, 0}}}}}), "clip.normal");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0}}, {"normal", {0, 0, 1}}}}}), "clip.point");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"normal", {0, 0, 1}}}}}), "clip.point");
-  EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"thickness", 0}}}}), "clip.thickness");
+  EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"thickness", 0}}}}),
+            "clip.thickness");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", {{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}, {"side", 1}}}}), "clip.side");
   EXPECT_EQ(field_of({{"dataset", "d"}, {"clip", "front"}}), "clip");
   const PickRequest pick = parse_pick_request(
@@ -155,7 +158,8 @@ TEST(FrameHeader, PackedAsLengthHeaderAndJpeg) {
 
 TEST(RequestParsing, RandomBytesAndMutatedRequestsNeverCrash) {
   std::mt19937_64 rng(test_seed());
-  const std::string valid = R"({"dataset":"d","elements":[1,2],"camera":{"position":[1,2,3],"target":[0,0,0],"fovy":40},"width":64,"height":48,"shadows":true,"format":"png"})";
+  const std::string valid =
+      R"({"dataset":"d","elements":[1,2],"camera":{"position":[1,2,3],"target":[0,0,0],"fovy":40},"width":64,"height":48,"shadows":true,"format":"png"})";
   int accepted = 0;
   for (int i = 0; i < 20000; ++i) {
     std::string s = valid;

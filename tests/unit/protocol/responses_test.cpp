@@ -36,7 +36,8 @@ TEST(Responses, ElementPage) {
   EXPECT_EQ(page["limit"], 1);
   ASSERT_EQ(page["elements"].size(), 1u);
   EXPECT_EQ(page["elements"][0]["id"], 7);
-  for (const char* key : {"samples", "phi_min", "phi_max", "scalar_difference", "linear_length", "centre_line_length", "grid_points"})
+  for (const char* key :
+       {"samples", "phi_min", "phi_max", "scalar_difference", "linear_length", "centre_line_length", "grid_points"})
     EXPECT_TRUE(page["elements"][0].contains(key)) << key;
 }
 
@@ -99,8 +100,9 @@ TEST(Responses, JobUrlsFramesAndArchive) {
 
 TEST(Responses, SessionDescriptionAndLinks) {
   SessionDescription s{"0123", true, 5, 3, 9, 2, 640, 480, std::nullopt};
-  EXPECT_EQ(session_json(s).dump(),
-            R"({"accumulated":2,"cameras_received":9,"connected":true,"dataset":null,"frames_sent":3,"height":480,"id":"0123","seq":5,"width":640})");
+  EXPECT_EQ(
+      session_json(s).dump(),
+      R"({"accumulated":2,"cameras_received":9,"connected":true,"dataset":null,"frames_sent":3,"height":480,"id":"0123","seq":5,"width":640})");
   const json links = session_links_json("0123", "127.0.0.1", 8081);
   EXPECT_EQ(links["websocket_url"], "ws://127.0.0.1:8081/api/v1/sessions/0123/ws");
   EXPECT_EQ(links["websocket_path"], "/api/v1/sessions/0123/ws");

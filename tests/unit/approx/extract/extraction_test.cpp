@@ -11,12 +11,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "approx/field/field_io.h"
-#include "approx/field/synthetic_fields.h"
 #include "approx/extract/extraction_statistics.h"
 #include "approx/extract/known_end_cells.h"
 #include "approx/extract/trajectory_file.h"
 #include "approx/extract/trajectory_store.h"
+#include "approx/field/field_io.h"
+#include "approx/field/synthetic_fields.h"
 #include "core/util/random.h"
 #include "tests/unit/support/temp_dir.h"
 #include "tests/unit/support/test_seed.h"
@@ -341,7 +341,7 @@ TEST(TrajectoryMerging, KnownCellsGiveTheirEndInTheImageOfTheTrajectory) {
 TEST(TrajectoryMerging, OneDisagreeingOrFailedCornerLeavesItsCellsUnknown) {
   const ScalarField f = cosine_field(8);
   std::vector<GridPointEnds> ends = ends_towards_one_maximum(f);
-  ends[f.index(2, 2, 2)].up.x += 0.2f;  // beyond the tolerance: of its 8 cells only 0..2³ was known
+  ends[f.index(2, 2, 2)].up.x += 0.2f;        // beyond the tolerance: of its 8 cells only 0..2³ was known
   ends[f.index(0, 0, 6)].up_reached = false;  // a corner of 8 known cells
   const KnownEndCells up(f, ends, 2, +1, 0.1);
   EXPECT_EQ(up.known_cells(), 27u - 1 - 8);

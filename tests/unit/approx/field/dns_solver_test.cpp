@@ -48,7 +48,8 @@ TEST(SpectralBox, RoundTripAndParsevalHoldToRounding) {
   double parseval = 0;
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b)
-      for (int c = 0; c < box.half(); ++c) parseval += box.multiplicity(c) * std::norm(s[(std::size_t(a) * n + b) * box.half() + c]);
+      for (int c = 0; c < box.half(); ++c)
+        parseval += box.multiplicity(c) * std::norm(s[(std::size_t(a) * n + b) * box.half() + c]);
   EXPECT_NEAR(parseval, mean_square, 1e-12 * mean_square);
   std::copy(s.data(), s.data() + box.spectral_size(), scratch.data());
   box.to_physical(scratch.data(), back.data());
@@ -78,7 +79,8 @@ TEST(DnsSolver, TaylorGreenEarlyDecayFollowsItsSeries) {
     while (dns.time() < t - 1e-12) dns.step(dt);
     const DnsStatistics s = dns.statistics();
     const double omega_series = 1 - 6 * nu * t + (5.0 / 48 + 18 * nu * nu) * t * t;
-    const double energy_series = 1.0 / 8 - 0.75 * nu * t + 2.25 * nu * nu * t * t - 2 * nu / 3 * (5.0 / 128 + 6.75 * nu * nu) * t * t * t;
+    const double energy_series =
+        1.0 / 8 - 0.75 * nu * t + 2.25 * nu * nu * t * t - 2 * nu / 3 * (5.0 / 128 + 6.75 * nu * nu) * t * t * t;
     const double omega = s.dissipation / s0.dissipation;
     // The series' remainders: O(ν t³) in Ω (measured −1.5 ν t³) and O(ν² t⁴) in E (measured
     // 0.26 ν² t⁴); the tolerances are about twice and four times those, and an order of
@@ -131,7 +133,8 @@ TEST(DnsSolver, StepBudgetsCloseAndConvergeWithTheStep) {
   dns.restore(saved, t0, 0);
   StepBudget half = dns.step(big.dt / 2);
   const StepBudget half2 = dns.step(big.dt / 2);
-  const double energy_error_half = std::abs(half.energy_change + half2.energy_change - half.energy_expected - half2.energy_expected);
+  const double energy_error_half =
+      std::abs(half.energy_change + half2.energy_change - half.energy_expected - half2.energy_expected);
   EXPECT_LT(energy_error_half, energy_error / 4) << energy_error << " " << energy_error_half;
 }
 
@@ -141,7 +144,8 @@ TEST(DnsSolver, DiffusionConvergesAtThirdOrder) {
   auto error_at = [&](double dt) {
     DnsSolver dns(decaying(n, 0.5));
     const std::vector<double> zero(std::size_t(n) * n * n, 0.0);
-    dns.set_fields({zero, zero, zero}, sample(n, [](double x, double y, double z) { return std::cos(2 * x + y) + 0.5 * std::sin(3 * z); }));
+    dns.set_fields({zero, zero, zero},
+                   sample(n, [](double x, double y, double z) { return std::cos(2 * x + y) + 0.5 * std::sin(3 * z); }));
     while (dns.time() < 0.4 - 1e-12) dns.step(dt);
     const ScalarField f = dns.scalar_field();
     const std::vector<double> exact = sample(n, [&](double x, double y, double z) {

@@ -1,7 +1,7 @@
 // Synthetic fields: the GRF's normalisation, determinism, Taylor scale and density of maxima
 // (Bardeen et al. 1986), and the cosine field's exact samples.
-#include "approx/field/field_statistics.h"
 #include "approx/field/synthetic_fields.h"
+#include "approx/field/field_statistics.h"
 
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>

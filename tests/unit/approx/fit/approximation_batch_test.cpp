@@ -76,7 +76,8 @@ TEST_F(ApproximationBatch, SeveralDeltasInOnePassEqualOneElementAtATime) {
   EXPECT_GT(r.outputs[0].ellipses, r.outputs[1].ellipses) << "a tighter bound needs more ellipses";
   const nlohmann::json j = batch_summary(r, false);
   EXPECT_EQ(j["outputs"][0]["bytes_full_geometry"], 16 * r.trajectory_points);
-  EXPECT_DOUBLE_EQ(j["outputs"][1]["ratio_to_full"].get<double>(), 16.0 * double(r.trajectory_points) / double(r.outputs[1].bytes));
+  EXPECT_DOUBLE_EQ(j["outputs"][1]["ratio_to_full"].get<double>(),
+                   16.0 * double(r.trajectory_points) / double(r.outputs[1].bytes));
   EXPECT_FALSE(j["outputs"][0].contains("coverage")) << "metrics only when asked for";
   const nlohmann::json meta = nlohmann::json::parse(DeeReader(r.outputs[1].file).metadata());
   EXPECT_EQ(meta["delta_e"], 4.0);

@@ -38,7 +38,8 @@ TEST(VtkPolyData, InconsistentDataSetsAreRefusedByName) {
   EXPECT_NE(broken([](VtkPolyData& d) { d.poly_offsets = {3, 2}; }).find("offsets must increase"), std::string::npos);
   EXPECT_NE(broken([](VtkPolyData& d) { d.point_data[0].reals.pop_back(); }).find("point array r: 2 values for 3 tuples"),
             std::string::npos);
-  EXPECT_NE(broken([](VtkPolyData& d) { d.cell_data[0].integers.push_back(1); }).find("cell array element_id"), std::string::npos);
+  EXPECT_NE(broken([](VtkPolyData& d) { d.cell_data[0].integers.push_back(1); }).find("cell array element_id"),
+            std::string::npos);
   EXPECT_NE(broken([](VtkPolyData& d) { d.point_data[0].name = "a\"b"; }).find("bad name"), std::string::npos);
 }
 

@@ -21,8 +21,7 @@ struct Cubic {
 
 // a·(x − r0)(x − r1)(x − r2), expanded in long double, rounded once to double.
 Cubic from_roots(long double a, long double r0, long double r1, long double r2) {
-  return {double(a), double(-a * (r0 + r1 + r2)), double(a * (r0 * r1 + r1 * r2 + r0 * r2)),
-          double(-a * r0 * r1 * r2)};
+  return {double(a), double(-a * (r0 + r1 + r2)), double(a * (r0 * r1 + r1 * r2 + r0 * r2)), double(-a * r0 * r1 * r2)};
 }
 
 TEST(QuadraticSolver, NoCancellationForTinyRoot) {

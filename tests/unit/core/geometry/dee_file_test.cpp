@@ -14,8 +14,8 @@
 #include <limits>
 #include <random>
 
-#include "core/geometry/dee_format.h"
 #include "core/demo/demo_scenes.h"
+#include "core/geometry/dee_format.h"
 #include "tests/unit/support/temp_dir.h"
 #include "tests/unit/support/test_seed.h"
 
@@ -33,12 +33,16 @@ void write_bytes(const std::string& path, const Bytes& b) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
 }
-template <class T> T field(const Bytes& b, std::size_t at) {
+template <class T>
+T field(const Bytes& b, std::size_t at) {
   T v;
   std::memcpy(&v, b.data() + at, sizeof v);
   return v;
 }
-template <class T> void set_field(Bytes& b, std::size_t at, T v) { std::memcpy(b.data() + at, &v, sizeof v); }
+template <class T>
+void set_field(Bytes& b, std::size_t at, T v) {
+  std::memcpy(b.data() + at, &v, sizeof v);
+}
 std::uint32_t crc_of(const unsigned char* p, std::size_t n) { return std::uint32_t(crc32_z(0, p, n)); }
 
 // Recomputes every checksum a damaged file carries, so that the reader's field checks (not just
@@ -47,8 +51,7 @@ void refresh_checksums(Bytes& b) {
   using namespace dee;
   if (b.size() < kHeaderBytes) return;
   const auto meta = field<std::uint32_t>(b, header::metadata_bytes);
-  if (kHeaderBytes + std::uint64_t(meta) <= b.size())
-    set_field(b, header::metadata_crc, crc_of(b.data() + kHeaderBytes, meta));
+  if (kHeaderBytes + std::uint64_t(meta) <= b.size()) set_field(b, header::metadata_crc, crc_of(b.data() + kHeaderBytes, meta));
   const auto count = field<std::uint64_t>(b, header::element_count);
   const auto index = field<std::uint64_t>(b, header::index_offset);
   if (count < b.size() && index <= b.size() && (b.size() - index) / kIndexEntryBytes >= count) {
@@ -81,7 +84,7 @@ DataSet sample_data() {
   d.cell_size = 0.25;
   d.metadata = R"({"source": "unit test", "delta_e": 5})";
   d.elements.push_back(helix(2000, 12, 10, 2, 2.5, 1.0, 2, 21));  // ids sorted: 1000..1005, 2000
-  d.elements.back().samples.front().r1 = 0;  // zero radius at an extremum is allowed
+  d.elements.back().samples.front().r1 = 0;                       // zero radius at an extremum is allowed
   return d;
 }
 
@@ -251,22 +254,18 @@ TEST(DeeFile, RejectsEachInvalidFieldByName) {
   expect_damage_rejected([](Bytes& b, const DeeReader&) { set_field<std::uint32_t>(b, header::version, 9); },
                          "unsupported version 9");
   expect_damage_rejected([](Bytes& b, const DeeReader&) { b[header::element_count] ^= 1; }, "checksum mismatch", false);
-  expect_damage_rejected([](Bytes& b, const DeeReader&) { set_field<double>(b, header::cell_size, -1.0); },
-                         "cell_size");
+  expect_damage_rejected([](Bytes& b, const DeeReader&) { set_field<double>(b, header::cell_size, -1.0); }, "cell_size");
   expect_damage_rejected([](Bytes& b, const DeeReader&) { set_field<std::uint64_t>(b, header::element_count, ~0ull); },
                          "element_count");
   expect_damage_rejected([](Bytes& b, const DeeReader&) { set_field<std::uint64_t>(b, header::sample_count, 1ull << 40); },
                          "sample_count");
   expect_damage_rejected([](Bytes& b, const DeeReader&) { b[dee::kHeaderBytes + 1] = 0xFF; }, "not valid UTF-8");
-  expect_damage_rejected(
-      [&](Bytes& b, const DeeReader& r) { set_field(b, sample_at(r, 2, 3) + sample::r1, -0.5f); },
-      "element #2 (id 1002): sample 3: r1 is negative");
+  expect_damage_rejected([&](Bytes& b, const DeeReader& r) { set_field(b, sample_at(r, 2, 3) + sample::r1, -0.5f); },
+                         "element #2 (id 1002): sample 3: r1 is negative");
   expect_damage_rejected([&](Bytes& b, const DeeReader& r) { set_field(b, sample_at(r, 1, 0) + sample::r2, nan); },
                          "element #1 (id 1001): sample 0: a field is NaN");
   expect_damage_rejected(
-      [&](Bytes& b, const DeeReader& r) {
-        set_field(b, sample_at(r, 0, 1) + sample::c, std::numeric_limits<float>::infinity());
-      },
+      [&](Bytes& b, const DeeReader& r) { set_field(b, sample_at(r, 0, 1) + sample::c, std::numeric_limits<float>::infinity()); },
       "sample 1: a field is NaN or infinite");
   expect_damage_rejected([&](Bytes& b, const DeeReader& r) { set_field(b, sample_at(r, 0, 2) + sample::q1_oct, 3.0f); },
                          "sample 2: q1 octahedral code");
@@ -296,9 +295,8 @@ TEST(DeeFile, RejectsEachInvalidFieldByName) {
         set_field(b, entry_at(b, 1) + entry::id, field<std::uint64_t>(b, entry_at(b, 0) + entry::id));
       },
       "element #1 (id 1000): duplicate element id");
-  expect_damage_rejected(
-      [&](Bytes& b, const DeeReader&) { set_field<std::uint64_t>(b, entry_at(b, 2) + entry::id, 5); },
-      "not sorted by increasing id");
+  expect_damage_rejected([&](Bytes& b, const DeeReader&) { set_field<std::uint64_t>(b, entry_at(b, 2) + entry::id, 5); },
+                         "not sorted by increasing id");
   expect_damage_rejected(
       [&](Bytes& b, const DeeReader&) {
         set_field(b, entry_at(b, 1) + entry::block_offset, field<std::uint64_t>(b, entry_at(b, 0) + entry::block_offset) + 32);
@@ -307,15 +305,18 @@ TEST(DeeFile, RejectsEachInvalidFieldByName) {
   expect_damage_rejected(
       [&](Bytes& b, const DeeReader&) { set_field<std::uint64_t>(b, entry_at(b, 0) + entry::block_offset, 1ull << 50); },
       "outside the data area");
-  expect_damage_rejected([&](Bytes& b, const DeeReader&) { set_field<std::uint32_t>(b, entry_at(b, 0) + entry::sample_count, 1); },
-                         "below the minimum");
+  expect_damage_rejected(
+      [&](Bytes& b, const DeeReader&) { set_field<std::uint32_t>(b, entry_at(b, 0) + entry::sample_count, 1); },
+      "below the minimum");
   expect_damage_rejected([&](Bytes& b, const DeeReader&) { set_field(b, entry_at(b, 0) + entry::phi_min, 10.0); },
                          "phi_min > phi_max");
   expect_damage_rejected(
-      [&](Bytes& b, const DeeReader&) { set_field(b, entry_at(b, 0) + entry::origin + 8, std::numeric_limits<double>::quiet_NaN()); },
+      [&](Bytes& b, const DeeReader&) {
+        set_field(b, entry_at(b, 0) + entry::origin + 8, std::numeric_limits<double>::quiet_NaN());
+      },
       "origin is not finite");
-  expect_damage_rejected([&](Bytes& b, const DeeReader& r) { b[sample_at(r, 3, 1)] ^= 0x10; }, "element #3 (id 1003): sample block checksum",
-                         false);
+  expect_damage_rejected([&](Bytes& b, const DeeReader& r) { b[sample_at(r, 3, 1)] ^= 0x10; },
+                         "element #3 (id 1003): sample block checksum", false);
   // Valid numbers, checksums correct, but beyond what can be rendered: an element moved or
   // scaled by 1e17 once put the fitted camera beyond Embree's rays and ended the server.
   expect_damage_rejected([&](Bytes& b, const DeeReader&) { set_field(b, entry_at(b, 0) + entry::origin + 8, 1e17); },

@@ -58,12 +58,12 @@ TEST(SpatialRegion, SegmentMeetsBoxAgreesWithTheDistanceReference) {
 
 TEST(SpatialRegion, BoxBoundariesAxisParallelAndDegenerateSegments) {
   const AxisBox box{{0, 0, 0}, {1, 1, 1}};
-  EXPECT_TRUE(segment_meets_box({2, 1, 1}, {1, 1, 1}, box));      // touches a corner
-  EXPECT_TRUE(segment_meets_box({-1, 0.5, 1}, {2, 0.5, 1}, box));  // runs along a face
-  EXPECT_FALSE(segment_meets_box({-1, 0.5, 1 + 1e-12}, {2, 0.5, 1 + 1e-12}, box));  // just above it
-  EXPECT_TRUE(segment_meets_box({0.5, 0.5, 0.5}, {0.5, 0.5, 0.5}, box));  // a point inside
-  EXPECT_FALSE(segment_meets_box({1.5, 0.5, 0.5}, {1.5, 0.5, 0.5}, box));  // a point outside
-  EXPECT_TRUE(segment_meets_box({-5, -5, -5}, {5, 5, 5}, box));    // passes through, ends outside
+  EXPECT_TRUE(segment_meets_box({2, 1, 1}, {1, 1, 1}, box));                                  // touches a corner
+  EXPECT_TRUE(segment_meets_box({-1, 0.5, 1}, {2, 0.5, 1}, box));                             // runs along a face
+  EXPECT_FALSE(segment_meets_box({-1, 0.5, 1 + 1e-12}, {2, 0.5, 1 + 1e-12}, box));            // just above it
+  EXPECT_TRUE(segment_meets_box({0.5, 0.5, 0.5}, {0.5, 0.5, 0.5}, box));                      // a point inside
+  EXPECT_FALSE(segment_meets_box({1.5, 0.5, 0.5}, {1.5, 0.5, 0.5}, box));                     // a point outside
+  EXPECT_TRUE(segment_meets_box({-5, -5, -5}, {5, 5, 5}, box));                               // passes through, ends outside
   EXPECT_FALSE(segment_meets_box({2, -1, 0.5}, {-1, 2.1, 0.5}, {{0, 0, 0}, {0.5, 0.5, 1}}));  // passes a corner by
   // Far from the origin the test is as exact as the coordinates.
   const AxisBox far{{1e6, 1e6, 1e6}, {1e6 + 1, 1e6 + 1, 1e6 + 1}};

@@ -30,10 +30,10 @@ void check_family(Family f, std::size_t n) {
     if (v.name.rfind("double/", 0) != 0) continue;
     const FamilyStats s = evaluate(f, cases, refs, v, false);
     SCOPED_TRACE(s.family + " " + s.variant);
-    std::cout << "[ stats    ] " << s.family << " " << s.variant << ": " << s.rays << " rays, " << s.robust_hits
-              << " hits, " << s.ambiguous << " ambiguous, false hits/M " << s.false_hits_per_million()
-              << ", false misses/M " << s.false_misses_per_million() << ", rel t err median "
-              << s.rel_t_err_median << " max " << s.rel_t_err_max << "\n";
+    std::cout << "[ stats    ] " << s.family << " " << s.variant << ": " << s.rays << " rays, " << s.robust_hits << " hits, "
+              << s.ambiguous << " ambiguous, false hits/M " << s.false_hits_per_million() << ", false misses/M "
+              << s.false_misses_per_million() << ", rel t err median " << s.rel_t_err_median << " max " << s.rel_t_err_max
+              << "\n";
     EXPECT_GT(s.robust_hits, n / 20) << "the family hardly hits: it tests nothing";
     EXPECT_GT(s.t_compared, s.robust_hits / 2);
     EXPECT_LE(s.rel_t_err_median, kBounds.rel_t_median);

@@ -20,8 +20,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // A tubelet along +x from the origin: section (r1 along y, r2 along z) at v = 0 and (e1, e2)
 // at v = L, axes aligned.
-Tubelet along_x(double L, double r1, double r2, double e1, double e2, double vmin, double vmax,
-                std::uint8_t caps = 0) {
+Tubelet along_x(double L, double r1, double r2, double e1, double e2, double vmin, double vmax, std::uint8_t caps = 0) {
   return make_tubelet({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, L, r1, r2, ellipse_form(0, e1, e2), vmin, vmax, caps);
 }
 
@@ -164,8 +163,8 @@ TEST(TubeletIntersect, NormalIsTheGradientOfTheImplicitFunction) {
 TEST(TubeletIntersect, ReintersectFromAHitFindsTheFarSideNotItself) {
   std::mt19937_64 rng(test_seed() + 7);
   std::uniform_real_distribution<double> u(-1, 1);
-  const Tubelet tb = make_tubelet({50, -20, 7}, normalize(Vec3d{0.2, 1, -0.4}), normalize(Vec3d{1, 0, 0.5}), 8,
-                                  1.5, 1.0, ellipse_form(0.1, 1.2, 1.1), 0.8, 7.2, 0);
+  const Tubelet tb = make_tubelet({50, -20, 7}, normalize(Vec3d{0.2, 1, -0.4}), normalize(Vec3d{1, 0, 0.5}), 8, 1.5, 1.0,
+                                  ellipse_form(0.1, 1.2, 1.1), 0.8, 7.2, 0);
   int through = 0;
   for (int i = 0; i < 5000; ++i) {
     const Vec3d target = Vec3d(tb.c0) + 4.0 * Vec3d(tb.t) + 0.8 * Vec3d{u(rng), u(rng), u(rng)};
@@ -187,7 +186,6 @@ TEST(TubeletIntersect, ReintersectFromAHitFindsTheFarSideNotItself) {
   }
   EXPECT_GT(through, 500);
 }
-
 
 // Joined tubelets (mitred planes, sections held beyond [0, L], caps on the planes, round-joint
 // spheroids) against a dense scan of the point-in-tubelet test in double along each ray, on

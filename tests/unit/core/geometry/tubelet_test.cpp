@@ -267,15 +267,12 @@ TEST(Tubelet, ContainsAgreesWithTheImplicitFunction) {
   EXPECT_FALSE(tubelet_contains(tb, {10.01, 0, 0}));
 }
 
-
 // The generalised-eigenvalue form of section_deviation against the radius ratio sampled over
 // 7200 directions, on fresh random forms.
 TEST(Tubelet, SectionDeviationIsTheLargestRadiusRatioError) {
   std::mt19937_64 rng(test_seed());
   std::uniform_real_distribution<double> u(0, 1);
-  auto random_form = [&] {
-    return ellipse_form(kPi * u(rng), std::exp(4 * u(rng) - 2), std::exp(4 * u(rng) - 2));
-  };
+  auto random_form = [&] { return ellipse_form(kPi * u(rng), std::exp(4 * u(rng) - 2), std::exp(4 * u(rng) - 2)); };
   double worst = 0;
   for (int n = 0; n < 300; ++n) {
     const Sym2<double> a = random_form(), b = random_form(), mid = random_form();
@@ -415,9 +412,9 @@ TEST(Tubelet, SharpOrCrowdedBendsAreJoinedRound) {
   // need tan(40°)·2 ≈ 1.7 each, more than the segment has. The sharper joint goes round and what
   // stays mitred leaves the segment room (its planes do not cross within the section).
   out.clear();
-  const Element zig = element_along(1, {{-8, 0, 0}, {0, 0, 0}, {2 * std::cos(1.4), 2 * std::sin(1.4), 0},
-                                        {2 * std::cos(1.4) + 8, 2 * std::sin(1.4) + 1, 0}},
-                                    {0, 0, 0, 0}, {2, 2, 2, 2}, {2, 2, 2, 2});
+  const Element zig = element_along(
+      1, {{-8, 0, 0}, {0, 0, 0}, {2 * std::cos(1.4), 2 * std::sin(1.4), 0}, {2 * std::cos(1.4) + 8, 2 * std::sin(1.4) + 1, 0}},
+      {0, 0, 0, 0}, {2, 2, 2, 2}, {2, 2, 2, 2});
   append_tubelets(zig, 0, s, out);
   ASSERT_EQ(out.size(), 3u);
   int round = 0;
@@ -442,8 +439,8 @@ TEST(Tubelet, RoundJointsHoldTheSectionSweptThroughTheBend) {
   int checked = 0;
   for (int n = 0; n < 200; ++n) {
     const double bend = (5 + 150 * u(rng)) * kPi / 180, r1 = 0.5 + 2 * u(rng), r2 = r1 / (1 + 19 * u(rng));
-    const Element e = element_along(1, {{-8, 0, 0}, {0, 0, 0}, {8 * std::cos(bend), 8 * std::sin(bend), 0}},
-                                    {kPi * u(rng), 0, 0}, {r1, r1, r1}, {r2, r2, r2});
+    const Element e = element_along(1, {{-8, 0, 0}, {0, 0, 0}, {8 * std::cos(bend), 8 * std::sin(bend), 0}}, {kPi * u(rng), 0, 0},
+                                    {r1, r1, r1}, {r2, r2, r2});
     std::vector<Tubelet> out;
     append_tubelets(e, 0, s, out);
     ASSERT_EQ(out.size(), 2u);
@@ -462,8 +459,8 @@ TEST(Tubelet, RoundJointsHoldTheSectionSweptThroughTheBend) {
       const Vec3d offset = wx * Vec3d(a.u1) + wy * Vec3d(a.u2);
       for (int j = 0; j <= 8; ++j) {
         const double angle = bend * j / 8;
-        const Vec3d turned = std::cos(angle) * offset + std::sin(angle) * cross(b, offset) +
-                             ((1 - std::cos(angle)) * dot(b, offset)) * b;
+        const Vec3d turned =
+            std::cos(angle) * offset + std::sin(angle) * cross(b, offset) + ((1 - std::cos(angle)) * dot(b, offset)) * b;
         const Vec3d p = Vec3d(a.c0) + double(a.length) * t0 + turned;
         ASSERT_TRUE(tubelet_contains(a, p)) << "bend " << bend << " point " << k << " angle " << angle;
         ++checked;
@@ -472,7 +469,6 @@ TEST(Tubelet, RoundJointsHoldTheSectionSweptThroughTheBend) {
   }
   RecordProperty("points_checked", std::to_string(checked));
 }
-
 
 // Clipped and extended tubelets (mitred ends) and round joints keep conservative boxes: every
 // point inside them, found by rejection sampling around each, lies in its box.

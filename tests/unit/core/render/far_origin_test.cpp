@@ -78,14 +78,13 @@ ReferenceHit first_hit(const std::vector<Tubelet>& tubelets, const Vec3f& org, c
 
 // The reference at every pixel centre of a width × height image, with the rays pick() traces
 // (pick.cpp): CameraRays in the frame of `origin`.
-std::vector<ReferenceHit> reference_image(const std::vector<Tubelet>& tubelets, const Camera& camera, int width,
-                                          int height, const Vec3d& origin) {
+std::vector<ReferenceHit> reference_image(const std::vector<Tubelet>& tubelets, const Camera& camera, int width, int height,
+                                          const Vec3d& origin) {
   const CameraRays rays(camera, width, height, origin);
   std::vector<ReferenceHit> out;
   out.reserve(std::size_t(width) * height);
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x)
-      out.push_back(first_hit(tubelets, rays.origin(), rays.plane_direction(x + 0.5f, y + 0.5f)));
+    for (int x = 0; x < width; ++x) out.push_back(first_hit(tubelets, rays.origin(), rays.plane_direction(x + 0.5f, y + 0.5f)));
   return out;
 }
 
@@ -148,10 +147,9 @@ void record(const std::string& prefix, const Agreement& a) {
   ::testing::Test::RecordProperty(prefix + "_relative_surface_offset_median", sci(a.median_offset()));
   ::testing::Test::RecordProperty(prefix + "_relative_surface_offset_max", sci(a.max_offset()));
   std::cout << "[ stats    ] " << prefix << ": " << a.hits << " hits, " << a.hit_miss_differs << " hit/miss and "
-            << a.segment_differs << " segments differ; relative depth error median " << sci(a.median_error())
-            << " max " << sci(a.max_error()) << " (steep hits " << sci(a.max_steep_error())
-            << "); relative surface offset median " << sci(a.median_offset()) << " max "
-            << sci(a.max_offset()) << "\n";
+            << a.segment_differs << " segments differ; relative depth error median " << sci(a.median_error()) << " max "
+            << sci(a.max_error()) << " (steep hits " << sci(a.max_steep_error()) << "); relative surface offset median "
+            << sci(a.median_offset()) << " max " << sci(a.max_offset()) << "\n";
 }
 
 // A close-up of one joint: an element, and a camera a few section radii from one of its
@@ -259,8 +257,8 @@ void expect_far_copy_as_precise(const std::string& label, const CloseUp& cu, con
   ::testing::Test::RecordProperty(label + "_max_world_point_difference_beyond_depth", sci(worst_point_beyond_depth));
   std::cout << "[ stats    ] " << label << ": " << pixels << " pixels, reference hits " << reference_hits
             << "; far vs origin: " << far_vs_near_hit_miss << " hit/miss and " << far_vs_near_segment
-            << " segments differ, world points within " << sci(worst_point)
-            << " (steep hits), " << sci(worst_point_beyond_depth) << " beyond the depth difference (all)\n";
+            << " segments differ, world points within " << sci(worst_point) << " (steep hits), " << sci(worst_point_beyond_depth)
+            << " beyond the depth difference (all)\n";
 
   // The view is a close-up: the tube shows (and background, where asked).
   EXPECT_GT(reference_hits, pixels / 10);
@@ -298,9 +296,7 @@ void expect_far_copy_as_precise(const std::string& label, const CloseUp& cu, con
 // 2.2 (a ray through a crack the rounding opens at a joint, onto the far side of the helix), a
 // relative surface offset up to 0.1 (float kernels: 2·10⁻⁷), and hit/miss and segment changes: it
 // fails every depth check here, and the world points' 10⁻⁴ cells, by orders of magnitude.
-TEST(FarOrigin, HelixJointPicksAsPreciselyAsAtTheOrigin) {
-  expect_far_copy_as_precise("helix", helix_close_up(), kFar, true);
-}
+TEST(FarOrigin, HelixJointPicksAsPreciselyAsAtTheOrigin) { expect_far_copy_as_precise("helix", helix_close_up(), kFar, true); }
 
 TEST(FarOrigin, RandomBentElementPicksAsPreciselyAsAtTheOrigin) {
   const std::uint64_t seed = test_seed();

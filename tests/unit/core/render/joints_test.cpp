@@ -35,8 +35,8 @@ TEST(Joints, RaysInAndNearTheJointPlaneDoNotSeeThrough) {
   for (const JointMode mode : {JointMode::miter, JointMode::round}) {
     TubeletSettings s;
     s.joints = mode;
-    for (const stability::JointAim aim : {stability::JointAim::in_plane, stability::JointAim::near_plane,
-                                          stability::JointAim::binormal}) {
+    for (const stability::JointAim aim :
+         {stability::JointAim::in_plane, stability::JointAim::near_plane, stability::JointAim::binormal}) {
       for (const double bend : {0.0, 10.0, 40.0, 85.0, 120.0}) {
         for (const double ecc : {1.0, 4.0}) {
           const stability::JointCounts c = stability::measure_joint({bend * kDegree, ecc}, s, 4, 300, seed++, aim);

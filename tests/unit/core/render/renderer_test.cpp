@@ -9,14 +9,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
-#include <optional>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <tuple>
 
+#include "core/demo/demo_scenes.h"
 #include "core/render/image_io.h"
 #include "core/render/primary_ray.h"
-#include "core/demo/demo_scenes.h"
 #include "tests/unit/support/render_test_support.h"
 
 namespace de {
@@ -118,8 +118,8 @@ TEST(Renderer, KernelCountersSeeTheCallsAndThePrimaryHits) {
   EXPECT_EQ(rays.hits, hit_pixels(a));
   const TubeletGeometry::KernelCalls calls = counted.kernel_calls();
   EXPECT_GT(calls.tested, rays.hits);
-  EXPECT_GT(calls.exact, rays.hits / 2);         // at least the primary hits pass the float test ...
-  EXPECT_LT(calls.exact, calls.tested);          // ... and it rejects some calls
+  EXPECT_GT(calls.exact, rays.hits / 2);           // at least the primary hits pass the float test ...
+  EXPECT_LT(calls.exact, calls.tested);            // ... and it rejects some calls
   EXPECT_EQ(uncounted.kernel_calls().tested, 0u);  // not counting
 }
 
@@ -154,7 +154,7 @@ TEST(Renderer, ACancelledFrameStopsAndThrows) {
   RenderControl control;
   control.cancelled = [&] { return ++polls > 3; };
   EXPECT_THROW(render_frame(scene, cam, s, fb, control), RenderCancelled);
-  EXPECT_EQ(fb.frames(), 0);  // not counted as a frame
+  EXPECT_EQ(fb.frames(), 0);       // not counted as a frame
   EXPECT_LT(polls.load(), 3 + 8);  // stopped within a tile of each thread, not after all 256
 }
 
@@ -259,7 +259,8 @@ TEST(Renderer, ElementColoursAreStableAcrossSelections) {
   for (std::size_t i = 0; i < all.elements().size(); ++i)
     if (all.elements()[i].linear_length > all.elements()[longest].linear_length) longest = i;
   for (std::size_t i = 0; i < all.elements().size(); ++i)
-    EXPECT_LE(by_length.element(i).z + by_length.element(i).y, by_length.element(longest).z + by_length.element(longest).y + 1e-6f);
+    EXPECT_LE(by_length.element(i).z + by_length.element(i).y,
+              by_length.element(longest).z + by_length.element(longest).y + 1e-6f);
 }
 
 TEST(Renderer, AClipPlaneCutsRaysNotElements) {
@@ -398,8 +399,8 @@ TEST(Renderer, CutFacesShowExactlyWhereTheRayStartsInsideAnElement) {
           std::uint32_t holder = kNoElement;
           for (std::size_t i = 0; i < boxes.size(); ++i) {
             const Box3f& box = boxes[i];
-            if (start.x < box.lo.x || start.y < box.lo.y || start.z < box.lo.z || start.x > box.hi.x ||
-                start.y > box.hi.y || start.z > box.hi.z || !tubelet_contains(scene.tubelets()[i], start))
+            if (start.x < box.lo.x || start.y < box.lo.y || start.z < box.lo.z || start.x > box.hi.x || start.y > box.hi.y ||
+                start.z > box.hi.z || !tubelet_contains(scene.tubelets()[i], start))
               continue;
             holder = scene.tubelets()[i].element;
             break;  // tubelets are in element order: the lowest index holds it

@@ -9,11 +9,11 @@
 #include <limits>
 #include <random>
 
+#include "core/demo/demo_scenes.h"
 #include "core/geometry/tubelet_intersect.h"
 #include "core/render/render_scene.h"
-#include "core/demo/demo_scenes.h"
-#include "tests/unit/support/render_test_support.h"
 #include "tests/stability/ray_families.h"
+#include "tests/unit/support/render_test_support.h"
 #include "tests/unit/support/test_seed.h"
 
 namespace de {
@@ -62,10 +62,18 @@ void check_packets(const RenderScene& scene, const std::vector<Probe>& probes, F
     for (int i = 0; i < N; ++i) {
       const Probe& p = probes[base + i];
       valid[i] = (rng() % 4 == 0) ? 0 : -1;  // a quarter of the lanes masked off
-      rh.ray.org_x[i] = p.org.x; rh.ray.org_y[i] = p.org.y; rh.ray.org_z[i] = p.org.z;
-      rh.ray.dir_x[i] = p.dir.x; rh.ray.dir_y[i] = p.dir.y; rh.ray.dir_z[i] = p.dir.z;
-      rh.ray.tnear[i] = 0; rh.ray.tfar[i] = kInf; rh.ray.time[i] = 0; rh.ray.mask[i] = 0xFFFFFFFFu;
-      rh.ray.id[i] = 0; rh.ray.flags[i] = 0;
+      rh.ray.org_x[i] = p.org.x;
+      rh.ray.org_y[i] = p.org.y;
+      rh.ray.org_z[i] = p.org.z;
+      rh.ray.dir_x[i] = p.dir.x;
+      rh.ray.dir_y[i] = p.dir.y;
+      rh.ray.dir_z[i] = p.dir.z;
+      rh.ray.tnear[i] = 0;
+      rh.ray.tfar[i] = kInf;
+      rh.ray.time[i] = 0;
+      rh.ray.mask[i] = 0xFFFFFFFFu;
+      rh.ray.id[i] = 0;
+      rh.ray.flags[i] = 0;
       rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.primID[i] = 12345;
     }
@@ -152,9 +160,18 @@ TEST(TubeletGeometry, OccludedPacketsAgreeWithSingleRays) {
     for (int i = 0; i < 8; ++i) {
       const Probe& p = probes[base + i];
       valid[i] = i % 3 == 0 ? 0 : -1;
-      r.org_x[i] = p.org.x; r.org_y[i] = p.org.y; r.org_z[i] = p.org.z;
-      r.dir_x[i] = p.dir.x; r.dir_y[i] = p.dir.y; r.dir_z[i] = p.dir.z;
-      r.tnear[i] = 0; r.tfar[i] = kInf; r.time[i] = 0; r.mask[i] = 0xFFFFFFFFu; r.id[i] = 0; r.flags[i] = 0;
+      r.org_x[i] = p.org.x;
+      r.org_y[i] = p.org.y;
+      r.org_z[i] = p.org.z;
+      r.dir_x[i] = p.dir.x;
+      r.dir_y[i] = p.dir.y;
+      r.dir_z[i] = p.dir.z;
+      r.tnear[i] = 0;
+      r.tfar[i] = kInf;
+      r.time[i] = 0;
+      r.mask[i] = 0xFFFFFFFFu;
+      r.id[i] = 0;
+      r.flags[i] = 0;
     }
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);

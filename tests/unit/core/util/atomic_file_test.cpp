@@ -76,10 +76,10 @@ TEST(AtomicFile, TemporaryNamesOfBothMakersAreRecognised) {
 }
 
 TEST(AtomicFile, OrdinaryNamesAreNotTemporaries) {
-  for (const char* name : {"frame_00001.png", "frames.tar", "job.json", ".hidden", "", ".", "..", "frames.tmp-1-2.tar",
-                           ".frames.tmp-.tar", ".frames.tmp-12.tar", ".frames.tmp-1-.tar", ".frames.tmp-x-2.tar",
-                           ".frames.tmp-1-2.tar.gz", ".tmp-1-2", ".tmp-abcdef", ".job.json.tmp-abcde",
-                           ".job.json.tmp-abcdefg", ".job.json.tmp-abc-ef", ".job.json.tmp-abcdef/x"}) {
+  for (const char* name :
+       {"frame_00001.png", "frames.tar", "job.json", ".hidden", "", ".", "..", "frames.tmp-1-2.tar", ".frames.tmp-.tar",
+        ".frames.tmp-12.tar", ".frames.tmp-1-.tar", ".frames.tmp-x-2.tar", ".frames.tmp-1-2.tar.gz", ".tmp-1-2", ".tmp-abcdef",
+        ".job.json.tmp-abcde", ".job.json.tmp-abcdefg", ".job.json.tmp-abc-ef", ".job.json.tmp-abcdef/x"}) {
     EXPECT_FALSE(is_temporary_name(name)) << '"' << name << '"';
   }
 }

@@ -43,10 +43,10 @@ TEST(Eigen2, RandomFormsAgainstALongDoubleResidual) {
 }
 
 TEST(Eigen2, ExtremeCases) {
-  expect_eigenpairs({1, 0, 1});              // isotropic: any direction
-  expect_eigenpairs({1e8, 0, 1e-8});         // axis-aligned, ratio 1e16
+  expect_eigenpairs({1, 0, 1});       // isotropic: any direction
+  expect_eigenpairs({1e8, 0, 1e-8});  // axis-aligned, ratio 1e16
   expect_eigenpairs({1e-8, 0, 1e8});
-  expect_eigenpairs({1, 1e-300, 1});         // a tiny coupling decides the axes
+  expect_eigenpairs({1, 1e-300, 1});          // a tiny coupling decides the axes
   expect_eigenpairs({1e4, 1e4 - 1e-4, 1e4});  // nearly singular
   expect_eigenpairs({0, 0, 0});
   const Eigen2 e = eigen(Sym2<double>{4, 0, 1});

@@ -224,9 +224,7 @@ std::string read_text(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), {}};
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 nlohmann::json manifest_of(const fs::path& job_dir) { return nlohmann::json::parse(read_text(job_dir / "job.json")); }
 
@@ -240,9 +238,8 @@ std::vector<std::string> temporaries_in(const fs::path& dir) {
 
 // A manifest as this server writes it, for a finished job with no frames.
 nlohmann::json valid_manifest(const std::string& id) {
-  return {{"id", id},         {"number", 41},     {"state", "cancelled"}, {"dataset", "helix"},
-          {"format", "png"},  {"frames_total", 3}, {"frames_done", 0},    {"render_ms", 0.0},
-          {"error", ""},      {"created", 1700000000}};
+  return {{"id", id},          {"number", 41},     {"state", "cancelled"}, {"dataset", "helix"}, {"format", "png"},
+          {"frames_total", 3}, {"frames_done", 0}, {"render_ms", 0.0},     {"error", ""},        {"created", 1700000000}};
 }
 
 // A job folder made by hand, as a crash, an old version or an attacker could leave it.
@@ -400,7 +397,8 @@ TEST(JobManager, HostileManifestsAreSkippedAndLeftAlone) {
       {"format a path", [&](const std::string& id) { return with(id, "format", "../../png"); }},
       {"dataset empty", [&](const std::string& id) { return with(id, "dataset", ""); }},
       {"error an object", [&](const std::string& id) { return with(id, "error", nlohmann::json::object()); }},
-      {"done without frames", [&](const std::string& id) {
+      {"done without frames",
+       [&](const std::string& id) {
          nlohmann::json m = valid_manifest(id);
          m["state"] = "done";
          m["frames_done"] = 3;

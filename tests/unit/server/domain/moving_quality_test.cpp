@@ -68,7 +68,7 @@ TEST(MovingQuality, WaitingTakesFromTheBudget) {
   q.waited(std::nan(""));  // ignored, as are negative waits
   q.waited(-3);
   EXPECT_EQ(q.choose(budget(33)).scale, 0.25);
-  q.waited(5);  // smoothed: 15 ms
+  q.waited(5);                                      // smoothed: 15 ms
   EXPECT_EQ(q.choose(budget(33)).scale, 6.0 / 16);  // √(18/132) = 0.369
   q.forget();
   q.measured(1, 10);

@@ -73,7 +73,7 @@ TEST(SceneCache, EvictsLeastRecentlyUsedOverTheBound) {
   cache.get(pop, ids({st[0].id}));
   EXPECT_EQ(cache.builds(), builds);  // still cached
   cache.get(pop, ids({st[1].id}));
-  EXPECT_EQ(cache.builds(), builds + 1);  // was evicted
+  EXPECT_EQ(cache.builds(), builds + 1);          // was evicted
   EXPECT_EQ(keep->scene->elements().size(), 1u);  // an evicted scene in use stays valid
 }
 

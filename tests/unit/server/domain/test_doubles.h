@@ -57,7 +57,8 @@ class FakeRenderService final : public RenderService {
     if (std::int64_t(width) * height > max_pixels) throw TooLarge("width", "too many pixels");
   }
   void check_work(const RenderSettings& s, int frames) const override {
-    if (double(s.width) * s.height * max_rays_per_pixel(s) * frames > max_work_rays) throw TooLarge("accumulate", "too much work");
+    if (double(s.width) * s.height * max_rays_per_pixel(s) * frames > max_work_rays)
+      throw TooLarge("accumulate", "too much work");
   }
   bool schedule(Priority priority, std::uint64_t owner, std::function<void()> task) override {
     if (stopped) return false;
@@ -103,7 +104,7 @@ class FakeFrameSink final : public FrameSink {
  public:
   std::vector<FrameHeader> frames;
   std::vector<std::shared_ptr<const FrameDepth>> depths;  // each frame's depth section, if any
-  std::deque<std::function<void()>> unwritten;  // done() of each frame not yet "written"
+  std::deque<std::function<void()>> unwritten;            // done() of each frame not yet "written"
   std::vector<std::string> texts;
   std::optional<std::string> closed;
 

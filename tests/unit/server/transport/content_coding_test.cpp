@@ -39,8 +39,8 @@ TEST(AcceptEncoding, QValuesOfZeroRefuse) {
 }
 
 TEST(AcceptEncoding, MalformedQValuesRefuseTheirCoding) {
-  for (const char* bad : {"gzip;q=", "gzip;q=2", "gzip;q=1.5", "gzip;q=0.0001", "gzip;q=-1", "gzip;q=abc", "gzip;q=0x1",
-                          "gzip;q=1e0", "gzip;q=.5"})
+  for (const char* bad :
+       {"gzip;q=", "gzip;q=2", "gzip;q=1.5", "gzip;q=0.0001", "gzip;q=-1", "gzip;q=abc", "gzip;q=0x1", "gzip;q=1e0", "gzip;q=.5"})
     EXPECT_EQ(served_content_coding(bad), "") << bad;
 }
 

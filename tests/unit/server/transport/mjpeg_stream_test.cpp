@@ -85,7 +85,8 @@ TEST(MjpegWriter, ASessionThatClosesEndsTheStream) {
 
 TEST(MjpegPart, FramesTheJpegWithItsLengthAndHeader) {
   const std::string part = mjpeg_part(frame_of(5, 4));
-  EXPECT_EQ(part.rfind(std::string("--") + kMjpegBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: 4\r\nX-Frame: {", 0), 0u)
+  EXPECT_EQ(part.rfind(std::string("--") + kMjpegBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: 4\r\nX-Frame: {", 0),
+            0u)
       << part;
   EXPECT_EQ(part.substr(part.size() - 8), std::string("\r\n\5\5\5\5\r\n"));
 }

@@ -68,8 +68,8 @@ TEST(RequestGate, TheApiWantsTheTokenThePageAndHealthDoNot) {
   EXPECT_TRUE(gate.check(head("GET", "/api/v1/health")).admitted);
   EXPECT_TRUE(gate.check(head("GET", "/index.html")).admitted);
   EXPECT_TRUE(gate.check(head("GET", "/")).admitted);
-  for (const Credentials& c : {Credentials{}, bearer("wrong"), bearer(kToken + "x"), Credentials{"", "s3cre", ""},
-                               Credentials{"", "", "S3CRET"}}) {
+  for (const Credentials& c :
+       {Credentials{}, bearer("wrong"), bearer(kToken + "x"), Credentials{"", "s3cre", ""}, Credentials{"", "", "S3CRET"}}) {
     const GateVerdict v = gate.check(head("GET", "/api/v1/datasets/x", c));
     EXPECT_FALSE(v.admitted);
     EXPECT_EQ(v.status, 401);

@@ -76,9 +76,14 @@ TEST(ElementQueryParameters, DefaultsAndEveryParameter) {
   EXPECT_EQ(d.order, SortOrder::ascending);
   EXPECT_EQ(d.offset, 0);
   EXPECT_EQ(d.limit, 100);
-  const ElementQuery q = parse_element_query(params({{"sort", "centre_line_length"}, {"order", "desc"}, {"offset", "5"},
-                                                     {"limit", "7"}, {"min_length", "1"}, {"max_length", "2"},
-                                                     {"min_scalar_difference", "-0.5"}, {"max_scalar_difference", "0.5"}}));
+  const ElementQuery q = parse_element_query(params({{"sort", "centre_line_length"},
+                                                     {"order", "desc"},
+                                                     {"offset", "5"},
+                                                     {"limit", "7"},
+                                                     {"min_length", "1"},
+                                                     {"max_length", "2"},
+                                                     {"min_scalar_difference", "-0.5"},
+                                                     {"max_scalar_difference", "0.5"}}));
   EXPECT_EQ(q.sort, ElementSortKey::centre_line_length);
   EXPECT_EQ(q.order, SortOrder::descending);
   EXPECT_EQ(q.offset, 5);
@@ -113,15 +118,15 @@ TEST(ElementQueryParameters, BoxAndSlabAreCommaSeparatedNumbers) {
   EXPECT_EQ(f.slab->lo, -2);
   EXPECT_EQ(f.slab->hi, 2);
   EXPECT_FALSE(parse_element_filters(params({})).spatial());
-  EXPECT_EQ(field_of({{"box", "0,1,2,3,4"}}), "box");            // too few
-  EXPECT_EQ(field_of({{"box", "0,1,2,3,4,5,6"}}), "box");        // too many
-  EXPECT_EQ(field_of({{"box", "0,1,2,3,4,"}}), "box[5]");        // an empty one
+  EXPECT_EQ(field_of({{"box", "0,1,2,3,4"}}), "box");      // too few
+  EXPECT_EQ(field_of({{"box", "0,1,2,3,4,5,6"}}), "box");  // too many
+  EXPECT_EQ(field_of({{"box", "0,1,2,3,4,"}}), "box[5]");  // an empty one
   EXPECT_EQ(field_of({{"box", "0,1,nan,3,4,5"}}), "box[2]");
-  EXPECT_EQ(field_of({{"box", "3,0,0,1,1,1"}}), "box");          // lo > hi
+  EXPECT_EQ(field_of({{"box", "3,0,0,1,1,1"}}), "box");  // lo > hi
   EXPECT_EQ(field_of({{"box", "0,0,0,1e31,1,1"}}), "box[3]");
   EXPECT_EQ(field_of({{"box", std::string(100000, ',')}}), "box");
-  EXPECT_EQ(field_of({{"slab", "0,0,0,0,0,0,1"}}), "slab");      // no normal
-  EXPECT_EQ(field_of({{"slab", "0,0,0,0,0,1,0"}}), "slab");      // no thickness
+  EXPECT_EQ(field_of({{"slab", "0,0,0,0,0,0,1"}}), "slab");  // no normal
+  EXPECT_EQ(field_of({{"slab", "0,0,0,0,0,1,0"}}), "slab");  // no thickness
   EXPECT_EQ(field_of({{"slab", "0,0,0,0,0,1,-1"}}), "slab");
 }
 
