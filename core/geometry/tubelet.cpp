@@ -5,6 +5,8 @@
 #include <limits>
 #include <tuple>
 
+#include "core/geometry/cubic_solver.h"
+
 namespace de {
 
 std::string_view joint_mode_name(JointMode m) {
@@ -264,10 +266,11 @@ double section_deviation(const Sym2<double>& m_a, const Sym2<double>& m_b, const
   const double qb = -(m_mid.a * lin.c + m_mid.c * lin.a - 2 * m_mid.b * lin.b);
   const double qc = m_mid.det();
   if (!(qa > 0)) return std::numeric_limits<double>::infinity();
-  const double disc = std::max(0.0, qb * qb - 4 * qa * qc);
-  const double q = -0.5 * (qb - std::sqrt(disc));  // qb < 0: no cancellation
-  const double l_hi = q / qa, l_lo = q > 0 ? qc / q : 0;
-  return std::max(std::fabs(std::sqrt(l_hi) - 1), std::fabs(std::sqrt(std::max(l_lo, 0.0)) - 1));
+  // The roots, ascending, are real for two positive definite forms: none found is a double root
+  // that rounding made complex.
+  double l[2];
+  if (solve_quadratic(qa, qb, qc, l) == 0) l[0] = l[1] = -qb / (2 * qa);
+  return std::max(std::fabs(std::sqrt(std::max(l[1], 0.0)) - 1), std::fabs(std::sqrt(std::max(l[0], 0.0)) - 1));
 }
 
 namespace {
