@@ -23,6 +23,7 @@ debian_packages=(
   prometheus-cpp-dev                                 # the server's metrics: registry, counters, histogram, text format
   libgtest-dev googletest                            # unit tests (ctest)
   clang libclang-rt-14-dev                           # fuzz targets (libFuzzer, tests/fuzz)
+  clang-format                                       # C++ formatting (.clang-format, checked by deploy/test.sh)
   chromium                                           # browser tests (Playwright drives it)
   python3 python3-venv                               # API / tool tests (pytest)
   systemd                                            # systemd-analyze verify of deploy/systemd/ (tests)
@@ -83,11 +84,12 @@ if ! npm_installed deploy/web-vendor/package.json "$npm_dir" || [ ! -f "$vendor/
   rm -rf "$vendor"
   mv "$vendor.new" "$vendor"
 fi
-# ESLint for web/ and tests/web/: pinned in deploy/web-lint/package.json, installed into
-# BUILD_DIR/npm-lint with its config beside it (so that the config's imports resolve there).
+# ESLint and TypeScript's checker for web/ and tests/web/: pinned in deploy/web-lint/package.json,
+# installed into BUILD_DIR/npm-lint with ESLint's config beside it (so that its imports resolve).
 lint_dir="$build_dir/npm-lint"
-if ! npm_installed deploy/web-lint/package.json "$lint_dir" || [ ! -x "$lint_dir/node_modules/.bin/eslint" ]; then
+if ! npm_installed deploy/web-lint/package.json "$lint_dir" || [ ! -x "$lint_dir/node_modules/.bin/eslint" ] ||
+   [ ! -x "$lint_dir/node_modules/.bin/tsc" ]; then
   npm_install deploy/web-lint/package.json "$lint_dir"
 fi
 cp deploy/web-lint/eslint.config.mjs "$lint_dir/eslint.config.mjs"
-echo "setup: dependencies present (venv: $venv, page modules: $vendor, ESLint: $lint_dir)"
+echo "setup: dependencies present (venv: $venv, page modules: $vendor, ESLint and tsc: $lint_dir)"

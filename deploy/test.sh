@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test: installs what is missing, lints (ruff, ESLint), runs the page's unit tests
+# Runs every test: installs what is missing, checks the C++ formatting (clang-format) and lints
+# (ruff, ESLint), runs the page's unit tests
 # (node), builds, runs ctest (unit tests), then pytest
 # (the command-line tools, the REST/WebSocket API against a started de-server, the deployment
 # files against Slurm, systemd and Open OnDemand's templates, and the web client in Debian's
@@ -34,11 +35,16 @@ summary() {
 trap summary EXIT
 
 phase "setup" deploy/setup.sh "$build_dir"
+# C++: the formatting of .clang-format (clang-format -i over a file applies it).
+check_format() { find core approx server protocol tests \( -name '*.cpp' -o -name '*.h' \) -print0 | xargs -0 clang-format --dry-run --Werror; }
+phase "format (clang-format)" check_format
 # Python: the lint rules of ruff.toml, over the tests, the clients and the deploy scripts.
 phase "lint (ruff)" "$build_dir/venv/bin/ruff" check --quiet tests protocol deploy
-# The page's modules and their tests: ESLint (deploy/web-lint/eslint.config.mjs), then the unit
-# tests of the modules that need no page (tests/web/, Node's own test runner).
+# The page's modules and their tests: ESLint (deploy/web-lint/eslint.config.mjs), TypeScript's
+# checker over the modules' JSDoc types (deploy/web-lint/tsconfig.json), then the unit tests of
+# the modules that need no page (tests/web/, Node's own test runner).
 phase "lint (eslint)" "$build_dir/npm-lint/node_modules/.bin/eslint" --config "$build_dir/npm-lint/eslint.config.mjs" web tests/web
+phase "types (tsc --checkJs)" "$build_dir/npm-lint/node_modules/.bin/tsc" -p deploy/web-lint/tsconfig.json
 phase "web unit tests (node --test)" node --test --test-reporter=spec tests/web/*.test.mjs
 configure_and_build() {
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release > /dev/null

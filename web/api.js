@@ -1,3 +1,4 @@
+// @ts-check
 // The REST API (protocol/openapi.yaml) from the page: every call carries the token, and an
 // error answer becomes an ApiError with the field the server named. Paths are relative to the
 // page, so that it works under any path prefix a proxy puts it (Open OnDemand, JupyterHub).

@@ -1,3 +1,4 @@
+// @ts-check
 // The page: wires the data panel, the statistics panel, the region panel, the live view, the
 // settings and the status line to the server. State that a link should reopen (data set,
 // selection, brush and box, context, camera) lives in the URL hash.
@@ -276,7 +277,7 @@ async function applyLinked(newDataset) {
 // A view opened from outside while the page runs (a named view, the address bar, back): the
 // page takes it as it would at its start, and the running session is told.
 async function openView(v) {
-  if (v.dataset && ![...$("dataset").options].some((o) => o.value === v.dataset && !o.disabled)) {
+  if (v.dataset && ![.../** @type {HTMLSelectElement} */ ($("dataset")).options].some((o) => o.value === v.dataset && !o.disabled)) {
     showError(`The link names a data set this server does not have: "${v.dataset}".`);
     return;
   }

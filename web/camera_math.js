@@ -1,3 +1,4 @@
+// @ts-check
 // The camera's geometry as protocol/camera.md defines it, for the page's own drawing over the
 // view (the overlay's triad, scale bar and boxes; the re-projected frame): its frame of
 // reference, where a world point appears, and when two cameras are the same. No DOM: the

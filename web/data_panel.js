@@ -1,3 +1,4 @@
+// @ts-check
 // The data panel: the data-set menu, the element table (sort, filters, which elements are shown)
 // and the details of a picked element, which come from the table's rows. A brush of the
 // statistics panel sets the filters (setFilters), so the table lists what the brush holds.
@@ -9,8 +10,8 @@ import { $ } from "./dom.js";
 // change of data set.
 // onIsolate(id) and onFlyTo(id) are the picked element's actions, onFind(text) the search box's.
 // extraQuery() adds query parameters other panels own (the region panel's box).
-export function createDataPanel({ shared, api, onShow, showError, onMarks = () => {}, onDataset = () => {},
-  onIsolate = () => {}, onFlyTo = () => {}, onFind = () => {}, extraQuery = () => ({}) }) {
+export function createDataPanel({ shared, api, onShow, showError, onMarks, onDataset, onIsolate, onFlyTo, onFind, extraQuery }) {
+  const table = () => /** @type {HTMLTableElement} */ ($("elements"));
   let pickedId = null;
   let rows = [];  // statistics of the listed elements
   let sort = "id", order = "asc";
@@ -40,7 +41,7 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
     const page = await api.elements(shared.dataset, q);
     rows = page.elements;
     $("element-count").textContent = `${page.total} listed`;
-    const body = $("elements").tBodies[0];
+    const body = table().tBodies[0];
     body.innerHTML = "";
     const shown = new Set(shared.elements === "all" ? [] : shared.elements);
     for (const s of page.elements) {
@@ -60,7 +61,7 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
       });
       body.append(tr);
     }
-    for (const th of $("elements").tHead.rows[0].cells) {
+    for (const th of table().tHead.rows[0].cells) {
       th.classList.toggle("sorted", th.dataset.sort === sort);
       th.classList.toggle("asc", order === "asc");
     }
@@ -77,7 +78,7 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
   function showElements(selection) {
     shared.elements = selection;
     onMarks(selection, pickedId);
-    for (const tr of $("elements").tBodies[0].rows) {
+    for (const tr of table().tBodies[0].rows) {
       tr.classList.toggle("shown", selection === "all" || selection.includes(Number(tr.dataset.id)));
     }
     onShow();
@@ -125,7 +126,7 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
     await setFilters(null).catch((e) => showError(e.message));
     onShow();
   });
-  for (const th of $("elements").tHead.rows[0].cells) {
+  for (const th of table().tHead.rows[0].cells) {
     if (!th.dataset.sort) continue;
     th.addEventListener("click", () => {
       order = sort === th.dataset.sort && order === "asc" ? "desc" : "asc";
@@ -139,7 +140,8 @@ export function createDataPanel({ shared, api, onShow, showError, onMarks = () =
   $("show-all").addEventListener("click", () => showElements("all"));
   $("find-id").addEventListener("keydown", (e) => { if (e.key === "Enter") onFind($("find-id").value.trim()); });
   $("show-selected").addEventListener("click", () => {
-    const ids = [...$("elements").tBodies[0].rows].filter((tr) => tr.cells[0].firstChild.checked).map((tr) => Number(tr.dataset.id));
+    const ids = [...table().tBodies[0].rows].filter((tr) => /** @type {HTMLInputElement} */ (tr.cells[0].firstChild).checked)
+      .map((tr) => Number(tr.dataset.id));
     if (ids.length) showElements(ids);
   });
 

@@ -1,3 +1,4 @@
+// @ts-check
 // Going to one element: "fly to" fits the camera to the element's bounding sphere (from its
 // samples: the centres and the larger radius) while keeping the view's direction; the search
 // box finds an element by id and flies to it.

@@ -1,3 +1,4 @@
+// @ts-check
 // The live view's connection (protocol/session.md): a session on the server, its frames over
 // the WebSocket, and, when the WebSocket cannot connect, the MJPEG stream of the same session
 // read with fetch(). Frames are decoded off the main thread (createImageBitmap). After a lost

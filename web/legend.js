@@ -1,3 +1,4 @@
+// @ts-check
 // The colour legend over the view: shown whenever colour encodes a quantity. Its range is what
 // the frame's header reports (the shown elements' least and greatest value, over elements or
 // over their samples for a quantity along them), its colours

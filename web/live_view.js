@@ -1,3 +1,4 @@
+// @ts-check
 // The live view's canvas: pointer, touch, wheel and keys steer the camera, a click picks, the
 // canvas follows the window, and arriving frames are drawn into it. Between frames, while the
 // camera moves, the newest frame is re-projected to it (reprojection.js) in a canvas laid over
@@ -17,7 +18,7 @@ import { Reprojector } from "./reprojection.js";
 // reprojecting() says whether the user wants the view re-projected between frames.
 export function createLiveView({ shared, api, camera, send, cameraSent, onCameraMoved, sendSettings, maxPixels,
   sceneFields, onPicked, showError, shortcuts, reprojecting }) {
-  const canvas = $("view");
+  const canvas = /** @type {HTMLCanvasElement} */ ($("view"));
   const ctx2d = canvas.getContext("2d");
   const overlay = $("reprojected");
   const reprojector = Reprojector.create(overlay);
@@ -190,7 +191,8 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
   }
 
   window.addEventListener("keydown", (e) => {
-    if (e.target.tagName === "INPUT" || e.target.tagName === "SELECT") return;
+    const target = /** @type {HTMLElement} */ (e.target);
+    if (target.tagName === "INPUT" || target.tagName === "SELECT") return;
     const step = 12;
     const keys = {
       ...shortcuts, f: fit,

@@ -1,3 +1,4 @@
+// @ts-check
 // Named views: a view (its URL hash: data set, selection or brush, camera) saved under a name
 // in this browser's storage, listed for the data set, each a link that reopens it.
 import { $ } from "./dom.js";

@@ -1,3 +1,4 @@
+// @ts-check
 // The camera the user steers: an orbit around a target (azimuth and elevation about +z, a
 // distance), turned into the server's camera JSON (protocol/camera.md). Drag orbits, shift- or
 // right-drag pans in the view plane, the wheel zooms.

@@ -1,3 +1,4 @@
+// @ts-check
 // The region panel: cutting into a population and selecting by place. A clipping plane or slab
 // (across x, y, z or the view direction, moved by a slider over the data set's extent) is a
 // render setting: the server clips every ray, so elements the plane crosses are cut through,

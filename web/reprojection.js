@@ -1,3 +1,4 @@
+// @ts-check
 // Between server frames, the newest frame re-projected to the camera the user has moved to, at
 // display rate (protocol/session.md, "Depth"): the frame's depth section gives every texel's
 // distance along its ray, so each texel becomes a point in the world; neighbouring texels form

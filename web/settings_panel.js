@@ -1,3 +1,4 @@
+// @ts-check
 // The settings panel: how the scene is drawn and encoded. It also builds the scene and settings
 // messages, because every other part that talks to the server needs the same fields.
 import { $ } from "./dom.js";

@@ -1,3 +1,4 @@
+// @ts-check
 // The statistics panel: the data set's elements as points of linear length l against scalar
 // difference Δφ (the joint distribution P(l, Δφ) of Wang and Peters), with both marginal
 // histograms, linked to the view. Dragging a box over the plot brushes the elements inside it
@@ -5,6 +6,7 @@
 // elements shown and the one picked are marked. Drawn with uPlot, served from /vendor/
 // (deploy/web-vendor/package.json).
 import { $ } from "./dom.js";
+// @ts-expect-error: served from /vendor/ (BUILD_DIR/web-vendor), outside the tree the checker reads
 import uPlot from "./vendor/uplot/uPlot.esm.js";
 const STRIP = 44;  // CSS px of each marginal histogram, above and right of the points
 const BINS = 40;
@@ -153,7 +155,7 @@ export function createStatisticsPanel({ api, onBrush, showError }) {
         if (shownAt[k] !== null) marked[b] += 1;
       });
       const peak = Math.max(1, ...all);
-      for (const [counts, color] of [[all, COLORS.all], [marked, COLORS.shown]]) {
+      for (const [counts, color] of /** @type {[number[], string][]} */ ([[all, COLORS.all], [marked, COLORS.shown]])) {
         ctx.fillStyle = color;
         counts.forEach((c, b) => {
           if (!c) return;
@@ -210,9 +212,10 @@ export function createStatisticsPanel({ api, onBrush, showError }) {
     setBrush(null);
     onBrush(null);
   });
+  let resizeTimer = 0;
   window.addEventListener("resize", () => {
-    clearTimeout(draw.timer);
-    draw.timer = setTimeout(draw, 200);
+    clearTimeout(resizeTimer);
+    resizeTimer = setTimeout(draw, 200);
   });
 
   return {

@@ -1,3 +1,4 @@
+// @ts-check
 // The status line under the view and the error banner above it. It also keeps the send times
 // of camera messages, since only the latency readout needs them.
 import { $ } from "./dom.js";

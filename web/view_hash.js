@@ -1,3 +1,4 @@
+// @ts-check
 // The URL hash that reopens a view, in both directions: ds=NAME&el=all|1,2,3&br=l0,l1,d0,d1
 // &bx=x0,y0,z0,x1,y1,z1&ctx=faint&cut=mode,nx,ny,nz,at,flip,thickness,selects
 // &cam=tx,ty,tz,dist,az,el,fovy. A brush, a box or a cut's slab that selects say whose elements
@@ -18,6 +19,7 @@ export function parseViewHash(hash) {
   const h = new URLSearchParams(hash.replace(/^#/, ""));
   const br = numbers(h.get("br"), 4);
   const el = h.get("el");
+  /** @type {"all" | number[]} */
   let elements = "all";
   if (el && el !== "all") {
     const ids = el.split(",").filter((s) => /^\d+$/.test(s)).map(Number).filter(Number.isSafeInteger);

@@ -1,3 +1,4 @@
+// @ts-check
 // What the view shows over the frames to keep a user oriented: an axis triad (x, y, z as the
 // camera sees them), a scale bar in cells and physical units, and wireframe boxes (the selection
 // box, the data set's domain), all redrawn from the page's camera as it moves, so they follow
@@ -25,7 +26,8 @@ function boxEdges(b) {
 // viewHeight(): CSS pixels of the view; cellSize(): a cell's physical edge (1: cells only);
 // boxes(): the wireframes to draw, [{ box: {lo, hi}, color, name }].
 export function createViewOverlay({ viewHeight, cellSize = () => 1, boxes = () => [] }) {
-  const triad = $("triad"), bar = $("scale-bar"), wires = $("region-overlay");
+  const canvas = (id) => /** @type {HTMLCanvasElement} */ ($(id));
+  const triad = canvas("triad"), bar = $("scale-bar"), wires = canvas("region-overlay");
   let last = null;
 
   // Edges with an end behind the camera are left out (the boxes are small against the view).

@@ -1,3 +1,4 @@
+// @ts-check
 // The view's state: what more than one panel reads or changes, and the URL hash that reopens
 // it, in both directions. changed() says that something a link keeps has changed; the hash is
 // written 150 ms after the last change (a drag changes it at every step), and the body's
