@@ -281,6 +281,7 @@ async function openView(v) {
     showError(`The link names a data set this server does not have: "${v.dataset}".`);
     return;
   }
+  view.changed();  // settled again only once a frame of the opened view has come
   const before = shared.dataset;
   readHash(v);
   const newDataset = shared.dataset !== before;

@@ -24,6 +24,12 @@ def sphere(server, dataset, element):
     return centre, radius
 
 
+def wait_shown(page, ids):
+    """Until the element table marks exactly IDS (strings) as shown."""
+    page.wait_for_function("ids => JSON.stringify([...document.querySelectorAll('#elements tbody tr.shown')]"
+                           ".map(r => r.dataset.id)) === JSON.stringify(ids)", arg=ids)
+
+
 def wait_camera_change(page, old):
     wait_hash(page, f"!location.hash.includes({old!r})")
 
@@ -116,14 +122,13 @@ def test_a_named_view_link_restores_camera_and_selection(page, server):
     page.keyboard.press("ArrowLeft")
     page.evaluate("window.pageOpenedOnce = true")  # gone if the page were loaded again
     link.click()
-    page.wait_for_function("Number(document.querySelector('#view').dataset.frames || 0) > 0")
+    # The page opens the view: the table shows its element, then its frames come.
+    el = re.search(r"el=([^&]*)", saved).group(1)
+    wait_shown(page, [el])
     wait_settled(page)
     wait_hash(page)
     assert urllib.parse.unquote(page.evaluate("location.hash")) == urllib.parse.unquote(saved)
     assert page.evaluate("window.pageOpenedOnce === true"), "the named view reloaded the page"
-    el = re.search(r"el=([^&]*)", saved).group(1)
-    shown = page.eval_on_selector_all("#elements tbody tr.shown", "rs => rs.map(r => r.dataset.id)")
-    assert shown == [el]
     # Listed for its data set only.
     page.select_option("#dataset", "helix")
     page.wait_for_function("location.hash.includes('ds=helix')")
@@ -141,16 +146,17 @@ def test_a_hash_changed_from_outside_opens_its_view_in_the_page(page, server):
     cam = "0,0,0,40,0.5,0.3,45"
     page.evaluate(f"location.hash = '#ds=helix&el={element}&cam={cam}'")
     page.wait_for_function("document.querySelector('#dataset').value === 'helix'")
+    wait_shown(page, [element])
     wait_settled(page)
     wait_hash(page)
     assert hash_part(page, "ds") == "helix"
     assert hash_part(page, "el") == element
     assert urllib.parse.unquote(hash_part(page, "cam")) == cam
-    shown = page.eval_on_selector_all("#elements tbody tr.shown", "rs => rs.map(r => r.dataset.id)")
-    assert shown == [element]
-    # Back: the first view again, in the same page.
+    # Back: the first view again, in the same page (every element of the population shown).
     page.go_back()
     page.wait_for_function("document.querySelector('#dataset').value === 'population'")
+    page.wait_for_function("document.querySelectorAll('#elements tbody tr').length > 1 && "
+                           "[...document.querySelectorAll('#elements tbody tr')].every(r => r.classList.contains('shown'))")
     wait_settled(page)
     wait_hash(page)
     assert urllib.parse.unquote(page.evaluate("location.hash")) == urllib.parse.unquote(first)
