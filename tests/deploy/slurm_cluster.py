@@ -1,17 +1,14 @@
 """A single-node Slurm (Debian's slurm-wlm with munge) configured and started in a temporary
 folder, for the tests of deploy/slurm/: munged on its own socket, slurmctld and slurmd on free
-ports, one partition of this machine's CPUs. Stopped (daemons killed) afterwards."""
+ports below the ephemeral range (tests/listen_ports.py), one partition of this machine's CPUs.
+Stopped (daemons killed) afterwards."""
 import os
 import pathlib
 import socket
 import subprocess
 import time
 
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+from listen_ports import listen_ports
 
 
 class SlurmCluster:
@@ -31,6 +28,7 @@ class SlurmCluster:
         subprocess.run(["munged", f"--key-file={key}", f"--socket={d / 'munge.sock'}", f"--pid-file={d / 'munged.pid'}",
                         f"--log-file={d / 'munged.log'}", f"--seed-file={d / 'munge.seed'}", "--force"],
                        check=True, capture_output=True, timeout=30)
+        ctld_port, slurmd_port = listen_ports(2)
         self.conf.write_text(f"""ClusterName=detest
 SlurmctldHost={host}
 SlurmUser=root
@@ -38,8 +36,8 @@ SlurmdUser=root
 AuthType=auth/munge
 AuthInfo=socket={d / 'munge.sock'}
 CredType=cred/munge
-SlurmctldPort={free_port()}
-SlurmdPort={free_port()}
+SlurmctldPort={ctld_port}
+SlurmdPort={slurmd_port}
 StateSaveLocation={d / 'state'}
 SlurmdSpoolDir={d / 'spool'}
 SlurmctldPidFile={d / 'slurmctld.pid'}

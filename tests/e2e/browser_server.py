@@ -3,18 +3,13 @@ import os
 import pathlib
 import re
 import signal
-import socket
 import subprocess
 import time
 
+from listen_ports import listen_ports
+
 REPO = pathlib.Path(__file__).resolve().parents[2]
 TOKEN = "e2e0e2e0e2e0e2e0e2e0e2e0e2e0e2e0"
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def helix_folder(build_dir, folder: pathlib.Path) -> pathlib.Path:
@@ -64,7 +59,7 @@ class NginxFront:
     prefix and a self-signed certificate made here substituted), TLS on one port of its own."""
 
     def __init__(self, folder: pathlib.Path, prefix: str):
-        self.dir, self.prefix, self.port = folder, prefix, free_port()
+        self.dir, self.prefix, self.port = folder, prefix, listen_ports(1)[0]
         self.dir.mkdir()
         self.proc = None
 

@@ -5,7 +5,8 @@ import re
 
 from PIL import Image
 
-from browser_server import TOKEN, free_port
+from browser_server import TOKEN
+from listen_ports import listen_ports
 from page_state import canvas_digest, canvas_stats, frames, hash_part, open_view, wait_frames, wait_hash, wait_settled
 
 
@@ -82,7 +83,7 @@ def test_frames_come_back_after_a_server_restart(page, server):
 
 
 def test_mjpeg_fallback_when_the_websocket_port_is_closed(page, server, shots):
-    closed = free_port()
+    closed = listen_ports(1)[0]
 
     def config(route):
         response = route.fetch()

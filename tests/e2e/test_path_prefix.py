@@ -9,7 +9,7 @@ import urllib.request
 
 import pytest
 
-from browser_server import TOKEN, Server, free_port, helix_folder
+from browser_server import TOKEN, Server, helix_folder
 
 PREFIX = "/rnode/node17/8080"
 
@@ -53,11 +53,12 @@ class ProxyHandler(http.server.BaseHTTPRequestHandler):
 @pytest.fixture()
 def prefixed(build_dir, tmp_path):
     data = helix_folder(build_dir, tmp_path / "data")
-    proxy_port = free_port()
+    proxy = PrefixProxy(0, None)  # bound here, to a port of its own
+    proxy_port = proxy.server_address[1]
     server = Server(build_dir, data, tmp_path / "jobs")
     server.args += ["--allow-origin", f"http://127.0.0.1:{proxy_port}"]  # the page's origin is the proxy's
     server.start()
-    proxy = PrefixProxy(proxy_port, server.url)
+    proxy.upstream = server.url
     threading.Thread(target=proxy.serve_forever, daemon=True).start()
     yield f"http://127.0.0.1:{proxy_port}{PREFIX}/"
     proxy.shutdown()
