@@ -91,19 +91,36 @@ TEST(SpatialRegion, ABandKeepsThePlanesSideOrTheSlab) {
 }
 
 TEST(SpatialRegion, RayIntervalIsWhereTheRayIsInTheBand) {
-  // Fresh random rays and bands: points just inside [t0, t1] are in the band, just outside not
-  // (long double reference of the signed distance).
+  // Fresh random rays and bands, and rays nearly parallel to the plane: points just inside
+  // [t0, t1] are in the band, just outside not (long double reference of the signed distance).
+  // "Just" is as far as the double set-up can place an end: its slope d·n is rounded by about
+  // ε·Σ|dᵢnᵢ|, which moves s(t) by t times that, far more than a fixed step of t when d·n is
+  // tiny (DE_TEST_SEED=3007873267 once stepped 10⁻⁶ past t1 = 2.6·10⁶ with d·n = 5·10⁻⁶).
   std::mt19937_64 rng(test_seed());
-  std::uniform_real_distribution<double> u(-10, 10);
+  std::uniform_real_distribution<double> u(-10, 10), log_tilt(-7, -3);
   int cut = 0;
-  for (int trial = 0; trial < 20000; ++trial) {
-    const Vec3d o{u(rng), u(rng), u(rng)}, d{u(rng), u(rng), u(rng)};
+  for (int trial = 0; trial < 24000; ++trial) {
+    const Vec3d o{u(rng), u(rng), u(rng)};
+    Vec3d d{u(rng), u(rng), u(rng)};
     const PlaneBand band = trial % 2 ? clip_band({u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)})
                                      : clip_band({u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, 0.1 + std::fabs(u(rng)));
+    if (trial >= 20000) {  // nearly parallel: d·n a fraction 10⁻⁷ to 10⁻³ of |d|
+      d = d - dot(d, band.normal) * band.normal + std::pow(10.0, log_tilt(rng)) * length(d) * band.normal;
+    }
     const RayInterval in = ray_band_interval(o, d, band);
     const auto distance = [&](long double t) {
       const LVec p = LVec(o) + t * LVec(d);
       return (p.x - band.point.x) * band.normal.x + (p.y - band.point.y) * band.normal.y + (p.z - band.point.z) * band.normal.z;
+    };
+    const double slope = std::fabs(dot(d, band.normal));
+    const double slope_error = 4 * std::numeric_limits<double>::epsilon() *
+                               (std::fabs(d.x * band.normal.x) + std::fabs(d.y * band.normal.y) + std::fabs(d.z * band.normal.z));
+    // A step of t past an end that moves s(t) beyond the set-up's rounding there.
+    const auto finite = [](double v) { return std::isfinite(v) ? std::fabs(v) : 0.0; };
+    const auto step_past = [&](double t) {
+      const double s_error = std::fabs(t) * slope_error + 4 * std::numeric_limits<double>::epsilon() *
+                                                              (length(o - band.point) + finite(band.lo) + finite(band.hi));
+      return 1e-6 + 2 * s_error / slope;
     };
     const long double tol = 1e-9L;
     if (in.empty()) {
@@ -120,11 +137,11 @@ TEST(SpatialRegion, RayIntervalIsWhereTheRayIsInTheBand) {
     EXPECT_GE(distance(mid), band.lo - tol);
     EXPECT_LE(distance(mid), band.hi + tol);
     if (in.t0 > 0) {
-      const long double s = distance(in.t0 - 1e-6L);
+      const long double s = distance(in.t0 - step_past(in.t0));
       EXPECT_TRUE(s < band.lo || s > band.hi) << trial;
     }
     if (std::isfinite(in.t1)) {
-      const long double s = distance(in.t1 + 1e-6L);
+      const long double s = distance(in.t1 + step_past(in.t1));
       EXPECT_TRUE(s < band.lo || s > band.hi) << trial;
     }
   }
