@@ -277,11 +277,15 @@ void expect_far_copy_as_precise(const std::string& label, const CloseUp& cu, con
   // scene's floats (measured: the same depth errors to the last digit, median 3.3e-8, max 1.5e-7
   // on the helix). A float origin 10⁵ cells out rounded them differently: up to 73× the origin's
   // largest depth error at grazing pixels. So the far scene must match the origin scene.
+  // The largest errors may differ by one float step: a far element's samples c + d hold c to
+  // 2⁻³⁵ only (doubles near 10⁵), which can flip the float rounding of a local coordinate
+  // (DE_TEST_SEED=945184605: largest relative depth error 1.59e-7 far against 1.34e-7 near).
+  const double one_float_step = std::numeric_limits<float>::epsilon();
   EXPECT_LT(near_figures.max_error(), 1e-5);
-  EXPECT_LE(far_figures.max_error(), 1.01 * near_figures.max_error() + 1e-12);
+  EXPECT_LE(far_figures.max_error(), near_figures.max_error() + one_float_step);
   EXPECT_LE(far_figures.median_error(), 1.01 * near_figures.median_error() + 1e-12);
-  EXPECT_LE(far_figures.max_offset(), 1.01 * near_figures.max_offset() + 1e-12);
-  EXPECT_LE(far_own.max_error(), 1.01 * near_figures.max_error() + 1e-12);
+  EXPECT_LE(far_figures.max_offset(), near_figures.max_offset() + one_float_step);
+  EXPECT_LE(far_own.max_error(), near_figures.max_error() + one_float_step);
   // World points come back in double: the far hit minus d is the near one, and where the two
   // depths differ (at grazing hits) the points differ by no more than that.
   EXPECT_LT(worst_point, 1e-4);
