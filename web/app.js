@@ -132,12 +132,8 @@ const data = createDataPanel({
     }
   },
   onDataset: () => {
-    shared.highlight = null;
-    shared.picked = null;
-    shared.detail = null;
-    views.list();
+    forgetDataset();
     shared.brush = null;
-    region.reset();
     loadDetail();
     if (stats) {
       stats.setBrush(null);
@@ -201,6 +197,14 @@ async function applySelection() {
   }
 }
 
+// What belonged to the data set shown before: its pick, highlight, details, box and views.
+function forgetDataset() {
+  shared.highlight = null;
+  shared.picked = null;
+  shared.detail = null;
+  region.reset();
+  views.list();
+}
 // The data set's details (bounds for the cut and the box, the metadata's domain).
 async function loadDetail() {
   const name = shared.dataset;
@@ -287,11 +291,7 @@ async function openView(v) {
   const newDataset = shared.dataset !== before;
   if (newDataset) {
     $("dataset").value = shared.dataset;
-    shared.highlight = null;
-    shared.picked = null;
-    shared.detail = null;
-    region.reset();
-    views.list();
+    forgetDataset();
     await loadDetail();
   }
   await applyLinked(newDataset);
