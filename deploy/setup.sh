@@ -16,7 +16,8 @@ debian_packages=(
   libembree-dev libtbb-dev                           # ray tracing kernels, parallel tiles
   libturbojpeg0-dev libopenimageio-dev               # JPEG frames; PNG, EXR, TIFF images
   libcli11-dev                                       # command-line parsing
-  libhdf5-dev libfftw3-dev                           # scalar fields and trajectory files; synthetic turbulence
+  libhdf5-openmpi-dev libfftw3-dev                   # scalar fields and trajectory files (parallel HDF5); synthetic turbulence
+  openmpi-bin libopenmpi-dev                         # distributed extraction (mpirun; tests run it oversubscribed)
   libcpp-httplib-dev                                 # the server's REST API, static files, MJPEG
   libboost-dev                                       # Boost.Beast: the server's WebSocket endpoint
   libarchive-dev                                     # batch-job frame archives (tar)

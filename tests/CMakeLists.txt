@@ -27,3 +27,4 @@ find_library(DE_FFTW_THREADS fftw3_threads REQUIRED)
 target_link_libraries(de-bench-dns PRIVATE ${DE_FFTW_THREADS} fftw3)
 
 add_subdirectory(unit)
+add_subdirectory(mpi)

@@ -2,6 +2,7 @@
 
 #include "approx/extract/extremum_registry.h"
 #include "approx/extract/known_end_cells.h"
+#include "approx/extract/level_tracing.h"
 
 #include "core/util/random.h"
 
@@ -21,84 +22,10 @@ namespace de {
 namespace {
 
 // Whole periods between an unwrapped end point and the extremum's folded position.
-std::array<int, 3> periods_of(const ScalarField& f, const Vec3d& end, const Vec3d& canonical) {
+std::array<int, 3> periods_of(const GridShape& f, const Vec3d& end, const Vec3d& canonical) {
   if (!f.periodic) return {0, 0, 0};
   const Vec3d d = end - canonical;
   return {int(std::lround(d.x / f.dims[0])), int(std::lround(d.y / f.dims[1])), int(std::lround(d.z / f.dims[2]))};
-}
-
-// What the parallel loops of all levels count.
-struct TraceCounts {
-  std::atomic<std::uint64_t> done{0}, merged{0}, steps{0};
-};
-
-// Both trajectories of every grid point on the lattice with the given stride, in parallel. With
-// `known` (a finer level) only the points not on the coarser lattice, done before, and their
-// trajectories stop where the ends of the coarser lattice's cells are known; without (the
-// coarsest level) all of them, traced in full.
-void trace_level(const GradientField& g, const ExtractionSettings& s, int stride, const KnownEnds* known_down,
-                 const KnownEnds* known_up, std::vector<GridPointEnds>& ends, TraceCounts& counts) {
-  const ScalarField& f = g.field();
-  const int m[3] = {(f.dims[0] - 1) / stride + 1, (f.dims[1] - 1) / stride + 1, (f.dims[2] - 1) / stride + 1};
-  const std::size_t points = std::size_t(m[0]) * m[1] * m[2];
-  const bool skip_coarser = known_down != nullptr;
-  std::mutex progress_lock;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points, 256), [&](const tbb::blocked_range<std::size_t>& r) {
-    std::uint64_t traced = 0, stopped = 0, taken = 0;
-    for (std::size_t n = r.begin(); n != r.end(); ++n) {
-      const int i = stride * int(n % m[0]), j = stride * int((n / m[0]) % m[1]), k = stride * int(n / (std::size_t(m[0]) * m[1]));
-      if (skip_coarser && (i | j | k) % (2 * stride) == 0) continue;
-      const Vec3d start{double(i), double(j), double(k)};
-      const std::uint64_t key = seed_key(f, i, j, k);
-      const TrajectoryEnd down = known_down ? follow_gradient(g, start, -1, s.trajectory, key, *known_down)
-                                            : follow_gradient(g, start, -1, s.trajectory, key);
-      const TrajectoryEnd up = known_up ? follow_gradient(g, start, +1, s.trajectory, key ^ 0xA5A5A5A5ull, *known_up)
-                                        : follow_gradient(g, start, +1, s.trajectory, key ^ 0xA5A5A5A5ull);
-      ends[f.index(i, j, k)] = {Vec3f(down.position), Vec3f(up.position), down.reached, up.reached};
-      ++traced;
-      stopped += down.merged + up.merged;
-      taken += std::uint64_t(down.steps) + std::uint64_t(up.steps);
-    }
-    counts.merged += stopped;
-    counts.steps += taken;
-    const std::uint64_t now = counts.done += traced;
-    if (s.progress && progress_lock.try_lock()) {
-      s.progress(double(now) / double(f.size()));
-      progress_lock.unlock();
-    }
-  });
-}
-
-// Phase 1: where every grid point's two trajectories end. Level by level, coarse to fine (see
-// ExtractionSettings::merge_levels): each level only reads the ends of the levels before it,
-// which are complete, so the ends do not depend on the threads. The merged trajectories and
-// the steps taken go into `result`.
-std::vector<GridPointEnds> trace_all_grid_points(const GradientField& g, const ExtractionSettings& s, ExtractionResult& result) {
-  const ScalarField& f = g.field();
-  std::vector<GridPointEnds> ends(f.size());
-  TraceCounts counts;
-  const int levels = std::clamp(s.merge_levels, 1, 8);
-  // Corner ends of one extremum agree to ~1e-9 cells after Newton refinement, and to float
-  // rounding after storage; unrefined ends (on a non-periodic face) less well. Half the merge
-  // radius keeps a cell's corners within what the registry would call one extremum.
-  const double tolerance = 0.5 * s.merge_radius;
-  tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    for (int level = levels - 1; level >= 0; --level) {
-      const int stride = 1 << level;
-      if (level == levels - 1) {
-        trace_level(g, s, stride, nullptr, nullptr, ends, counts);
-        continue;
-      }
-      const KnownEndCells down(f, ends, 2 * stride, -1, tolerance), up(f, ends, 2 * stride, +1, tolerance);
-      trace_level(g, s, stride, &down, &up, ends, counts);
-    }
-  });
-  // try_lock may skip the last chunk's report; the bar must still end at 100%.
-  if (s.progress) s.progress(1.0);
-  result.merged = counts.merged;
-  result.steps = counts.steps;
-  return ends;
 }
 
 struct SeedResult {
@@ -123,24 +50,28 @@ bool same_key(const Key& a, const Key& b) {
   return a.min == b.min && a.max == b.max && a.p0 == b.p0 && a.p1 == b.p1 && a.p2 == b.p2;
 }
 
-Vec3d physical(const ScalarField& f, const Vec3d& p) { return {p.x * f.spacing.x, p.y * f.spacing.y, p.z * f.spacing.z}; }
+Vec3d physical(const GridShape& f, const Vec3d& p) { return {p.x * f.spacing.x, p.y * f.spacing.y, p.z * f.spacing.z}; }
 
 }  // namespace
 
-std::uint64_t seed_key(const ScalarField& f, int i, int j, int k) { return f.index(i, j, k) * kGoldenGamma + 1; }
+std::uint64_t seed_key(const GridShape& f, int i, int j, int k) { return f.index(i, j, k) * kGoldenGamma + 1; }
+
+int merge_alignment(const ExtractionSettings& s) { return 1 << (std::clamp(s.merge_levels, 1, 8) - 1); }
 
 ExtractionResult extract_dissipation_elements(const ScalarField& f, const ExtractionSettings& s) {
   if (const std::string bad = check_field(f); !bad.empty()) throw std::invalid_argument("scalar field: " + bad);
   const GradientField g(f);
-  ExtremumRegistry registry(g, s.merge_radius);
-  const std::uint64_t total = f.size();
-  ExtractionResult result;
-  std::vector<GridPointEnds> ends = trace_all_grid_points(g, s, result);
+  return extract_dissipation_elements(Communicator::self(), g, SlabDecomposition(f, 1, merge_alignment(s)), s);
+}
 
-  // Phase 2, in seed order: end points to extrema (a few distance tests a seed). Merged
-  // trajectories copy their end, so runs of grid points share one: the registry would answer
-  // an end the same as the one before it (nothing was added in between but that answer).
-  std::vector<SeedResult> seeds(f.size());
+namespace {
+
+// Phase 2, in seed order: end points to extrema (a few distance tests a seed), on the rank's
+// own grid points, with the registry as the ranks before it left it. Merged trajectories copy
+// their end, so runs of grid points share one: the registry would answer an end the same as
+// the one before it (nothing was added in between but that answer).
+std::vector<SeedResult> register_ends(const GridShape& f, const std::vector<GridPointEnds>& ends, ExtremumRegistry& registry) {
+  std::vector<SeedResult> seeds(ends.size());
   struct Answer {
     Vec3f end;
     std::int32_t id = -1;
@@ -155,7 +86,7 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
     canonical = last.canonical;
     return last.id;
   };
-  for (std::size_t n = 0; n < f.size(); ++n) {
+  for (std::size_t n = 0; n < ends.size(); ++n) {
     if (!ends[n].reached()) continue;
     const Vec3d down(ends[n].down), up(ends[n].up);
     Vec3d cmin, cmax;
@@ -165,18 +96,44 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
     const auto kmin = periods_of(f, down, cmin), kmax = periods_of(f, up, cmax);
     for (int a = 0; a < 3; ++a) out.periods[a] = std::int16_t(kmax[a] - kmin[a]);
   }
-  ends = {};
+  return seeds;
+}
 
-  std::vector<std::int32_t> renumber;
-  result.extrema = registry.take(renumber);
-  result.trajectories = 2 * total;
-  for (SeedResult& r : seeds) {
-    if (r.min < 0) continue;
-    r.min = renumber[std::size_t(r.min)];
-    r.max = renumber[std::size_t(r.max)];
-  }
+// The registry passes from rank to rank in seed order; the last rank's is everyone's.
+std::vector<ExtremumRegistry::Added> register_in_rank_order(const Communicator& comm, const GridShape& f, double radius,
+                                                            const std::vector<GridPointEnds>& ends,
+                                                            std::vector<SeedResult>& seeds) {
+  ExtremumRegistry registry(f, radius);
+  const int rank = comm.rank(), last = comm.size() - 1;
+  if (rank > 0) registry.add_all(values_of<ExtremumRegistry::Added>(comm.receive(rank - 1)));
+  seeds = register_ends(f, ends, registry);
+  const Bytes mine = bytes_of(registry.added());
+  if (rank < last) comm.send(rank + 1, mine);
+  return values_of<ExtremumRegistry::Added>(comm.broadcast(mine, last));
+}
 
-  // DEs: one per (min, max, periods) key, numbered in key order (independent of scheduling).
+// φ at each extremum, from the rank that holds it.
+void fill_values(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
+                 std::vector<Extremum>& extrema) {
+  struct Value {
+    std::uint64_t at;
+    double value;
+  };
+  std::vector<Value> mine;
+  for (std::size_t n = 0; n < extrema.size(); ++n)
+    if (slabs.owner(plane_of(g.field(), extrema[n].position.z)) == comm.rank()) mine.push_back({n, g.value(extrema[n].position)});
+  for (const Bytes& from : comm.all_gather(bytes_of(mine)))
+    for (const Value& v : values_of<Value>(from)) extrema[std::size_t(v.at)].value = v.value;
+}
+
+// Grid points per DE key, over all ranks, in key order.
+struct KeyCount {
+  std::int32_t min, max;
+  std::int16_t p0, p1, p2, unused;
+  std::uint64_t count;
+};
+
+std::map<Key, std::uint64_t> count_keys(const Communicator& comm, const std::vector<SeedResult>& seeds) {
   // Grid points next to each other mostly share their DE: the last key's entry is kept, which
   // spares most of the map lookups.
   std::map<Key, std::uint64_t> counts;
@@ -187,10 +144,54 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
     if (last_count == counts.end() || !same_key(last_count->first, key)) last_count = counts.try_emplace(key, 0).first;
     ++last_count->second;
   }
+  if (comm.size() == 1) return counts;
+  std::vector<KeyCount> mine;
+  for (const auto& [k, c] : counts) mine.push_back({k.min, k.max, k.p0, k.p1, k.p2, 0, c});
+  std::map<Key, std::uint64_t> all;
+  for (const Bytes& from : comm.all_gather(bytes_of(mine)))
+    for (const KeyCount& k : values_of<KeyCount>(from)) all[Key{k.min, k.max, k.p0, k.p1, k.p2}] += k.count;
+  return all;
+}
+
+}  // namespace
+
+ExtractionResult extract_dissipation_elements(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
+                                              const ExtractionSettings& s) {
+  const GridShape& f = g.field();
+  if (slabs.ranks() != comm.size()) throw std::invalid_argument("extraction: the slabs are not one per rank");
+  if (comm.size() > 1 && !(s.trajectory.step > 0 && s.trajectory.step <= 0.5))
+    throw std::invalid_argument("extraction: a distributed run needs RK4 steps of at most half a cell (the ghost planes)");
+  ExtractionResult result;
+  TraceCounts counts;
+  std::vector<GridPointEnds> ends = trace_all_grid_points(comm, g, slabs, s, counts);
+  result.merged = counts.merged;
+  result.steps = counts.steps;
+  result.handoffs = counts.handoffs;
+  result.most_handoffs = counts.most_hops;
+  result.exchange_rounds = counts.rounds;
+  result.bytes_sent = counts.bytes_sent;
+
+  std::vector<SeedResult> seeds;
+  const auto added = register_in_rank_order(comm, f, s.merge_radius, ends, seeds);
+  ends = {};
+  ExtremumRegistry registry(f, s.merge_radius);
+  registry.add_all(added);
+  std::vector<std::int32_t> renumber;
+  result.extrema = registry.take(renumber);
+  fill_values(comm, g, slabs, result.extrema);
+  result.trajectories = 2 * f.size();
+  for (SeedResult& r : seeds) {
+    if (r.min < 0) continue;
+    r.min = renumber[std::size_t(r.min)];
+    r.max = renumber[std::size_t(r.max)];
+  }
+
+  // DEs: one per (min, max, periods) key, numbered in key order (independent of scheduling).
+  const std::map<Key, std::uint64_t> counts_by_key = count_keys(comm, seeds);
   std::map<Key, std::int32_t> position;
   std::vector<DissipationElement> all;
-  all.reserve(counts.size());
-  for (const auto& [key, count] : counts) {
+  all.reserve(counts_by_key.size());
+  for (const auto& [key, count] : counts_by_key) {
     DissipationElement e;
     e.id = all.size();
     e.min_extremum = key.min;
@@ -217,7 +218,8 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
     kept_at[i] = std::int32_t(result.elements.size());
     result.elements.push_back(e);
   }
-  result.labels.assign(f.size(), -1);
+  result.labels.assign(seeds.size(), -1);
+  result.labels_first = f.plane_size() * std::size_t(slabs.owned(comm.rank()).first);
   auto last_position = position.end();
   for (std::size_t n = 0; n < seeds.size(); ++n) {
     const SeedResult& r = seeds[n];
@@ -229,12 +231,13 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
     if (last_position == position.end() || !same_key(last_position->first, key)) last_position = position.find(key);
     result.labels[n] = kept_at[std::size_t(last_position->second)];
   }
+  result.unassigned = comm.sum(result.unassigned);
   return result;
 }
 
 std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed, const ExtractionResult& r,
                                               std::int32_t element, const TrajectorySettings& s, double spacing) {
-  const ScalarField& f = g.field();
+  const GridShape& f = g.field();
   const Vec3d start{double(seed[0]), double(seed[1]), double(seed[2])};
   const std::uint64_t key = seed_key(f, seed[0], seed[1], seed[2]);
   std::vector<Vec3d> down, up;

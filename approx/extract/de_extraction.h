@@ -12,7 +12,9 @@
 #include <optional>
 #include <vector>
 
+#include "approx/comm/communicator.h"
 #include "approx/extract/gradient_trajectory.h"
+#include "approx/extract/slab_decomposition.h"
 #include "approx/field/scalar_field.h"
 
 namespace de {
@@ -57,15 +59,31 @@ struct ExtractionResult {
   std::vector<Extremum> extrema;
   std::vector<DissipationElement> elements;  // sorted by id
   // Per grid point (x fastest): position in `elements`, or −1 (trajectory failed, or the DE
-  // was filtered out by `crossing`).
+  // was filtered out by `crossing`). On a rank of a distributed extraction, those of its own
+  // planes only, from grid index labels_first.
   std::vector<std::int32_t> labels;
+  std::size_t labels_first = 0;
   std::uint64_t unassigned = 0;  // grid points whose trajectories did not reach an extremum
   std::uint64_t trajectories = 0;
   std::uint64_t merged = 0;  // trajectories that stopped early, taking a known end
   std::uint64_t steps = 0;   // RK4 steps of all trajectories (accepted or not): the work done
+  // Over ranks: trajectories handed from one to another, the most hand-offs of one, the rounds
+  // of exchange that took, and the bytes this rank sent in them.
+  std::uint64_t handoffs = 0, most_handoffs = 0, exchange_rounds = 0, bytes_sent = 0;
 };
 
 ExtractionResult extract_dissipation_elements(const ScalarField& f, const ExtractionSettings& s);
+
+// One rank's part of a distributed extraction, the same result as one process: `g` holds the
+// gradient of slabs.gradient_planes(comm.rank()) (and φ around it), `slabs` cuts the grid into
+// comm.size() slabs aligned to the coarsest merge stride. Collective: every rank calls it. The
+// extrema, elements and counts are the whole extraction's, on every rank; the labels are those
+// of the rank's own planes. Trajectories that leave a slab are handed to the rank that owns
+// where they went, and their ends come back to the rank of their seed.
+ExtractionResult extract_dissipation_elements(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
+                                              const ExtractionSettings& s);
+// The slab alignment for `s`: the coarsest stride of trajectory merging.
+int merge_alignment(const ExtractionSettings& s);
 
 // The full trajectory through grid point `seed` (index coordinates), from its minimum to its
 // maximum, as physical points with φ, in the frame where the DE's minimum is at its
@@ -79,6 +97,6 @@ std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std:
                                               std::int32_t element, const TrajectorySettings& s, double spacing);
 
 // The seed used for kicks at grid point (i, j, k): the same for both passes of extraction.
-std::uint64_t seed_key(const ScalarField& f, int i, int j, int k);
+std::uint64_t seed_key(const GridShape& f, int i, int j, int k);
 
 }  // namespace de

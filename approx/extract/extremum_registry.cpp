@@ -8,11 +8,11 @@ namespace de {
 // Each axis of n cells is cut into equal bins at least max(4, 2·radius) wide, so the ball of
 // the radius around a point meets at most two of them (neighbours, cyclically on a periodic
 // grid). Equal widths matter: a narrower last bin could be skipped by a ball that wraps round.
-ExtremumRegistry::ExtremumRegistry(const GradientField& g, double radius) : g_(g), radius_(radius) {
+ExtremumRegistry::ExtremumRegistry(const GridShape& f, double radius) : f_(f), radius_(radius) {
   const double least = std::max(4.0, 2 * radius);
   std::size_t count = 1;
   for (int a = 0; a < 3; ++a) {
-    const double n = g.field().dims[a];
+    const double n = f.dims[a];
     bins_[a] = std::max(1, int(n / least));
     bin_width_[a] = n / bins_[a];
     count *= std::size_t(bins_[a]);
@@ -21,7 +21,7 @@ ExtremumRegistry::ExtremumRegistry(const GradientField& g, double radius) : g_(g
 }
 
 std::int32_t ExtremumRegistry::find_or_add(const Vec3d& end, bool is_max, Vec3d& canonical) {
-  const Vec3d w = g_.fold(end);
+  const Vec3d w = fold_position(f_, end);
   int near[3][2], count[3];
   for (int a = 0; a < 3; ++a) {
     near[a][0] = bin(w[a] - radius_, a);
@@ -41,11 +41,27 @@ std::int32_t ExtremumRegistry::find_or_add(const Vec3d& end, bool is_max, Vec3d&
     return found;
   }
   const auto id = std::int32_t(list_.size());
-  std::int32_t& head = head_[index(bin(w.x, 0), bin(w.y, 1), bin(w.z, 2))];
-  list_.push_back({w, is_max, head});
-  head = id;
+  insert(w, is_max);
   canonical = w;
   return id;
+}
+
+void ExtremumRegistry::insert(const Vec3d& w, bool is_max) {
+  std::int32_t& head = head_[index(bin(w.x, 0), bin(w.y, 1), bin(w.z, 2))];
+  const auto id = std::int32_t(list_.size());
+  list_.push_back({w, is_max, head});
+  head = id;
+}
+
+std::vector<ExtremumRegistry::Added> ExtremumRegistry::added() const {
+  std::vector<Added> out;
+  out.reserve(list_.size());
+  for (const Entry& e : list_) out.push_back({e.position, e.is_max});
+  return out;
+}
+
+void ExtremumRegistry::add_all(const std::vector<Added>& extrema) {
+  for (const Added& e : extrema) insert(e.position, e.is_max != 0);
 }
 
 std::vector<Extremum> ExtremumRegistry::take(std::vector<std::int32_t>& renumber) const {
@@ -63,15 +79,15 @@ std::vector<Extremum> ExtremumRegistry::take(std::vector<std::int32_t>& renumber
   for (std::int32_t id : order) {
     renumber[std::size_t(id)] = std::int32_t(out.size());
     const Entry& x = list_[std::size_t(id)];
-    out.push_back({x.position, g_.value(x.position), x.is_max});
+    out.push_back({x.position, 0.0, x.is_max});
   }
   return out;
 }
 
 // The bin of coordinate x on an axis: wrapped on a periodic grid, clamped otherwise.
 int ExtremumRegistry::bin(double x, int axis) const {
-  const double n = g_.field().dims[axis];
-  if (g_.field().periodic) x -= n * std::floor(x / n);
+  const double n = f_.dims[axis];
+  if (f_.periodic) x -= n * std::floor(x / n);
   else x = std::clamp(x, 0.0, n - 1);
   return std::min(int(x / bin_width_[axis]), bins_[axis] - 1);
 }
@@ -87,9 +103,9 @@ bool ExtremumRegistry::comes_first(std::int32_t a, std::int32_t b, const Vec3d& 
 int ExtremumRegistry::scan_rank(const Vec3d& at, const Vec3d& w) const {
   int rank = 0;
   for (int axis = 2; axis >= 0; --axis) {
-    const int n = g_.field().dims[axis], from = int(std::floor(w[axis])), cell = int(std::floor(at[axis]));
+    const int n = f_.dims[axis], from = int(std::floor(w[axis])), cell = int(std::floor(at[axis]));
     int offset = -1;  // the first of −1, 0, +1 that reaches the cell (wrapped on a periodic grid)
-    while (offset < 1 && (g_.field().periodic ? ((from + offset) % n + n) % n != cell : from + offset != cell)) ++offset;
+    while (offset < 1 && (f_.periodic ? ((from + offset) % n + n) % n != cell : from + offset != cell)) ++offset;
     rank = 3 * rank + offset + 1;
   }
   return rank;
@@ -97,8 +113,8 @@ int ExtremumRegistry::scan_rank(const Vec3d& at, const Vec3d& w) const {
 
 double ExtremumRegistry::distance(const Vec3d& a, const Vec3d& b) const {
   Vec3d d = a - b;
-  if (g_.field().periodic) {
-    const auto& n = g_.field().dims;
+  if (f_.periodic) {
+    const auto& n = f_.dims;
     d.x -= n[0] * std::round(d.x / n[0]);
     d.y -= n[1] * std::round(d.y / n[1]);
     d.z -= n[2] * std::round(d.z / n[2]);

@@ -1,17 +1,27 @@
 #include "approx/extract/gradient_field.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace de {
 
-GradientField::GradientField(const ScalarField& f) : f_(f), g_(3 * f.size()) {
+GradientField::GradientField(const ScalarField& f) : GradientField(block_of(f, 0, f.dims[2]), 0, f.dims[2]) {}
+
+GradientField::GradientField(FieldBlock phi, int first, int planes) : phi_(std::move(phi)), first_(first), planes_(planes) {
+  const GridShape& f = phi_.shape;
   const int n[3] = {f.dims[0], f.dims[1], f.dims[2]};
   const double h[3] = {f.spacing.x, f.spacing.y, f.spacing.z};
-  for (int k = 0; k < n[2]; ++k)
+  if (planes < 1 || planes > n[2] || (!f.periodic && (first < 0 || first + planes > n[2])))
+    throw std::invalid_argument("GradientField: planes " + std::to_string(first) + " .. " + std::to_string(first + planes - 1) +
+                                " are not in a field of " + std::to_string(n[2]));
+  g_.resize(3 * f.plane_size() * std::size_t(planes));
+  for (int s = 0; s < planes; ++s)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
+        const int k = ((first + s) % n[2] + n[2]) % n[2];
         const int at[3] = {i, j, k};
-        float* out = &g_[3 * f.index(i, j, k)];
+        float* out = &g_[3 * (std::size_t(i) + std::size_t(n[0]) * (std::size_t(j) + std::size_t(n[1]) * s))];
         for (int a = 0; a < 3; ++a) {
           int lo[3] = {i, j, k}, hi[3] = {i, j, k};
           double span = 2 * h[a];
@@ -23,17 +33,21 @@ GradientField::GradientField(const ScalarField& f) : f_(f), g_(3 * f.size()) {
             hi[a] = std::min(at[a] + 1, n[a] - 1);
             span = (hi[a] - lo[a]) * h[a];
           }
-          out[a] = float((f.at(hi[0], hi[1], hi[2]) - f.at(lo[0], lo[1], lo[2])) / span);
+          if (phi_.slot(hi[2]) < 0 || phi_.slot(lo[2]) < 0)
+            throw std::invalid_argument("GradientField: the block of planes " + std::to_string(phi_.first) + " .. " +
+                                        std::to_string(phi_.first + phi_.planes - 1) + " lacks plane " +
+                                        std::to_string(phi_.slot(hi[2]) < 0 ? hi[2] : lo[2]) + " for the gradient");
+          out[a] = float((phi_.at(hi[0], hi[1], hi[2]) - phi_.at(lo[0], lo[1], lo[2])) / span);
         }
       }
 }
 
-Vec3d GradientField::fold(const Vec3d& p) const {
+Vec3d fold_position(const GridShape& f, const Vec3d& p) {
   Vec3d q = p;
   for (int a = 0; a < 3; ++a) {
-    const double n = f_.dims[a];
+    const double n = f.dims[a];
     double& c = a == 0 ? q.x : (a == 1 ? q.y : q.z);
-    if (f_.periodic) c -= n * std::floor(c / n);
+    if (f.periodic) c -= n * std::floor(c / n);
     else c = std::clamp(c, 0.0, n - 1);
   }
   return q;
@@ -41,7 +55,7 @@ Vec3d GradientField::fold(const Vec3d& p) const {
 
 double GradientField::value(const Vec3d& p) const {
   const Cell c = locate(p);
-  auto v = [&](int i, int j, int k) { return f_.at(i, j, k); };
+  auto v = [&](int i, int j, int k) { return phi_.at(i, j, k); };
   const double x00 = v(c.i0, c.j0, c.k0) + c.fx * (v(c.i1, c.j0, c.k0) - v(c.i0, c.j0, c.k0));
   const double x10 = v(c.i0, c.j1, c.k0) + c.fx * (v(c.i1, c.j1, c.k0) - v(c.i0, c.j1, c.k0));
   const double x01 = v(c.i0, c.j0, c.k1) + c.fx * (v(c.i1, c.j0, c.k1) - v(c.i0, c.j0, c.k1));

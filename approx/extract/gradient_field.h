@@ -2,26 +2,41 @@
 // at the grid points (one-sided at the edges of a non-periodic grid), trilinearly interpolated
 // in between. Positions are in index coordinates (grid point (i, j, k) at (i, j, k)); gradients
 // are physical (∂φ/∂x with x = i·dx). On a periodic grid positions may leave the box: they wrap.
+// A rank of a distributed extraction holds the gradient of a run of planes only (its slab and
+// the ghosts a trajectory step can reach, slab_decomposition.h); positions stay those of the
+// whole grid, and asking for a position whose cell it does not hold is a bug of the caller.
 #pragma once
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <vector>
 
-#include "approx/field/scalar_field.h"
+#include "approx/field/field_block.h"
 
 namespace de {
 
+// A position folded into the grid: periodic wrap, or clamped to the edges.
+Vec3d fold_position(const GridShape& f, const Vec3d& p);
+
 class GradientField {
  public:
-  explicit GradientField(const ScalarField& f);
+  explicit GradientField(const ScalarField& f);  // the whole field
+  // The gradient of planes first .. first + planes − 1, from a block that holds φ one plane
+  // beyond them on either side (or up to the face of a non-periodic grid).
+  GradientField(FieldBlock phi, int first, int planes);
+  GradientField(const GradientField&) = delete;  // f_ refers into phi_
+  GradientField& operator=(const GradientField&) = delete;
 
-  const ScalarField& field() const { return f_; }
+  const GridShape& field() const { return f_; }
+  // The planes whose gradient is held.
+  int first_plane() const { return first_; }
+  int planes() const { return planes_; }
   // Trilinear interpolation of φ and of ∇φ at index position p.
   double value(const Vec3d& p) const;
   Vec3d gradient(const Vec3d& p) const;
   // The position folded into the grid: periodic wrap, or clamped to the edges.
-  Vec3d fold(const Vec3d& p) const;
+  Vec3d fold(const Vec3d& p) const { return fold_position(f_, p); }
 
  private:
   struct Cell {
@@ -52,8 +67,10 @@ class GradientField {
   };
 
  private:
-  const ScalarField& f_;
-  std::vector<float> g_;  // 3 per grid point, x fastest
+  FieldBlock phi_;
+  const GridShape& f_ = phi_.shape;
+  int first_ = 0, planes_ = 0;
+  std::vector<float> g_;  // 3 per grid point, x fastest, planes first_ ..
 };
 
 // One axis of GradientField::locate: the cell's lower and upper grid index and the weight of the
@@ -93,7 +110,10 @@ inline void GradientField::gather(const Cell& c, Corners& out) const {
   const std::size_t nx = std::size_t(f_.dims[0]), nxy = nx * std::size_t(f_.dims[1]);
   const std::size_t x[2] = {std::size_t(c.i0), std::size_t(c.i1)};
   const std::size_t y[2] = {std::size_t(c.j0) * nx, std::size_t(c.j1) * nx};
-  const std::size_t z[2] = {std::size_t(c.k0) * nxy, std::size_t(c.k1) * nxy};
+  const int nz = f_.dims[2];
+  const int k0 = plane_slot(c.k0, first_, planes_, nz, f_.periodic), k1 = plane_slot(c.k1, first_, planes_, nz, f_.periodic);
+  assert(k0 >= 0 && k1 >= 0);
+  const std::size_t z[2] = {std::size_t(k0) * nxy, std::size_t(k1) * nxy};
   for (int corner = 0; corner < 8; ++corner) {
     const float* g = &g_[3 * (x[corner & 1] + y[(corner >> 1) & 1] + z[corner >> 2])];
     out[corner][0] = g[0];

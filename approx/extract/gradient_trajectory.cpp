@@ -40,7 +40,9 @@ Vec3d refine_critical_point(const GradientField& g, const Vec3d& start) {
                      (J[0][0] * (J[1][1] * b2 - b1 * J[2][1]) - J[0][1] * (J[1][0] * b2 - b1 * J[2][0]) +
                       b0 * (J[1][0] * J[2][1] - J[1][1] * J[2][0])) /
                          det};
-    if (!isfinite(step) || length(step) > 0.5) break;
+    // Beyond 0.1 cells of the start the result would be dropped below; stopping there also
+    // keeps every gradient lookup within the planes a rank holds around a trajectory it owns.
+    if (!isfinite(step) || length(step) > 0.5 || length(p + step - start) > 0.1) break;
     p += step;
     if (length(step) < 1e-10) break;
   }
@@ -52,7 +54,7 @@ Vec3d refine_critical_point(const GradientField& g, const Vec3d& start) {
 }  // namespace
 
 bool is_sink(const GradientField& g, const Vec3d& p, int direction) {
-  const ScalarField& f = g.field();
+  const GridShape& f = g.field();
   const double h[3] = {f.spacing.x, f.spacing.y, f.spacing.z};
   const double delta = 0.25;  // cells
   Vec3d plus[3], minus[3];
@@ -81,39 +83,75 @@ bool is_sink(const GradientField& g, const Vec3d& p, int direction) {
   return m1 > 0 && m2 > 0 && -m3 > 0;
 }
 
+TrajectoryState start_trajectory(const GridShape& f, const Vec3d& start, int direction, const TrajectorySettings& s,
+                                 std::uint64_t kick_seed) {
+  TrajectoryState t;
+  t.p = start;
+  t.step = s.step * std::min({f.spacing.x, f.spacing.y, f.spacing.z});
+  t.kick_seed = kick_seed;
+  t.direction = std::int8_t(direction);
+  return t;
+}
+
+int plane_of(const GridShape& f, double z) {
+  int lo, hi;
+  double t;
+  gradient_field_locate_axis(z, f.dims[2], f.periodic, lo, hi, t);
+  return lo;
+}
+
+bool OwnedPlanes::hold(const GridShape& f, double z) const {
+  const int k = plane_of(f, z);
+  return k >= first && k < end;
+}
+
 namespace {
 
 // One trajectory, a step at a time: advance() takes one RK4 step (accepted or halved) or deals
-// with a critical point, until done().
+// with a critical point, until done(). Its state is a TrajectoryState, so that a step can be
+// the first on another rank.
 class Stepper {
  public:
-  Stepper(const GradientField& g, const Vec3d& start, int direction, const TrajectorySettings& s, std::uint64_t kick_seed,
-          std::vector<Vec3d>* path, double spacing, const KnownEnds* known)
-      : g_(g), f_(g.field()), s_(s), direction_(direction), kick_seed_(kick_seed), path_(path), spacing_(spacing), known_(known),
-        sampler_(g), p_(start) {
+  Stepper(const GradientField& g, const TrajectorySettings& s, const TrajectoryState& state, std::vector<Vec3d>* path,
+          double spacing, const KnownEnds* known)
+      : g_(g), f_(g.field()), s_(s), path_(path), spacing_(spacing), known_(known), sampler_(g), t_(state) {
     const double cell = std::min({f_.spacing.x, f_.spacing.y, f_.spacing.z});
     inv_h_ = {1 / f_.spacing.x, 1 / f_.spacing.y, 1 / f_.spacing.z};
     h0_ = s.step * cell;
     hmin_ = s.min_step * cell;
-    step_ = h0_;
-    if (path_) path_->push_back(p_);
+    if (path_ && path_->empty()) path_->push_back(t_.p);
   }
 
   bool done() const { return done_; }
   const TrajectoryEnd& end() const { return end_; }
+  const TrajectoryState& state() const { return t_; }
+
+  // Asks KnownEnds about the last accepted step's end, where that was left for the next step
+  // (on whichever rank takes it). Asked only after a step: a grid point lies on the faces of
+  // several cells of a coarser lattice, and whichever one the lookup picked might be on the
+  // wrong side of a DE boundary.
+  void check_known() {
+    if (!t_.check_known) return;
+    t_.check_known = false;
+    if (known_->end_from(t_.p, end_.position)) {
+      end_.reached = end_.merged = true;
+      done_ = true;
+    }
+  }
 
   void advance() {
-    if (end_.steps >= s_.max_steps) return stop();
+    if (t_.steps >= s_.max_steps) return stop();
     Vec3d k1, k2, k3, k4;
-    const bool moving = have_k1_ ? (k1 = k1_next_, true) : velocity(p_, k1);
-    have_k1_ = false;
+    const bool moving = t_.have_k1 ? (k1 = t_.k1_next, true) : velocity(t_.p, k1);
+    t_.have_k1 = false;
     if (!moving) return critical_point();  // exactly critical (or a plateau)
-    if (!velocity(p_ + (0.5 * step_) * k1, k2) || !velocity(p_ + (0.5 * step_) * k2, k3) || !velocity(p_ + step_ * k3, k4))
+    const double h = t_.step;
+    if (!velocity(t_.p + (0.5 * h) * k1, k2) || !velocity(t_.p + (0.5 * h) * k2, k3) || !velocity(t_.p + h * k3, k4))
       return halve(false);
     // Accept the step unless it overshoots: where the flow at its end (or at an RK4 stage)
     // points backwards, the extremum lies inside it. (The gradient field's zero, not the
     // trilinear φ's highest corner, is the extremum: the two differ by up to half a cell.)
-    const Vec3d q = keep(p_ + (step_ / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4));
+    const Vec3d q = keep(t_.p + (h / 6) * (k1 + 2.0 * k2 + 2.0 * k3 + k4));
     Vec3d kq;
     const bool forward = dot(k2, k1) > 0 && dot(k3, k1) > 0 && dot(k4, k1) > 0;  // no stage past it
     if (!(forward && velocity(q, kq) && dot(kq, k1) > 0)) return halve(true);
@@ -136,7 +174,8 @@ class Stepper {
   bool velocity(const Vec3d& at, Vec3d& v) {
     const Vec3d p = keep(at);
     const Vec3d grad = sampler_.gradient(p);
-    Vec3d u{direction_ * grad.x, direction_ * grad.y, direction_ * grad.z};  // physical direction of travel
+    const double d = t_.direction;
+    Vec3d u{d * grad.x, d * grad.y, d * grad.z};  // physical direction of travel
     if (!f_.periodic)
       for (int a = 0; a < 3; ++a) {
         const double hi = f_.dims[a] - 1.0;
@@ -152,92 +191,109 @@ class Stepper {
   }
 
   void accept(const Vec3d& q, const Vec3d& kq) {
-    p_ = q;
+    t_.p = q;
     // The flow at an accepted step's end, checked there for overshoot, is the next step's first
     // stage: kept rather than evaluated again (a fifth of the gradient lookups).
-    k1_next_ = kq;
-    have_k1_ = true;
-    ++end_.steps;
-    if (path_ && length(p_ - path_->back()) >= spacing_) path_->push_back(p_);
-    // Asked only after a step: a grid point lies on the faces of several cells of a coarser
-    // lattice, and whichever one the lookup picked might be on the wrong side of a DE boundary.
-    if (known_ && known_->end_from(p_, end_.position)) {
-      end_.reached = end_.merged = true;
-      done_ = true;
-      return;
+    t_.k1_next = kq;
+    t_.have_k1 = true;
+    ++t_.steps;
+    if (path_ && length(t_.p - path_->back()) >= spacing_) path_->push_back(t_.p);
+    if (++t_.run >= 4 && t_.step < h0_) {  // grow back after a run of accepted steps
+      t_.step = std::min(2 * t_.step, h0_);
+      t_.run = 0;
     }
-    if (++run_ >= 4 && step_ < h0_) {  // grow back after a run of accepted steps
-      step_ = std::min(2 * step_, h0_);
-      run_ = 0;
-    }
+    t_.check_known = known_ != nullptr;
   }
 
   // The step failed (a stage without flow) or overshot: halve it; below min_step every step
   // overshoots, and the trajectory is at a critical point.
   void halve(bool overshot) {
-    step_ *= 0.5;
-    if (overshot) run_ = 0;
-    if (step_ < hmin_) return critical_point();
-    ++end_.steps;
+    t_.step *= 0.5;
+    if (overshot) t_.run = 0;
+    if (t_.step < hmin_) return critical_point();
+    ++t_.steps;
   }
 
   // The extremum sought, or a saddle / plateau to be kicked off.
   void critical_point() {
-    const Vec3d& p = p_;
+    const Vec3d& p = t_.p;
     const bool at_edge = !f_.periodic && (p.x <= 0.5 || p.y <= 0.5 || p.z <= 0.5 || p.x >= f_.dims[0] - 1.5 ||
                                           p.y >= f_.dims[1] - 1.5 || p.z >= f_.dims[2] - 1.5);
-    if (at_edge || is_sink(g_, p_, direction_)) {
+    if (at_edge || is_sink(g_, t_.p, t_.direction)) {
       end_.reached = true;
-      if (!at_edge) p_ = refine_critical_point(g_, p_);
+      if (!at_edge) t_.p = refine_critical_point(g_, t_.p);
       return stop();
     }
-    if (end_.kicks >= s_.max_kicks) return stop();
-    const std::uint64_t r = splitmix64(kick_seed_ + 0x51ED27ull * std::uint64_t(++end_.kicks));
+    if (t_.kicks >= s_.max_kicks) return stop();
+    const std::uint64_t r = splitmix64(t_.kick_seed + 0x51ED27ull * std::uint64_t(++t_.kicks));
     const double u = unit_double(r), w = unit_double(splitmix64(r));
     const double z = 2 * u - 1, phi_angle = 6.283185307179586 * w, rr = std::sqrt(std::max(0.0, 1 - z * z));
-    p_ = keep(p_ + 0.5 * Vec3d{rr * std::cos(phi_angle), rr * std::sin(phi_angle), z});
-    step_ = h0_;
-    ++end_.steps;
+    t_.p = keep(t_.p + 0.5 * Vec3d{rr * std::cos(phi_angle), rr * std::sin(phi_angle), z});
+    t_.step = h0_;
+    ++t_.steps;
   }
 
   void stop() {
-    end_.position = p_;
-    if (path_ && !(path_->back() == p_)) path_->push_back(p_);
+    end_.position = t_.p;
+    if (path_ && !(path_->back() == t_.p)) path_->push_back(t_.p);
     done_ = true;
   }
 
   const GradientField& g_;
-  const ScalarField& f_;
+  const GridShape& f_;
   const TrajectorySettings& s_;
-  int direction_;
-  std::uint64_t kick_seed_;
   std::vector<Vec3d>* path_;
   double spacing_;
   const KnownEnds* known_;
   GradientField::Sampler sampler_;
   Vec3d inv_h_;
-  double h0_ = 0, hmin_ = 0, step_ = 0;
-  int run_ = 0;
-  Vec3d p_, k1_next_;
-  bool have_k1_ = false, done_ = false;
+  double h0_ = 0, hmin_ = 0;
+  TrajectoryState t_;
+  bool done_ = false;
   TrajectoryEnd end_;
 };
 
-TrajectoryEnd follow(Stepper stepper) {
-  while (!stepper.done()) stepper.advance();
-  return stepper.end();
+// Steps while `owned` holds the position; true when the trajectory has ended.
+bool run(Stepper& stepper, const GridShape& f, const OwnedPlanes* owned) {
+  for (;;) {
+    if (owned && !owned->hold(f, stepper.state().p.z)) return false;
+    stepper.check_known();
+    if (stepper.done()) return true;
+    stepper.advance();
+    if (stepper.done()) return true;
+  }
+}
+
+TrajectoryEnd finished(const Stepper& stepper) {
+  TrajectoryEnd end = stepper.end();
+  end.steps = stepper.state().steps;
+  end.kicks = stepper.state().kicks;
+  return end;
 }
 
 }  // namespace
 
+bool continue_trajectory(const GradientField& g, const TrajectorySettings& s, const KnownEnds* known, const OwnedPlanes& owned,
+                         TrajectoryState& state, TrajectoryEnd& end) {
+  Stepper stepper(g, s, state, nullptr, 0, known);
+  const bool ended = run(stepper, g.field(), &owned);
+  if (ended) end = finished(stepper);
+  else state = stepper.state();
+  return ended;
+}
+
 TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int direction, const TrajectorySettings& s,
                               std::uint64_t kick_seed, std::vector<Vec3d>* path, double spacing) {
-  return follow(Stepper(g, start, direction, s, kick_seed, path, spacing, nullptr));
+  Stepper stepper(g, s, start_trajectory(g.field(), start, direction, s, kick_seed), path, spacing, nullptr);
+  run(stepper, g.field(), nullptr);
+  return finished(stepper);
 }
 
 TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int direction, const TrajectorySettings& s,
                               std::uint64_t kick_seed, const KnownEnds& known) {
-  return follow(Stepper(g, start, direction, s, kick_seed, nullptr, 0, &known));
+  Stepper stepper(g, s, start_trajectory(g.field(), start, direction, s, kick_seed), nullptr, 0, &known);
+  run(stepper, g.field(), nullptr);
+  return finished(stepper);
 }
 
 }  // namespace de

@@ -38,6 +38,39 @@ class KnownEnds {
   ~KnownEnds() = default;
 };
 
+// Where a trajectory is between two steps: all that another rank needs to go on with it where
+// this one left it (trajectory_handoff.h), so that it ends where it would in one process.
+struct TrajectoryState {
+  Vec3d p;        // index coordinates, unwrapped
+  Vec3d k1_next;  // the flow at p, when have_k1 (the next step's first stage)
+  double step = 0;
+  std::uint64_t kick_seed = 0;
+  std::int32_t steps = 0, kicks = 0;
+  std::int8_t direction = 1;
+  std::uint8_t run = 0;  // accepted steps since the step last changed
+  bool have_k1 = false;
+  bool check_known = false;  // KnownEnds is yet to be asked about p (the last step's end)
+};
+
+TrajectoryState start_trajectory(const GridShape& f, const Vec3d& start, int direction, const TrajectorySettings& s,
+                                 std::uint64_t kick_seed);
+
+// The z planes a rank owns, [first, end): a trajectory steps on there while the cell below its
+// position (as GradientField locates it, wrapped or clamped) starts on one of them.
+struct OwnedPlanes {
+  int first = 0, end = 0;
+  bool hold(const GridShape& f, double z) const;
+};
+// The plane a position's z lies on: the lower plane of its cell.
+int plane_of(const GridShape& f, double z);
+
+// Steps a trajectory on while `owned` holds its position: true when it has ended (`end` says
+// how), false when it has left them (`state` says where it stands). The gradient must be held
+// 1 plane below and 2 above the owned planes (a step reaches half a cell, an RK4 stage's cell
+// one more). `known` may be null (trace in full).
+bool continue_trajectory(const GradientField& g, const TrajectorySettings& s, const KnownEnds* known, const OwnedPlanes& owned,
+                         TrajectoryState& state, TrajectoryEnd& end);
+
 // direction +1 ascends to a maximum, −1 descends to a minimum. When `path` is given, it gets
 // the start, every point at least `spacing` cells from the previous one, and the end.
 TrajectoryEnd follow_gradient(const GradientField& g, const Vec3d& start, int direction, const TrajectorySettings& s,

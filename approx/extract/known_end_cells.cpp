@@ -1,28 +1,38 @@
 #include "approx/extract/known_end_cells.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace de {
 
-KnownEndCells::KnownEndCells(const ScalarField& f, const std::vector<GridPointEnds>& ends, int stride, int direction,
+KnownEndCells::KnownEndCells(const GridShape& f, const std::vector<GridPointEnds>& ends, int stride, int direction,
                              double tolerance)
-    : f_(f), ends_(ends), stride_(stride), direction_(direction), tolerance_(tolerance) {
+    : KnownEndCells(EndsView{f, ends, 0, f.dims[2]}, stride, direction, tolerance, OwnedPlanes{0, f.dims[2]}) {}
+
+KnownEndCells::KnownEndCells(const EndsView& ends, int stride, int direction, double tolerance, const OwnedPlanes& owned)
+    : f_(ends.f), stride_(stride), direction_(direction), tolerance_(tolerance) {
   for (int a = 0; a < 3; ++a) {
-    const int n = f.dims[a];
+    const int n = f_.dims[a];
     // A periodic axis the stride divides closes up: its last cells wrap to the first corners.
     // Otherwise only the cells whose corners all lie inside the grid.
-    cells_[a] = f.periodic && n % stride == 0 ? n / stride : (n - 1) / stride;
+    cells_[a] = f_.periodic && n % stride == 0 ? n / stride : (n - 1) / stride;
   }
-  known_.assign(std::size_t(cells_[0]) * cells_[1] * cells_[2], 0);
+  first_cell_ = owned.first / stride;
+  held_cells_ = std::max(0, std::min(cells_[2], (owned.end + stride - 1) / stride) - first_cell_);
+  cells_held_.resize(std::size_t(cells_[0]) * cells_[1] * std::size_t(held_cells_));
   std::size_t at = 0;
-  for (int c = 0; c < cells_[2]; ++c)
+  for (int c = first_cell_; c < first_cell_ + held_cells_; ++c)
     for (int b = 0; b < cells_[1]; ++b)
-      for (int a = 0; a < cells_[0]; ++a) known_[at++] = corners_agree(a, b, c);
+      for (int a = 0; a < cells_[0]; ++a) {
+        Cell& cell = cells_held_[at++];
+        cell.known = corners_agree(ends, a, b, c);
+        if (cell.known) cell.end = end_of(ends.at(a * stride_, b * stride_, c * stride_));
+      }
 }
 
-bool KnownEndCells::corners_agree(int a, int b, int c) const {
+bool KnownEndCells::corners_agree(const EndsView& ends, int a, int b, int c) const {
   const int o[3] = {a * stride_, b * stride_, c * stride_};
-  const std::size_t origin = f_.index(o[0], o[1], o[2]);
+  const GridPointEnds& origin = ends.at(o[0], o[1], o[2]);
   if (!reached(origin)) return false;
   const Vec3d first(end_of(origin));
   for (int corner = 1; corner < 8; ++corner) {
@@ -36,7 +46,7 @@ bool KnownEndCells::corners_agree(int a, int b, int c) const {
         wrap[axis] = f_.dims[axis];
       }
     }
-    const std::size_t point = f_.index(q[0], q[1], q[2]);
+    const GridPointEnds& point = ends.at(q[0], q[1], q[2]);
     if (!reached(point)) return false;
     const Vec3d e = Vec3d(end_of(point)) + Vec3d{wrap[0], wrap[1], wrap[2]};
     if (!(length(e - first) < tolerance_)) return false;
@@ -59,15 +69,17 @@ bool KnownEndCells::end_from(const Vec3d& p, Vec3d& end) const {
     cell[axis] = int(x) / stride_;
     if (cell[axis] >= cells_[axis]) return false;
   }
-  if (!known_[(std::size_t(cell[2]) * cells_[1] + cell[1]) * cells_[0] + cell[0]]) return false;
-  const Vec3f e = end_of(f_.index(cell[0] * stride_, cell[1] * stride_, cell[2] * stride_));
-  end = Vec3d(e) + Vec3d{shift[0], shift[1], shift[2]};
+  const int c = cell[2] - first_cell_;
+  if (c < 0 || c >= held_cells_) throw std::logic_error("KnownEndCells: asked about a cell of another rank");
+  const Cell& known = cells_held_[(std::size_t(c) * cells_[1] + cell[1]) * cells_[0] + cell[0]];
+  if (!known.known) return false;
+  end = Vec3d(known.end) + Vec3d{shift[0], shift[1], shift[2]};
   return true;
 }
 
 std::size_t KnownEndCells::known_cells() const {
   std::size_t n = 0;
-  for (std::uint8_t k : known_) n += k;
+  for (const Cell& c : cells_held_) n += c.known;
   return n;
 }
 

@@ -11,6 +11,8 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "approx/extract/gradient_trajectory.h"
@@ -26,12 +28,34 @@ struct GridPointEnds {
   bool reached() const { return down_reached && up_reached; }
 };
 
+// The ends a rank knows: those of its own planes (from plane `first`, x fastest) and of one
+// ghost plane past them, its upper neighbour's first (or, on a periodic grid, plane 0).
+struct EndsView {
+  const GridShape& f;
+  const std::vector<GridPointEnds>& own;
+  int first = 0, planes = 0;
+  const std::vector<GridPointEnds>* ghost = nullptr;  // one plane, or null
+  int ghost_plane = -1;
+
+  const GridPointEnds& at(int i, int j, int k) const {
+    const std::size_t in_plane = std::size_t(i) + std::size_t(f.dims[0]) * std::size_t(j);
+    if (k >= first && k < first + planes) return own[f.plane_size() * std::size_t(k - first) + in_plane];
+    if (!ghost || k != ghost_plane) throw std::logic_error("EndsView: plane " + std::to_string(k) + " is not held");
+    return (*ghost)[in_plane];
+  }
+};
+
 class KnownEndCells final : public KnownEnds {
  public:
   // Cells of the lattice with corners every `stride` points, in `direction` (−1 down, +1 up):
   // a cell is known when all its corners reached an end and those ends lie within `tolerance`
-  // cells of each other (seen from the cell, across a periodic wrap). `ends` must outlive this.
-  KnownEndCells(const ScalarField& f, const std::vector<GridPointEnds>& ends, int stride, int direction, double tolerance);
+  // cells of each other (seen from the cell, across a periodic wrap). Only the cells whose
+  // lower z corners lie on the planes `owned`, which must be multiples of the stride (a rank's
+  // slab, slab_decomposition.h): end_from() is asked about positions there only. `ends` must
+  // outlive this.
+  KnownEndCells(const EndsView& ends, int stride, int direction, double tolerance, const OwnedPlanes& owned);
+  // All of them, from the ends of every grid point.
+  KnownEndCells(const GridShape& f, const std::vector<GridPointEnds>& ends, int stride, int direction, double tolerance);
 
   // The end of a trajectory at unwrapped position p, if p lies in a known cell: the cell's
   // origin corner's end, shifted by the periods between that corner and p's image of the cell.
@@ -40,16 +64,21 @@ class KnownEndCells final : public KnownEnds {
   std::size_t known_cells() const;  // for tests and statistics
 
  private:
-  Vec3f end_of(std::size_t point) const { return direction_ > 0 ? ends_[point].up : ends_[point].down; }
-  bool reached(std::size_t point) const { return direction_ > 0 ? ends_[point].up_reached : ends_[point].down_reached; }
-  bool corners_agree(int a, int b, int c) const;
+  Vec3f end_of(const GridPointEnds& e) const { return direction_ > 0 ? e.up : e.down; }
+  bool reached(const GridPointEnds& e) const { return direction_ > 0 ? e.up_reached : e.down_reached; }
+  bool corners_agree(const EndsView& ends, int a, int b, int c) const;
 
-  const ScalarField& f_;
-  const std::vector<GridPointEnds>& ends_;
+  GridShape f_;
   int stride_, direction_;
   double tolerance_;
-  int cells_[3];                     // cells along each axis
-  std::vector<std::uint8_t> known_;  // per cell, x fastest
+  int cells_[3];        // cells along each axis of the whole grid
+  int first_cell_ = 0;  // the z cells held: first_cell_ .. first_cell_ + held_cells_ − 1
+  int held_cells_ = 0;
+  struct Cell {
+    Vec3f end;  // the origin corner's end, when known
+    bool known = false;
+  };
+  std::vector<Cell> cells_held_;  // x fastest
 };
 
 }  // namespace de

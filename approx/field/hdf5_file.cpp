@@ -70,15 +70,15 @@ void h5_read(hid_t loc, const std::string& name, hid_t type, void* out, std::siz
 
 void h5_read_rows(hid_t loc, const std::string& name, hid_t type, hsize_t first, hsize_t count, void* out) {
   const auto dims = h5_dims(loc, name);
-  if (dims.empty() || dims.size() > 2) fail("dataset '" + name + "' is not 1-D or 2-D");
+  if (dims.empty() || dims.size() > 3) fail("dataset '" + name + "' is not 1-D, 2-D or 3-D");
   if (first > dims[0] || count > dims[0] - first)
     fail("rows " + std::to_string(first) + ".." + std::to_string(first + count) + " are outside dataset '" + name + "' (" +
          std::to_string(dims[0]) + " rows)");
   if (count == 0) return;
   H5Handle set(H5Dopen2(loc, name.c_str(), H5P_DEFAULT), H5Dclose);
   H5Handle file_space(H5Dget_space(set.get()), H5Sclose);
-  const hsize_t columns = dims.size() == 2 ? dims[1] : 1;
-  const hsize_t start[2] = {first, 0}, size[2] = {count, columns};
+  hsize_t start[3] = {first, 0, 0}, size[3] = {count, 1, 1};
+  for (std::size_t d = 1; d < dims.size(); ++d) size[d] = dims[d];
   H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, size, nullptr);
   H5Handle mem_space(H5Screate_simple(int(dims.size()), size, nullptr), H5Sclose);
   if (H5Dread(set.get(), type, mem_space.get(), file_space.get(), H5P_DEFAULT, out) < 0)

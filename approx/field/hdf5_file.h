@@ -63,7 +63,8 @@ std::vector<hsize_t> h5_dims(hid_t loc, const std::string& name);
 // Reads a whole dataset, converting to `type`; `elements` must equal the dataset's element count.
 void h5_read(hid_t loc, const std::string& name, hid_t type, void* out, std::size_t elements);
 
-// Reads rows [first, first + count) of a 1-D or 2-D dataset (all columns), converting to `type`.
+// Reads rows [first, first + count) of a 1-D, 2-D or 3-D dataset (along its first dimension,
+// all of the others: planes of a 3-D one), converting to `type`.
 void h5_read_rows(hid_t loc, const std::string& name, hid_t type, hsize_t first, hsize_t count, void* out);
 
 // A chunked, extendible 1-D or 2-D (rows × columns) dataset that rows are appended to.

@@ -18,16 +18,22 @@ inline constexpr std::int64_t kMaxFieldPoints = std::int64_t(1) << 31;
 // Largest |φ| taken: differences of values and their squares (gradients, variances) stay finite.
 inline constexpr double kMaxFieldMagnitude = 1e150;
 
-struct ScalarField {
+// The grid without its values: what a part of a field (field_block.h) shares with the whole.
+struct GridShape {
   std::array<int, 3> dims{0, 0, 0};  // nx, ny, nz
   Vec3d spacing{1, 1, 1};            // physical length of a cell edge along x, y, z
   bool periodic = true;              // the grid wraps around on every axis
-  std::vector<double> values;
 
   std::size_t size() const { return std::size_t(dims[0]) * dims[1] * dims[2]; }
+  std::size_t plane_size() const { return std::size_t(dims[0]) * dims[1]; }
   std::size_t index(int i, int j, int k) const {
     return std::size_t(i) + std::size_t(dims[0]) * (std::size_t(j) + std::size_t(dims[1]) * k);
   }
+};
+
+struct ScalarField : GridShape {
+  std::vector<double> values;
+
   double at(int i, int j, int k) const { return values[index(i, j, k)]; }
 };
 

@@ -34,7 +34,7 @@ ScalarField flat_field(int n, bool periodic) {
 TEST(ExtremumRegistry, MergesAcrossTheWrapWhenTheAxisIsNotAWholeNumberOfBins) {
   const ScalarField f = flat_field(9, true);
   const GradientField g(f);
-  ExtremumRegistry registry(g, 2.0);
+  ExtremumRegistry registry(g.field(), 2.0);
   Vec3d canonical;
   const std::int32_t first = registry.find_or_add({8.5, 4, 4}, true, canonical);
   EXPECT_EQ(registry.find_or_add({0.5, 4, 4}, true, canonical), first);
@@ -53,7 +53,7 @@ TEST(ExtremumRegistry, AgreesWithAScanOfEveryKnownExtremum) {
       for (double radius : {0.2, 1.0, 2.0, 2.6, 3.5}) {
         const ScalarField f = flat_field(n, periodic);
         const GradientField g(f);
-        ExtremumRegistry registry(g, radius);
+        ExtremumRegistry registry(g.field(), radius);
         std::vector<std::pair<Vec3d, bool>> known;  // folded position, is_max; by id
         for (int i = 0; i < 400; ++i) {
           const Vec3d p{uniform(-1, n + 1), uniform(-1, n + 1), uniform(-1, n + 1)};

@@ -1,0 +1,39 @@
+// Phase 1 of DE extraction: where every grid point's two trajectories end, level by level,
+// coarse to fine (ExtractionSettings::merge_levels, known_end_cells.h). Each level reads only
+// the ends of the levels before it, which are complete, so the ends depend neither on threads
+// nor on ranks.
+//
+// Over several ranks (slab_decomposition.h) each rank starts the trajectories of its own grid
+// points and steps every trajectory that stands on its planes. One that steps off them is
+// handed, whole state and all (TrajectoryState), to the rank that owns where it went; an end
+// goes back to the rank of its seed. This happens in rounds: every rank steps what it holds
+// until each trajectory has ended or left, then all ranks trade what left, and what ended, in
+// one exchange, until no trajectory is under way anywhere. Between levels, each rank sends its
+// first plane of ends to the rank below, whose cells of the coarser lattice have their upper
+// corners there.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "approx/comm/communicator.h"
+#include "approx/extract/de_extraction.h"
+#include "approx/extract/known_end_cells.h"
+
+namespace de {
+
+struct TraceCounts {
+  std::uint64_t merged = 0;      // trajectories that stopped early, taking a known end
+  std::uint64_t steps = 0;       // RK4 steps, accepted or not
+  std::uint64_t handoffs = 0;    // trajectories handed from one rank to another
+  std::uint64_t most_hops = 0;   // the most hand-offs of one trajectory
+  std::uint64_t rounds = 0;      // exchanges, all levels
+  std::uint64_t bytes_sent = 0;  // by this rank (the others' counts are theirs)
+};
+
+// The ends of the rank's own grid points (x fastest, from the first of its planes). Collective.
+// The counts but bytes_sent are the sums over all ranks.
+std::vector<GridPointEnds> trace_all_grid_points(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
+                                                 const ExtractionSettings& s, TraceCounts& counts);
+
+}  // namespace de
