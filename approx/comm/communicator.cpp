@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstdlib>
 #include <numeric>
@@ -156,6 +157,21 @@ std::uint64_t Communicator::sum(std::uint64_t value) const {
   if (!handle_) return value;
   std::uint64_t out = 0;
   check(MPI_Allreduce(&value, &out, 1, MPI_UINT64_T, MPI_SUM, handle_->comm), "sum");
+  return out;
+}
+
+std::vector<std::uint64_t> Communicator::sums(const std::vector<std::uint64_t>& values) const {
+  if (!handle_) return values;
+  std::vector<std::uint64_t> out(values.size());
+  check(MPI_Allreduce(values.data(), out.data(), count_of(values.size()), MPI_UINT64_T, MPI_SUM, handle_->comm), "sums");
+  return out;
+}
+
+std::vector<std::uint64_t> Communicator::sums_before(const std::vector<std::uint64_t>& values) const {
+  std::vector<std::uint64_t> out(values.size(), 0);
+  if (!handle_) return out;
+  check(MPI_Exscan(values.data(), out.data(), count_of(values.size()), MPI_UINT64_T, MPI_SUM, handle_->comm), "sums before");
+  if (rank_ == 0) std::fill(out.begin(), out.end(), 0);  // MPI leaves rank 0's undefined
   return out;
 }
 

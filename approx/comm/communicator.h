@@ -49,6 +49,9 @@ class Communicator {
   void send(int to, const Bytes& bytes) const;
   Bytes receive(int from) const;
   std::uint64_t sum(std::uint64_t value) const;
+  // Element by element over ranks: the sums, and the sums over the ranks before this one.
+  std::vector<std::uint64_t> sums(const std::vector<std::uint64_t>& values) const;
+  std::vector<std::uint64_t> sums_before(const std::vector<std::uint64_t>& values) const;
   double max(double value) const;
   // Collective: every rank says what failed on it ("" for nothing). If any rank failed, every
   // rank throws RankError with the first failed rank's message, prefixed "rank R: " when there

@@ -21,13 +21,6 @@ namespace de {
 
 namespace {
 
-// Whole periods between an unwrapped end point and the extremum's folded position.
-std::array<int, 3> periods_of(const GridShape& f, const Vec3d& end, const Vec3d& canonical) {
-  if (!f.periodic) return {0, 0, 0};
-  const Vec3d d = end - canonical;
-  return {int(std::lround(d.x / f.dims[0])), int(std::lround(d.y / f.dims[1])), int(std::lround(d.z / f.dims[2]))};
-}
-
 struct SeedResult {
   std::int32_t min = -1, max = -1;
   std::int16_t periods[3] = {0, 0, 0};  // max's image − min's image
@@ -53,6 +46,12 @@ bool same_key(const Key& a, const Key& b) {
 Vec3d physical(const GridShape& f, const Vec3d& p) { return {p.x * f.spacing.x, p.y * f.spacing.y, p.z * f.spacing.z}; }
 
 }  // namespace
+
+std::array<int, 3> periods_of(const GridShape& f, const Vec3d& end, const Vec3d& canonical) {
+  if (!f.periodic) return {0, 0, 0};
+  const Vec3d d = end - canonical;
+  return {int(std::lround(d.x / f.dims[0])), int(std::lround(d.y / f.dims[1])), int(std::lround(d.z / f.dims[2]))};
+}
 
 std::uint64_t seed_key(const GridShape& f, int i, int j, int k) { return f.index(i, j, k) * kGoldenGamma + 1; }
 
@@ -233,46 +232,6 @@ ExtractionResult extract_dissipation_elements(const Communicator& comm, const Gr
   }
   result.unassigned = comm.sum(result.unassigned);
   return result;
-}
-
-std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed, const ExtractionResult& r,
-                                              std::int32_t element, const TrajectorySettings& s, double spacing) {
-  const GridShape& f = g.field();
-  const Vec3d start{double(seed[0]), double(seed[1]), double(seed[2])};
-  const std::uint64_t key = seed_key(f, seed[0], seed[1], seed[2]);
-  std::vector<Vec3d> down, up;
-  const TrajectoryEnd a = follow_gradient(g, start, -1, s, key, &down, spacing);
-  const TrajectoryEnd b = follow_gradient(g, start, +1, s, key ^ 0xA5A5A5A5ull, &up, spacing);
-  if (!a.reached || !b.reached) return {};
-  // Shift by whole periods so that the minimum lands on the element's (folded) minimum; the
-  // maximum must then be the element's maximum in the element's frame.
-  const DissipationElement& e = r.elements[std::size_t(element)];
-  const Vec3d lo = r.extrema[std::size_t(e.min_extremum)].position;
-  const auto k = periods_of(f, a.position, lo);
-  const Vec3d shift{-double(k[0]) * f.dims[0], -double(k[1]) * f.dims[1], -double(k[2]) * f.dims[2]};
-  const Vec3d hi = r.extrema[std::size_t(e.max_extremum)].position +
-                   Vec3d{double(e.periods[0]) * f.dims[0], double(e.periods[1]) * f.dims[1], double(e.periods[2]) * f.dims[2]};
-  if (length(a.position + shift - lo) > 0.2 || length(b.position + shift - hi) > 0.2) return {};
-  // The polyline min → max, resampled every `spacing` cells of arc length (the steps are longer).
-  std::vector<Vec3d> line(down.rbegin(), down.rend());
-  line.insert(line.end(), up.begin() + 1, up.end());
-  std::vector<TrajectoryPoint> out;
-  Vec3d last;
-  auto emit = [&](const Vec3d& p) {
-    out.push_back({physical(f, p + shift), g.value(p)});
-    last = p;
-  };
-  emit(line.front());
-  double carried = 0;  // arc length since the last emitted point
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    const Vec3d a0 = line[i - 1], seg = line[i] - a0;
-    const double len = length(seg);
-    double at = spacing - carried;
-    for (; at < len; at += spacing) emit(a0 + (at / len) * seg);
-    carried = len - (at - spacing);
-  }
-  if (!(last == line.back())) emit(line.back());
-  return out;
 }
 
 }  // namespace de

@@ -85,16 +85,17 @@ ExtractionResult extract_dissipation_elements(const Communicator& comm, const Gr
 // The slab alignment for `s`: the coarsest stride of trajectory merging.
 int merge_alignment(const ExtractionSettings& s);
 
-// The full trajectory through grid point `seed` (index coordinates), from its minimum to its
-// maximum, as physical points with φ, in the frame where the DE's minimum is at its
-// min_position. Empty if either half does not reach an extremum.
+// A trajectory as stored: physical points with φ, from the DE's minimum to its maximum
+// (trajectory_store.h).
 struct TrajectoryPoint {
   Vec3d position;
   double phi;
 };
 using Trajectory = std::vector<TrajectoryPoint>;
-std::vector<TrajectoryPoint> trace_trajectory(const GradientField& g, const std::array<int, 3>& seed, const ExtractionResult& r,
-                                              std::int32_t element, const TrajectorySettings& s, double spacing);
+
+// Whole periods between an unwrapped end point and an extremum's folded position (0 on a
+// non-periodic grid).
+std::array<int, 3> periods_of(const GridShape& f, const Vec3d& end, const Vec3d& canonical);
 
 // The seed used for kicks at grid point (i, j, k): the same for both passes of extraction.
 std::uint64_t seed_key(const GridShape& f, int i, int j, int k);

@@ -8,11 +8,15 @@
 namespace de {
 
 ExtractionStatistics extraction_statistics(const ScalarField& f, const ExtractionResult& r) {
+  return extraction_statistics(f, r, taylor_scale_cells(f));
+}
+
+ExtractionStatistics extraction_statistics(const GridShape& f, const ExtractionResult& r, double taylor_scale) {
   ExtractionStatistics s;
   s.elements = r.elements.size();
   for (const Extremum& x : r.extrema) (x.is_max ? s.maxima : s.minima) += 1;
   s.unassigned_grid_points = r.unassigned;
-  s.taylor_scale_cells = taylor_scale_cells(f);
+  s.taylor_scale_cells = taylor_scale;
   // Linear lengths are physical; the Taylor scale is in cells of the smallest edge.
   const double unit = std::min({f.spacing.x, f.spacing.y, f.spacing.z}) * s.taylor_scale_cells;
   const double n = double(std::max<std::size_t>(1, s.elements));

@@ -18,6 +18,8 @@ struct ExtractionStatistics {
 };
 
 ExtractionStatistics extraction_statistics(const ScalarField& f, const ExtractionResult& r);
+// The same with the field's Taylor scale already known (a distributed run's, rank_field.h).
+ExtractionStatistics extraction_statistics(const GridShape& f, const ExtractionResult& r, double taylor_scale_cells);
 
 // How two extractions of one field differ (say, with and without trajectory merging): a grid
 // point keeps its DE when both give it a DE between the same two extrema (of the same kind and

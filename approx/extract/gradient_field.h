@@ -29,6 +29,7 @@ class GradientField {
   GradientField& operator=(const GradientField&) = delete;
 
   const GridShape& field() const { return f_; }
+  const FieldBlock& phi() const { return phi_; }  // the φ it was made from
   // The planes whose gradient is held.
   int first_plane() const { return first_; }
   int planes() const { return planes_; }

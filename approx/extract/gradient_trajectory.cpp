@@ -274,8 +274,8 @@ TrajectoryEnd finished(const Stepper& stepper) {
 }  // namespace
 
 bool continue_trajectory(const GradientField& g, const TrajectorySettings& s, const KnownEnds* known, const OwnedPlanes& owned,
-                         TrajectoryState& state, TrajectoryEnd& end) {
-  Stepper stepper(g, s, state, nullptr, 0, known);
+                         TrajectoryState& state, TrajectoryEnd& end, std::vector<Vec3d>* path, double spacing) {
+  Stepper stepper(g, s, state, path, spacing, known);
   const bool ended = run(stepper, g.field(), &owned);
   if (ended) end = finished(stepper);
   else state = stepper.state();

@@ -67,9 +67,10 @@ int plane_of(const GridShape& f, double z);
 // Steps a trajectory on while `owned` holds its position: true when it has ended (`end` says
 // how), false when it has left them (`state` says where it stands). The gradient must be held
 // 1 plane below and 2 above the owned planes (a step reaches half a cell, an RK4 stage's cell
-// one more). `known` may be null (trace in full).
+// one more). `known` may be null (trace in full). When `path` is given, it goes on as
+// follow_gradient's (the start is added when it is empty).
 bool continue_trajectory(const GradientField& g, const TrajectorySettings& s, const KnownEnds* known, const OwnedPlanes& owned,
-                         TrajectoryState& state, TrajectoryEnd& end);
+                         TrajectoryState& state, TrajectoryEnd& end, std::vector<Vec3d>* path = nullptr, double spacing = 0.3);
 
 // direction +1 ascends to a maximum, −1 descends to a minimum. When `path` is given, it gets
 // the start, every point at least `spacing` cells from the previous one, and the end.

@@ -4,13 +4,9 @@
 // nor on ranks.
 //
 // Over several ranks (slab_decomposition.h) each rank starts the trajectories of its own grid
-// points and steps every trajectory that stands on its planes. One that steps off them is
-// handed, whole state and all (TrajectoryState), to the rank that owns where it went; an end
-// goes back to the rank of its seed. This happens in rounds: every rank steps what it holds
-// until each trajectory has ended or left, then all ranks trade what left, and what ended, in
-// one exchange, until no trajectory is under way anywhere. Between levels, each rank sends its
-// first plane of ends to the rank below, whose cells of the coarser lattice have their upper
-// corners there.
+// points, and they are walked across the ranks (trajectory_handoff.h). Between levels, each
+// rank sends its first plane of ends to the rank below, whose cells of the coarser lattice
+// have their upper corners there.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,9 @@
 #include "approx/extract/rank_field.h"
 
 #include "approx/field/field_io.h"
+#include "approx/field/field_statistics.h"
+
+#include <limits>
 
 namespace de {
 
@@ -28,6 +31,33 @@ std::unique_ptr<GradientField> read_rank_gradient(const Communicator& comm, cons
   }
   comm.agree(failure);
   return rank_gradient(comm, std::move(phi), slabs);
+}
+
+namespace {
+
+// Every rank's values for its own planes, in plane order (rank order is plane order).
+template <class T>
+std::vector<T> gather_planes(const Communicator& comm, const std::vector<T>& mine) {
+  std::vector<T> all;
+  for (const Bytes& from : comm.all_gather(bytes_of(mine))) {
+    const auto part = values_of<T>(from);
+    all.insert(all.end(), part.begin(), part.end());
+  }
+  return all;
+}
+
+}  // namespace
+
+double taylor_scale_cells(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs) {
+  const OwnedPlanes own = slabs.owned(comm.rank());
+  std::vector<TaylorPlane> first;
+  for (int k = own.first; k < own.end; ++k) first.push_back(taylor_plane(g.phi(), k));
+  double mean = 0, spread = 0;
+  taylor_mean_spread(gather_planes(comm, first), mean, spread);
+  if (!(spread > 0)) return std::numeric_limits<double>::quiet_NaN();  // a constant field has none
+  std::vector<TaylorSquares> second;
+  for (int k = own.first; k < own.end; ++k) second.push_back(taylor_squares(g.phi(), k, mean, spread));
+  return taylor_scale_of(g.field(), gather_planes(comm, second));
 }
 
 }  // namespace de

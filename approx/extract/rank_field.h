@@ -20,4 +20,8 @@ std::unique_ptr<GradientField> rank_gradient(const Communicator& comm, FieldBloc
 std::unique_ptr<GradientField> read_rank_gradient(const Communicator& comm, const std::string& path, const std::string& dataset,
                                                   const SlabDecomposition& slabs);
 
+// The field's Taylor scale (field_statistics.h), each rank summing its own planes: the bits
+// one process gets. Collective.
+double taylor_scale_cells(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs);
+
 }  // namespace de

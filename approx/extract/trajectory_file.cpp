@@ -27,6 +27,10 @@ std::vector<double> flatten(const std::vector<Vec3d>& v) {
 }  // namespace
 
 TrajectoryFileWriter::TrajectoryFileWriter(std::string path, const ScalarField& field, const std::string& source)
+    : TrajectoryFileWriter(std::move(path), static_cast<const GridShape&>(field), source, taylor_scale_cells(field)) {}
+
+TrajectoryFileWriter::TrajectoryFileWriter(std::string path, const GridShape& field, const std::string& source,
+                                           double taylor_scale)
     : path_(std::move(path)), tmp_(temporary_path_beside(path_)), field_(field) {
   try {
     file_ = h5_create_file(tmp_);
@@ -37,8 +41,13 @@ TrajectoryFileWriter::TrajectoryFileWriter(std::string path, const ScalarField& 
     h5_attr_write(file_.get(), "periodic", std::vector<double>{field.periodic ? 1.0 : 0.0});
     h5_attr_write(file_.get(), "source", source);
     // What the DEs' lengths are measured against (de-approx carries it into the .dee metadata).
-    if (const double taylor = taylor_scale_cells(field); std::isfinite(taylor) && taylor > 0)
-      h5_attr_write(file_.get(), "taylor_scale_cells", std::vector<double>{taylor});
+    if (std::isfinite(taylor_scale) && taylor_scale > 0)
+      h5_attr_write(file_.get(), "taylor_scale_cells", std::vector<double>{taylor_scale});
+    const hsize_t volume[3] = {hsize_t(field.dims[2]), hsize_t(field.dims[1]), hsize_t(field.dims[0])};
+    const H5Handle space(H5Screate_simple(3, volume, nullptr), H5Sclose);
+    labels_ = H5Handle(H5Dcreate2(file_.get(), "labels", H5T_NATIVE_INT32, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                       H5Dclose);
+    if (!labels_.valid()) throw H5Error("cannot create dataset 'labels'");
     points_ = std::make_unique<H5Appender>(file_.get(), "points", H5T_NATIVE_FLOAT, 4);
     starts_ = std::make_unique<H5Appender>(file_.get(), "trajectory_start", H5T_NATIVE_UINT64, 1, 4096);
   } catch (const H5Error& e) {
@@ -51,6 +60,7 @@ TrajectoryFileWriter::~TrajectoryFileWriter() {
   if (!finished_) {
     points_.reset();
     starts_.reset();
+    labels_.reset();
     file_.reset();
     discard_temporary(tmp_);
   }
@@ -58,9 +68,9 @@ TrajectoryFileWriter::~TrajectoryFileWriter() {
 
 void TrajectoryFileWriter::add_element(const std::vector<Trajectory>& trajectories) {
   std::vector<float> rows;
-  std::vector<std::uint64_t> starts;
+  std::vector<std::uint64_t> lengths;
   for (const Trajectory& t : trajectories) {
-    starts.push_back(points_written_ + rows.size() / 4);
+    lengths.push_back(t.size());
     for (const TrajectoryPoint& p : t) {
       rows.push_back(float(p.position.x));
       rows.push_back(float(p.position.y));
@@ -68,6 +78,36 @@ void TrajectoryFileWriter::add_element(const std::vector<Trajectory>& trajectori
       rows.push_back(float(p.phi));
     }
   }
+  add_element(rows, lengths);
+}
+
+void TrajectoryFileWriter::write_labels(std::size_t first, const std::vector<std::int32_t>& labels) {
+  const std::size_t plane = field_.plane_size();
+  if (first % plane != 0 || labels.size() % plane != 0 || first + labels.size() > field_.size())
+    fail(path_, "labels from grid index " + std::to_string(first) + " are not whole planes of the grid");
+  if (labels.empty()) return;
+  try {
+    const H5Handle file_space(H5Dget_space(labels_.get()), H5Sclose);
+    const hsize_t start[3] = {hsize_t(first / plane), 0, 0};
+    const hsize_t count[3] = {hsize_t(labels.size() / plane), hsize_t(field_.dims[1]), hsize_t(field_.dims[0])};
+    H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr);
+    const H5Handle memory(H5Screate_simple(3, count, nullptr), H5Sclose);
+    if (H5Dwrite(labels_.get(), H5T_NATIVE_INT32, memory.get(), file_space.get(), H5P_DEFAULT, labels.data()) < 0)
+      throw H5Error("cannot write labels");
+  } catch (const H5Error& e) {
+    fail(path_, e.what());
+  }
+  label_planes_written_ += labels.size() / plane;
+}
+
+void TrajectoryFileWriter::add_element(const std::vector<float>& rows, const std::vector<std::uint64_t>& lengths) {
+  std::vector<std::uint64_t> starts;
+  std::uint64_t at = points_written_;
+  for (std::uint64_t n : lengths) {
+    starts.push_back(at);
+    at += n;
+  }
+  if (rows.size() != 4 * (at - points_written_)) fail(path_, "an element's rows do not match its trajectories' lengths");
   try {
     points_->append(rows.data(), rows.size() / 4);
     starts_->append(starts.data(), starts.size());
@@ -75,7 +115,7 @@ void TrajectoryFileWriter::add_element(const std::vector<Trajectory>& trajectori
     fail(path_, e.what());
   }
   points_written_ += rows.size() / 4;
-  trajectories_written_ += trajectories.size();
+  trajectories_written_ += lengths.size();
   element_starts_.push_back(trajectories_written_);
 }
 
@@ -123,8 +163,11 @@ void TrajectoryFileWriter::finish(const ExtractionResult& r) {
     h5_write(ex.get(), "position", H5T_NATIVE_DOUBLE, {X, 3}, flatten(ext_pos).data());
     h5_write(ex.get(), "value", H5T_NATIVE_DOUBLE, {X}, ext_value.data());
     h5_write(ex.get(), "is_max", H5T_NATIVE_INT8, {X}, ext_is_max.data());
-    h5_write(file_.get(), "labels", H5T_NATIVE_INT32, {hsize_t(field_.dims[2]), hsize_t(field_.dims[1]), hsize_t(field_.dims[0])},
-             r.labels.data());
+    write_labels(r.labels_first, r.labels);
+    if (label_planes_written_ != std::uint64_t(field_.dims[2]))
+      fail(path_, "labels were written for " + std::to_string(label_planes_written_) + " of " + std::to_string(field_.dims[2]) +
+                      " planes");
+    labels_.reset();
     points_.reset();
     starts_.reset();
     if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail(path_, "cannot flush");

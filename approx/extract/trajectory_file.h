@@ -12,6 +12,7 @@
 
 #include "approx/extract/de_extraction.h"
 #include "approx/field/hdf5_file.h"
+#include "core/util/atomic_file.h"
 
 namespace de {
 
@@ -20,6 +21,8 @@ inline constexpr int kTrajectoryFormatVersion = 1;
 
 class TrajectoryFileWriter {
  public:
+  // `taylor_scale_cells` is recorded when finite and positive.
+  TrajectoryFileWriter(std::string path, const GridShape& field, const std::string& source, double taylor_scale_cells);
   TrajectoryFileWriter(std::string path, const ScalarField& field, const std::string& source);
   ~TrajectoryFileWriter();  // discards the temporary file unless finish() succeeded
   TrajectoryFileWriter(const TrajectoryFileWriter&) = delete;
@@ -27,13 +30,20 @@ class TrajectoryFileWriter {
 
   // The trajectories of the next element (elements in the order of ExtractionResult::elements).
   void add_element(const std::vector<Trajectory>& trajectories);
-  // Writes the element table, extrema and labels, and renames the file into place.
+  // The same as rows of (x, y, z, φ) as stored, `lengths` points per trajectory.
+  void add_element(const std::vector<float>& rows, const std::vector<std::uint64_t>& lengths);
+  // Labels of whole planes, from grid index `first` (a multiple of the plane size).
+  void write_labels(std::size_t first, const std::vector<std::int32_t>& labels);
+  // Writes the element table, extrema and r's labels, checks that every plane's labels are
+  // written, and renames the file into place.
   void finish(const ExtractionResult& r);
 
  private:
   std::string path_, tmp_;
-  const ScalarField& field_;
-  H5Handle file_;
+  TemporaryFileWatch watch_{tmp_};
+  GridShape field_;
+  H5Handle file_, labels_;
+  std::uint64_t label_planes_written_ = 0;
   std::unique_ptr<H5Appender> points_, starts_;
   std::vector<std::uint64_t> element_starts_{0};
   std::uint64_t points_written_ = 0, trajectories_written_ = 0;

@@ -1,5 +1,7 @@
 // de-extract: dissipation elements of a scalar field (approx/extract/de_extraction.h), written as a
-// trajectory file (protocol/trajectory-format.md).
+// trajectory file (protocol/trajectory-format.md). Under mpirun or srun the ranks share the
+// work: each reads and holds only its slab of the field (slab_decomposition.h), and the file is
+// the one a single process writes.
 //
 //   de-extract field.h5 -o des.h5 [--dataset NAME] [--threads N] [--crossing VALUE]
 //              [--store-stride S] [--max-traj-per-de M] [--point-spacing D] [--merge-levels L]
@@ -13,10 +15,13 @@
 #include <nlohmann/json.hpp>
 
 #include "approx/extract/extraction_statistics.h"
+#include "approx/extract/rank_field.h"
 #include "approx/extract/trajectory_store.h"
 #include "approx/field/field_io.h"
 #include "approx/field/synthetic_fields.h"
+#include "approx/tools/rank_main.h"
 #include "core/tools/cli_main.h"
+#include "core/util/atomic_file.h"
 
 using namespace de;
 
@@ -47,7 +52,7 @@ int main(int argc, char** argv) {
   app.add_option("field", in, "scalar field (.h5, or raw with a .json sidecar)")->required();
   app.add_option("-o,--output", out, "trajectory file (.h5)")->required();
   app.add_option("--dataset", dataset, "HDF5 dataset of the field (default: the only 3-D one)");
-  app.add_option("--threads", es.threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--threads", es.threads, "worker threads of each rank (0: all cores)")->check(CLI::Range(0, 1024));
   auto* cross = app.add_option("--crossing", crossing, "keep only DEs whose scalar range contains this value");
   app.add_option("--store-stride", ss.stride, "store every S-th grid point's trajectory per DE")->check(CLI::Range(1, 1 << 20));
   app.add_option("--max-traj-per-de", ss.max_per_element, "at most M stored trajectories per DE")->check(CLI::Range(0, 1 << 20));
@@ -59,83 +64,114 @@ int main(int argc, char** argv) {
   app.add_flag("--compare-full-trace", compare_full,
                "also extract with every trajectory traced in full and report how many labels differ (slow)");
   app.add_flag("--json", json, "print the summary as one JSON object");
+  // Ended by mpirun (another rank died) or scancel, a rank leaves no temporary file behind.
+  remove_temporaries_on_signal();
+  const Communicator& comm = Communicator::world();
   return run_cli(app, argc, argv, "de-extract FIELD -o OUT.h5 [options]", [&] {
-    check_distinct_files({{"the field", in}, {"-o", out}});
-    if (*cross) es.crossing = crossing;
-    ss.threads = es.threads;
-    es.progress = progress_bar("extracting");
-    ss.progress = progress_bar("storing trajectories");
-    const auto t0 = std::chrono::steady_clock::now();
-    const ScalarField f = read_field(in, dataset);
-    const auto t1 = std::chrono::steady_clock::now();
-    const ExtractionResult r = extract_dissipation_elements(f, es);
-    const auto t2 = std::chrono::steady_clock::now();
-    const StorageSummary stored = store_trajectories(out, f, r, ss, in);
-    const auto t3 = std::chrono::steady_clock::now();
-    auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-    const ExtractionStatistics st = extraction_statistics(f, r);
-    nlohmann::json summary{
-        {"field", in},
-        {"dims", {f.dims[0], f.dims[1], f.dims[2]}},
-        {"elements", st.elements},
-        {"maxima", st.maxima},
-        {"minima", st.minima},
-        {"unassigned_grid_points", st.unassigned_grid_points},
-        {"taylor_scale_cells", st.taylor_scale_cells},
-        {"linear_length_mean_taylor", st.linear_length_mean_taylor},
-        {"linear_length_std_taylor", st.linear_length_std_taylor},
-        {"stored_trajectories", stored.trajectories},
-        {"stored_points", stored.points},
-        {"points_per_trajectory", stored.trajectories ? double(stored.points) / double(stored.trajectories) : 0.0},
-        {"trajectories_per_element", r.elements.empty() ? 0.0 : double(stored.trajectories) / double(r.elements.size())},
-        {"seconds_read", sec(t0, t1)},
-        {"seconds_extract", sec(t1, t2)},
-        {"seconds_store", sec(t2, t3)},
-        {"trajectories_per_second", double(r.trajectories) / sec(t1, t2)},
-        {"merged_trajectories", r.merged},
-        {"trajectory_steps", r.steps}};
-    if (compare_full) {
-      ExtractionSettings full = es;
-      full.merge_levels = 1;
-      full.progress = progress_bar("extracting in full");
-      const auto t4 = std::chrono::steady_clock::now();
-      const ExtractionResult reference = extract_dissipation_elements(f, full);
-      const auto t5 = std::chrono::steady_clock::now();
-      const ExtractionDifference d = compare_extractions(f, r, reference);
-      summary["full_trace"] = {{"elements", reference.elements.size()},
-                               {"seconds_extract", sec(t4, t5)},
-                               {"unassigned_grid_points", reference.unassigned},
-                               {"labels_changed", d.grid_points_changed},
-                               {"labels_changed_share", double(d.grid_points_changed) / double(f.size())},
-                               {"elements_only_merged", d.elements_only_in_a},
-                               {"elements_only_full", d.elements_only_in_b},
-                               {"largest_only_merged_grid_points", d.largest_only_in_a},
-                               {"largest_only_full_grid_points", d.largest_only_in_b}};
-    }
-    if (json) {
-      std::cout << summary.dump(2) << "\n";
-    } else {
-      std::printf(
-          "%s: %zu DEs from %zu maxima and %zu minima (%llu grid points unassigned) in %.1f s; "
-          "%llu trajectories stored (%.0f per DE, %.0f points each)\n",
-          out.c_str(), st.elements, st.maxima, st.minima, (unsigned long long)st.unassigned_grid_points, sec(t1, t3),
-          (unsigned long long)stored.trajectories, summary["trajectories_per_element"].get<double>(),
-          summary["points_per_trajectory"].get<double>());
-      std::printf("Taylor scale %.2f cells; linear length %.2f ± %.2f Taylor scales\n", st.taylor_scale_cells,
-                  st.linear_length_mean_taylor, st.linear_length_std_taylor);
-      if (compare_full) {
-        const auto& c = summary["full_trace"];
-        std::printf(
-            "full trace: %zu DEs in %.1f s; %llu labels differ (%.4f%%); %zu DEs only merged (largest %llu grid "
-            "points), %zu only in full (largest %llu)\n",
-            c["elements"].get<std::size_t>(), c["seconds_extract"].get<double>(),
-            (unsigned long long)c["labels_changed"].get<std::uint64_t>(), 100 * c["labels_changed_share"].get<double>(),
-            c["elements_only_merged"].get<std::size_t>(),
-            (unsigned long long)c["largest_only_merged_grid_points"].get<std::uint64_t>(),
-            c["elements_only_full"].get<std::size_t>(),
-            (unsigned long long)c["largest_only_full_grid_points"].get<std::uint64_t>());
+    return run_on_ranks(comm, "de-extract", [&] {
+      check_distinct_files({{"the field", in}, {"-o", out}});
+      if (compare_full && comm.size() > 1)
+        throw CLI::ValidationError("--compare-full-trace", "needs the whole field, so it runs in one process (not under mpirun)");
+      if (*cross) es.crossing = crossing;
+      ss.threads = es.threads;
+      if (comm.rank() == 0) {
+        es.progress = progress_bar("extracting");
+        ss.progress = progress_bar("storing trajectories");
       }
-    }
-    return 0;
+      const auto t0 = std::chrono::steady_clock::now();
+      GridShape f;
+      std::string failure;
+      try {
+        f = read_field_shape(in, dataset);
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+      comm.agree(failure);
+      const SlabDecomposition slabs = [&] {
+        try {
+          return SlabDecomposition(f, comm.size(), merge_alignment(es));
+        } catch (const std::invalid_argument& e) {  // the same on every rank
+          throw RankError(in + ": " + e.what());
+        }
+      }();
+      const auto g = read_rank_gradient(comm, in, dataset, slabs);
+      const auto t1 = std::chrono::steady_clock::now();
+      const ExtractionResult r = extract_dissipation_elements(comm, *g, slabs, es);
+      const auto t2 = std::chrono::steady_clock::now();
+      const double taylor = taylor_scale_cells(comm, *g, slabs);
+      const StorageSummary stored = store_trajectories(comm, out, *g, slabs, r, ss, in, taylor);
+      const auto t3 = std::chrono::steady_clock::now();
+      auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+      const ExtractionStatistics st = extraction_statistics(f, r, taylor);
+      if (comm.rank() != 0) return 0;
+      nlohmann::json summary{
+          {"field", in},
+          {"ranks", comm.size()},
+          {"dims", {f.dims[0], f.dims[1], f.dims[2]}},
+          {"elements", st.elements},
+          {"maxima", st.maxima},
+          {"minima", st.minima},
+          {"unassigned_grid_points", st.unassigned_grid_points},
+          {"taylor_scale_cells", st.taylor_scale_cells},
+          {"linear_length_mean_taylor", st.linear_length_mean_taylor},
+          {"linear_length_std_taylor", st.linear_length_std_taylor},
+          {"stored_trajectories", stored.trajectories},
+          {"stored_points", stored.points},
+          {"points_per_trajectory", stored.trajectories ? double(stored.points) / double(stored.trajectories) : 0.0},
+          {"trajectories_per_element", r.elements.empty() ? 0.0 : double(stored.trajectories) / double(r.elements.size())},
+          {"seconds_read", sec(t0, t1)},
+          {"seconds_extract", sec(t1, t2)},
+          {"seconds_store", sec(t2, t3)},
+          {"trajectories_per_second", double(r.trajectories) / sec(t1, t2)},
+          {"merged_trajectories", r.merged},
+          {"trajectory_steps", r.steps},
+          {"handoffs", r.handoffs},
+          {"most_handoffs_of_one_trajectory", r.most_handoffs},
+          {"exchange_rounds", r.exchange_rounds}};
+      if (compare_full) {
+        ExtractionSettings full = es;
+        full.merge_levels = 1;
+        full.progress = progress_bar("extracting in full");
+        const ScalarField whole = read_field(in, dataset);
+        const auto t4 = std::chrono::steady_clock::now();
+        const ExtractionResult reference = extract_dissipation_elements(whole, full);
+        const auto t5 = std::chrono::steady_clock::now();
+        const ExtractionDifference d = compare_extractions(whole, r, reference);
+        summary["full_trace"] = {{"elements", reference.elements.size()},
+                                 {"seconds_extract", sec(t4, t5)},
+                                 {"unassigned_grid_points", reference.unassigned},
+                                 {"labels_changed", d.grid_points_changed},
+                                 {"labels_changed_share", double(d.grid_points_changed) / double(f.size())},
+                                 {"elements_only_merged", d.elements_only_in_a},
+                                 {"elements_only_full", d.elements_only_in_b},
+                                 {"largest_only_merged_grid_points", d.largest_only_in_a},
+                                 {"largest_only_full_grid_points", d.largest_only_in_b}};
+      }
+      if (json) {
+        std::cout << summary.dump(2) << "\n";
+      } else {
+        std::printf(
+            "%s: %zu DEs from %zu maxima and %zu minima (%llu grid points unassigned) in %.1f s; "
+            "%llu trajectories stored (%.0f per DE, %.0f points each)\n",
+            out.c_str(), st.elements, st.maxima, st.minima, (unsigned long long)st.unassigned_grid_points, sec(t1, t3),
+            (unsigned long long)stored.trajectories, summary["trajectories_per_element"].get<double>(),
+            summary["points_per_trajectory"].get<double>());
+        std::printf("Taylor scale %.2f cells; linear length %.2f ± %.2f Taylor scales\n", st.taylor_scale_cells,
+                    st.linear_length_mean_taylor, st.linear_length_std_taylor);
+        if (compare_full) {
+          const auto& c = summary["full_trace"];
+          std::printf(
+              "full trace: %zu DEs in %.1f s; %llu labels differ (%.4f%%); %zu DEs only merged (largest %llu grid "
+              "points), %zu only in full (largest %llu)\n",
+              c["elements"].get<std::size_t>(), c["seconds_extract"].get<double>(),
+              (unsigned long long)c["labels_changed"].get<std::uint64_t>(), 100 * c["labels_changed_share"].get<double>(),
+              c["elements_only_merged"].get<std::size_t>(),
+              (unsigned long long)c["largest_only_merged_grid_points"].get<std::uint64_t>(),
+              c["elements_only_full"].get<std::size_t>(),
+              (unsigned long long)c["largest_only_full_grid_points"].get<std::uint64_t>());
+        }
+      }
+      return 0;
+    });
   });
 }

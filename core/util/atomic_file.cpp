@@ -1,5 +1,6 @@
 #include "core/util/atomic_file.h"
 
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -147,6 +148,47 @@ void write_file_atomically(const std::string& path, const void* data, std::size_
   AtomicFile file(path);
   file.append(data, bytes);
   file.commit();
+}
+
+namespace {
+
+// The watched paths, for a signal handler: fixed buffers, each claimed and released by its
+// flag, so the handler reads no memory that is being allocated or freed.
+constexpr int kWatchSlots = 8;
+constexpr std::size_t kWatchPath = 4096;
+struct WatchSlot {
+  std::atomic<int> state{0};  // 0 free, 1 being filled, 2 watched
+  char path[kWatchPath];
+};
+WatchSlot watch_slots[kWatchSlots];
+
+extern "C" void remove_watched_and_end(int signal_number) {
+  for (WatchSlot& w : watch_slots)
+    if (w.state.load() == 2) ::unlink(w.path);  // async-signal-safe
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
+}  // namespace
+
+TemporaryFileWatch::TemporaryFileWatch(const std::string& path) {
+  if (path.size() >= kWatchPath) return;
+  for (int n = 0; n < kWatchSlots; ++n) {
+    int expected = 0;
+    if (!watch_slots[n].state.compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(watch_slots[n].path, path.c_str(), path.size() + 1);
+    watch_slots[n].state.store(2);
+    slot_ = n;
+    return;
+  }
+}
+
+TemporaryFileWatch::~TemporaryFileWatch() {
+  if (slot_ >= 0) watch_slots[slot_].state.store(0);
+}
+
+void remove_temporaries_on_signal() {
+  for (int s : {SIGTERM, SIGINT, SIGHUP}) ::signal(s, remove_watched_and_end);
 }
 
 }  // namespace de

@@ -60,6 +60,23 @@ class AtomicFile {
   std::uint64_t size_ = 0;
 };
 
+// A temporary file that a termination signal must not leave behind: while one of these lives,
+// SIGTERM, SIGINT or SIGHUP (what mpirun and srun send the other ranks when one dies, and what
+// scancel sends) removes the file before the process ends, once remove_temporaries_on_signal()
+// has installed the handlers. At most 8 at a time; paths up to 4095 bytes (longer ones are not
+// watched).
+class TemporaryFileWatch {
+ public:
+  explicit TemporaryFileWatch(const std::string& path);
+  ~TemporaryFileWatch();
+  TemporaryFileWatch(const TemporaryFileWatch&) = delete;
+  TemporaryFileWatch& operator=(const TemporaryFileWatch&) = delete;
+
+ private:
+  int slot_ = -1;
+};
+void remove_temporaries_on_signal();
+
 // Writes bytes to `path` atomically.
 void write_file_atomically(const std::string& path, const void* data, std::size_t bytes);
 

@@ -51,6 +51,13 @@ TEST(Communicator, SumAndMaxOverRanks) {
   EXPECT_EQ(world().max(double(world().rank())), double(n - 1));
 }
 
+TEST(Communicator, SumsAndSumsBeforeAreElementByElement) {
+  const std::uint64_t me = std::uint64_t(world().rank()), n = std::uint64_t(world().size());
+  const std::vector<std::uint64_t> mine{me + 1, 2 * me, 7};
+  EXPECT_EQ(world().sums(mine), (std::vector<std::uint64_t>{n * (n + 1) / 2, n * (n - 1), 7 * n}));
+  EXPECT_EQ(world().sums_before(mine), (std::vector<std::uint64_t>{me * (me + 1) / 2, me * (me - 1), 7 * me}));
+}
+
 TEST(Communicator, AgreeThrowsOnEveryRankWithTheFirstFailedRanksMessage) {
   const int n = world().size();
   // The last rank and (with three or more) rank 1 fail; every rank hears rank 1's (or the only) message.
