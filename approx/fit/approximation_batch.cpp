@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "core/geometry/dee_file.h"
 #include "core/util/quantile.h"
@@ -59,6 +60,106 @@ ElementWork approximate_one(const TrajectoryFile& file, std::size_t e, const Bat
   return w;
 }
 
+// ElementWork as bytes, for the rank that writes (approximate_file over ranks).
+template <class T>
+void put(Bytes& out, const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  const auto* p = reinterpret_cast<const std::byte*>(&v);
+  out.insert(out.end(), p, p + sizeof v);
+}
+template <class T>
+void put_vector(Bytes& out, const std::vector<T>& v) {
+  put(out, std::uint64_t(v.size()));
+  const Bytes b = bytes_of(v);
+  out.insert(out.end(), b.begin(), b.end());
+}
+
+void pack_work(Bytes& out, const ElementWork& w) {
+  put(out, w.points);
+  put_vector(out, std::vector<char>(w.error.begin(), w.error.end()));
+  put_vector(out, w.took);
+  for (std::size_t d = 0; d < w.made.size(); ++d) {
+    put(out, std::uint8_t(w.made[d].has_value()));
+    if (w.made[d]) {
+      const Element& e = *w.made[d];
+      put(out, e.id);
+      put(out, e.phi_min);
+      put(out, e.phi_max);
+      put(out, e.grid_points);
+      put_vector(out, e.samples);
+    }
+    const ElementMetrics& m = w.measured[d];
+    put(out, m.centre_error_max);
+    put(out, m.centre_error_mean);
+    put(out, m.coverage);
+    put(out, m.surface_distance_p50);
+    put(out, m.surface_distance_p95);
+    put(out, std::uint64_t(m.points));
+    put(out, std::uint64_t(m.ellipses));
+    put_vector(out, m.scale_to_cover);
+  }
+}
+
+// Reads pack_work's records (a message of this program: short is a bug).
+class WorkReader {
+ public:
+  explicit WorkReader(const Bytes& b) : b_(b) {}
+  bool done() const { return at_ == b_.size(); }
+  ElementWork next(std::size_t deltas) {
+    ElementWork w;
+    w.points = get<std::uint64_t>();
+    const auto error = get_vector<char>();
+    w.error.assign(error.begin(), error.end());
+    w.took = get_vector<double>();
+    w.made.resize(deltas);
+    w.measured.resize(deltas);
+    for (std::size_t d = 0; d < deltas; ++d) {
+      if (get<std::uint8_t>()) {
+        Element e;
+        e.id = get<std::uint64_t>();
+        e.phi_min = get<double>();
+        e.phi_max = get<double>();
+        e.grid_points = get<std::uint64_t>();
+        e.samples = get_vector<Sample>();
+        w.made[d] = std::move(e);
+      }
+      ElementMetrics& m = w.measured[d];
+      m.centre_error_max = get<double>();
+      m.centre_error_mean = get<double>();
+      m.coverage = get<double>();
+      m.surface_distance_p50 = get<double>();
+      m.surface_distance_p95 = get<double>();
+      m.points = std::size_t(get<std::uint64_t>());
+      m.ellipses = std::size_t(get<std::uint64_t>());
+      m.scale_to_cover = get_vector<float>();
+    }
+    return w;
+  }
+
+ private:
+  void take(void* out, std::size_t bytes) {
+    if (bytes > b_.size() - at_) throw std::logic_error("approximation: a work message ends early");
+    if (bytes) std::memcpy(out, b_.data() + at_, bytes);
+    at_ += bytes;
+  }
+  template <class T>
+  T get() {
+    T v;
+    take(&v, sizeof v);
+    return v;
+  }
+  template <class T>
+  std::vector<T> get_vector() {
+    const auto n = get<std::uint64_t>();
+    if (n > (b_.size() - at_) / sizeof(T)) throw std::logic_error("approximation: a work message ends early");
+    std::vector<T> v(static_cast<std::size_t>(n));
+    take(v.data(), v.size() * sizeof(T));
+    return v;
+  }
+  const Bytes& b_;
+  std::size_t at_ = 0;
+};
+
 void add_to_totals(OutputTotals& o, const ElementMetrics& m, double seconds) {
   o.approximation_seconds += seconds;
   o.centre_error_max = std::max(o.centre_error_max, m.centre_error_max);
@@ -106,32 +207,62 @@ std::string approximation_metadata(const std::string& source, double delta, cons
 }
 
 BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s, const std::function<void(double)>& progress) {
+  return approximate_file(Communicator::self(), file, s, progress);
+}
+
+BatchResult approximate_file(const Communicator& comm, const TrajectoryFile& file, const BatchSettings& s,
+                             const std::function<void(double)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  const bool writes = comm.rank() == 0;
   BatchResult r;
   r.source = file.path();
   r.cell = std::min({file.spacing().x, file.spacing().y, file.spacing().z});
   r.radius_scale = s.base.radius_scale;
   r.sections = s.base.sections;
   r.section_coverage = s.base.section_coverage;
+  // Rank 0's failures (the disk, a path) are told to all at the next agree(), so that no rank
+  // waits for a rank that has given up; the writers' destructors remove their temporary files.
   std::vector<std::unique_ptr<DeeWriter>> writers;
+  std::string failure;
+  auto on_writers = [&](auto&& act) {
+    if (!writes || !failure.empty()) return;
+    try {
+      act();
+    } catch (const std::exception& e) {
+      failure = e.what();
+      writers.clear();
+    }
+  };
   for (double d : s.deltas) {
     OutputTotals o;
     o.delta_e = d;
     o.file = output_for(s.output_pattern, d);
-    writers.push_back(std::make_unique<DeeWriter>(
-        o.file, r.cell, approximation_metadata(r.source, d, s.base, file.taylor_scale_cells(), field_domain(file))));
+    on_writers([&] {
+      writers.push_back(std::make_unique<DeeWriter>(
+          o.file, r.cell, approximation_metadata(r.source, d, s.base, file.taylor_scale_cells(), field_domain(file))));
+    });
     r.outputs.push_back(std::move(o));
   }
-  const std::size_t E = file.elements().size();
+  comm.agree(failure);
+  const std::size_t E = file.elements().size(), ranks = std::size_t(comm.size());
+  const std::size_t batch = kBatch * ranks;
   tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
-  for (std::size_t first = 0; first < E; first += kBatch) {
-    const std::size_t last = std::min(E, first + kBatch);
-    std::vector<ElementWork> work(last - first);
-    arena.execute(
-        [&] { tbb::parallel_for(first, last, [&](std::size_t e) { work[e - first] = approximate_one(file, e, s, r.cell); }); });
-    // In file order, so the files and rows do not depend on the thread count.
-    for (std::size_t e = first; e < last; ++e) {
-      const ElementWork& w = work[e - first];
+  for (std::size_t first = 0; first < E; first += batch) {
+    const std::size_t last = std::min(E, first + batch);
+    // Rank q approximates every ranks-th element of the batch from the q-th on.
+    std::vector<std::size_t> mine;
+    for (std::size_t e = first + std::size_t(comm.rank()); e < last; e += ranks) mine.push_back(e);
+    std::vector<ElementWork> work(mine.size());
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t(0), mine.size(), [&](std::size_t n) { work[n] = approximate_one(file, mine[n], s, r.cell); });
+    });
+    std::vector<Bytes> out(ranks);
+    for (const ElementWork& w : work) pack_work(out[0], w);
+    const std::vector<Bytes> in = comm.exchange(out);
+    // In file order, so the files and rows depend neither on threads nor on ranks.
+    std::vector<WorkReader> from(in.begin(), in.end());
+    for (std::size_t e = first; writes && e < last; ++e) {
+      const ElementWork w = from[(e - first) % ranks].next(s.deltas.size());
       r.trajectory_points += w.points;
       if (!w.error.empty()) {
         ++r.skipped;
@@ -141,15 +272,19 @@ BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& s,
       for (std::size_t d = 0; d < s.deltas.size(); ++d) {
         OutputTotals& o = r.outputs[d];
         o.ellipses += w.made[d]->samples.size();
-        writers[d]->add(*w.made[d]);
+        on_writers([&] { writers[d]->add(*w.made[d]); });
         add_to_totals(o, w.measured[d], w.took[d]);
         if (s.metrics) r.rows.push_back({w.made[d]->id, s.deltas[d], w.measured[d], w.took[d]});
       }
     }
-    if (progress) progress(double(last) / double(E));
+    comm.agree(failure);
+    if (progress && writes) progress(double(last) / double(E));
   }
-  for (auto& w : writers) w->finish();
-  for (OutputTotals& o : r.outputs) o.bytes = std::filesystem::file_size(o.file);
+  on_writers([&] {
+    for (auto& w : writers) w->finish();
+    for (OutputTotals& o : r.outputs) o.bytes = std::filesystem::file_size(o.file);
+  });
+  comm.agree(failure);
   r.elements = E - r.skipped;
   r.seconds = seconds_since(t0);
   return r;

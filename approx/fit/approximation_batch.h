@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "approx/comm/communicator.h"
 #include "approx/extract/trajectory_file.h"
 #include "approx/fit/approximation_metrics.h"
 #include "approx/fit/de_approximation.h"
@@ -79,6 +80,12 @@ struct BatchResult {
 // Elements that cannot be approximated are skipped and counted. `progress` gets the fraction
 // of elements done.
 BatchResult approximate_file(const TrajectoryFile& file, const BatchSettings& settings,
+                             const std::function<void(double)>& progress = {});
+// The same over the ranks of a distributed run: each rank approximates its share of every batch
+// of elements, reading their trajectories from the file itself, and rank 0 writes the files
+// (the bytes one process writes). Collective; the result is complete on rank 0 only (elsewhere
+// it holds the outputs' names and the settings).
+BatchResult approximate_file(const Communicator& comm, const TrajectoryFile& file, const BatchSettings& settings,
                              const std::function<void(double)>& progress = {});
 
 // The summary de-approx prints (--json): per output its size, ratio and, with metrics, the

@@ -11,15 +11,19 @@
 // its files are byte-identical to those made before calibration existed.
 // --metrics measures every element (approx/fit/approximation_metrics.h) and adds the data set's
 // figures to the summary: centre-line error, coverage, surface distance, size and ratio.
+// Under mpirun or srun the ranks share the elements, and rank 0 writes the files one process
+// writes.
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "approx/fit/approximation_batch.h"
+#include "approx/tools/rank_main.h"
 #include "core/tools/cli_main.h"
 #include "core/util/atomic_file.h"
 
@@ -49,7 +53,7 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::Range(1e-3, 1e6));
   app.add_option("-o,--output", s.output_pattern, "output .dee ({delta} is replaced by each δ_e)")->required();
-  app.add_option("--threads", s.threads, "worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--threads", s.threads, "worker threads of each rank (0: all cores)")->check(CLI::Range(0, 1024));
   app.add_flag("--orientation-continuity", s.base.orientation_continuity, "keep ellipse axes turning least");
   app.add_option("--radius-scale", s.base.radius_scale, "r = k·sqrt(λ)")->check(CLI::Range(1e-3, 1e3));
   app.add_option("--min-radius", s.base.min_radius, "floor on radii, cells")->check(CLI::Range(0.0, 1e3));
@@ -67,34 +71,48 @@ int main(int argc, char** argv) {
   app.add_flag("--metrics", s.metrics, "measure every element's error, coverage and surface distance");
   app.add_option("--metrics-csv", metrics_csv, "with --metrics: one row per element and delta to this CSV file");
   app.add_flag("--json", json, "print the summary as one JSON object");
+  // Ended by mpirun (another rank died) or scancel, a rank leaves no temporary file behind.
+  remove_temporaries_on_signal();
+  const Communicator& comm = Communicator::world();
   return run_cli(app, argc, argv, "de-approx TRAJECTORIES.h5 --delta D -o OUT.dee [options]", [&] {
-    if (!metrics_csv.empty() && !s.metrics) throw CLI::ValidationError("--metrics-csv needs --metrics");
-    s.base.sections = *parse_section_radii(sections);
-    if (coverage->count() && s.base.sections != SectionRadii::calibrated)
-      throw CLI::ValidationError("--section-coverage needs --sections calibrated");
-    if (s.deltas.size() > 1 && s.output_pattern.find("{delta}") == std::string::npos)
-      throw CLI::ValidationError("-o must contain {delta} when several --delta values are given");
-    std::vector<NamedFile> files{{"the trajectory file", in}, {"--metrics-csv", metrics_csv}};
-    for (const double d : s.deltas) files.push_back({"-o", output_for(s.output_pattern, d)});
-    check_distinct_files(files);
-    const TrajectoryFile file(in);
-    const bool tty = ::isatty(2);
-    const BatchResult r = approximate_file(file, s, [&](double done) {
-      if (tty) std::fprintf(stderr, "\rapproximating %3d%%%s", int(100 * done), done >= 1 ? "\n" : "");
+    return run_on_ranks(comm, "de-approx", [&] {
+      if (!metrics_csv.empty() && !s.metrics) throw CLI::ValidationError("--metrics-csv needs --metrics");
+      s.base.sections = *parse_section_radii(sections);
+      if (coverage->count() && s.base.sections != SectionRadii::calibrated)
+        throw CLI::ValidationError("--section-coverage needs --sections calibrated");
+      if (s.deltas.size() > 1 && s.output_pattern.find("{delta}") == std::string::npos)
+        throw CLI::ValidationError("-o must contain {delta} when several --delta values are given");
+      std::vector<NamedFile> files{{"the trajectory file", in}, {"--metrics-csv", metrics_csv}};
+      for (const double d : s.deltas) files.push_back({"-o", output_for(s.output_pattern, d)});
+      check_distinct_files(files);
+      std::unique_ptr<TrajectoryFile> opened;
+      std::string failure;
+      try {
+        opened = std::make_unique<TrajectoryFile>(in);
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+      comm.agree(failure);
+      const TrajectoryFile& file = *opened;
+      const bool tty = ::isatty(2);
+      const BatchResult r = approximate_file(comm, file, s, [&](double done) {
+        if (tty) std::fprintf(stderr, "\rapproximating %3d%%%s", int(100 * done), done >= 1 ? "\n" : "");
+      });
+      if (comm.rank() != 0) return 0;
+      if (!metrics_csv.empty()) {
+        const std::string text = element_rows_csv(r);
+        write_file_atomically(metrics_csv, text.data(), text.size());
+      }
+      if (json) {
+        std::cout << batch_summary(r, s.metrics).dump(2) << "\n";
+      } else {
+        for (const OutputTotals& o : r.outputs)
+          std::printf("%s: δ_e = %g, %llu elements, %llu ellipses\n", o.file.c_str(), o.delta_e, (unsigned long long)r.elements,
+                      (unsigned long long)o.ellipses);
+        if (r.skipped) std::printf("%llu elements skipped, e.g. %s\n", (unsigned long long)r.skipped, r.problems.front().c_str());
+        std::printf("%.1f s\n", r.seconds);
+      }
+      return 0;
     });
-    if (!metrics_csv.empty()) {
-      const std::string text = element_rows_csv(r);
-      write_file_atomically(metrics_csv, text.data(), text.size());
-    }
-    if (json) {
-      std::cout << batch_summary(r, s.metrics).dump(2) << "\n";
-    } else {
-      for (const OutputTotals& o : r.outputs)
-        std::printf("%s: δ_e = %g, %llu elements, %llu ellipses\n", o.file.c_str(), o.delta_e, (unsigned long long)r.elements,
-                    (unsigned long long)o.ellipses);
-      if (r.skipped) std::printf("%llu elements skipped, e.g. %s\n", (unsigned long long)r.skipped, r.problems.front().c_str());
-      std::printf("%.1f s\n", r.seconds);
-    }
-    return 0;
   });
 }

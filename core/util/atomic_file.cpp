@@ -94,6 +94,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   fd_ = ::mkstemp(tmpl.data());
   if (fd_ < 0) throw FileError(path_ + ": cannot create a temporary file in " + dir + ": " + std::strerror(errno));
   tmp_path_ = tmpl;
+  watch_ = std::make_unique<TemporaryFileWatch>(tmp_path_);
 }
 
 AtomicFile::~AtomicFile() { discard(); }
@@ -103,6 +104,7 @@ void AtomicFile::discard() noexcept {
   fd_ = -1;
   if (!tmp_path_.empty()) ::unlink(tmp_path_.c_str());
   tmp_path_.clear();
+  watch_.reset();
 }
 
 void AtomicFile::fail(const std::string& what) {
@@ -142,6 +144,7 @@ void AtomicFile::commit() {
   const std::string tmp = std::move(tmp_path_);
   tmp_path_.clear();
   move_into_place(tmp, path_);  // removes tmp if it fails
+  watch_.reset();
 }
 
 void write_file_atomically(const std::string& path, const void* data, std::size_t bytes) {

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -33,6 +34,8 @@ void move_into_place(const std::string& tmp, const std::string& path);
 // Removes `tmp` if it exists, ignoring errors (for cleanup paths).
 void discard_temporary(const std::string& tmp) noexcept;
 
+class TemporaryFileWatch;
+
 // A file being written under a temporary name beside its target (".NAME.tmp-XXXXXX", six
 // characters from mkstemp). commit() flushes it to disk and renames it into place; destroyed
 // uncommitted (an error, an exception), it is removed, so the target is either untouched or
@@ -56,6 +59,7 @@ class AtomicFile {
   void fail(const std::string& what);  // discards, then throws
   void discard() noexcept;
   std::string path_, tmp_path_;
+  std::unique_ptr<TemporaryFileWatch> watch_;  // the temporary file, for a termination signal
   int fd_ = -1;
   std::uint64_t size_ = 0;
 };

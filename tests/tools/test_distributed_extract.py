@@ -127,3 +127,39 @@ def test_a_killed_rank_ends_the_run_and_leaves_no_file(run, tmp_path):
     assert proc.returncode != 0
     assert "signal 9" in stderr or "Killed" in stderr, stderr
     assert leftovers(tmp_path, {"big.h5"}) == []
+
+
+def without_times_and_names(summary):
+    summary.pop("seconds")
+    for o in summary["outputs"]:
+        o.pop("approximation_seconds_cpu")
+        o.pop("file")
+    return summary
+
+
+@pytest.mark.parametrize("ranks", [2, 3])
+def test_de_approx_ranks_write_the_bytes_one_process_writes(run, grf, tmp_path, ranks):
+    trajectories = tmp_path / "des.h5"
+    extract_once(run, grf, trajectories)
+    res = run("de-approx", trajectories, "--delta", "2,5", "-o", tmp_path / "one-{delta}.dee", "--metrics", "--json")
+    assert res.returncode == 0, res.stderr
+    one = json.loads(res.stdout)
+    res = mpirun(ranks, run.path_of("de-approx"), trajectories, "--delta", "2,5", "-o", tmp_path / "many-{delta}.dee",
+                 "--metrics", "--json")
+    assert res.returncode == 0, res.stderr
+    many = json.loads(res.stdout)
+    for delta in ("2", "5"):
+        assert (tmp_path / f"one-{delta}.dee").read_bytes() == (tmp_path / f"many-{delta}.dee").read_bytes()
+    assert without_times_and_names(many) == without_times_and_names(one)
+    assert one["elements"] > 20
+
+
+def test_de_approx_on_a_truncated_trajectory_file_stops_every_rank(run, grf, tmp_path):
+    trajectories = tmp_path / "des.h5"
+    extract_once(run, grf, trajectories)
+    cut = tmp_path / "cut.h5"
+    cut.write_bytes(trajectories.read_bytes()[:4096])
+    res = mpirun(3, run.path_of("de-approx"), cut, "--delta", 5, "-o", tmp_path / "out.dee")
+    assert res.returncode == 1
+    assert res.stderr.count("de-approx: rank 0: " + str(cut)) == 1, res.stderr
+    assert leftovers(tmp_path, {"des.h5", "cut.h5"}) == []
