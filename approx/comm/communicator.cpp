@@ -198,6 +198,11 @@ void Communicator::agree(const std::string& failure) const {
   throw RankError(std::string(reinterpret_cast<const char*>(message.data()), message.size()));
 }
 
+void DeferredFailure::agree(const Communicator& comm) const {
+  if (comm.size() == 1 && error_) std::rethrow_exception(error_);
+  comm.agree(message_);
+}
+
 void Communicator::abort(int code) const {
   if (handle_) MPI_Abort(handle_->comm, code);
   std::exit(code);

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -65,6 +66,32 @@ class Communicator {
   explicit Communicator(std::shared_ptr<const Handle> handle);
   std::shared_ptr<const Handle> handle_;  // null: this process alone
   int rank_ = 0, size_ = 1;
+};
+
+// A failure of this rank in a step all ranks go through together (a rank that writes, a rank
+// that reads its part): kept instead of thrown, so that the rank still takes part in what the
+// others wait for, and told to all at the next agree(). In one process agree() rethrows the
+// exception itself, its type intact.
+class DeferredFailure {
+ public:
+  // Runs `step` unless a failure is kept already; keeps what it throws.
+  template <class Step>
+  void attempt(Step&& step) {
+    if (error_) return;
+    try {
+      step();
+    } catch (const std::exception& e) {
+      error_ = std::current_exception();
+      message_ = e.what();
+    }
+  }
+  bool failed() const { return error_ != nullptr; }
+  // Collective: throws on every rank if any rank kept a failure.
+  void agree(const Communicator& comm) const;
+
+ private:
+  std::exception_ptr error_;
+  std::string message_;
 };
 
 template <class T>

@@ -23,13 +23,9 @@ std::unique_ptr<GradientField> read_rank_gradient(const Communicator& comm, cons
                                                   const SlabDecomposition& slabs) {
   const PlaneRun want = slabs.field_planes(comm.rank());
   FieldBlock phi;
-  std::string failure;
-  try {
-    phi = read_field_block(path, dataset, want.first, want.count);
-  } catch (const std::exception& e) {
-    failure = e.what();
-  }
-  comm.agree(failure);
+  DeferredFailure failure;
+  failure.attempt([&] { phi = read_field_block(path, dataset, want.first, want.count); });
+  failure.agree(comm);
   return rank_gradient(comm, std::move(phi), slabs);
 }
 

@@ -245,18 +245,14 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
   // Rank 0's failures (the disk, the file) are told to all at the next agree(), so that no
   // rank waits for a rank that has given up; the writer's destructor removes its temporary file.
   std::unique_ptr<TrajectoryFileWriter> writer;
-  std::string failure;
+  DeferredFailure failure;
   auto on_writer = [&](auto&& act) {
-    if (!writes || !failure.empty()) return;
-    try {
-      act();
-    } catch (const std::exception& e) {
-      failure = e.what();
-      writer.reset();
-    }
+    if (!writes) return;
+    failure.attempt(act);
+    if (failure.failed()) writer.reset();
   };
   on_writer([&] { writer = std::make_unique<TrajectoryFileWriter>(path, f, source, taylor_scale); });
-  comm.agree(failure);
+  failure.agree(comm);
 
   StorageSummary summary;
   std::uint64_t failed = 0;
@@ -284,7 +280,7 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
         writer->add_element(all.rows, all.lengths);
       }
     });
-    comm.agree(failure);
+    failure.agree(comm);
     if (s.progress && writes) s.progress(double(end) / double(seeds.size()));
     first = end;
   }
@@ -297,7 +293,7 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
     }
   }
   on_writer([&] { writer->finish(r); });
-  comm.agree(failure);
+  failure.agree(comm);
   summary.failed = comm.sum(failed);
   const auto shared = values_of<StorageSummary>(comm.broadcast(bytes_of(std::vector<StorageSummary>{summary}), 0));
   summary.trajectories = shared.at(0).trajectories;

@@ -223,15 +223,11 @@ BatchResult approximate_file(const Communicator& comm, const TrajectoryFile& fil
   // Rank 0's failures (the disk, a path) are told to all at the next agree(), so that no rank
   // waits for a rank that has given up; the writers' destructors remove their temporary files.
   std::vector<std::unique_ptr<DeeWriter>> writers;
-  std::string failure;
+  DeferredFailure failure;
   auto on_writers = [&](auto&& act) {
-    if (!writes || !failure.empty()) return;
-    try {
-      act();
-    } catch (const std::exception& e) {
-      failure = e.what();
-      writers.clear();
-    }
+    if (!writes) return;
+    failure.attempt(act);
+    if (failure.failed()) writers.clear();
   };
   for (double d : s.deltas) {
     OutputTotals o;
@@ -243,7 +239,7 @@ BatchResult approximate_file(const Communicator& comm, const TrajectoryFile& fil
     });
     r.outputs.push_back(std::move(o));
   }
-  comm.agree(failure);
+  failure.agree(comm);
   const std::size_t E = file.elements().size(), ranks = std::size_t(comm.size());
   const std::size_t batch = kBatch * ranks;
   tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
@@ -277,14 +273,14 @@ BatchResult approximate_file(const Communicator& comm, const TrajectoryFile& fil
         if (s.metrics) r.rows.push_back({w.made[d]->id, s.deltas[d], w.measured[d], w.took[d]});
       }
     }
-    comm.agree(failure);
+    failure.agree(comm);
     if (progress && writes) progress(double(last) / double(E));
   }
   on_writers([&] {
     for (auto& w : writers) w->finish();
     for (OutputTotals& o : r.outputs) o.bytes = std::filesystem::file_size(o.file);
   });
-  comm.agree(failure);
+  failure.agree(comm);
   r.elements = E - r.skipped;
   r.seconds = seconds_since(t0);
   return r;

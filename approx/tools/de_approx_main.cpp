@@ -86,13 +86,9 @@ int main(int argc, char** argv) {
       for (const double d : s.deltas) files.push_back({"-o", output_for(s.output_pattern, d)});
       check_distinct_files(files);
       std::unique_ptr<TrajectoryFile> opened;
-      std::string failure;
-      try {
-        opened = std::make_unique<TrajectoryFile>(in);
-      } catch (const std::exception& e) {
-        failure = e.what();
-      }
-      comm.agree(failure);
+      DeferredFailure failure;
+      failure.attempt([&] { opened = std::make_unique<TrajectoryFile>(in); });
+      failure.agree(comm);
       const TrajectoryFile& file = *opened;
       const bool tty = ::isatty(2);
       const BatchResult r = approximate_file(comm, file, s, [&](double done) {

@@ -80,13 +80,9 @@ int main(int argc, char** argv) {
       }
       const auto t0 = std::chrono::steady_clock::now();
       GridShape f;
-      std::string failure;
-      try {
-        f = read_field_shape(in, dataset);
-      } catch (const std::exception& e) {
-        failure = e.what();
-      }
-      comm.agree(failure);
+      DeferredFailure failure;
+      failure.attempt([&] { f = read_field_shape(in, dataset); });
+      failure.agree(comm);
       const SlabDecomposition slabs = [&] {
         try {
           return SlabDecomposition(f, comm.size(), merge_alignment(es));

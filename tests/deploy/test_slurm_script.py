@@ -10,10 +10,7 @@ import signal
 import subprocess
 import time
 
-import pytest
 import requests
-
-from slurm_cluster import SlurmCluster
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "deploy" / "slurm" / "de-server.sbatch"
@@ -52,16 +49,6 @@ def test_sbatch_script_serves_and_stops_gracefully(build_dir, data_dir, tmp_path
         assert line in text, text
     assert (tmp_path / "de-server-4242-jobs").is_dir()
     assert "--token " not in text  # the token went through a file
-
-
-@pytest.fixture(scope="module")
-def slurm(tmp_path_factory):
-    cluster = SlurmCluster(tmp_path_factory.mktemp("slurm"))
-    try:
-        cluster.start()
-        yield cluster
-    finally:
-        cluster.stop()
 
 
 def test_sbatch_on_a_real_slurm_then_scancel(slurm, build_dir, data_dir, tmp_path):
