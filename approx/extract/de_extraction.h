@@ -34,6 +34,9 @@ struct ExtractionSettings {
   // Rougher fields fare worse: with features a third that size (32³, k0 = 0.3) up to 0.6% of
   // the labels move and DEs of up to 10 grid points go missing.
   int merge_levels = 2;
+  // Trajectories under way on a rank at once (trajectory_handoff.h): the memory they take, ~100
+  // bytes each, is this many, not a share of the grid. Results do not depend on it.
+  std::size_t max_walkers = std::size_t(1) << 18;
   // Progress callback (fraction done), called from one thread now and then; may be empty.
   std::function<void(double)> progress;
 };

@@ -10,25 +10,43 @@ namespace de {
 
 namespace {
 
-// Both trajectories of every own grid point on the lattice with the given stride. With
-// `known` (a finer level) only the points not on the coarser lattice, done before, and their
-// trajectories stop where the ends of the coarser lattice's cells are known; without (the
-// coarsest level) all of them, traced in full.
-std::vector<Walker> level_starts(const GridShape& f, const OwnedPlanes& own, const TrajectorySettings& s, int stride,
-                                 bool skip_coarser) {
-  std::vector<Walker> out;
-  const int first = (own.first + stride - 1) / stride * stride;
-  for (int k = first; k < own.end; k += stride)
-    for (int j = 0; j < f.dims[1]; j += stride)
-      for (int i = 0; i < f.dims[0]; i += stride) {
-        if (skip_coarser && (i | j | k) % (2 * stride) == 0) continue;
-        const Vec3d start{double(i), double(j), double(k)};
-        const std::uint64_t seed = f.index(i, j, k), key = seed_key(f, i, j, k);
-        out.push_back({start_trajectory(f, start, -1, s, key), seed, 0, 0});
-        out.push_back({start_trajectory(f, start, +1, s, key ^ 0xA5A5A5A5ull), seed, 0, 0});
-      }
-  return out;
-}
+// Both trajectories of every own grid point on the lattice with the given stride, one after
+// the other (HandoffRounds takes them as it has room). With `known` (a finer level) only the
+// points not on the coarser lattice, done before, and their trajectories stop where the ends of
+// the coarser lattice's cells are known; without (the coarsest level) all of them, in full.
+class LevelStarts {
+ public:
+  LevelStarts(const GridShape& f, const OwnedPlanes& own, const TrajectorySettings& s, int stride, bool skip_coarser)
+      : f_(f), s_(s), stride_(stride), skip_(skip_coarser), end_(own.end), k_((own.first + stride - 1) / stride * stride) {}
+
+  bool operator()(Walker& w) {
+    for (; k_ < end_; k_ += stride_, j_ = 0)
+      for (; j_ < f_.dims[1]; j_ += stride_, i_ = 0)
+        for (; i_ < f_.dims[0]; i_ += stride_) {
+          if (skip_ && (i_ | j_ | k_) % (2 * stride_) == 0) continue;
+          const Vec3d start{double(i_), double(j_), double(k_)};
+          const std::uint64_t seed = f_.index(i_, j_, k_), key = seed_key(f_, i_, j_, k_);
+          if (!up_next_) {
+            w = {start_trajectory(f_, start, -1, s_, key), seed, 0, 0};
+            up_next_ = true;
+            return true;
+          }
+          w = {start_trajectory(f_, start, +1, s_, key ^ 0xA5A5A5A5ull), seed, 0, 0};
+          up_next_ = false;
+          i_ += stride_;
+          return true;
+        }
+    return false;
+  }
+
+ private:
+  const GridShape& f_;
+  const TrajectorySettings& s_;
+  int stride_;
+  bool skip_;
+  int end_, k_, j_ = 0, i_ = 0;
+  bool up_next_ = false;
+};
 
 // The ghost plane of ends a rank's cells of the coarser lattice reach into: its upper
 // neighbour's first plane, or on a periodic grid rank 0's plane 0 for the last rank. Each rank
@@ -71,23 +89,23 @@ std::vector<GridPointEnds> trace_all_grid_points(const Communicator& comm, const
     (w.direction > 0 ? e.up : e.down) = Vec3f(w.end.position);
     (w.direction > 0 ? e.up_reached : e.down_reached) = w.end.reached;
   };
-  HandoffRounds rounds(comm, g, slabs, s.trajectory);
+  HandoffRounds rounds(comm, g, slabs, s.trajectory, false, 0.3, s.max_walkers);
   tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     for (int level = levels - 1; level >= 0; --level) {
       const int stride = 1 << level;
-      std::vector<Walker> starts = level_starts(f, own, s.trajectory, stride, level != levels - 1);
-      const std::uint64_t level_total = starts.size();
+      LevelStarts starts(f, own, s.trajectory, stride, level != levels - 1);
+      const std::uint64_t before_level = rounds.counts().ended;
       if (level == levels - 1) {
-        rounds.walk(std::move(starts), nullptr, nullptr, ended, stepped);
+        rounds.walk(starts, nullptr, nullptr, ended, stepped);
       } else {
         const std::vector<GridPointEnds> ghost = ghost_plane(comm, slabs, ends);
         const int ghost_at = own.end < f.dims[2] ? own.end : 0;
         const EndsView view{f, ends, own.first, planes, ghost.empty() ? nullptr : &ghost, ghost_at};
         const KnownEndCells down(view, 2 * stride, -1, tolerance, own), up(view, 2 * stride, +1, tolerance, own);
-        rounds.walk(std::move(starts), &down, &up, ended, stepped);
+        rounds.walk(starts, &down, &up, ended, stepped);
       }
-      before += level_total;
+      before += rounds.counts().ended - before_level;
     }
   });
   // try_lock may skip the last chunk's report; the bar must still end at 100%.

@@ -97,17 +97,33 @@ Parcel unpack(const Bytes& b) {
 }  // namespace
 
 HandoffRounds::HandoffRounds(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
-                             const TrajectorySettings& s, bool paths, double spacing)
-    : comm_(comm), g_(g), slabs_(slabs), s_(s), paths_(paths), spacing_(spacing) {}
+                             const TrajectorySettings& s, bool paths, double spacing, std::size_t max_walkers)
+    : comm_(comm), g_(g), slabs_(slabs), s_(s), paths_(paths), spacing_(spacing),
+      max_walkers_(std::max<std::size_t>(1, max_walkers)) {}
 
 void HandoffRounds::walk(std::vector<Walker> walkers, const KnownEnds* known_down, const KnownEnds* known_up, const Ended& ended,
+                         const std::function<void(std::uint64_t)>& stepped) {
+  std::size_t at = 0;
+  walk([&](Walker& w) { return at < walkers.size() ? (w = walkers[at++], true) : false; }, known_down, known_up, ended, stepped);
+}
+
+void HandoffRounds::walk(const Starts& next, const KnownEnds* known_down, const KnownEnds* known_up, const Ended& ended,
                          const std::function<void(std::uint64_t)>& stepped) {
   const GridShape& f = g_.field();
   const OwnedPlanes own = slabs_.owned(comm_.rank());
   const std::size_t ranks = std::size_t(comm_.size());
-  std::vector<std::vector<Vec3d>> paths(paths_ ? walkers.size() : 0);
+  std::vector<Walker> walkers;
+  std::vector<std::vector<Vec3d>> paths;
+  bool more = true;  // `next` may have walkers yet
   std::atomic<std::uint64_t> done{0};
   for (;;) {
+    // New walkers up to the bound (those handed over count too).
+    for (Walker w; more && walkers.size() < max_walkers_;) {
+      more = next(w);
+      if (!more) break;
+      walkers.push_back(w);
+      if (paths_) paths.emplace_back();
+    }
     // Every walker on until it ends or leaves, in parallel.
     std::vector<TrajectoryEnd> ends(walkers.size());
     std::vector<std::uint8_t> finished(walkers.size(), 0);
@@ -139,6 +155,7 @@ void HandoffRounds::walk(std::vector<Walker> walkers, const KnownEnds* known_dow
         ++counts_.handoffs;
         continue;
       }
+      ++counts_.ended;
       counts_.steps += std::uint64_t(ends[n].steps);
       counts_.merged += ends[n].merged;
       counts_.most_hops = std::max<std::uint64_t>(counts_.most_hops, w.hops);
@@ -169,7 +186,7 @@ void HandoffRounds::walk(std::vector<Walker> walkers, const KnownEnds* known_dow
       for (std::size_t n = 0; n < p.ends.size(); ++n) ended(p.ends[n], paths_ ? std::move(p.end_paths[n]) : std::vector<Vec3d>{});
     }
     ++counts_.rounds;
-    if (comm_.sum(walkers.size()) == 0) return;
+    if (comm_.sum(walkers.size() + (more ? 1 : 0)) == 0) return;
   }
 }
 

@@ -37,22 +37,30 @@ struct HandoffCounts {
   std::uint64_t most_hops = 0;          // the most hand-offs of one trajectory ended here
   std::uint64_t rounds = 0;             // exchanges
   std::uint64_t bytes_sent = 0;         // by this rank
-  std::uint64_t steps = 0, merged = 0;  // of the trajectories that ended on this rank
+  std::uint64_t ended = 0;              // trajectories that ended on this rank
+  std::uint64_t steps = 0, merged = 0;  // of those
 };
 
 class HandoffRounds {
  public:
   // With `paths`, every trajectory keeps its path (follow_gradient's, points `spacing` apart).
   HandoffRounds(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs, const TrajectorySettings& s,
-                bool paths = false, double spacing = 0.3);
+                bool paths = false, double spacing = 0.3, std::size_t max_walkers = kMaxWalkers);
 
   // Walks the walkers started on this rank, and those handed to it, to their ends; on the seed's
   // rank, on this thread, `ended` gets each end and its path (empty without paths). `known`
   // (per direction, may be null) stops trajectories early (known_end_cells.h). `stepped` is
   // told, now and then from one thread, how many trajectories ended here so far. Collective.
+  // The walkers come from `next` (false when there are no more), at most max_walkers under way
+  // on a rank at a time: memory holds that many, however large the grid.
   using Ended = std::function<void(const WalkEnd&, std::vector<Vec3d>&& path)>;
+  using Starts = std::function<bool(Walker&)>;
+  void walk(const Starts& next, const KnownEnds* known_down, const KnownEnds* known_up, const Ended& ended,
+            const std::function<void(std::uint64_t)>& stepped = {});
   void walk(std::vector<Walker> walkers, const KnownEnds* known_down, const KnownEnds* known_up, const Ended& ended,
             const std::function<void(std::uint64_t)>& stepped = {});
+
+  static constexpr std::size_t kMaxWalkers = std::size_t(1) << 18;  // ~25 MB of them
 
   const HandoffCounts& counts() const { return counts_; }
 
@@ -63,6 +71,7 @@ class HandoffRounds {
   const TrajectorySettings& s_;
   bool paths_;
   double spacing_;
+  std::size_t max_walkers_;
   HandoffCounts counts_;
 };
 

@@ -6,6 +6,7 @@
 //   de-extract field.h5 -o des.h5 [--dataset NAME] [--threads N] [--crossing VALUE]
 //              [--store-stride S] [--max-traj-per-de M] [--point-spacing D] [--merge-levels L]
 //              [--compare-full-trace] [--json]
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -99,7 +100,35 @@ int main(int argc, char** argv) {
       const auto t3 = std::chrono::steady_clock::now();
       auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
       const ExtractionStatistics st = extraction_statistics(f, r, taylor);
+      // What each rank held and did: its peak resident memory against the grid points it owns
+      // and holds (with ghosts), and what it sent.
+      struct RankFigures {
+        std::uint64_t peak_rss_bytes, owned_points, field_points, gradient_points, bytes_sent;
+        double seconds_extract, seconds_store;
+      };
+      rusage usage{};
+      ::getrusage(RUSAGE_SELF, &usage);
+      const OwnedPlanes own = slabs.owned(comm.rank());
+      const RankFigures mine{std::uint64_t(usage.ru_maxrss) * 1024,
+                             f.plane_size() * std::uint64_t(own.end - own.first),
+                             f.plane_size() * std::uint64_t(slabs.field_planes(comm.rank()).count),
+                             f.plane_size() * std::uint64_t(slabs.gradient_planes(comm.rank()).count),
+                             r.bytes_sent,
+                             sec(t1, t2),
+                             sec(t2, t3)};
+      const auto figures = comm.all_gather(bytes_of(std::vector<RankFigures>{mine}));
       if (comm.rank() != 0) return 0;
+      nlohmann::json per_rank = nlohmann::json::array();
+      for (const Bytes& b : figures) {
+        const RankFigures x = values_of<RankFigures>(b).at(0);
+        per_rank.push_back({{"peak_rss_bytes", x.peak_rss_bytes},
+                            {"owned_points", x.owned_points},
+                            {"field_points_held", x.field_points},
+                            {"gradient_points_held", x.gradient_points},
+                            {"bytes_sent_tracing", x.bytes_sent},
+                            {"seconds_extract", x.seconds_extract},
+                            {"seconds_store", x.seconds_store}});
+      }
       nlohmann::json summary{
           {"field", in},
           {"ranks", comm.size()},
@@ -118,6 +147,7 @@ int main(int argc, char** argv) {
           {"seconds_read", sec(t0, t1)},
           {"seconds_extract", sec(t1, t2)},
           {"seconds_store", sec(t2, t3)},
+          {"per_rank", per_rank},
           {"trajectories_per_second", double(r.trajectories) / sec(t1, t2)},
           {"merged_trajectories", r.merged},
           {"trajectory_steps", r.steps},

@@ -164,6 +164,14 @@ TEST(DistributedExtraction, SameAsOneProcessOnARandomField) {
   expect_same_as_one_process(gaussian_random_field(p), s);
 }
 
+TEST(DistributedExtraction, SameAsOneProcessWithFewTrajectoriesUnderWayAtOnce) {
+  // Walkers are started as others end, 97 at a time on each rank: many rounds, the same ends.
+  ExtractionSettings s;
+  s.threads = 2;
+  s.max_walkers = 97;
+  expect_same_as_one_process(waves({24, 20, 32}, 13, true), s);
+}
+
 TEST(DistributedExtraction, ANaNInTheLastRanksBlockStopsEveryRankWithOneMessage) {
   // On the top plane of a non-periodic grid: only the last rank holds it (the ghosts of the
   // rank below reach 3 planes into the last slab, which is at least 8 thick).
