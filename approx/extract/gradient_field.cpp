@@ -42,6 +42,11 @@ GradientField::GradientField(FieldBlock phi, int first, int planes) : phi_(std::
       }
 }
 
+void GradientField::outside_held_planes(int plane) const {
+  throw std::logic_error("GradientField: asked about plane " + std::to_string(plane) + ", it holds planes " +
+                         std::to_string(first_) + " .. " + std::to_string(first_ + planes_ - 1));
+}
+
 Vec3d fold_position(const GridShape& f, const Vec3d& p) {
   Vec3d q = p;
   for (int a = 0; a < 3; ++a) {

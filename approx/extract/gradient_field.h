@@ -8,7 +8,6 @@
 #pragma once
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <vector>
 
@@ -46,6 +45,7 @@ class GradientField {
   };
   using Corners = float[8][3];  // the gradients at a cell's corners, x fastest
   Cell locate(const Vec3d& p) const;
+  [[noreturn]] void outside_held_planes(int plane) const;  // a caller's bug: throws std::logic_error
   void gather(const Cell& c, Corners& out) const;
   static Vec3d blend(const Cell& c, const Corners& g);
 
@@ -113,7 +113,8 @@ inline void GradientField::gather(const Cell& c, Corners& out) const {
   const std::size_t y[2] = {std::size_t(c.j0) * nx, std::size_t(c.j1) * nx};
   const int nz = f_.dims[2];
   const int k0 = plane_slot(c.k0, first_, planes_, nz, f_.periodic), k1 = plane_slot(c.k1, first_, planes_, nz, f_.periodic);
-  assert(k0 >= 0 && k1 >= 0);
+  if (k0 < 0 || k1 < 0) [[unlikely]]
+    outside_held_planes(c.k0 < 0 ? c.k0 : c.k1);
   const std::size_t z[2] = {std::size_t(k0) * nxy, std::size_t(k1) * nxy};
   for (int corner = 0; corner < 8; ++corner) {
     const float* g = &g_[3 * (x[corner & 1] + y[(corner >> 1) & 1] + z[corner >> 2])];

@@ -40,9 +40,10 @@ Vec3d refine_critical_point(const GradientField& g, const Vec3d& start) {
                      (J[0][0] * (J[1][1] * b2 - b1 * J[2][1]) - J[0][1] * (J[1][0] * b2 - b1 * J[2][0]) +
                       b0 * (J[1][0] * J[2][1] - J[1][1] * J[2][0])) /
                          det};
-    // Beyond 0.1 cells of the start the result would be dropped below; stopping there also
-    // keeps every gradient lookup within the planes a rank holds around a trajectory it owns.
-    if (!isfinite(step) || length(step) > 0.5 || length(p + step - start) > 0.1) break;
+    // A rank holds the gradient one plane beyond the trajectories it owns (slab_decomposition.h):
+    // Newton may wander up to 0.9 cells off and come back (what lands beyond 0.1 is dropped
+    // below). Stopping it at 0.1 instead changed 0.04% of the labels of a 128³ field.
+    if (!isfinite(step) || length(step) > 0.5 || length(p + step - start) > 0.9) break;
     p += step;
     if (length(step) < 1e-10) break;
   }

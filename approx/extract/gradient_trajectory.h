@@ -46,8 +46,8 @@ struct TrajectoryState {
   double step = 0;
   std::uint64_t kick_seed = 0;
   std::int32_t steps = 0, kicks = 0;
+  std::int32_t run = 0;  // accepted steps since the step last grew or overshot (it can pass 255)
   std::int8_t direction = 1;
-  std::uint8_t run = 0;  // accepted steps since the step last changed
   bool have_k1 = false;
   bool check_known = false;  // KnownEnds is yet to be asked about p (the last step's end)
 };

@@ -1,9 +1,12 @@
 #include "approx/extract/trajectory_store.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cstring>
+#include <future>
 #include <memory>
 
 #include "approx/extract/rank_field.h"
@@ -80,8 +83,11 @@ std::vector<double> phi_at(const Communicator& comm, const GradientField& g, con
   std::vector<Bytes> answers(ranks);
   const std::vector<Bytes> received = comm.exchange(questions);
   for (std::size_t r = 0; r < ranks; ++r) {
-    std::vector<double> values;
-    for (const Vec3d& p : values_of<Vec3d>(received[r])) values.push_back(g.value(p));
+    const std::vector<Vec3d> at = values_of<Vec3d>(received[r]);
+    std::vector<double> values(at.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, at.size(), 4096), [&](const tbb::blocked_range<std::size_t>& b) {
+      for (std::size_t n = b.begin(); n != b.end(); ++n) values[n] = g.value(at[n]);
+    });
     answers[r] = bytes_of(values);
   }
   std::vector<double> out(points.size());
@@ -167,27 +173,40 @@ std::vector<ElementRows> trace_batch(const Communicator& comm, const GradientFie
     (w.direction > 0 ? h.up : h.down) = w.end;
     (w.direction > 0 ? h.up_path : h.down_path) = std::move(path);
   });
-  std::vector<std::vector<Vec3d>> points(halves.size());
-  std::vector<Vec3d> shifts(halves.size()), all;
-  for (std::size_t q = 0; q < halves.size(); ++q) {
+  const std::size_t count = halves.size();
+  std::vector<std::vector<Vec3d>> points(count);
+  std::vector<Vec3d> shifts(count);
+  tbb::parallel_for(std::size_t(0), count, [&](std::size_t q) {
     points[q] = resample(f, r, element_of[q], halves[q], s.point_spacing, shifts[q]);
     halves[q] = {};
-    all.insert(all.end(), points[q].begin(), points[q].end());
-  }
+  });
+  std::vector<std::size_t> first_point(count + 1, 0);  // of each trajectory in `all`
+  for (std::size_t q = 0; q < count; ++q) first_point[q + 1] = first_point[q] + points[q].size();
+  std::vector<Vec3d> all(first_point[count]);
+  tbb::parallel_for(std::size_t(0), count, [&](std::size_t q) {
+    std::copy(points[q].begin(), points[q].end(), all.begin() + std::ptrdiff_t(first_point[q]));
+  });
   const std::vector<double> phi = phi_at(comm, g, slabs, all);
+  all = {};
+  // Rows per trajectory in parallel, then each element's in seed order.
+  std::vector<std::vector<float>> rows(count);
+  tbb::parallel_for(std::size_t(0), count, [&](std::size_t q) {
+    rows[q].reserve(4 * points[q].size());
+    for (std::size_t n = 0; n < points[q].size(); ++n) {
+      const Vec3d x = physical(f, points[q][n] + shifts[q]);
+      rows[q].insert(rows[q].end(), {float(x.x), float(x.y), float(x.z), float(phi[first_point[q] + n])});
+    }
+    points[q] = {};
+  });
   std::vector<ElementRows> out(end - first);
-  std::size_t at = 0;
-  for (std::size_t q = 0; q < points.size(); ++q) {
-    if (points[q].empty()) {
+  for (std::size_t q = 0; q < count; ++q) {
+    if (rows[q].empty()) {
       ++failed;
       continue;
     }
     ElementRows& e = out[element_of[q] - first];
-    e.lengths.push_back(points[q].size());
-    for (const Vec3d& p : points[q]) {
-      const Vec3d x = physical(f, p + shifts[q]);
-      e.rows.insert(e.rows.end(), {float(x.x), float(x.y), float(x.z), float(phi[at++])});
-    }
+    e.lengths.push_back(rows[q].size() / 4);
+    e.rows.insert(e.rows.end(), rows[q].begin(), rows[q].end());
   }
   return out;
 }
@@ -258,6 +277,12 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
   std::uint64_t failed = 0;
   HandoffRounds rounds(comm, g, slabs, s.trajectory, true, s.point_spacing);
   tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
+  // Rank 0 writes a batch while the next is traced (HDF5 is called from that one thread
+  // only); its failure is agreed on a batch late, after the write has been waited for.
+  std::future<void> writing;
+  auto wait_for_writing = [&] {
+    if (writing.valid()) writing.get();
+  };
   for (std::size_t first = 0; first < seeds.size();) {
     std::size_t end = first;
     for (std::uint64_t n = 0; end < seeds.size() && (n == 0 || n + chosen[end] <= kBatchTrajectories);) n += chosen[end++];
@@ -265,25 +290,32 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
     arena.execute([&] { mine = trace_batch(comm, g, slabs, r, s, seeds, first, end, rounds, failed); });
     std::vector<Bytes> out(std::size_t(comm.size()));
     out[0] = pack(mine);
-    const std::vector<Bytes> in = comm.exchange(out);
-    on_writer([&] {
-      std::vector<BatchReader> from(in.begin(), in.end());
-      for (std::size_t e = first; e < end; ++e) {
-        ElementRows all;
-        for (BatchReader& part : from) {
-          ElementRows p = part.next();
-          all.lengths.insert(all.lengths.end(), p.lengths.begin(), p.lengths.end());
-          all.rows.insert(all.rows.end(), p.rows.begin(), p.rows.end());
-        }
-        summary.trajectories += all.lengths.size();
-        summary.points += all.rows.size() / 4;
-        writer->add_element(all.rows, all.lengths);
-      }
-    });
+    mine = {};
+    std::vector<Bytes> in = comm.exchange(out);
+    wait_for_writing();
     failure.agree(comm);
-    if (s.progress && writes) s.progress(double(end) / double(seeds.size()));
+    if (writes)
+      writing = std::async(std::launch::async, [&, first, end, in = std::move(in)] {
+        on_writer([&] {
+          std::vector<BatchReader> from(in.begin(), in.end());
+          for (std::size_t e = first; e < end; ++e) {
+            ElementRows all;
+            for (BatchReader& part : from) {
+              ElementRows p = part.next();
+              all.lengths.insert(all.lengths.end(), p.lengths.begin(), p.lengths.end());
+              all.rows.insert(all.rows.end(), p.rows.begin(), p.rows.end());
+            }
+            summary.trajectories += all.lengths.size();
+            summary.points += all.rows.size() / 4;
+            writer->add_element(all.rows, all.lengths);
+          }
+        });
+      });
+    if (s.progress && writes) s.progress(double(first) / double(seeds.size()));
     first = end;
   }
+  wait_for_writing();
+  failure.agree(comm);
   // The labels, one slab at a time, then the tables; rank 0's own labels last, in finish().
   for (int from = 1; from < comm.size(); ++from) {
     if (comm.rank() == from) comm.send(0, bytes_of(r.labels));

@@ -28,18 +28,7 @@ std::string check_block(const FieldBlock& b) {
     m << "holds " << b.values.size() << " values for " << b.planes << " planes";
     return m.str();
   }
-  const std::size_t plane = b.shape.plane_size();
-  for (std::size_t n = 0; n < b.values.size(); ++n) {
-    if (std::isfinite(b.values[n]) && std::fabs(b.values[n]) <= kMaxFieldMagnitude) continue;
-    const int nz = b.shape.dims[2];
-    const std::size_t i = n % std::size_t(b.shape.dims[0]), j = (n / std::size_t(b.shape.dims[0])) % std::size_t(b.shape.dims[1]);
-    const int k = ((b.first + int(n / plane)) % nz + nz) % nz;
-    std::ostringstream m;
-    m << "value at grid point (" << i << ", " << j << ", " << k << ") is " << b.values[n];
-    if (std::isfinite(b.values[n])) m << ", beyond ±" << kMaxFieldMagnitude << " (gradients would overflow; rescale the field)";
-    return m.str();
-  }
-  return {};
+  return check_values(b.shape, b.values, b.first);
 }
 
 }  // namespace de

@@ -33,14 +33,18 @@ std::string check_field(const ScalarField& f) {
     m << "has " << f.values.size() << " values for " << f.size() << " grid points";
     return m.str();
   }
-  for (std::size_t n = 0; n < f.values.size(); ++n) {
-    if (!std::isfinite(f.values[n]) || std::fabs(f.values[n]) > kMaxFieldMagnitude) {
-      const std::size_t i = n % f.dims[0], j = (n / f.dims[0]) % f.dims[1], k = n / (std::size_t(f.dims[0]) * f.dims[1]);
-      std::ostringstream m;
-      m << "value at grid point (" << i << ", " << j << ", " << k << ") is " << f.values[n];
-      if (std::isfinite(f.values[n])) m << ", beyond ±" << kMaxFieldMagnitude << " (gradients would overflow; rescale the field)";
-      return m.str();
-    }
+  return check_values(f, f.values, 0);
+}
+
+std::string check_values(const GridShape& f, const std::vector<double>& values, int first_plane) {
+  const std::size_t nx = std::size_t(f.dims[0]), ny = std::size_t(f.dims[1]);
+  for (std::size_t n = 0; n < values.size(); ++n) {
+    if (std::isfinite(values[n]) && std::fabs(values[n]) <= kMaxFieldMagnitude) continue;
+    const int nz = f.dims[2], k = ((first_plane + int(n / (nx * ny))) % nz + nz) % nz;
+    std::ostringstream m;
+    m << "value at grid point (" << n % nx << ", " << (n / nx) % ny << ", " << k << ") is " << values[n];
+    if (std::isfinite(values[n])) m << ", beyond ±" << kMaxFieldMagnitude << " (gradients would overflow; rescale the field)";
+    return m.str();
   }
   return {};
 }

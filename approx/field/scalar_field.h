@@ -43,5 +43,8 @@ std::string check_field_shape(const std::array<std::int64_t, 3>& dims, const Vec
 // The same for a whole field, plus its values: the size matches and every value is finite and
 // within ±kMaxFieldMagnitude (naming the first bad point).
 std::string check_field(const ScalarField& f);
+// The values check alone, for planes from `first_plane` on (wrapped: a block of a periodic
+// field, field_block.h): "" or the first bad value, named by its grid point.
+std::string check_values(const GridShape& f, const std::vector<double>& values, int first_plane);
 
 }  // namespace de

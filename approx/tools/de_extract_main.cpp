@@ -6,12 +6,12 @@
 //   de-extract field.h5 -o des.h5 [--dataset NAME] [--threads N] [--crossing VALUE]
 //              [--store-stride S] [--max-traj-per-de M] [--point-spacing D] [--merge-levels L]
 //              [--compare-full-trace] [--json]
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -39,6 +39,15 @@ std::function<void(double)> progress_bar(const char* what) {
     if (pct >= 100) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   };
+}
+
+// This process's peak resident memory (VmHWM): its own image's, where getrusage's maxrss would
+// also count the image it was exec'd from (a large parent's fork).
+std::uint64_t peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+  return 0;
 }
 
 }  // namespace
@@ -106,10 +115,8 @@ int main(int argc, char** argv) {
         std::uint64_t peak_rss_bytes, owned_points, field_points, gradient_points, bytes_sent;
         double seconds_extract, seconds_store;
       };
-      rusage usage{};
-      ::getrusage(RUSAGE_SELF, &usage);
       const OwnedPlanes own = slabs.owned(comm.rank());
-      const RankFigures mine{std::uint64_t(usage.ru_maxrss) * 1024,
+      const RankFigures mine{peak_resident_bytes(),
                              f.plane_size() * std::uint64_t(own.end - own.first),
                              f.plane_size() * std::uint64_t(slabs.field_planes(comm.rank()).count),
                              f.plane_size() * std::uint64_t(slabs.gradient_planes(comm.rank()).count),

@@ -19,6 +19,15 @@ def differences(a_path, b_path) -> list:
                 out.append(f"{name}: attribute names")
             out += [f"{name}@{k}" for k in x.attrs if k in y.attrs
                     and not np.array_equal(np.asarray(x.attrs[k]), np.asarray(y.attrs[k]))]
-            if isinstance(x, h5py.Dataset) and (x.shape != y.shape or not np.array_equal(x[()], y[()])):
+            if isinstance(x, h5py.Dataset) and not same_values(x, y):
                 out.append(name)
     return out
+
+
+def same_values(x, y, rows=1 << 20) -> bool:
+    """Two datasets' values, compared a slice of rows at a time (files of several GB)."""
+    if x.shape != y.shape or x.dtype != y.dtype:
+        return False
+    if x.ndim == 0:
+        return np.array_equal(x[()], y[()])
+    return all(np.array_equal(x[i:i + rows], y[i:i + rows]) for i in range(0, x.shape[0], rows))

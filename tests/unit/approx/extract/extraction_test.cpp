@@ -236,6 +236,32 @@ TEST(Extraction, RefusesFieldsWhoseGradientsWouldOverflow) {
   }
 }
 
+TEST(GradientField, ARunOfPlanesHoldsTheWholeFieldsGradientAndRefusesTheRest) {
+  // What a rank of a distributed extraction holds (slab_decomposition.h): a run of planes that
+  // may wrap round a periodic grid, or stop at a non-periodic one's face.
+  for (const bool periodic : {true, false}) {
+    ScalarField f = gaussian_random_field({16, 0.3, 1.0, test_seed()});
+    f.periodic = periodic;
+    const GradientField whole(f);
+    const int first = periodic ? -3 : 0, planes = 7;  // planes 13, 14, 15, 0, 1, 2, 3 or 0 .. 6
+    const GradientField run(block_of(f, periodic ? first - 1 : 0, planes + (periodic ? 2 : 1)), first, planes);
+    std::uint64_t state = test_seed();
+    auto uniform = [&] { return unit_double(state = splitmix64(state)); };
+    for (int n = 0; n < 2000; ++n) {
+      // Positions whose cells' planes the run holds: z in [first, first + planes − 1).
+      const Vec3d p{16 * uniform(), 16 * uniform(), first + (planes - 1) * uniform()};
+      const Vec3d folded{p.x, p.y, periodic ? p.z + (p.z < 0 ? 16 : 0) : p.z};
+      EXPECT_TRUE(run.gradient(p) == whole.gradient(folded)) << "z = " << p.z;
+      EXPECT_EQ(run.value(p), whole.value(folded)) << "z = " << p.z;
+    }
+    EXPECT_THROW(run.gradient({4, 4, first + planes + 0.5}), std::logic_error);
+    EXPECT_THROW(run.gradient({4, 4, periodic ? 9.5 : 8.5}), std::logic_error);
+  }
+  // The φ block must hold a plane on either side of the gradient's (or reach the face).
+  const ScalarField f = gaussian_random_field({16, 0.3, 1.0, test_seed()});
+  EXPECT_THROW(GradientField(block_of(f, 2, 5), 2, 5), std::invalid_argument);
+}
+
 // --- Trajectory merging -------------------------------------------------------------------
 
 TEST(GradientField, SamplerGivesTheGradientsOfTheField) {
