@@ -37,23 +37,41 @@ def run_once(extract, field, out, ranks, threads):
     return summary
 
 
-def model(per_point_seconds, handoffs_per_point, bytes_per_point, memory_per_point):
-    """Time and memory per node for two large cases, from this machine's per-core rate."""
-    cases = [("2048^3 on 64 nodes", 2048 ** 3, 64), ("jet flame 2 (2880 x 1920 x 512) on 16 nodes", 2880 * 1920 * 512, 16)]
+# Bytes a rank holds today (ARCHITECTURE.md, "Distributed extraction, memory now"): per owned
+# point the ends (28), seed results (16) and labels (4); per held point φ (8, 5 ghost planes)
+# and the gradient (12, 3 ghost planes); walkers and the process itself a fixed amount.
+OWNED_BYTES, PHI_BYTES, GRADIENT_BYTES = 48, 8, 12
+FIXED_BYTES = 25 * 2 ** 20 + 90 * 2 ** 20
+
+
+def model(per_point_seconds, handoffs_per_point, bytes_per_point, thread_efficiency, store_seconds_per_point):
+    """Time, traffic and memory per rank for two large cases, from this machine's per-core rate.
+    Assumes: 28-core nodes, as one rank per core or one rank of 28 threads per node (each thread
+    at `thread_efficiency` of a lone one, as measured here with 2); the per-core rate measured
+    here; hand-offs and bytes sent per point as measured at P = 4 on 64-plane slabs, growing with
+    the slab surface (x 64 / planes per rank); exchange latency left out. Storing is rank 0
+    writing every trajectory, so it does not shrink with ranks: its time per point as measured
+    with 2 ranks, times the points."""
+    cases = [("2048^3 on 64 nodes", (2048, 2048, 2048), 64), ("jet flame 2 (2880 x 1920 x 512) on 16 nodes", (2880, 1920, 512), 16)]
     cores = 28
     out = []
-    for name, points, nodes in cases:
-        ranks = nodes * cores
+    layouts = (("rank per core", cores), ("rank per node", 1))
+    for (name, (nx, ny, nz), nodes), (layout, per_node) in [(case, how) for case in cases for how in layouts]:
+        ranks = nodes * per_node
+        threads = cores // per_node
+        points, plane = nx * ny * nz, nx * ny
+        planes = nz / ranks
         per_rank = points / ranks
-        # Slabs: a rank of 2048^3 over 1792 ranks owns ~1.1 planes; the ghosts (5 planes of phi,
-        # 3 of gradient) then dominate what it holds. Pencils would cut that: the model says so.
-        planes_per_rank = points / ranks / (points ** (2 / 3))
-        out.append({"case": name, "ranks": ranks, "points_per_rank": per_rank,
-                    "planes_per_rank_as_slabs": planes_per_rank,
-                    "hours_compute": per_rank * per_point_seconds / 3600,
-                    "handoffs_per_rank": per_rank * handoffs_per_point,
-                    "bytes_sent_per_rank": per_rank * bytes_per_point,
-                    "memory_per_node_gib_owned_only": per_rank * cores * memory_per_point / 2 ** 30})
+        # Slab surfaces: hand-offs scale with 1/thickness against the measured 256/4 = 64 planes.
+        surface = 64 / max(planes, 1e-9)
+        memory = per_rank * OWNED_BYTES + (planes + 5) * plane * PHI_BYTES + (planes + 3) * plane * GRADIENT_BYTES + FIXED_BYTES
+        out.append({"case": f"{name}, {layout}", "ranks": ranks, "threads": threads, "points_per_rank": per_rank,
+                    "planes_per_rank_as_slabs": planes, "slabs_possible": planes >= 2,
+                    "seconds_compute": per_rank * per_point_seconds / (1 if threads == 1 else threads * thread_efficiency),
+                    "seconds_store_by_rank_0": points * store_seconds_per_point,
+                    "handoffs_per_rank": per_rank * handoffs_per_point * surface,
+                    "bytes_sent_per_rank": per_rank * bytes_per_point * surface,
+                    "memory_per_rank_gib": memory / 2 ** 30, "memory_per_node_gib": per_node * memory / 2 ** 30})
     return out
 
 
@@ -99,8 +117,11 @@ def main():
     if (1, 1) in by:
         one = by[(1, 1)]
         many = by.get((4, 1), one)
+        two_threads = by.get((1, 2))
+        efficiency = one["seconds_extract"] / (2 * two_threads["seconds_extract"]) if two_threads else 0.85
         report["model"] = model(one["seconds_extract"] / args.n ** 3, many["handoffs_per_owned_point"],
-                                sum(many["bytes_sent_per_rank"]) / args.n ** 3, max(one["bytes_per_owned_point"]))
+                                sum(many["bytes_sent_per_rank"]) / args.n ** 3, efficiency,
+                                by.get((2, 1), one)["seconds_store"] / args.n ** 3)
     (out_dir / "distributed_extract.json").write_text(json.dumps(report, indent=2))
     if args.json:
         print(json.dumps(report, indent=2))
@@ -117,8 +138,9 @@ def main():
             print(f"{key}: {report[key]:.3f}")
     for m in report.get("model", []):
         print(f"model {m['case']}: {m['ranks']} ranks, {m['points_per_rank']:.3g} points and {m['planes_per_rank_as_slabs']:.2f} "
-              f"planes each, {m['hours_compute']:.2f} h, {m['bytes_sent_per_rank'] / 1e6:.0f} MB sent per rank, "
-              f"{m['memory_per_node_gib_owned_only']:.1f} GiB per node for owned points")
+              f"planes each, {m['seconds_compute']:.0f} s of tracing, {m['seconds_store_by_rank_0'] / 3600:.1f} h of storing, "
+              f"{m['bytes_sent_per_rank'] / 1e6:.0f} MB sent per rank, "
+              f"{m['memory_per_rank_gib']:.2f} GiB per rank, {m['memory_per_node_gib']:.1f} per node")
 
 
 if __name__ == "__main__":
