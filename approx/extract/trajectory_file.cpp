@@ -260,6 +260,7 @@ TrajectoryFile::TrajectoryFile(const std::string& path) : path_(path) {
 }
 
 std::vector<Trajectory> TrajectoryFile::load(std::size_t element) const {
+  const std::lock_guard hold(h5_lock());  // called from parallel approximations
   if (element >= elements_.size()) fail(path_, "no element #" + std::to_string(element));
   const StoredElement& e = elements_[element];
   if (e.trajectory_count == 0) return {};

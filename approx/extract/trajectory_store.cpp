@@ -12,6 +12,7 @@
 #include "approx/extract/rank_field.h"
 #include "approx/extract/trajectory_file.h"
 #include "approx/extract/trajectory_handoff.h"
+#include "approx/field/hdf5_file.h"
 
 namespace de {
 
@@ -296,6 +297,7 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
     failure.agree(comm);
     if (writes)
       writing = std::async(std::launch::async, [&, first, end, in = std::move(in)] {
+        const std::lock_guard hold(h5_lock());
         on_writer([&] {
           std::vector<BatchReader> from(in.begin(), in.end());
           for (std::size_t e = first; e < end; ++e) {

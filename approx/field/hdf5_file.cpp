@@ -9,6 +9,11 @@ namespace {
 [[noreturn]] void fail(const std::string& what) { throw H5Error(what); }
 }  // namespace
 
+std::recursive_mutex& h5_lock() {
+  static std::recursive_mutex lock;
+  return lock;
+}
+
 void h5_quiet() {
   static std::once_flag once;
   std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,6 +52,12 @@ class H5Handle {
 
 // Silences HDF5's own error printing (once per process); our messages say what failed.
 void h5_quiet();
+
+// HDF5 as Debian builds it for MPI (the parallel HDF5 this project links) is not thread-safe:
+// code that calls it from more than one thread at a time (reading elements' trajectories in
+// parallel, writing while the next batch is traced) holds this lock around its calls. Handles
+// closing (H5Handle) call HDF5 too: let them go under it.
+std::recursive_mutex& h5_lock();
 
 H5Handle h5_create_file(const std::string& path);  // truncates
 H5Handle h5_open_file(const std::string& path);    // read-only
