@@ -86,6 +86,7 @@ const stream = new FrameStream(api, {
     legend.show(header, stream.config && stream.config.color_map);
     showError("");
   },
+  onHeader: (header) => view.heard(header),
   onState: statusLine.setConnection,
   onServerError: (field, message) => showError(message),
 });

@@ -24,7 +24,9 @@ function parseFrame(buffer) {
 }
 
 export class FrameStream {
-  // handlers: onFrame(header, bitmap), onState(text), onServerError(field, message);
+  // handlers: onFrame(header, bitmap), onHeader(header) (every frame's, in order, also of the
+  // frames onFrame never gets: a newer one came while they waited to be decoded), onState(text),
+  // onServerError(field, message);
   // restore(): the session fields (scene, settings, camera) a new session should start with.
   constructor(api, handlers) {
     this.api = api;
@@ -90,6 +92,7 @@ export class FrameStream {
 
   // Keeps only the newest frame while one is being decoded, so a slow client never falls behind.
   show(frame) {
+    if (this.h.onHeader) this.h.onHeader(frame.header);
     if (this.decoding) {
       this.pendingFrame = frame;
       return;

@@ -89,13 +89,19 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
   // Settled: the frame drawn is final (protocol/session.md), answers the latest camera, and came
   // after the server began afresh from the latest message sent (every message makes the next
   // frame start a new image, accumulated 1), not a frame of what was shown before still on its way.
+  // The fresh start is heard from every frame that arrives (heard()), drawn or not: the stream
+  // skips frames that a newer one overtook while they waited to be decoded, and a skipped fresh
+  // start once left the view unsettled for good.
   let restartDue = false;
   function changed() {
     restartDue = true;
     canvas.dataset.settled = "false";
   }
-  function settle(header) {
+  function heard(header) {
     if (header.accumulated <= 1) restartDue = false;
+  }
+  function settle(header) {
+    heard(header);
     canvas.dataset.settled = String(!restartDue && header.final === true && header.seq === seq);
   }
 
@@ -206,5 +212,5 @@ export function createLiveView({ shared, api, camera, send, cameraSent, onCamera
     }
   });
 
-  return { sendCamera, fit, draw, answersFit, forgetFit, canReproject, changed };
+  return { sendCamera, fit, draw, heard, answersFit, forgetFit, canReproject, changed };
 }
