@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Distributed DE extraction benchmark (issue 29): one field extracted by de-extract as
-P = 1, 2, 4 ranks of one thread each under mpirun (4 oversubscribed on a 2-core machine), and
+"""Distributed DE extraction benchmark (ARCHITECTURE.md, "Distributed extraction"): one field
+extracted by de-extract as P = 1, 2, 4 ranks of one thread each under mpirun (4 oversubscribed on a 2-core machine), and
 as one process of two threads. Per run: wall time, RK4 steps, hand-offs per owned point, bytes
 each rank sent, and each rank's peak resident memory against the grid points it owns and holds
 (ghosts included). Then strong scaling (1 rank of 1 thread against 2 ranks of 1 thread), the
