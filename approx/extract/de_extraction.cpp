@@ -2,7 +2,7 @@
 
 #include "approx/extract/extremum_registry.h"
 #include "approx/extract/known_end_cells.h"
-#include "approx/extract/level_tracing.h"
+#include "approx/extract/seed_extrema.h"
 
 #include "core/util/random.h"
 
@@ -21,11 +21,6 @@ namespace de {
 
 namespace {
 
-struct SeedResult {
-  std::int32_t min = -1, max = -1;
-  std::int16_t periods[3] = {0, 0, 0};  // max's image − min's image
-};
-
 struct Key {
   std::int32_t min, max;
   std::int16_t p0, p1, p2;
@@ -38,7 +33,25 @@ struct Key {
   }
 };
 
-Key key_of(const SeedResult& r) { return {r.min, r.max, r.periods[0], r.periods[1], r.periods[2]}; }
+// The DE keys of the own grid points, one after the other in grid order.
+class SeedKeys {
+ public:
+  explicit SeedKeys(const SeedExtrema& s) : s_(s), next_period_(s.periods.begin()) {}
+  // Grid point n's key (n counting up from 0, once each); false when it has no DE.
+  bool key(std::size_t n, Key& out) {
+    if (s_.min[n] < 0) return false;
+    out = {s_.min[n], s_.max[n], 0, 0, 0};
+    if (next_period_ != s_.periods.end() && next_period_->at == n) {
+      out.p0 = next_period_->periods[0], out.p1 = next_period_->periods[1], out.p2 = next_period_->periods[2];
+      ++next_period_;
+    }
+    return true;
+  }
+
+ private:
+  const SeedExtrema& s_;
+  std::vector<SeedPeriods>::const_iterator next_period_;
+};
 bool same_key(const Key& a, const Key& b) {
   return a.min == b.min && a.max == b.max && a.p0 == b.p0 && a.p1 == b.p1 && a.p2 == b.p2;
 }
@@ -53,7 +66,10 @@ std::array<int, 3> periods_of(const GridShape& f, const Vec3d& end, const Vec3d&
   return {int(std::lround(d.x / f.dims[0])), int(std::lround(d.y / f.dims[1])), int(std::lround(d.z / f.dims[2]))};
 }
 
-std::uint64_t seed_key(const GridShape& f, int i, int j, int k) { return f.index(i, j, k) * kGoldenGamma + 1; }
+std::uint64_t seed_key(const GridShape& f, int i, int j, int k, int direction) {
+  const std::uint64_t key = f.index(i, j, k) * kGoldenGamma + 1;
+  return direction > 0 ? key ^ 0xA5A5A5A5ull : key;
+}
 
 int merge_alignment(const ExtractionSettings& s) { return 1 << (std::clamp(s.merge_levels, 1, 8) - 1); }
 
@@ -65,54 +81,8 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
 
 namespace {
 
-// Phase 2, in seed order: end points to extrema (a few distance tests a seed), on the rank's
-// own grid points, with the registry as the ranks before it left it. Merged trajectories copy
-// their end, so runs of grid points share one: the registry would answer an end the same as
-// the one before it (nothing was added in between but that answer).
-std::vector<SeedResult> register_ends(const GridShape& f, const std::vector<GridPointEnds>& ends, ExtremumRegistry& registry) {
-  std::vector<SeedResult> seeds(ends.size());
-  struct Answer {
-    Vec3f end;
-    std::int32_t id = -1;
-    Vec3d canonical;
-  } last_min, last_max;
-  auto find = [&](const Vec3f& end, bool is_max, Vec3d& canonical) {
-    Answer& last = is_max ? last_max : last_min;
-    if (last.id < 0 || !(last.end == end)) {
-      last.end = end;
-      last.id = registry.find_or_add(Vec3d(end), is_max, last.canonical);
-    }
-    canonical = last.canonical;
-    return last.id;
-  };
-  for (std::size_t n = 0; n < ends.size(); ++n) {
-    if (!ends[n].reached()) continue;
-    const Vec3d down(ends[n].down), up(ends[n].up);
-    Vec3d cmin, cmax;
-    SeedResult& out = seeds[n];
-    out.min = find(ends[n].down, false, cmin);
-    out.max = find(ends[n].up, true, cmax);
-    const auto kmin = periods_of(f, down, cmin), kmax = periods_of(f, up, cmax);
-    for (int a = 0; a < 3; ++a) out.periods[a] = std::int16_t(kmax[a] - kmin[a]);
-  }
-  return seeds;
-}
-
-// The registry passes from rank to rank in seed order; the last rank's is everyone's.
-std::vector<ExtremumRegistry::Added> register_in_rank_order(const Communicator& comm, const GridShape& f, double radius,
-                                                            const std::vector<GridPointEnds>& ends,
-                                                            std::vector<SeedResult>& seeds) {
-  ExtremumRegistry registry(f, radius);
-  const int rank = comm.rank(), last = comm.size() - 1;
-  if (rank > 0) registry.add_all(values_of<ExtremumRegistry::Added>(comm.receive(rank - 1)));
-  seeds = register_ends(f, ends, registry);
-  const Bytes mine = bytes_of(registry.added());
-  if (rank < last) comm.send(rank + 1, mine);
-  return values_of<ExtremumRegistry::Added>(comm.broadcast(mine, last));
-}
-
 // φ at each extremum, from the rank that holds it.
-void fill_values(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
+void fill_values(const Communicator& comm, const FieldBlock& phi, const SlabDecomposition& slabs,
                  std::vector<Extremum>& extrema) {
   struct Value {
     std::uint64_t at;
@@ -120,7 +90,8 @@ void fill_values(const Communicator& comm, const GradientField& g, const SlabDec
   };
   std::vector<Value> mine;
   for (std::size_t n = 0; n < extrema.size(); ++n)
-    if (slabs.owner(plane_of(g.field(), extrema[n].position.z)) == comm.rank()) mine.push_back({n, g.value(extrema[n].position)});
+    if (slabs.owner(plane_of(phi.shape, extrema[n].position.z)) == comm.rank())
+      mine.push_back({n, interpolate_phi(phi, extrema[n].position)});
   for (const Bytes& from : comm.all_gather(bytes_of(mine)))
     for (const Value& v : values_of<Value>(from)) extrema[std::size_t(v.at)].value = v.value;
 }
@@ -132,14 +103,15 @@ struct KeyCount {
   std::uint64_t count;
 };
 
-std::map<Key, std::uint64_t> count_keys(const Communicator& comm, const std::vector<SeedResult>& seeds) {
+std::map<Key, std::uint64_t> count_keys(const Communicator& comm, const SeedExtrema& seeds) {
   // Grid points next to each other mostly share their DE: the last key's entry is kept, which
   // spares most of the map lookups.
   std::map<Key, std::uint64_t> counts;
   auto last_count = counts.end();
-  for (const SeedResult& r : seeds) {
-    if (r.min < 0) continue;
-    const Key key = key_of(r);
+  SeedKeys keys(seeds);
+  Key key;
+  for (std::size_t n = 0; n < seeds.min.size(); ++n) {
+    if (!keys.key(n, key)) continue;
     if (last_count == counts.end() || !same_key(last_count->first, key)) last_count = counts.try_emplace(key, 0).first;
     ++last_count->second;
   }
@@ -156,37 +128,40 @@ std::map<Key, std::uint64_t> count_keys(const Communicator& comm, const std::vec
 
 ExtractionResult extract_dissipation_elements(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
                                               const ExtractionSettings& s) {
-  const GridShape& f = g.field();
-  if (slabs.ranks() != comm.size()) throw std::invalid_argument("extraction: the slabs are not one per rank");
-  if (comm.size() > 1 && !(s.trajectory.step > 0 && s.trajectory.step <= 0.5))
-    throw std::invalid_argument("extraction: a distributed run needs RK4 steps of at most half a cell (the ghost planes)");
-  ExtractionResult result;
-  TraceCounts counts;
-  std::vector<GridPointEnds> ends = trace_all_grid_points(comm, g, slabs, s, counts);
-  result.merged = counts.merged;
-  result.steps = counts.steps;
-  result.handoffs = counts.handoffs;
-  result.most_handoffs = counts.most_hops;
-  result.exchange_rounds = counts.rounds;
-  result.bytes_sent = counts.bytes_sent;
+  // The caller keeps g: a pointer that owns nothing.
+  return label_elements(comm, g.phi(), slabs, s,
+                        find_seed_extrema(comm, std::shared_ptr<const GradientField>(std::shared_ptr<void>(), &g), slabs, s));
+}
 
-  std::vector<SeedResult> seeds;
-  const auto added = register_in_rank_order(comm, f, s.merge_radius, ends, seeds);
-  ends = {};
+ExtractionResult label_elements(const Communicator& comm, const FieldBlock& phi, const SlabDecomposition& slabs,
+                                const ExtractionSettings& s, SeedExtrema&& seeds_in) {
+  const SeedExtrema seeds = std::move(seeds_in);  // freed on return
+  const GridShape& f = phi.shape;
+  ExtractionResult result;
+  result.merged = seeds.counts.merged;
+  result.steps = seeds.counts.steps;
+  result.handoffs = seeds.counts.handoffs;
+  result.most_handoffs = seeds.counts.most_hops;
+  result.exchange_rounds = seeds.counts.rounds;
+  result.bytes_sent = seeds.counts.bytes_sent;
+
+  // Minima, then maxima: their ids in one registry.
   ExtremumRegistry registry(f, s.merge_radius);
-  registry.add_all(added);
+  registry.add_all(seeds.minima);
+  registry.add_all(seeds.maxima);
+  const auto first_max = std::int32_t(seeds.minima.size());
   std::vector<std::int32_t> renumber;
   result.extrema = registry.take(renumber);
-  fill_values(comm, g, slabs, result.extrema);
+  fill_values(comm, phi, slabs, result.extrema);
   result.trajectories = 2 * f.size();
-  for (SeedResult& r : seeds) {
-    if (r.min < 0) continue;
-    r.min = renumber[std::size_t(r.min)];
-    r.max = renumber[std::size_t(r.max)];
-  }
+  auto extremum_of = [&](const Key& k) {
+    return Key{renumber[std::size_t(k.min)], renumber[std::size_t(first_max + k.max)], k.p0, k.p1, k.p2};
+  };
 
   // DEs: one per (min, max, periods) key, numbered in key order (independent of scheduling).
-  const std::map<Key, std::uint64_t> counts_by_key = count_keys(comm, seeds);
+  // The keys are counted by registry ids, the same on every rank, and renumbered after.
+  std::map<Key, std::uint64_t> counts_by_key;
+  for (const auto& [ids, count] : count_keys(comm, seeds)) counts_by_key[extremum_of(ids)] = count;
   std::map<Key, std::int32_t> position;
   std::vector<DissipationElement> all;
   all.reserve(counts_by_key.size());
@@ -217,17 +192,20 @@ ExtractionResult extract_dissipation_elements(const Communicator& comm, const Gr
     kept_at[i] = std::int32_t(result.elements.size());
     result.elements.push_back(e);
   }
-  result.labels.assign(seeds.size(), -1);
+  result.labels.assign(seeds.min.size(), -1);
   result.labels_first = f.plane_size() * std::size_t(slabs.owned(comm.rank()).first);
   auto last_position = position.end();
-  for (std::size_t n = 0; n < seeds.size(); ++n) {
-    const SeedResult& r = seeds[n];
-    if (r.min < 0) {
+  SeedKeys keys(seeds);
+  Key ids, last_ids{-1, -1, 0, 0, 0};
+  for (std::size_t n = 0; n < seeds.min.size(); ++n) {
+    if (!keys.key(n, ids)) {
       ++result.unassigned;
       continue;
     }
-    const Key key = key_of(r);
-    if (last_position == position.end() || !same_key(last_position->first, key)) last_position = position.find(key);
+    if (last_position == position.end() || !same_key(last_ids, ids)) {
+      last_ids = ids;
+      last_position = position.find(extremum_of(ids));
+    }
     result.labels[n] = kept_at[std::size_t(last_position->second)];
   }
   result.unassigned = comm.sum(result.unassigned);

@@ -15,6 +15,7 @@
 #include "approx/comm/communicator.h"
 #include "approx/extract/gradient_trajectory.h"
 #include "approx/extract/slab_decomposition.h"
+#include "approx/extract/trajectory_handoff.h"
 #include "approx/field/scalar_field.h"
 
 namespace de {
@@ -34,9 +35,9 @@ struct ExtractionSettings {
   // Rougher fields fare worse: with features a third that size (32³, k0 = 0.3) up to 0.6% of
   // the labels move and DEs of up to 10 grid points go missing.
   int merge_levels = 2;
-  // Trajectories under way on a rank at once (trajectory_handoff.h): the memory they take, ~100
-  // bytes each, is this many, not a share of the grid. Results do not depend on it.
-  std::size_t max_walkers = std::size_t(1) << 18;
+  // Trajectories under way on a rank at once (trajectory_handoff.h): the memory they take, ~140
+  // bytes each with their ends, is this many, not a share of the grid. Results do not depend on it.
+  std::size_t max_walkers = HandoffRounds::kMaxWalkers;
   // Progress callback (fraction done), called from one thread now and then; may be empty.
   std::function<void(double)> progress;
 };
@@ -85,6 +86,13 @@ ExtractionResult extract_dissipation_elements(const ScalarField& f, const Extrac
 // where they went, and their ends come back to the rank of their seed.
 ExtractionResult extract_dissipation_elements(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
                                               const ExtractionSettings& s);
+// The same in two steps, so that a rank need not hold the gradient and φ at once
+// (de-extract): find_seed_extrema (seed_extrema.h) traces with the gradient and lets go of it;
+// label_elements names the DEs and labels the grid points, with φ at the extrema from the
+// rank's block (slabs.field_planes). Collective.
+struct SeedExtrema;
+ExtractionResult label_elements(const Communicator& comm, const FieldBlock& phi, const SlabDecomposition& slabs,
+                                const ExtractionSettings& s, SeedExtrema&& seeds);
 // The slab alignment for `s`: the coarsest stride of trajectory merging.
 int merge_alignment(const ExtractionSettings& s);
 
@@ -100,7 +108,8 @@ using Trajectory = std::vector<TrajectoryPoint>;
 // non-periodic grid).
 std::array<int, 3> periods_of(const GridShape& f, const Vec3d& end, const Vec3d& canonical);
 
-// The seed used for kicks at grid point (i, j, k): the same for both passes of extraction.
-std::uint64_t seed_key(const GridShape& f, int i, int j, int k);
+// The seed used for kicks of the trajectory from grid point (i, j, k) in `direction` (−1, +1):
+// the same for the ends traced and the trajectories stored, each direction its own stream.
+std::uint64_t seed_key(const GridShape& f, int i, int j, int k, int direction);
 
 }  // namespace de

@@ -8,12 +8,17 @@ namespace de {
 // Each axis of n cells is cut into equal bins at least max(4, 2·radius) wide, so the ball of
 // the radius around a point meets at most two of them (neighbours, cyclically on a periodic
 // grid). Equal widths matter: a narrower last bin could be skipped by a ball that wraps round.
+// At most kMaxBinsPerAxis a side: every rank holds a registry, and bins of the whole grid's
+// size would make that memory grow with the grid rather than the rank's slab (8 MB at most;
+// on a 2048³ grid bins 16 cells wide). Which extremum an end gets does not depend on the bins.
+constexpr int kMaxBinsPerAxis = 128;
+
 ExtremumRegistry::ExtremumRegistry(const GridShape& f, double radius) : f_(f), radius_(radius) {
   const double least = std::max(4.0, 2 * radius);
   std::size_t count = 1;
   for (int a = 0; a < 3; ++a) {
     const double n = f.dims[a];
-    bins_[a] = std::max(1, int(n / least));
+    bins_[a] = std::clamp(int(n / least), 1, kMaxBinsPerAxis);
     bin_width_[a] = n / bins_[a];
     count *= std::size_t(bins_[a]);
   }

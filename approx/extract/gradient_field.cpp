@@ -8,7 +8,8 @@ namespace de {
 
 GradientField::GradientField(const ScalarField& f) : GradientField(block_of(f, 0, f.dims[2]), 0, f.dims[2]) {}
 
-GradientField::GradientField(FieldBlock phi, int first, int planes) : phi_(std::move(phi)), first_(first), planes_(planes) {
+GradientField::GradientField(FieldBlock phi, int first, int planes)
+    : phi_(std::move(phi)), f_(phi_.shape), first_(first), planes_(planes) {
   const GridShape& f = phi_.shape;
   const int n[3] = {f.dims[0], f.dims[1], f.dims[2]};
   const double h[3] = {f.spacing.x, f.spacing.y, f.spacing.z};
@@ -58,15 +59,31 @@ Vec3d fold_position(const GridShape& f, const Vec3d& p) {
   return q;
 }
 
-double GradientField::value(const Vec3d& p) const {
-  const Cell c = locate(p);
-  auto v = [&](int i, int j, int k) { return phi_.at(i, j, k); };
-  const double x00 = v(c.i0, c.j0, c.k0) + c.fx * (v(c.i1, c.j0, c.k0) - v(c.i0, c.j0, c.k0));
-  const double x10 = v(c.i0, c.j1, c.k0) + c.fx * (v(c.i1, c.j1, c.k0) - v(c.i0, c.j1, c.k0));
-  const double x01 = v(c.i0, c.j0, c.k1) + c.fx * (v(c.i1, c.j0, c.k1) - v(c.i0, c.j0, c.k1));
-  const double x11 = v(c.i0, c.j1, c.k1) + c.fx * (v(c.i1, c.j1, c.k1) - v(c.i0, c.j1, c.k1));
-  const double y0 = x00 + c.fy * (x10 - x00), y1 = x01 + c.fy * (x11 - x01);
-  return y0 + c.fz * (y1 - y0);
+const FieldBlock& GradientField::phi() const {
+  if (phi_.values.empty()) throw std::logic_error("GradientField: φ was released");
+  return phi_;
+}
+
+void GradientField::release_phi() { phi_.values = std::vector<double>(); }
+
+double GradientField::value(const Vec3d& p) const { return interpolate_phi(phi(), p); }
+
+double interpolate_phi(const FieldBlock& phi, const Vec3d& p) {
+  const GridShape& f = phi.shape;
+  int i0, i1, j0, j1, k0, k1;
+  double fx, fy, fz;
+  gradient_field_locate_axis(p.x, f.dims[0], f.periodic, i0, i1, fx);
+  gradient_field_locate_axis(p.y, f.dims[1], f.periodic, j0, j1, fy);
+  gradient_field_locate_axis(p.z, f.dims[2], f.periodic, k0, k1, fz);
+  if (phi.slot(k0) < 0 || phi.slot(k1) < 0)
+    throw std::logic_error("interpolate_phi: plane " + std::to_string(phi.slot(k0) < 0 ? k0 : k1) + " is not held");
+  auto v = [&](int i, int j, int k) { return phi.at(i, j, k); };
+  const double x00 = v(i0, j0, k0) + fx * (v(i1, j0, k0) - v(i0, j0, k0));
+  const double x10 = v(i0, j1, k0) + fx * (v(i1, j1, k0) - v(i0, j1, k0));
+  const double x01 = v(i0, j0, k1) + fx * (v(i1, j0, k1) - v(i0, j0, k1));
+  const double x11 = v(i0, j1, k1) + fx * (v(i1, j1, k1) - v(i0, j1, k1));
+  const double y0 = x00 + fy * (x10 - x00), y1 = x01 + fy * (x11 - x01);
+  return y0 + fz * (y1 - y0);
 }
 
 Vec3d GradientField::gradient(const Vec3d& p) const {

@@ -18,17 +18,22 @@ namespace de {
 // A position folded into the grid: periodic wrap, or clamped to the edges.
 Vec3d fold_position(const GridShape& f, const Vec3d& p);
 
+// Trilinear interpolation of φ at index position p, which must lie in a cell the block holds.
+double interpolate_phi(const FieldBlock& phi, const Vec3d& p);
+
 class GradientField {
  public:
   explicit GradientField(const ScalarField& f);  // the whole field
   // The gradient of planes first .. first + planes − 1, from a block that holds φ one plane
   // beyond them on either side (or up to the face of a non-periodic grid).
   GradientField(FieldBlock phi, int first, int planes);
-  GradientField(const GradientField&) = delete;  // f_ refers into phi_
+  GradientField(const GradientField&) = delete;  // large: never copied by accident
   GradientField& operator=(const GradientField&) = delete;
 
   const GridShape& field() const { return f_; }
-  const FieldBlock& phi() const { return phi_; }  // the φ it was made from
+  // The φ it was made from, until released: a rank tracing trajectories needs the gradient only.
+  const FieldBlock& phi() const;
+  void release_phi();
   // The planes whose gradient is held.
   int first_plane() const { return first_; }
   int planes() const { return planes_; }
@@ -69,7 +74,7 @@ class GradientField {
 
  private:
   FieldBlock phi_;
-  const GridShape& f_ = phi_.shape;
+  GridShape f_;
   int first_ = 0, planes_ = 0;
   std::vector<float> g_;  // 3 per grid point, x fastest, planes first_ ..
 };

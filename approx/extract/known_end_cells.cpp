@@ -5,12 +5,11 @@
 
 namespace de {
 
-KnownEndCells::KnownEndCells(const GridShape& f, const std::vector<GridPointEnds>& ends, int stride, int direction,
-                             double tolerance)
-    : KnownEndCells(EndsView{f, ends, 0, f.dims[2]}, stride, direction, tolerance, OwnedPlanes{0, f.dims[2]}) {}
+KnownEndCells::KnownEndCells(const GridShape& f, const std::vector<PointEnd>& ends, int stride, double tolerance)
+    : KnownEndCells(EndsView{f, ends, 0, f.dims[2]}, stride, tolerance, OwnedPlanes{0, f.dims[2]}) {}
 
-KnownEndCells::KnownEndCells(const EndsView& ends, int stride, int direction, double tolerance, const OwnedPlanes& owned)
-    : f_(ends.f), stride_(stride), direction_(direction), tolerance_(tolerance) {
+KnownEndCells::KnownEndCells(const EndsView& ends, int stride, double tolerance, const OwnedPlanes& owned)
+    : f_(ends.f), stride_(stride), tolerance_(tolerance) {
   for (int a = 0; a < 3; ++a) {
     const int n = f_.dims[a];
     // A periodic axis the stride divides closes up: its last cells wrap to the first corners.
@@ -24,17 +23,16 @@ KnownEndCells::KnownEndCells(const EndsView& ends, int stride, int direction, do
   for (int c = first_cell_; c < first_cell_ + held_cells_; ++c)
     for (int b = 0; b < cells_[1]; ++b)
       for (int a = 0; a < cells_[0]; ++a) {
-        Cell& cell = cells_held_[at++];
-        cell.known = corners_agree(ends, a, b, c);
-        if (cell.known) cell.end = end_of(ends.at(a * stride_, b * stride_, c * stride_));
+        if (corners_agree(ends, a, b, c)) cells_held_[at] = ends.at(a * stride_, b * stride_, c * stride_);
+        ++at;
       }
 }
 
 bool KnownEndCells::corners_agree(const EndsView& ends, int a, int b, int c) const {
   const int o[3] = {a * stride_, b * stride_, c * stride_};
-  const GridPointEnds& origin = ends.at(o[0], o[1], o[2]);
-  if (!reached(origin)) return false;
-  const Vec3d first(end_of(origin));
+  const PointEnd& origin = ends.at(o[0], o[1], o[2]);
+  if (!origin.reached()) return false;
+  const Vec3d first(origin.at);
   for (int corner = 1; corner < 8; ++corner) {
     int q[3];
     double wrap[3];  // the corner's image next to the origin lies this far from its grid point
@@ -46,9 +44,9 @@ bool KnownEndCells::corners_agree(const EndsView& ends, int a, int b, int c) con
         wrap[axis] = f_.dims[axis];
       }
     }
-    const GridPointEnds& point = ends.at(q[0], q[1], q[2]);
-    if (!reached(point)) return false;
-    const Vec3d e = Vec3d(end_of(point)) + Vec3d{wrap[0], wrap[1], wrap[2]};
+    const PointEnd& point = ends.at(q[0], q[1], q[2]);
+    if (!point.reached()) return false;
+    const Vec3d e = Vec3d(point.at) + Vec3d{wrap[0], wrap[1], wrap[2]};
     if (!(length(e - first) < tolerance_)) return false;
   }
   return true;
@@ -71,15 +69,15 @@ bool KnownEndCells::end_from(const Vec3d& p, Vec3d& end) const {
   }
   const int c = cell[2] - first_cell_;
   if (c < 0 || c >= held_cells_) throw std::logic_error("KnownEndCells: asked about a cell of another rank");
-  const Cell& known = cells_held_[(std::size_t(c) * cells_[1] + cell[1]) * cells_[0] + cell[0]];
-  if (!known.known) return false;
-  end = Vec3d(known.end) + Vec3d{shift[0], shift[1], shift[2]};
+  const PointEnd& known = cells_held_[(std::size_t(c) * cells_[1] + cell[1]) * cells_[0] + cell[0]];
+  if (!known.reached()) return false;
+  end = Vec3d(known.at) + Vec3d{shift[0], shift[1], shift[2]};
   return true;
 }
 
 std::size_t KnownEndCells::known_cells() const {
   std::size_t n = 0;
-  for (const Cell& c : cells_held_) n += c.known;
+  for (const PointEnd& c : cells_held_) n += c.reached();
   return n;
 }
 

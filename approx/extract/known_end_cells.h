@@ -10,7 +10,9 @@
 // corners, so that needs curvature on the cell's scale and is rare (de_extraction.h says how rare).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,25 +21,25 @@
 
 namespace de {
 
-// Where a grid point's two trajectories ended (index coordinates, unwrapped: continuous from the
-// grid point). Float: positions are within a few boxes of the origin, and the merge radius and
-// period rounding need far less.
-struct GridPointEnds {
-  Vec3f down, up;
-  bool down_reached = false, up_reached = false;
-  bool reached() const { return down_reached && up_reached; }
+// Where one of a grid point's trajectories ended (index coordinates, unwrapped: continuous from
+// the grid point), NaN where it reached no end. Extraction traces one direction at a time
+// (level_tracing.h), so a grid point holds one of these, not both. Float: positions are within a
+// few boxes of the origin, and the merge radius and period rounding need far less.
+struct PointEnd {
+  Vec3f at{std::numeric_limits<float>::quiet_NaN(), 0, 0};
+  bool reached() const { return !std::isnan(at.x); }
 };
 
 // The ends a rank knows: those of its own planes (from plane `first`, x fastest) and of one
 // ghost plane past them, its upper neighbour's first (or, on a periodic grid, plane 0).
 struct EndsView {
   const GridShape& f;
-  const std::vector<GridPointEnds>& own;
+  const std::vector<PointEnd>& own;
   int first = 0, planes = 0;
-  const std::vector<GridPointEnds>* ghost = nullptr;  // one plane, or null
+  const std::vector<PointEnd>* ghost = nullptr;  // one plane, or null
   int ghost_plane = -1;
 
-  const GridPointEnds& at(int i, int j, int k) const {
+  const PointEnd& at(int i, int j, int k) const {
     const std::size_t in_plane = std::size_t(i) + std::size_t(f.dims[0]) * std::size_t(j);
     if (k >= first && k < first + planes) return own[f.plane_size() * std::size_t(k - first) + in_plane];
     if (!ghost || k != ghost_plane) throw std::logic_error("EndsView: plane " + std::to_string(k) + " is not held");
@@ -47,15 +49,15 @@ struct EndsView {
 
 class KnownEndCells final : public KnownEnds {
  public:
-  // Cells of the lattice with corners every `stride` points, in `direction` (−1 down, +1 up):
+  // Cells of the lattice with corners every `stride` points, for the direction the ends are of:
   // a cell is known when all its corners reached an end and those ends lie within `tolerance`
   // cells of each other (seen from the cell, across a periodic wrap). Only the cells whose
   // lower z corners lie on the planes `owned`, which must be multiples of the stride (a rank's
   // slab, slab_decomposition.h): end_from() is asked about positions there only. `ends` must
   // outlive this.
-  KnownEndCells(const EndsView& ends, int stride, int direction, double tolerance, const OwnedPlanes& owned);
+  KnownEndCells(const EndsView& ends, int stride, double tolerance, const OwnedPlanes& owned);
   // All of them, from the ends of every grid point.
-  KnownEndCells(const GridShape& f, const std::vector<GridPointEnds>& ends, int stride, int direction, double tolerance);
+  KnownEndCells(const GridShape& f, const std::vector<PointEnd>& ends, int stride, double tolerance);
 
   // The end of a trajectory at unwrapped position p, if p lies in a known cell: the cell's
   // origin corner's end, shifted by the periods between that corner and p's image of the cell.
@@ -64,21 +66,15 @@ class KnownEndCells final : public KnownEnds {
   std::size_t known_cells() const;  // for tests and statistics
 
  private:
-  Vec3f end_of(const GridPointEnds& e) const { return direction_ > 0 ? e.up : e.down; }
-  bool reached(const GridPointEnds& e) const { return direction_ > 0 ? e.up_reached : e.down_reached; }
   bool corners_agree(const EndsView& ends, int a, int b, int c) const;
 
   GridShape f_;
-  int stride_, direction_;
+  int stride_;
   double tolerance_;
   int cells_[3];        // cells along each axis of the whole grid
   int first_cell_ = 0;  // the z cells held: first_cell_ .. first_cell_ + held_cells_ − 1
   int held_cells_ = 0;
-  struct Cell {
-    Vec3f end;  // the origin corner's end, when known
-    bool known = false;
-  };
-  std::vector<Cell> cells_held_;  // x fastest
+  std::vector<PointEnd> cells_held_;  // x fastest: the origin corner's end where known, else NaN
 };
 
 }  // namespace de

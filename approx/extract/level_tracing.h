@@ -1,5 +1,5 @@
-// Phase 1 of DE extraction: where every grid point's two trajectories end, level by level,
-// coarse to fine (ExtractionSettings::merge_levels, known_end_cells.h). Each level reads only
+// Phase 1 of DE extraction: where every grid point's trajectory in one direction ends, level by
+// level, coarse to fine (ExtractionSettings::merge_levels, known_end_cells.h). Each level reads only
 // the ends of the levels before it, which are complete, so the ends depend neither on threads
 // nor on ranks.
 //
@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "approx/comm/communicator.h"
@@ -27,9 +28,11 @@ struct TraceCounts {
   std::uint64_t bytes_sent = 0;  // by this rank (the others' counts are theirs)
 };
 
-// The ends of the rank's own grid points (x fastest, from the first of its planes). Collective.
-// The counts but bytes_sent are the sums over all ranks.
-std::vector<GridPointEnds> trace_all_grid_points(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
-                                                 const ExtractionSettings& s, TraceCounts& counts);
+// The ends in `direction` (−1 down, +1 up) of the rank's own grid points (x fastest, from the
+// first of its planes). Collective. Adds to `counts`: all but bytes_sent are sums over all ranks.
+// `progress` (may be empty) hears the share of them done, now and then.
+std::vector<PointEnd> trace_all_grid_points(const Communicator& comm, const GradientField& g, const SlabDecomposition& slabs,
+                                            const ExtractionSettings& s, int direction, TraceCounts& counts,
+                                            const std::function<void(double)>& progress);
 
 }  // namespace de

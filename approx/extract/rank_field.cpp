@@ -7,7 +7,10 @@
 
 namespace de {
 
-std::unique_ptr<GradientField> rank_gradient(const Communicator& comm, FieldBlock phi, const SlabDecomposition& slabs) {
+namespace {
+
+// Every rank agrees on whether each holds the block it should, of finite values.
+void check_rank_block(const Communicator& comm, const FieldBlock& phi, const SlabDecomposition& slabs) {
   const PlaneRun want = slabs.field_planes(comm.rank());
   std::string failure;
   if (phi.first != want.first || phi.planes != want.count)
@@ -15,18 +18,32 @@ std::unique_ptr<GradientField> rank_gradient(const Communicator& comm, FieldBloc
               std::to_string(want.first) + " .. " + std::to_string(want.first + want.count - 1);
   else if (std::string bad = check_block(phi); !bad.empty()) failure = "scalar field: " + bad;
   comm.agree(failure);
+}
+
+}  // namespace
+
+std::unique_ptr<GradientField> rank_gradient(const Communicator& comm, FieldBlock phi, const SlabDecomposition& slabs) {
+  check_rank_block(comm, phi, slabs);
   const PlaneRun g = slabs.gradient_planes(comm.rank());
   return std::make_unique<GradientField>(std::move(phi), g.first, g.count);
 }
 
-std::unique_ptr<GradientField> read_rank_gradient(const Communicator& comm, const std::string& path, const std::string& dataset,
-                                                  const SlabDecomposition& slabs) {
+FieldBlock read_rank_block(const Communicator& comm, const std::string& path, const std::string& dataset,
+                           const SlabDecomposition& slabs) {
   const PlaneRun want = slabs.field_planes(comm.rank());
   FieldBlock phi;
   DeferredFailure failure;
   failure.attempt([&] { phi = read_field_block(path, dataset, want.first, want.count); });
   failure.agree(comm);
-  return rank_gradient(comm, std::move(phi), slabs);
+  check_rank_block(comm, phi, slabs);
+  return phi;
+}
+
+std::unique_ptr<GradientField> read_rank_gradient(const Communicator& comm, const std::string& path, const std::string& dataset,
+                                                  const SlabDecomposition& slabs) {
+  FieldBlock phi = read_rank_block(comm, path, dataset, slabs);
+  const PlaneRun g = slabs.gradient_planes(comm.rank());
+  return std::make_unique<GradientField>(std::move(phi), g.first, g.count);
 }
 
 namespace {

@@ -16,7 +16,10 @@ namespace de {
 
 // From a block already read (slabs.field_planes(comm.rank()), as block_of gives them).
 std::unique_ptr<GradientField> rank_gradient(const Communicator& comm, FieldBlock phi, const SlabDecomposition& slabs);
-// Read from the field file (read_field_block).
+// The rank's block of φ, read from the field file (read_field_block) and checked.
+FieldBlock read_rank_block(const Communicator& comm, const std::string& path, const std::string& dataset,
+                           const SlabDecomposition& slabs);
+// The gradient of that block.
 std::unique_ptr<GradientField> read_rank_gradient(const Communicator& comm, const std::string& path, const std::string& dataset,
                                                   const SlabDecomposition& slabs);
 

@@ -60,7 +60,7 @@ class HandoffRounds {
   void walk(std::vector<Walker> walkers, const KnownEnds* known_down, const KnownEnds* known_up, const Ended& ended,
             const std::function<void(std::uint64_t)>& stepped = {});
 
-  static constexpr std::size_t kMaxWalkers = std::size_t(1) << 18;  // ~25 MB of them
+  static constexpr std::size_t kMaxWalkers = std::size_t(1) << 16;  // ~9 MB of them, with their ends
 
   const HandoffCounts& counts() const { return counts_; }
 

@@ -20,7 +20,7 @@ namespace {
 
 // Trajectories traced and written together: enough to keep the cores busy, few enough that a
 // batch's points (~130 each) stay a few MB on the rank that writes them.
-constexpr std::uint64_t kBatchTrajectories = 4096;
+constexpr std::uint64_t kBatchTrajectories = 1024;
 
 // Is m, counted in the every-stride-th list of an element with `every` entries, among the
 // `cap` entries spread evenly over it (list[j·every/cap] for j < cap)?
@@ -163,9 +163,10 @@ std::vector<ElementRows> trace_batch(const Communicator& comm, const GradientFie
     for (const auto& seed : seeds[e]) {
       const auto tag = std::uint32_t(2 * element_of.size());
       const Vec3d start{double(seed[0]), double(seed[1]), double(seed[2])};
-      const std::uint64_t at = f.index(seed[0], seed[1], seed[2]), key = seed_key(f, seed[0], seed[1], seed[2]);
-      walkers.push_back({start_trajectory(f, start, -1, s.trajectory, key), at, tag, 0});
-      walkers.push_back({start_trajectory(f, start, +1, s.trajectory, key ^ 0xA5A5A5A5ull), at, tag + 1, 0});
+      const std::uint64_t at = f.index(seed[0], seed[1], seed[2]);
+      for (const int direction : {-1, +1})
+        walkers.push_back({start_trajectory(f, start, direction, s.trajectory, seed_key(f, seed[0], seed[1], seed[2], direction)),
+                           at, tag + (direction > 0), 0});
       element_of.push_back(e);
     }
   std::vector<Halves> halves(element_of.size());

@@ -8,6 +8,7 @@
 //              [--compare-full-trace] [--json]
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 
 #include "approx/extract/extraction_statistics.h"
 #include "approx/extract/rank_field.h"
+#include "approx/extract/seed_extrema.h"
 #include "approx/extract/trajectory_store.h"
 #include "approx/field/field_io.h"
 #include "approx/field/synthetic_fields.h"
@@ -48,6 +50,14 @@ std::uint64_t peak_resident_bytes() {
   for (std::string line; std::getline(status, line);)
     if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
   return 0;
+}
+
+// The peak since the last call (or the start): VmHWM, then reset to what is resident now
+// (Linux's clear_refs "5"), so that each phase of the run has its own.
+std::uint64_t take_peak_resident_bytes() {
+  const std::uint64_t peak = peak_resident_bytes();
+  std::ofstream("/proc/self/clear_refs") << "5";
+  return peak;
 }
 
 }  // namespace
@@ -100,23 +110,34 @@ int main(int argc, char** argv) {
           throw RankError(in + ": " + e.what());
         }
       }();
-      const auto g = read_rank_gradient(comm, in, dataset, slabs);
-      const auto t1 = std::chrono::steady_clock::now();
-      const ExtractionResult r = extract_dissipation_elements(comm, *g, slabs, es);
-      const auto t2 = std::chrono::steady_clock::now();
+      // What a rank holds, step by step (ARCHITECTURE.md, "Distributed extraction", the bytes):
+      // φ and its gradient; the gradient alone while tracing; φ again for the extrema's values
+      // and the labels; φ and the gradient for the stored trajectories.
+      std::uint64_t peak[4];  // read, trace, label, store
+      std::shared_ptr<GradientField> g = read_rank_gradient(comm, in, dataset, slabs);
       const double taylor = taylor_scale_cells(comm, *g, slabs);
-      const StorageSummary stored = store_trajectories(comm, out, *g, slabs, r, ss, in, taylor);
+      g->release_phi();
+      peak[0] = take_peak_resident_bytes();
+      const auto t1 = std::chrono::steady_clock::now();
+      SeedExtrema seeds = find_seed_extrema(comm, std::move(g), slabs, es);
+      peak[1] = take_peak_resident_bytes();
+      FieldBlock phi = read_rank_block(comm, in, dataset, slabs);
+      const ExtractionResult r = label_elements(comm, phi, slabs, es, std::move(seeds));
+      peak[2] = take_peak_resident_bytes();
+      const auto t2 = std::chrono::steady_clock::now();
+      const auto stored = store_trajectories(comm, out, *rank_gradient(comm, std::move(phi), slabs), slabs, r, ss, in, taylor);
+      peak[3] = take_peak_resident_bytes();
       const auto t3 = std::chrono::steady_clock::now();
       auto sec = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
       const ExtractionStatistics st = extraction_statistics(f, r, taylor);
       // What each rank held and did: its peak resident memory against the grid points it owns
       // and holds (with ghosts), and what it sent.
       struct RankFigures {
-        std::uint64_t peak_rss_bytes, owned_points, field_points, gradient_points, bytes_sent;
+        std::uint64_t peak_rss_bytes[4], owned_points, field_points, gradient_points, bytes_sent;
         double seconds_extract, seconds_store;
       };
       const OwnedPlanes own = slabs.owned(comm.rank());
-      const RankFigures mine{peak_resident_bytes(),
+      const RankFigures mine{{peak[0], peak[1], peak[2], peak[3]},
                              f.plane_size() * std::uint64_t(own.end - own.first),
                              f.plane_size() * std::uint64_t(slabs.field_planes(comm.rank()).count),
                              f.plane_size() * std::uint64_t(slabs.gradient_planes(comm.rank()).count),
@@ -128,7 +149,9 @@ int main(int argc, char** argv) {
       nlohmann::json per_rank = nlohmann::json::array();
       for (const Bytes& b : figures) {
         const RankFigures x = values_of<RankFigures>(b).at(0);
-        per_rank.push_back({{"peak_rss_bytes", x.peak_rss_bytes},
+        const auto& p = x.peak_rss_bytes;
+        per_rank.push_back({{"peak_rss_bytes", std::max({p[0], p[1], p[2], p[3]})},
+                            {"peak_rss_bytes_by_step", {{"read", p[0]}, {"trace", p[1]}, {"label", p[2]}, {"store", p[3]}}},
                             {"owned_points", x.owned_points},
                             {"field_points_held", x.field_points},
                             {"gradient_points_held", x.gradient_points},

@@ -2,8 +2,8 @@
 """Distributed DE extraction benchmark (ARCHITECTURE.md, "Distributed extraction"): one field
 extracted by de-extract as P = 1, 2, 4 ranks of one thread each under mpirun (4 oversubscribed on a 2-core machine), and
 as one process of two threads. Per run: wall time, RK4 steps, hand-offs per owned point, bytes
-each rank sent, and each rank's peak resident memory against the grid points it owns and holds
-(ghosts included). Then strong scaling (1 rank of 1 thread against 2 ranks of 1 thread), the
+each rank sent, and each rank's peak resident memory against the grid points it holds (its own
+and the ghosts), step by step (read, trace, label, store). Then strong scaling (1 rank of 1 thread against 2 ranks of 1 thread), the
 2 × 1 against 1 × 2 ratio, and the extrapolation (--model) to 2048³ on 64 nodes and the paper's
 jet flame 2 on 16 nodes. Checks that every run wrote the same file contents. Reports, never
 fails on time.
@@ -37,11 +37,13 @@ def run_once(extract, field, out, ranks, threads):
     return summary
 
 
-# Bytes a rank holds today (ARCHITECTURE.md, "Distributed extraction, memory now"): per owned
-# point the ends (28), seed results (16) and labels (4); per held point φ (8, 5 ghost planes)
-# and the gradient (12, 3 ghost planes); walkers and the process itself a fixed amount.
-OWNED_BYTES, PHI_BYTES, GRADIENT_BYTES = 48, 8, 12
-FIXED_BYTES = 25 * 2 ** 20 + 90 * 2 ** 20
+# Bytes a rank holds (ARCHITECTURE.md, "Distributed extraction", where the bytes go), in the
+# two steps that peak. Tracing: per owned point one direction's ends (12), the other's extremum
+# ids (4) and the known cells (1.5); per gradient point (3 ghost planes) 12. Storing: per owned
+# point the labels (4); per φ point (5 ghost planes) 8 and per gradient point 12. Walkers,
+# batches of stored trajectories, the registry's bins and the process itself a fixed amount.
+TRACE_OWNED_BYTES, STORE_OWNED_BYTES, PHI_BYTES, GRADIENT_BYTES = 17.5, 4, 8, 12
+FIXED_BYTES = 9 * 2 ** 20 + 25 * 2 ** 20 + 8 * 2 ** 20 + 31 * 2 ** 20
 
 
 def model(per_point_seconds, handoffs_per_point, bytes_per_point, thread_efficiency, store_seconds_per_point):
@@ -64,7 +66,9 @@ def model(per_point_seconds, handoffs_per_point, bytes_per_point, thread_efficie
         per_rank = points / ranks
         # Slab surfaces: hand-offs scale with 1/thickness against the measured 256/4 = 64 planes.
         surface = 64 / max(planes, 1e-9)
-        memory = per_rank * OWNED_BYTES + (planes + 5) * plane * PHI_BYTES + (planes + 3) * plane * GRADIENT_BYTES + FIXED_BYTES
+        gradient = (planes + 3) * plane * GRADIENT_BYTES
+        memory = FIXED_BYTES + max(per_rank * TRACE_OWNED_BYTES + gradient,
+                                   per_rank * STORE_OWNED_BYTES + (planes + 5) * plane * PHI_BYTES + gradient)
         out.append({"case": f"{name}, {layout}", "ranks": ranks, "threads": threads, "points_per_rank": per_rank,
                     "planes_per_rank_as_slabs": planes, "slabs_possible": planes >= 2,
                     "seconds_compute": per_rank * per_point_seconds / (1 if threads == 1 else threads * thread_efficiency),
@@ -103,6 +107,8 @@ def main():
                      "peak_rss_bytes_per_rank": [r["peak_rss_bytes"] for r in s["per_rank"]],
                      "bytes_per_owned_point": [r["peak_rss_bytes"] / r["owned_points"] for r in s["per_rank"]],
                      "bytes_per_held_point": [r["peak_rss_bytes"] / r["field_points_held"] for r in s["per_rank"]],
+                     "bytes_per_held_point_by_step": [{k: v / r["field_points_held"] for k, v in r["peak_rss_bytes_by_step"].items()}
+                                                      for r in s["per_rank"]],
                      "same_file_as_first": first_file is None or differences(first_file, out) == [],
                      "elements": s["elements"]})
         first_file = first_file or out
@@ -128,11 +134,12 @@ def main():
         return
     print(f"Distributed extraction, GRF {args.n}^3 seed {args.seed}, {CPU}, {os.cpu_count()} cores")
     print(f"{'ranks x threads':>15} {'extract s':>9} {'store s':>8} {'wall s':>7} {'steps':>11} {'handoffs/pt':>11} "
-          f"{'MB sent/rank':>12} {'B/owned pt':>10} {'same':>5}")
+          f"{'MB sent/rank':>12} {'B/held pt':>9} {'same':>5}  B/held pt by step (the rank that peaks)")
     for r in runs:
         print(f"{r['ranks']:>11} x {r['threads']} {r['seconds_extract']:9.1f} {r['seconds_store']:8.1f} {r['wall_seconds']:7.1f} "
               f"{r['trajectory_steps']:11d} {r['handoffs_per_owned_point']:11.3f} "
-              f"{max(r['bytes_sent_per_rank']) / 1e6:12.1f} {max(r['bytes_per_owned_point']):10.1f} {str(r['same_file_as_first']):>5}")
+              f"{max(r['bytes_sent_per_rank']) / 1e6:12.1f} {max(r['bytes_per_held_point']):9.1f} {str(r['same_file_as_first']):>5}  "
+              + " ".join(f"{k} {v:.1f}" for k, v in max(r["bytes_per_held_point_by_step"], key=lambda x: max(x.values())).items()))
     for key in ("strong_scaling_2_ranks", "two_ranks_against_two_threads", "steps_4_ranks_over_1"):
         if key in report:
             print(f"{key}: {report[key]:.3f}")

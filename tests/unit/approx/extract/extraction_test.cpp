@@ -13,6 +13,7 @@
 
 #include "approx/extract/extraction_statistics.h"
 #include "approx/extract/known_end_cells.h"
+#include "approx/extract/seed_extrema.h"
 #include "approx/extract/trajectory_file.h"
 #include "approx/extract/trajectory_store.h"
 #include "approx/field/field_io.h"
@@ -262,6 +263,44 @@ TEST(GradientField, ARunOfPlanesHoldsTheWholeFieldsGradientAndRefusesTheRest) {
   EXPECT_THROW(GradientField(block_of(f, 2, 5), 2, 5), std::invalid_argument);
 }
 
+TEST(GradientField, ReleasedPhiFreesItsValuesAndKeepsTheGradient) {
+  const ScalarField f = gaussian_random_field({16, 0.3, 1.0, test_seed()});
+  const GradientField whole(f);
+  GradientField released(f);
+  released.release_phi();
+  EXPECT_THROW(released.value({4, 4, 4}), std::logic_error) << "φ is not read after it was let go of";
+  EXPECT_THROW(released.phi(), std::logic_error);
+  EXPECT_TRUE(released.gradient({4.5, 3.25, 7.75}) == whole.gradient({4.5, 3.25, 7.75}));
+  EXPECT_EQ(released.field().dims[2], 16) << "the shape outlives φ";
+  // φ interpolated from a block alone: GradientField's bits.
+  const FieldBlock block = block_of(f, 0, 16);
+  for (const Vec3d p : {Vec3d{0.3, 15.7, 2.2}, Vec3d{-1.5, 3, 16.5}, Vec3d{7, 7, 7}})
+    EXPECT_EQ(interpolate_phi(block, p), whole.value(p));
+  EXPECT_THROW(interpolate_phi(block_of(f, 0, 4), {1, 1, 6.5}), std::logic_error) << "a plane the block lacks";
+}
+
+TEST(Extraction, InTwoStepsTheGradientIsFreedAndTheResultIsTheSame) {
+  // de-extract's way (seed_extrema.h): the gradient is handed over and freed inside, then the
+  // DEs are named from a block of φ alone.
+  const ScalarField f = gaussian_random_field({24, 0.3, 1.0, test_seed()});
+  const ExtractionResult whole = extract_dissipation_elements(f, {});
+  const SlabDecomposition slabs(f, 1, merge_alignment({}));
+  auto g = std::make_shared<GradientField>(f);
+  g->release_phi();
+  const std::weak_ptr<GradientField> watch = g;
+  SeedExtrema seeds = find_seed_extrema(Communicator::self(), std::move(g), slabs, {});
+  EXPECT_TRUE(watch.expired()) << "the gradient is freed once the trajectories have ended";
+  const ExtractionResult steps = label_elements(Communicator::self(), block_of(f, 0, f.dims[2]), slabs, {}, std::move(seeds));
+  EXPECT_EQ(steps.labels, whole.labels);
+  ASSERT_EQ(steps.elements.size(), whole.elements.size());
+  for (std::size_t i = 0; i < whole.elements.size(); ++i) {
+    EXPECT_EQ(steps.elements[i].min_extremum, whole.elements[i].min_extremum);
+    EXPECT_EQ(steps.elements[i].periods, whole.elements[i].periods);
+    EXPECT_EQ(steps.elements[i].phi_max, whole.elements[i].phi_max);
+  }
+  EXPECT_EQ(steps.steps, whole.steps);
+}
+
 // --- Trajectory merging -------------------------------------------------------------------
 
 TEST(GradientField, SamplerGivesTheGradientsOfTheField) {
@@ -330,22 +369,21 @@ TEST(TrajectoryMerging, StopsAfterTheFirstStepInAKnownCell) {
 // Ends for a periodic 8³ grid where the stride-2 lattice's up-trajectories all reach the
 // maximum at (7, 7, 7), each in the image nearest to its grid point: on each axis the corners 0
 // and 2 see it at −1, the corners 4 and 6 at 7.
-std::vector<GridPointEnds> ends_towards_one_maximum(const ScalarField& f) {
-  std::vector<GridPointEnds> ends(f.size());
+std::vector<PointEnd> ends_towards_one_maximum(const ScalarField& f) {
+  std::vector<PointEnd> ends(f.size());
   auto nearest_image = [](int at) { return std::abs(at - 7) <= 4 ? 7.0f : -1.0f; };
   for (int k = 0; k < f.dims[2]; k += 2)
     for (int j = 0; j < f.dims[1]; j += 2)
       for (int i = 0; i < f.dims[0]; i += 2) {
-        ends[f.index(i, j, k)].up = {nearest_image(i), nearest_image(j), nearest_image(k)};
-        ends[f.index(i, j, k)].up_reached = true;
+        ends[f.index(i, j, k)].at = {nearest_image(i), nearest_image(j), nearest_image(k)};
       }
   return ends;
 }
 
 TEST(TrajectoryMerging, KnownCellsGiveTheirEndInTheImageOfTheTrajectory) {
   const ScalarField f = cosine_field(8);
-  const std::vector<GridPointEnds> ends = ends_towards_one_maximum(f);
-  const KnownEndCells up(f, ends, 2, +1, 0.1);
+  const std::vector<PointEnd> ends = ends_towards_one_maximum(f);
+  const KnownEndCells up(f, ends, 2, 0.1);
   // On each axis the cell 2..4 sees two images (two DEs on a periodic grid) and is not known;
   // 0..2 sees −1, 4..6 sees 7, and 6..8 sees 7 from both sides: from 6, and from 8 ≡ 0 as −1 + 8.
   EXPECT_EQ(up.known_cells(), 27u);
@@ -359,17 +397,17 @@ TEST(TrajectoryMerging, KnownCellsGiveTheirEndInTheImageOfTheTrajectory) {
   ASSERT_TRUE(up.end_from({1.2 + 16, 0.5, 4.5 - 8}, end));
   EXPECT_TRUE(end == (Vec3d{-1 + 16, -1, 7 - 8}));
   EXPECT_FALSE(up.end_from({3.0, 0.5, 4.5}, end)) << "a cell over two images";
-  const KnownEndCells down(f, ends, 2, -1, 0.1);
+  const KnownEndCells down(f, std::vector<PointEnd>(f.size()), 2, 0.1);
   EXPECT_EQ(down.known_cells(), 0u) << "no down-trajectory reached anything";
   EXPECT_FALSE(down.end_from({1.2, 0.5, 4.5}, end));
 }
 
 TEST(TrajectoryMerging, OneDisagreeingOrFailedCornerLeavesItsCellsUnknown) {
   const ScalarField f = cosine_field(8);
-  std::vector<GridPointEnds> ends = ends_towards_one_maximum(f);
-  ends[f.index(2, 2, 2)].up.x += 0.2f;        // beyond the tolerance: of its 8 cells only 0..2³ was known
-  ends[f.index(0, 0, 6)].up_reached = false;  // a corner of 8 known cells
-  const KnownEndCells up(f, ends, 2, +1, 0.1);
+  std::vector<PointEnd> ends = ends_towards_one_maximum(f);
+  ends[f.index(2, 2, 2)].at.x += 0.2f;  // beyond the tolerance: of its 8 cells only 0..2³ was known
+  ends[f.index(0, 0, 6)] = PointEnd{};  // a corner of 8 known cells, reaching no end
+  const KnownEndCells up(f, ends, 2, 0.1);
   EXPECT_EQ(up.known_cells(), 27u - 1 - 8);
   Vec3d end;
   EXPECT_FALSE(up.end_from({1.5, 1.5, 1.5}, end)) << "(2, 2, 2) is a corner";
@@ -381,9 +419,8 @@ TEST(TrajectoryMerging, OneDisagreeingOrFailedCornerLeavesItsCellsUnknown) {
 TEST(TrajectoryMerging, NonPeriodicGridsHaveOnlyTheCellsInside) {
   ScalarField f = cosine_field(9);
   f.periodic = false;
-  std::vector<GridPointEnds> ends(f.size());
-  for (GridPointEnds& e : ends) e = {{1, 1, 1}, {4, 4, 4}, true, true};
-  const KnownEndCells up(f, ends, 4, +1, 0.1);
+  const std::vector<PointEnd> ends(f.size(), PointEnd{{4, 4, 4}});
+  const KnownEndCells up(f, ends, 4, 0.1);
   EXPECT_EQ(up.known_cells(), 8u) << "two cells of 4 on each axis cover 0..8";
   Vec3d end;
   EXPECT_TRUE(up.end_from({7.9, 0.1, 4.0}, end));

@@ -7,16 +7,20 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "tests/unit/support/test_seed.h"
 
 namespace de {
 namespace {
 
-// The minimal-image distance of two folded points on an n³ grid.
-double grid_distance(const Vec3d& a, const Vec3d& b, int n, bool periodic) {
+// The minimal-image distance of two folded points.
+double grid_distance(const Vec3d& a, const Vec3d& b, const GridShape& f) {
   Vec3d d = a - b;
-  if (periodic) d = {d.x - n * std::round(d.x / n), d.y - n * std::round(d.y / n), d.z - n * std::round(d.z / n)};
+  if (f.periodic) {
+    const double n[3] = {double(f.dims[0]), double(f.dims[1]), double(f.dims[2])};
+    d = {d.x - n[0] * std::round(d.x / n[0]), d.y - n[1] * std::round(d.y / n[1]), d.z - n[2] * std::round(d.z / n[2])};
+  }
   return length(d);
 }
 
@@ -42,37 +46,53 @@ TEST(ExtremumRegistry, MergesAcrossTheWrapWhenTheAxisIsNotAWholeNumberOfBins) {
   EXPECT_EQ(registry.find_or_add({4, 4, 8.6}, true, canonical), registry.find_or_add({4, 4, -0.2}, true, canonical));
 }
 
-// Fresh random end points on periodic and bounded grids of sizes that are and are not multiples
-// of the bin width, with radii up to a few cells: each lookup returns the extremum a scan of all
-// earlier extrema (in insertion order, minimal image) would merge it with, or a new one.
+// 400 random end points in (and around) the grid: each lookup returns the extremum a scan of
+// all earlier extrema (in insertion order, minimal image) would merge it with, or a new one.
+void expect_a_scan_agrees(const GridShape& f, double radius, std::mt19937_64& rng) {
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  ExtremumRegistry registry(f, radius);
+  std::vector<std::pair<Vec3d, bool>> known;  // folded position, is_max; by id
+  for (int i = 0; i < 400; ++i) {
+    const Vec3d p{uniform(-1, f.dims[0] + 1), uniform(-1, f.dims[1] + 1), uniform(-1, f.dims[2] + 1)};
+    const bool is_max = uniform(0, 1) < 0.5;
+    const Vec3d w = fold_position(f, p);
+    bool any_within = false;
+    for (const auto& [q, q_max] : known) any_within |= q_max == is_max && grid_distance(q, w, f) < radius;
+    Vec3d canonical;
+    const std::int32_t id = registry.find_or_add(p, is_max, canonical);
+    const std::string where =
+        "dims " + std::to_string(f.dims[0]) + " radius " + std::to_string(radius) + " point " + std::to_string(i);
+    if (!any_within) {
+      ASSERT_EQ(id, std::int32_t(known.size())) << where;
+      known.push_back({w, is_max});
+    } else {
+      ASSERT_LT(id, std::int32_t(known.size())) << where;
+      EXPECT_LT(grid_distance(known[std::size_t(id)].first, w, f), radius) << where;
+      EXPECT_EQ(known[std::size_t(id)].second, is_max) << where;
+    }
+  }
+}
+
+// Periodic and bounded grids of sizes that are and are not multiples of the bin width, with
+// radii up to a few cells.
 TEST(ExtremumRegistry, AgreesWithAScanOfEveryKnownExtremum) {
   std::mt19937_64 rng(test_seed());
-  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   for (bool periodic : {true, false})
     for (int n : {5, 8, 9, 13, 16, 23})
-      for (double radius : {0.2, 1.0, 2.0, 2.6, 3.5}) {
-        const ScalarField f = flat_field(n, periodic);
-        const GradientField g(f);
-        ExtremumRegistry registry(g.field(), radius);
-        std::vector<std::pair<Vec3d, bool>> known;  // folded position, is_max; by id
-        for (int i = 0; i < 400; ++i) {
-          const Vec3d p{uniform(-1, n + 1), uniform(-1, n + 1), uniform(-1, n + 1)};
-          const bool is_max = uniform(0, 1) < 0.5;
-          const Vec3d w = g.fold(p);
-          bool any_within = false;
-          for (const auto& [q, q_max] : known) any_within |= q_max == is_max && grid_distance(q, w, n, periodic) < radius;
-          Vec3d canonical;
-          const std::int32_t id = registry.find_or_add(p, is_max, canonical);
-          if (!any_within) {
-            ASSERT_EQ(id, std::int32_t(known.size())) << "n " << n << " radius " << radius << " point " << i;
-            known.push_back({w, is_max});
-          } else {
-            ASSERT_LT(id, std::int32_t(known.size())) << "n " << n << " radius " << radius << " point " << i;
-            EXPECT_LT(grid_distance(known[std::size_t(id)].first, w, n, periodic), radius);
-            EXPECT_EQ(known[std::size_t(id)].second, is_max);
-          }
-        }
-      }
+      for (double radius : {0.2, 1.0, 2.0, 2.6, 3.5}) expect_a_scan_agrees(flat_field(n, periodic), radius, rng);
+}
+
+// An axis longer than 128 bins of 4 cells: its bins are made wider (not the registry larger),
+// and lookups still find every extremum within the radius, across the wrap too.
+TEST(ExtremumRegistry, AVeryLongAxisHasWiderBinsAndTheSameAnswers) {
+  std::mt19937_64 rng(test_seed());
+  for (bool periodic : {true, false})
+    for (double radius : {0.2, 2.6}) {
+      GridShape f;
+      f.dims = {1031, 5, 4};
+      f.periodic = periodic;
+      expect_a_scan_agrees(f, radius, rng);
+    }
 }
 
 }  // namespace
