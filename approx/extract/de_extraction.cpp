@@ -33,25 +33,14 @@ struct Key {
   }
 };
 
-// The DE keys of the own grid points, one after the other in grid order.
-class SeedKeys {
- public:
-  explicit SeedKeys(const SeedExtrema& s) : s_(s), next_period_(s.periods.begin()) {}
-  // Grid point n's key (n counting up from 0, once each); false when it has no DE.
-  bool key(std::size_t n, Key& out) {
-    if (s_.min[n] < 0) return false;
-    out = {s_.min[n], s_.max[n], 0, 0, 0};
-    if (next_period_ != s_.periods.end() && next_period_->at == n) {
-      out.p0 = next_period_->periods[0], out.p1 = next_period_->periods[1], out.p2 = next_period_->periods[2];
-      ++next_period_;
-    }
-    return true;
-  }
-
- private:
-  const SeedExtrema& s_;
-  std::vector<SeedPeriods>::const_iterator next_period_;
-};
+// The DE key of an own grid point: its extrema's ids and the periods from the min's image to the max's.
+bool key_of(const SeedExtrema& s, std::size_t n, Key& out) {
+  if (s.min[n] < 0) return false;
+  const ExtremumImage &lo = s.min_images[std::size_t(s.min[n])], &hi = s.max_images[std::size_t(s.max[n])];
+  out = {lo.id, hi.id, std::int16_t(hi.periods[0] - lo.periods[0]), std::int16_t(hi.periods[1] - lo.periods[1]),
+         std::int16_t(hi.periods[2] - lo.periods[2])};
+  return true;
+}
 bool same_key(const Key& a, const Key& b) {
   return a.min == b.min && a.max == b.max && a.p0 == b.p0 && a.p1 == b.p1 && a.p2 == b.p2;
 }
@@ -108,10 +97,9 @@ std::map<Key, std::uint64_t> count_keys(const Communicator& comm, const SeedExtr
   // spares most of the map lookups.
   std::map<Key, std::uint64_t> counts;
   auto last_count = counts.end();
-  SeedKeys keys(seeds);
   Key key;
   for (std::size_t n = 0; n < seeds.min.size(); ++n) {
-    if (!keys.key(n, key)) continue;
+    if (!key_of(seeds, n, key)) continue;
     if (last_count == counts.end() || !same_key(last_count->first, key)) last_count = counts.try_emplace(key, 0).first;
     ++last_count->second;
   }
@@ -195,10 +183,9 @@ ExtractionResult label_elements(const Communicator& comm, const FieldBlock& phi,
   result.labels.assign(seeds.min.size(), -1);
   result.labels_first = f.plane_size() * std::size_t(slabs.owned(comm.rank()).first);
   auto last_position = position.end();
-  SeedKeys keys(seeds);
   Key ids, last_ids{-1, -1, 0, 0, 0};
   for (std::size_t n = 0; n < seeds.min.size(); ++n) {
-    if (!keys.key(n, ids)) {
+    if (!key_of(seeds, n, ids)) {
       ++result.unassigned;
       continue;
     }

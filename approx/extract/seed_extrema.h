@@ -6,6 +6,7 @@
 // directions' ends (ARCHITECTURE.md, "Distributed extraction", says where the bytes go).
 #pragma once
 
+#include <compare>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -16,17 +17,21 @@
 
 namespace de {
 
-// Whole periods of one grid point's DE (max's image − min's image), where they are not zero.
-struct SeedPeriods {
-  std::uint64_t at = 0;  // own grid point (x fastest, from the rank's first plane)
+// An extremum as the end of a grid point's trajectory sees it: its id, and the whole periods
+// between the end (unwrapped, continuous from the grid point) and the extremum's folded
+// position. Grid points of one DE share a few of these, so a grid point holds an index into a
+// table of them (4 bytes) rather than the periods themselves.
+struct ExtremumImage {
+  std::int32_t id = -1;
   std::int16_t periods[3] = {0, 0, 0};
+  auto operator<=>(const ExtremumImage&) const = default;
 };
 
 struct SeedExtrema {
-  // Per own grid point: the minimum's id in `minima` and the maximum's in `maxima`, −1 where
-  // either trajectory reached no end (both are then −1).
+  // Per own grid point: its minimum's image in `min_images` and its maximum's in `max_images`,
+  // −1 where either trajectory reached no end (both are then −1).
   std::vector<std::int32_t> min, max;
-  std::vector<SeedPeriods> periods;  // in grid order
+  std::vector<ExtremumImage> min_images, max_images;  // this rank's, each once
   // Every rank's extrema, in the order they were found (their ids).
   std::vector<ExtremumRegistry::Added> minima, maxima;
   TraceCounts counts;

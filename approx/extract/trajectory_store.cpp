@@ -5,6 +5,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <future>
 #include <memory>
@@ -19,7 +20,8 @@ namespace de {
 namespace {
 
 // Trajectories traced and written together: enough to keep the cores busy, few enough that a
-// batch's points (~130 each) stay a few MB on the rank that writes them.
+// batch's points (~130 each) stay a few MB on the rank that writes them (its paths, points,
+// rows and the copy being written take ~25 MB; batches of 4,096 took 85 MB).
 constexpr std::uint64_t kBatchTrajectories = 1024;
 
 // Is m, counted in the every-stride-th list of an element with `every` entries, among the
@@ -267,15 +269,17 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
   // rank waits for a rank that has given up; the writer's destructor removes its temporary file.
   std::unique_ptr<TrajectoryFileWriter> writer;
   DeferredFailure failure;
+  StorageSummary summary;
   auto on_writer = [&](auto&& act) {
     if (!writes) return;
+    const auto start = std::chrono::steady_clock::now();
     failure.attempt(act);
     if (failure.failed()) writer.reset();
+    summary.seconds_writing += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   on_writer([&] { writer = std::make_unique<TrajectoryFileWriter>(path, f, source, taylor_scale); });
   failure.agree(comm);
 
-  StorageSummary summary;
   std::uint64_t failed = 0;
   HandoffRounds rounds(comm, g, slabs, s.trajectory, true, s.point_spacing);
   tbb::task_arena arena(s.threads > 0 ? s.threads : tbb::task_arena::automatic);
@@ -319,12 +323,22 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
   }
   wait_for_writing();
   failure.agree(comm);
-  // The labels, one slab at a time, then the tables; rank 0's own labels last, in finish().
+  // The labels, slab after slab in runs of planes (rank 0 holds one run of another's, not its
+  // slab), then the tables; rank 0's own labels last, in finish().
+  const std::size_t plane = f.plane_size();
+  const int run_planes = int(std::max<std::size_t>(1, s.label_run_bytes / (sizeof(std::int32_t) * plane)));
   for (int from = 1; from < comm.size(); ++from) {
-    if (comm.rank() == from) comm.send(0, bytes_of(r.labels));
-    if (writes) {
-      const auto labels = values_of<std::int32_t>(comm.receive(from));
-      on_writer([&] { writer->write_labels(f.plane_size() * std::size_t(slabs.owned(from).first), labels); });
+    const OwnedPlanes own = slabs.owned(from);
+    for (int k = own.first; k < own.end; k += run_planes) {
+      const int planes = std::min(run_planes, own.end - k);
+      if (comm.rank() == from) {
+        const auto run = r.labels.begin() + std::ptrdiff_t(plane * std::size_t(k - own.first));
+        comm.send(0, bytes_of(std::vector<std::int32_t>(run, run + std::ptrdiff_t(plane * std::size_t(planes)))));
+      }
+      if (writes) {
+        const auto labels = values_of<std::int32_t>(comm.receive(from));
+        on_writer([&] { writer->write_labels(plane * std::size_t(k), labels); });
+      }
     }
   }
   on_writer([&] { writer->finish(r); });
@@ -333,6 +347,7 @@ StorageSummary store_trajectories(const Communicator& comm, const std::string& p
   const auto shared = values_of<StorageSummary>(comm.broadcast(bytes_of(std::vector<StorageSummary>{summary}), 0));
   summary.trajectories = shared.at(0).trajectories;
   summary.points = shared.at(0).points;
+  summary.seconds_writing = shared.at(0).seconds_writing;
   return summary;
 }
 

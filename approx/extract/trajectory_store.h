@@ -26,6 +26,9 @@ struct StorageSettings {
   double point_spacing = 0.3;  // cells, along the trajectory
   TrajectorySettings trajectory;
   int threads = 0;
+  // Over ranks, another rank's labels reach rank 0 (which writes them) in messages of about
+  // this many bytes (whole planes, at least one): what rank 0 holds of them at once.
+  std::size_t label_run_bytes = std::size_t(8) << 20;
   std::function<void(double)> progress;
 };
 
@@ -38,6 +41,8 @@ StoredSeeds choose_stored_seeds(const ScalarField& f, const ExtractionResult& r,
 
 struct StorageSummary {
   std::uint64_t trajectories = 0, points = 0, failed = 0;
+  // Rank 0's time in writing the file (the part of storing that more ranks do not shorten).
+  double seconds_writing = 0;
 };
 // Traces the chosen trajectories and writes the trajectory file (atomically), in one process.
 StorageSummary store_trajectories(const std::string& path, const ScalarField& f, const ExtractionResult& r,

@@ -177,6 +177,7 @@ int main(int argc, char** argv) {
           {"seconds_read", sec(t0, t1)},
           {"seconds_extract", sec(t1, t2)},
           {"seconds_store", sec(t2, t3)},
+          {"seconds_store_writing", stored.seconds_writing},
           {"per_rank", per_rank},
           {"trajectories_per_second", double(r.trajectories) / sec(t1, t2)},
           {"merged_trajectories", r.merged},

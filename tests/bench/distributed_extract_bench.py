@@ -46,14 +46,16 @@ TRACE_OWNED_BYTES, STORE_OWNED_BYTES, PHI_BYTES, GRADIENT_BYTES = 17.5, 4, 8, 12
 FIXED_BYTES = 9 * 2 ** 20 + 25 * 2 ** 20 + 8 * 2 ** 20 + 31 * 2 ** 20
 
 
-def model(per_point_seconds, handoffs_per_point, bytes_per_point, thread_efficiency, store_seconds_per_point):
+def model(per_point_seconds, handoffs_per_point, bytes_per_point, measured_planes, thread_efficiency,
+          store_trace_seconds_per_point, write_seconds_per_point):
     """Time, traffic and memory per rank for two large cases, from this machine's per-core rate.
     Assumes: 28-core nodes, as one rank per core or one rank of 28 threads per node (each thread
     at `thread_efficiency` of a lone one, as measured here with 2); the per-core rate measured
-    here; hand-offs and bytes sent per point as measured at P = 4 on 64-plane slabs, growing with
-    the slab surface (x 64 / planes per rank); exchange latency left out. Storing is rank 0
-    writing every trajectory, so it does not shrink with ranks: its time per point as measured
-    with 2 ranks, times the points."""
+    here; hand-offs and bytes sent per point as measured at P = 4 on slabs of `measured_planes`,
+    growing with the slab surface (x measured_planes / planes per rank); exchange latency left out. Storing is
+    the stored trajectories traced in full, which shares out over the ranks like the tracing
+    (its rate measured with one rank of one thread), and rank 0 writing every one of them, which
+    does not: its time per point as measured here (a local disk), times the points."""
     cases = [("2048^3 on 64 nodes", (2048, 2048, 2048), 64), ("jet flame 2 (2880 x 1920 x 512) on 16 nodes", (2880, 1920, 512), 16)]
     cores = 28
     out = []
@@ -64,15 +66,17 @@ def model(per_point_seconds, handoffs_per_point, bytes_per_point, thread_efficie
         points, plane = nx * ny * nz, nx * ny
         planes = nz / ranks
         per_rank = points / ranks
-        # Slab surfaces: hand-offs scale with 1/thickness against the measured 256/4 = 64 planes.
-        surface = 64 / max(planes, 1e-9)
+        # Slab surfaces: hand-offs scale with 1/thickness against the slabs measured.
+        surface = measured_planes / max(planes, 1e-9)
         gradient = (planes + 3) * plane * GRADIENT_BYTES
         memory = FIXED_BYTES + max(per_rank * TRACE_OWNED_BYTES + gradient,
                                    per_rank * STORE_OWNED_BYTES + (planes + 5) * plane * PHI_BYTES + gradient)
         out.append({"case": f"{name}, {layout}", "ranks": ranks, "threads": threads, "points_per_rank": per_rank,
                     "planes_per_rank_as_slabs": planes, "slabs_possible": planes >= 2,
                     "seconds_compute": per_rank * per_point_seconds / (1 if threads == 1 else threads * thread_efficiency),
-                    "seconds_store_by_rank_0": points * store_seconds_per_point,
+                    "seconds_store_tracing": per_rank * store_trace_seconds_per_point
+                    / (1 if threads == 1 else threads * thread_efficiency),
+                    "seconds_store_writing_by_rank_0": points * write_seconds_per_point,
                     "handoffs_per_rank": per_rank * handoffs_per_point * surface,
                     "bytes_sent_per_rank": per_rank * bytes_per_point * surface,
                     "memory_per_rank_gib": memory / 2 ** 30, "memory_per_node_gib": per_node * memory / 2 ** 30})
@@ -101,6 +105,7 @@ def main():
         owned = sum(r["owned_points"] for r in s["per_rank"])
         runs.append({"ranks": ranks, "threads": threads, "wall_seconds": s["wall_seconds"],
                      "seconds_extract": s["seconds_extract"], "seconds_store": s["seconds_store"],
+                     "seconds_store_writing": s["seconds_store_writing"],
                      "trajectory_steps": s["trajectory_steps"], "handoffs_per_owned_point": s["handoffs"] / owned,
                      "exchange_rounds": s["exchange_rounds"],
                      "bytes_sent_per_rank": [r["bytes_sent_tracing"] for r in s["per_rank"]],
@@ -126,8 +131,9 @@ def main():
         two_threads = by.get((1, 2))
         efficiency = one["seconds_extract"] / (2 * two_threads["seconds_extract"]) if two_threads else 0.85
         report["model"] = model(one["seconds_extract"] / args.n ** 3, many["handoffs_per_owned_point"],
-                                sum(many["bytes_sent_per_rank"]) / args.n ** 3, efficiency,
-                                by.get((2, 1), one)["seconds_store"] / args.n ** 3)
+                                sum(many["bytes_sent_per_rank"]) / args.n ** 3, args.n / many["ranks"], efficiency,
+                                (one["seconds_store"] - one["seconds_store_writing"]) / args.n ** 3,
+                                one["seconds_store_writing"] / args.n ** 3)
     (out_dir / "distributed_extract.json").write_text(json.dumps(report, indent=2))
     if args.json:
         print(json.dumps(report, indent=2))
@@ -145,7 +151,8 @@ def main():
             print(f"{key}: {report[key]:.3f}")
     for m in report.get("model", []):
         print(f"model {m['case']}: {m['ranks']} ranks, {m['points_per_rank']:.3g} points and {m['planes_per_rank_as_slabs']:.2f} "
-              f"planes each, {m['seconds_compute']:.0f} s of tracing, {m['seconds_store_by_rank_0'] / 3600:.1f} h of storing, "
+              f"planes each, {m['seconds_compute']:.0f} s of tracing, {m['seconds_store_tracing']:.0f} s of tracing stored "
+              f"trajectories and {m['seconds_store_writing_by_rank_0'] / 3600:.1f} h of rank 0 writing them, "
               f"{m['bytes_sent_per_rank'] / 1e6:.0f} MB sent per rank, "
               f"{m['memory_per_rank_gib']:.2f} GiB per rank, {m['memory_per_node_gib']:.1f} per node")
 

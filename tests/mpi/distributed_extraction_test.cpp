@@ -4,11 +4,17 @@
 // one message. Each rank computes the one-process reference itself (Communicator::self()).
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <string>
 
 #include "approx/extract/de_extraction.h"
 #include "approx/extract/rank_field.h"
+#include "approx/extract/trajectory_file.h"
+#include "approx/extract/trajectory_store.h"
 #include "approx/field/synthetic_fields.h"
 
 namespace de {
@@ -170,6 +176,34 @@ TEST(DistributedExtraction, SameAsOneProcessWithFewTrajectoriesUnderWayAtOnce) {
   s.threads = 2;
   s.max_walkers = 97;
   expect_same_as_one_process(waves({24, 20, 32}, 13, true), s);
+}
+
+TEST(DistributedExtraction, TheStoredFileHoldsOneProcesssLabelsSentAPlaneAtATime) {
+  // Rank 0 writes the others' labels as they come, here one plane per message.
+  const ScalarField f = waves({24, 20, 32}, 13, true);
+  const ExtractionSettings s;
+  StorageSettings store;
+  store.label_run_bytes = 1;
+  std::string folder;
+  if (world().rank() == 0) {
+    std::string name = (std::filesystem::temp_directory_path() / "de-mpi-XXXXXX").string();
+    ASSERT_NE(::mkdtemp(name.data()), nullptr);
+    folder = name;
+  }
+  folder = [&] {
+    const auto chars = values_of<char>(world().broadcast(bytes_of(std::vector<char>(folder.begin(), folder.end())), 0));
+    return std::string(chars.begin(), chars.end());
+  }();
+  const std::string path = folder + "/des.h5";
+  const SlabDecomposition slabs(f, world().size(), merge_alignment(s));
+  const PlaneRun planes = slabs.field_planes(world().rank());
+  const auto g = rank_gradient(world(), block_of(f, planes.first, planes.count), slabs);
+  const ExtractionResult r = extract_dissipation_elements(world(), *g, slabs, s);
+  store_trajectories(world(), path, *g, slabs, r, store, "waves", 1.0);
+  if (world().rank() == 0) {
+    EXPECT_EQ(TrajectoryFile(path).labels(), extract_dissipation_elements(f, s).labels);
+    std::filesystem::remove_all(folder);
+  }
 }
 
 TEST(DistributedExtraction, ANaNInTheLastRanksBlockStopsEveryRankWithOneMessage) {
