@@ -8,6 +8,23 @@
 
 namespace de {
 
+void ImageIndices::assign(std::size_t count) {
+  wide_ = false;
+  wide_values_ = {};
+  narrow_values_.assign(count, kNone);
+}
+
+void ImageIndices::set(std::size_t n, std::int32_t index) {
+  if (!wide_ && index >= std::int32_t(kNone)) {
+    wide_values_.resize(narrow_values_.size());
+    for (std::size_t i = 0; i < narrow_values_.size(); ++i) wide_values_[i] = (*this)[i];
+    narrow_values_ = {};
+    wide_ = true;
+  }
+  if (wide_) wide_values_[n] = index;
+  else narrow_values_[n] = index < 0 ? kNone : std::uint16_t(index);
+}
+
 namespace {
 
 // The ends of one direction named as extrema, in seed order (whether or not the grid point's
@@ -16,8 +33,8 @@ namespace {
 // trajectories copy their end, so runs of grid points share one: the registry would answer an
 // end the same as the one before it (nothing was added in between but that answer).
 void name_ends(const GridShape& f, const std::vector<PointEnd>& ends, bool is_max, ExtremumRegistry& registry,
-               std::vector<std::int32_t>& images_of, std::vector<ExtremumImage>& images) {
-  images_of.assign(ends.size(), -1);
+               ImageIndices& images_of, std::vector<ExtremumImage>& images) {
+  images_of.assign(ends.size());
   images.clear();
   std::map<ExtremumImage, std::int32_t> index;
   Vec3f last_end;
@@ -40,14 +57,13 @@ void name_ends(const GridShape& f, const std::vector<PointEnd>& ends, bool is_ma
       last_image = index.try_emplace(image, std::int32_t(images.size())).first->second;
       if (std::size_t(last_image) == images.size()) images.push_back(image);
     }
-    images_of[n] = last_image;
+    images_of.set(n, last_image);
   }
 }
 
 // The registry of one kind passes from rank to rank in seed order; the last rank's is everyone's.
 std::vector<ExtremumRegistry::Added> name_in_rank_order(const Communicator& comm, const GridShape& f, double radius,
-                                                        const std::vector<PointEnd>& ends, bool is_max,
-                                                        std::vector<std::int32_t>& images_of,
+                                                        const std::vector<PointEnd>& ends, bool is_max, ImageIndices& images_of,
                                                         std::vector<ExtremumImage>& images) {
   ExtremumRegistry registry(f, radius);
   const int rank = comm.rank(), last = comm.size() - 1;
@@ -83,7 +99,10 @@ SeedExtrema find_seed_extrema(const Communicator& comm, std::shared_ptr<const Gr
   // try_lock may skip the last chunk's report; the bar must still end at 100%.
   if (s.progress && comm.rank() == 0) s.progress(1.0);
   for (std::size_t n = 0; n < out.min.size(); ++n)
-    if (out.min[n] < 0 || out.max[n] < 0) out.min[n] = out.max[n] = -1;
+    if (out.min[n] < 0 || out.max[n] < 0) {
+      out.min.set(n, -1);
+      out.max.set(n, -1);
+    }
   return out;
 }
 

@@ -27,10 +27,30 @@ struct ExtremumImage {
   auto operator<=>(const ExtremumImage&) const = default;
 };
 
+// Per grid point an index into a table of images, or −1: 2 bytes each while the table has
+// fewer than 65,535 entries (a rank's grid points rarely see more extrema), 4 from then on.
+class ImageIndices {
+ public:
+  void assign(std::size_t count);  // all −1
+  std::size_t size() const { return wide_ ? wide_values_.size() : narrow_values_.size(); }
+  std::int32_t operator[](std::size_t n) const {
+    if (wide_) return wide_values_[n];
+    return narrow_values_[n] == kNone ? -1 : std::int32_t(narrow_values_[n]);
+  }
+  void set(std::size_t n, std::int32_t index);  // widens all on the first index ≥ 65,535
+  bool wide() const { return wide_; }
+
+ private:
+  static constexpr std::uint16_t kNone = 0xFFFF;
+  bool wide_ = false;
+  std::vector<std::uint16_t> narrow_values_;
+  std::vector<std::int32_t> wide_values_;
+};
+
 struct SeedExtrema {
   // Per own grid point: its minimum's image in `min_images` and its maximum's in `max_images`,
   // −1 where either trajectory reached no end (both are then −1).
-  std::vector<std::int32_t> min, max;
+  ImageIndices min, max;
   std::vector<ExtremumImage> min_images, max_images;  // this rank's, each once
   // Every rank's extrema, in the order they were found (their ids).
   std::vector<ExtremumRegistry::Added> minima, maxima;

@@ -301,6 +301,21 @@ TEST(Extraction, InTwoStepsTheGradientIsFreedAndTheResultIsTheSame) {
   EXPECT_EQ(steps.steps, whole.steps);
 }
 
+TEST(SeedExtrema, ImageIndicesWidenAndKeepEveryIndex) {
+  ImageIndices i;
+  i.assign(70000);
+  for (std::size_t n = 0; n < 70000; n += 2) i.set(n, std::int32_t(n));
+  i.set(7, -1);
+  EXPECT_TRUE(i.wide()) << "index 65,536 needs 4 bytes";
+  for (std::size_t n = 0; n < 70000; ++n) ASSERT_EQ(i[n], n % 2 ? -1 : std::int32_t(n)) << n;
+  i.assign(3);
+  EXPECT_FALSE(i.wide());
+  i.set(1, 65534);
+  EXPECT_FALSE(i.wide()) << "the last index 2 bytes hold";
+  EXPECT_EQ(i[1], 65534);
+  EXPECT_EQ(i[0], -1);
+}
+
 // --- Trajectory merging -------------------------------------------------------------------
 
 TEST(GradientField, SamplerGivesTheGradientsOfTheField) {
