@@ -38,12 +38,12 @@ def run_once(extract, field, out, ranks, threads):
 
 
 # Bytes a rank holds (ARCHITECTURE.md, "Distributed extraction", where the bytes go), in the
-# two steps that peak. Tracing: per owned point one direction's ends (12), the other's extremum
-# ids (4) and the known cells (1.5); per gradient point (3 ghost planes) 12. Storing: per owned
-# point the labels (4); per φ point (5 ghost planes) 8 and per gradient point 12. Walkers,
+# two steps that peak. Tracing: per owned point one direction's ends (12), the other's image
+# indices (2) and the known cells (1.5); per gradient point (3 ghost planes) 12. Storing: per
+# owned point the labels (4); per φ point (5 ghost planes) 8 and per gradient point 12. Walkers,
 # batches of stored trajectories, the registry's bins and the process itself a fixed amount.
-TRACE_OWNED_BYTES, STORE_OWNED_BYTES, PHI_BYTES, GRADIENT_BYTES = 17.5, 4, 8, 12
-FIXED_BYTES = 9 * 2 ** 20 + 25 * 2 ** 20 + 8 * 2 ** 20 + 31 * 2 ** 20
+TRACE_OWNED_BYTES, STORE_OWNED_BYTES, PHI_BYTES, GRADIENT_BYTES = 15.5, 4, 8, 12
+FIXED_BYTES = 9 * 2 ** 20 + 25 * 2 ** 20 + 8 * 2 ** 20 + 28 * 2 ** 20
 
 
 def model(per_point_seconds, handoffs_per_point, bytes_per_point, measured_planes, thread_efficiency,

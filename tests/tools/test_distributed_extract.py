@@ -52,6 +52,16 @@ def test_ranks_write_what_one_process_writes(run, grf, tmp_path, ranks):
     assert many["ranks"] == ranks and many["handoffs"] > 0
     for key in ("elements", "maxima", "minima", "trajectory_steps", "stored_points", "taylor_scale_cells"):
         assert many[key] == one[key], key
+    # Each rank's peak memory, step by step: the peak is the largest step's, and no rank holds
+    # the whole grid (its held points are its slab and ghosts).
+    assert len(many["per_rank"]) == ranks
+    for r in many["per_rank"]:
+        steps = r["peak_rss_bytes_by_step"]
+        assert set(steps) == {"read", "trace", "label", "store"} and min(steps.values()) > 0
+        assert r["peak_rss_bytes"] == max(steps.values())
+        assert r["field_points_held"] < 40 ** 3
+    assert sum(r["owned_points"] for r in many["per_rank"]) == 40 ** 3
+    assert 0 < many["seconds_store_writing"] < many["seconds_store"]
     assert leftovers(tmp_path, {"one.h5", "many.h5"}) == []
 
 
