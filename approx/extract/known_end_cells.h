@@ -53,8 +53,8 @@ class KnownEndCells final : public KnownEnds {
   // a cell is known when all its corners reached an end and those ends lie within `tolerance`
   // cells of each other (seen from the cell, across a periodic wrap). Only the cells whose
   // lower z corners lie on the planes `owned`, which must be multiples of the stride (a rank's
-  // slab, slab_decomposition.h): end_from() is asked about positions there only. `ends` must
-  // outlive this.
+  // slab, slab_decomposition.h): end_from() is asked about positions there only. The cells
+  // keep copies of the ends they need.
   KnownEndCells(const EndsView& ends, int stride, double tolerance, const OwnedPlanes& owned);
   // All of them, from the ends of every grid point.
   KnownEndCells(const GridShape& f, const std::vector<PointEnd>& ends, int stride, double tolerance);
