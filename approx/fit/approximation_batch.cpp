@@ -43,6 +43,7 @@ ElementWork approximate_one(const TrajectoryFile& file, std::size_t e, const Bat
   w.measured.resize(s.deltas.size());
   w.took.assign(s.deltas.size(), 0.0);
   for (const Trajectory& tr : t) w.points += tr.size();
+  std::vector<Vec3d> centre;  // the dense isopoint centre, the same for every δ_e
   for (std::size_t d = 0; d < s.deltas.size(); ++d) {
     ApproximationSettings a = s.base;
     a.delta_e = s.deltas[d];
@@ -52,7 +53,10 @@ ElementWork approximate_one(const TrajectoryFile& file, std::size_t e, const Bat
       w.made[d] = approximate_element(t, se.id, se.phi_min, se.phi_max, a).element;
       w.took[d] = seconds_since(a0);
       w.made[d]->grid_points = se.grid_points;
-      if (s.metrics) w.measured[d] = measure_element(t, *w.made[d]);
+      if (s.metrics) {
+        if (centre.empty()) centre = dense_centre(t, *w.made[d]);
+        w.measured[d] = measure_element(t, *w.made[d], centre);
+      }
     } catch (const ApproximationError& err) {
       w.error = err.what();
     }

@@ -28,6 +28,14 @@ struct ElementMetrics {
 // The approximation's centre at level σ: linear between the samples that bracket σ.
 Vec3d approximated_centre(const Element& e, double sigma);
 
+// Unsigned distance from p to the surface of a tubelet: to the nearest point of the section
+// boundary at the axis position nearest p (clamped to the tubelet's range).
+double surface_distance(const Tubelet& tb, const Vec3d& p);
+
+// The radius scale at which the tubelet would contain p (F = wᵀM(v)w scales by 1/k²); +∞
+// beyond its slab.
+double scale_to_contain(const Tubelet& tb, const Vec3d& p);
+
 // The paper's tube without its shortening: tubelets from sample to sample, flat ends. Coverage
 // and distances are about the shape, not about how a renderer joins the pieces.
 inline TubeletSettings unshortened_tubes() {
@@ -37,6 +45,15 @@ inline TubeletSettings unshortened_tubes() {
   return s;
 }
 
+// The isopoint centre at the kDenseLevels levels σ = l/(kDenseLevels − 1): what every
+// approximation of the element is compared with (computed once for all δ_e).
+std::vector<Vec3d> dense_centre(const std::vector<Trajectory>& trajectories, const Element& approximation);
+
+// Every trajectory point is measured against the whole tube: inside any tubelet, its distance
+// from the nearest surface, the least radius scale that holds it (each tubelet is passed by
+// only where bounds show it could change none of these).
+ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, const Element& approximation,
+                               const std::vector<Vec3d>& dense_centre, const TubeletSettings& tubes = unshortened_tubes());
 ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, const Element& approximation,
                                const TubeletSettings& tubes = unshortened_tubes());
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <optional>
+#include <stdexcept>
 
 namespace de {
 
@@ -124,6 +125,49 @@ Vec3d isopoint_centre(const std::vector<Trajectory>& trajectories, double phi_mi
     ++n;
   }
   return sum / double(n);
+}
+
+std::vector<Vec3d> isopoint_centres(const std::vector<Trajectory>& trajectories, double phi_min, double phi_max, int levels) {
+  if (levels < 2) throw std::invalid_argument("isopoint_centres needs at least 2 levels");
+  const double range = phi_max - phi_min;
+  const auto sigma = [&](int l) { return double(l) / (levels - 1); };
+  std::vector<Vec3d> sum(std::size_t(levels), Vec3d{0, 0, 0});
+  std::size_t n = 0;
+  std::vector<double> level;
+  std::vector<std::ptrdiff_t> crossing(static_cast<std::size_t>(levels));  // isopoint's first crossing segment
+  for (const Trajectory& t : trajectories) {
+    if (t.empty()) continue;
+    ++n;
+    level.resize(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) level[i] = (t[i].phi - phi_min) / range;
+    // Each segment, in order, claims the levels it crosses that no earlier one has: a segment
+    // visits only the levels of its own span (one more each side for rounding), and the test is
+    // isopoint's own.
+    std::fill(crossing.begin(), crossing.end(), -1);
+    for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+      const double a = level[i], b = level[i + 1];
+      if (!(a != b && std::isfinite(a) && std::isfinite(b))) continue;
+      const double lo = std::clamp(std::min(a, b), -1.0, 2.0) * (levels - 1),
+                   hi = std::clamp(std::max(a, b), -1.0, 2.0) * (levels - 1);
+      const int first = std::max(0, int(std::ceil(lo)) - 1), last = std::min(levels - 1, int(std::floor(hi)) + 1);
+      for (int l = first; l <= last; ++l)
+        if (crossing[l] < 0 && (a - sigma(l)) * (b - sigma(l)) <= 0) crossing[l] = std::ptrdiff_t(i);
+    }
+    for (int l = 0; l < levels; ++l) {
+      const double x = sigma(l);
+      if (x <= level.front()) {
+        sum[l] += t.front().position;
+      } else if (x >= level.back() || crossing[l] < 0) {
+        sum[l] += t.back().position;
+      } else {
+        const std::size_t i = std::size_t(crossing[l]);
+        const double w = (x - level[i]) / (level[i + 1] - level[i]);
+        sum[l] += t[i].position + w * (t[i + 1].position - t[i].position);
+      }
+    }
+  }
+  for (Vec3d& c : sum) c = c / double(n);
+  return sum;
 }
 
 ApproximationResult approximate_element(const std::vector<Trajectory>& trajectories, std::uint64_t id, double phi_min,

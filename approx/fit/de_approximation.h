@@ -63,4 +63,8 @@ ApproximationResult approximate_element(const std::vector<Trajectory>& trajector
 // The centre of gravity of the isopoints at level σ (exposed for the error metrics and tests).
 Vec3d isopoint_centre(const std::vector<Trajectory>& trajectories, double phi_min, double phi_max, double sigma);
 
+// isopoint_centre at each of the `levels` (≥ 2) levels σ_l = l/(levels − 1), in one pass along
+// each trajectory: the same values, bit for bit, for the cost of one search instead of `levels`.
+std::vector<Vec3d> isopoint_centres(const std::vector<Trajectory>& trajectories, double phi_min, double phi_max, int levels);
+
 }  // namespace de

@@ -8,6 +8,7 @@ and render time, one point per δ_e). Reports, never fails on time.
 
     tests/bench/approx_report.py [--n 128] [--seed 7] [--full] [--json]    (BUILD_DIR=build)
                                  [--field PATH] [--label NAME] [--deltas 1,2,5,10,20] [--crossing LEVEL]
+                                 [--reuse-extraction]
 
 Both section modes are measured: the paper's radii (--sections paper: the table's first rows,
 the rendering and the JSON keys of each δ_e as before) and calibrated sections (de-approx's
@@ -16,6 +17,9 @@ default share; under "calibrated" in each δ_e's JSON).
 --field takes an existing scalar-field file (e.g. a DNS field from de-synth dns) instead of
 synthesizing the GRF; --label names the data set in the report and its files (report-LABEL.md,
 .json, .png; without it the names are the GRF's, as before).
+
+--reuse-extraction keeps LABEL-des.h5 and LABEL-extraction.json from an earlier run (a 384³
+extraction takes a quarter of an hour); the approximation and rendering are measured anew.
 
 --render-only re-times the rendering rows of an existing report (after a renderer change) and
 keeps its extraction and approximation.
@@ -58,6 +62,8 @@ def main():
                          "kept the DEs an isosurface crosses")
     ap.add_argument("--full", action="store_true")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--reuse-extraction", action="store_true",
+                    help="keep the trajectory file and its extraction figures from an earlier run of the same data set")
     ap.add_argument("--render-only", action="store_true",
                     help="re-time only the rendering rows of an existing report (same --label), keeping its approximation")
     args = ap.parse_args()
@@ -97,11 +103,17 @@ def main():
         field = out / f"grf{args.n}.h5"
         run([tool("de-synth"), "grf", "--n", args.n, "--seed", args.seed, "-o", field])
     des = out / f"{stem}-des.h5"
-    t0 = time.monotonic()
-    crossing = ["--crossing", f"{args.crossing:.17g}"] if args.crossing is not None else []
-    extraction = json.loads(run([tool("de-extract"), field, "-o", des, "--json", *crossing]))
-    extraction["crossing"] = args.crossing
-    extraction["wall_seconds"] = time.monotonic() - t0
+    extraction_json = out / f"{stem}-extraction.json"
+    if args.reuse_extraction and des.exists() and extraction_json.exists() and \
+            json.loads(extraction_json.read_text()).get("crossing") == args.crossing:
+        extraction = json.loads(extraction_json.read_text())
+    else:
+        t0 = time.monotonic()
+        crossing = ["--crossing", f"{args.crossing:.17g}"] if args.crossing is not None else []
+        extraction = json.loads(run([tool("de-extract"), field, "-o", des, "--json", *crossing]))
+        extraction["crossing"] = args.crossing
+        extraction["wall_seconds"] = time.monotonic() - t0
+        extraction_json.write_text(json.dumps(extraction, indent=2))
     deltas = ",".join(map(str, args.deltas))
     approx = json.loads(run([tool("de-approx"), des, "--delta", deltas, "-o", out / f"{dee_stem}-d{{delta}}.dee",
                              "--sections", "paper", "--metrics", "--json"]))

@@ -11,5 +11,6 @@ target_sources(de_unit_tests PRIVATE
   extract/extraction_statistics_test.cpp
   extract/extremum_registry_test.cpp
   fit/approximation_test.cpp
+  fit/approximation_metrics_test.cpp
   fit/approximation_batch_test.cpp
 )
