@@ -75,7 +75,7 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
   if (kind == GeometryKind::tubelets) {
     std::vector<Tubelet> tubelets = build_tubelets(elements, settings, origin_);
     if (!tubelets.empty()) {
-      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets));
+      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets), build.leaf_tubelets);
       rtcAttachGeometry(scene_, tubelets_->handle());
     }
   } else if (!elements.empty()) {
@@ -120,11 +120,11 @@ struct SolidQuery {
 bool RenderScene::point_query(RTCPointQueryFunctionArguments* args) {
   auto* q = static_cast<SolidQuery*>(args->userPtr);
   const RenderScene& scene = *q->scene;
-  const unsigned prim = args->primID;
+  unsigned prim = args->primID;
   float u = 0;
   bool inside = false;
   if (scene.tubelets_) {
-    inside = scene.tubelets_->contains(prim, q->p, u);
+    inside = scene.tubelets_->contains(args->primID, q->p, prim, u);  // prim: the tubelet, not the leaf
   } else if (scene.curves_) {
     inside = scene.curves_->contains(args->primID, q->p, u);
   }
@@ -149,6 +149,11 @@ std::optional<SolidPoint> RenderScene::solid_at(const Vec3d& p) const {
 
 std::size_t RenderScene::primitive_count() const {
   if (tubelets_) return tubelets_->tubelets().size();
+  return curves_ ? curves_->segment_count() : 0;
+}
+
+std::size_t RenderScene::leaf_count() const {
+  if (tubelets_) return tubelets_->leaves().size();
   return curves_ ? curves_->segment_count() : 0;
 }
 

@@ -53,6 +53,7 @@ struct SolidPoint {
 // build; MEDIUM/LOW: faster builds for interactive scene changes).
 struct SceneBuild {
   RTCBuildQuality quality = RTC_BUILD_QUALITY_HIGH;
+  unsigned leaf_tubelets = kDefaultLeafTubelets;  // consecutive tubelets of an element per Embree primitive
 };
 
 class RenderScene {
@@ -79,7 +80,8 @@ class RenderScene {
   // The BVH's box, in the local frame and in world coordinates.
   Box3f local_bounds() const { return bounds_; }
   Box3d bounds() const;
-  std::size_t primitive_count() const;
+  std::size_t primitive_count() const;  // tubelets or curve segments
+  std::size_t leaf_count() const;       // Embree's primitives: leaves of tubelets, or curve segments
   // Offset for rays leaving a surface (shadow and AO rays): relative to the scene's size.
   float ray_epsilon() const { return epsilon_; }
   // The tubelets, when kind() is tubelets (empty otherwise).

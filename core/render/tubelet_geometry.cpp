@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "core/geometry/tubelet_intersect.h"
 
@@ -47,10 +49,20 @@ void copy_hit_lane(RTCHitN* to, RTCHitN* from, unsigned N, unsigned i) {
 
 }  // namespace
 
-TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets) : tubelets_(std::move(tubelets)) {
+TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, unsigned leaf_tubelets)
+    : tubelets_(std::move(tubelets)) {
+  if (leaf_tubelets < 1 || leaf_tubelets > kMaxLeafTubelets)
+    throw std::invalid_argument("tubelets per leaf must be in [1, " + std::to_string(kMaxLeafTubelets) + "], not " +
+                                std::to_string(leaf_tubelets));
+  for (std::uint32_t i = 0; i < tubelets_.size(); ++i) {
+    const bool continues = !leaves_.empty() && leaves_.back().count < leaf_tubelets &&
+                           tubelets_[leaves_.back().first].element == tubelets_[i].element;
+    if (continues) ++leaves_.back().count;
+    else leaves_.push_back({i, 1});
+  }
   geometry_ = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
   device.check("creating the tubelet geometry");
-  rtcSetGeometryUserPrimitiveCount(geometry_, unsigned(tubelets_.size()));
+  rtcSetGeometryUserPrimitiveCount(geometry_, unsigned(leaves_.size()));
   rtcSetGeometryUserData(geometry_, this);
   rtcSetGeometryBoundsFunction(geometry_, &TubeletGeometry::bounds, this);
   rtcSetGeometryIntersectFunction(geometry_, &TubeletGeometry::intersect);
@@ -63,24 +75,30 @@ TubeletGeometry::~TubeletGeometry() { rtcReleaseGeometry(geometry_); }
 
 void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
   const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
-  const Box3f b = tubelet_bounds(self->tubelets_[args->primID]);
+  const Leaf& leaf = self->leaves_[args->primID];
+  Box3f b = tubelet_bounds(self->tubelets_[leaf.first]);
+  for (std::uint32_t j = leaf.first + 1; j < leaf.first + leaf.count; ++j) {
+    const Box3f t = tubelet_bounds(self->tubelets_[j]);
+    b.lo = {std::min(b.lo.x, t.lo.x), std::min(b.lo.y, t.lo.y), std::min(b.lo.z, t.lo.z)};
+    b.hi = {std::max(b.hi.x, t.hi.x), std::max(b.hi.y, t.hi.y), std::max(b.hi.z, t.hi.z)};
+  }
   *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0.0f, b.hi.x, b.hi.y, b.hi.z, 0.0f};
 }
 
 // Tests every valid lane and fills `candidate` (lanes that hit get filter_valid = −1 and their
 // tfar set to the hit, as filters expect); returns whether any lane hit.
 template <class Args>
-bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate, Lanes& lanes) const {
-  const unsigned primID = args->primID;
+bool TubeletGeometry::test_lanes(const Args* args, unsigned index, const int* valid, RTCRayN* rays, RTCHitN* hits,
+                                 HitPacket& candidate, Lanes& lanes, KernelCalls& calls) const {
+  const unsigned primID = index;
   const Tubelet& tb = tubelets_[primID];
   const unsigned N = args->N;
   bool any = false;
-  unsigned tested = 0, exact = 0;
   for (unsigned i = 0; i < N; ++i) {
     lanes.filter_valid[i] = 0;
     lanes.had_candidate[i] = false;
-    if (args->valid[i] != -1) continue;
-    ++tested;
+    if (valid[i] != -1) continue;
+    ++calls.tested;
     RayLane r = read_lane(rays, N, i);
     // Ties: a hit at the ray's tfar replaces the hit there when it comes from a lower tubelet
     // index, so that which of two tubelets meeting at one point wins does not depend on the
@@ -92,7 +110,7 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits,
     if (ties_win) r.tfar = std::nextafter(r.tfar, std::numeric_limits<float>::infinity());
     // Step 0 (float) first; the double kernel only for the rays it cannot reject.
     if (tubelet_detail::surely_missed(tb, r.org, r.dir, r.tnear, r.tfar)) continue;
-    ++exact;
+    ++calls.exact;
     TubeletHit h;
     if (!intersect_tubelet_exact(tb, r.org, r.dir, r.tnear, r.tfar, h)) continue;
     if (!(h.t < tfar || (ties_win && h.t == tfar))) continue;
@@ -104,25 +122,33 @@ bool TubeletGeometry::test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits,
     lanes.had_candidate[i] = true;
     any = true;
   }
-  if (counting_) {
-    KernelCalls& c = calls_.local();
-    c.tested += tested;
-    c.exact += exact;
-  }
   return any;
 }
 
-bool TubeletGeometry::contains(unsigned primID, const Vec3d& p, float& u) const {
-  const Tubelet& tb = tubelets_[primID];
-  if (!tubelet_contains(tb, p)) return false;
-  const double v = dot(p - Vec3d(tb.c0), Vec3d(tb.t));
-  u = tb.pair_position(float(std::clamp(v, 0.0, double(tb.length))));
-  return true;
+bool TubeletGeometry::contains(unsigned leaf, const Vec3d& p, unsigned& tubelet, float& u) const {
+  const Leaf& l = leaves_[leaf];
+  for (std::uint32_t j = l.first; j < l.first + l.count; ++j) {
+    const Tubelet& tb = tubelets_[j];
+    if (!tubelet_contains(tb, p)) continue;
+    const double v = dot(p - Vec3d(tb.c0), Vec3d(tb.t));
+    u = tb.pair_position(float(std::clamp(v, 0.0, double(tb.length))));
+    tubelet = j;
+    return true;
+  }
+  return false;
+}
+
+void TubeletGeometry::add_counts(const KernelCalls& c) const {
+  KernelCalls& sum = calls_.local();
+  sum.callbacks += c.callbacks;
+  sum.tested += c.tested;
+  sum.exact += c.exact;
 }
 
 TubeletGeometry::KernelCalls TubeletGeometry::kernel_calls() const {
   KernelCalls sum;
   for (const KernelCalls& c : calls_) {
+    sum.callbacks += c.callbacks;
     sum.tested += c.tested;
     sum.exact += c.exact;
   }
@@ -133,37 +159,61 @@ void TubeletGeometry::reset_kernel_calls() {
   for (KernelCalls& c : calls_) c = {};
 }
 
+// A leaf's tubelets one after another, each as a primitive of its own would be: tested, its
+// candidates passed through the filters, the accepted ones committed (so the next tubelet is
+// tested against the shortened ray).
 void TubeletGeometry::intersect(const RTCIntersectFunctionNArguments* args) {
   const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
   const unsigned N = args->N;
   RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, N);
   RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, N);
-  HitPacket candidate;
-  Lanes lanes;
-  if (!self->test_lanes(args, rays, hits, candidate, lanes)) return;
-  RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
-  rtcFilterIntersection(args, &fargs);
-  for (unsigned i = 0; i < N; ++i) {
-    if (!lanes.had_candidate[i]) continue;
-    if (lanes.filter_valid[i] == -1) copy_hit_lane(hits, candidate.get(), N, i);
-    else RTCRayN_tfar(rays, N, i) = lanes.old_tfar[i];  // a filter rejected it
+  const Leaf& leaf = self->leaves_[args->primID];
+  KernelCalls calls;
+  for (unsigned i = 0; i < N; ++i) calls.callbacks += args->valid[i] == -1;
+  for (std::uint32_t j = leaf.first; j < leaf.first + leaf.count; ++j) {
+    HitPacket candidate;
+    Lanes lanes;
+    if (!self->test_lanes(args, j, args->valid, rays, hits, candidate, lanes, calls)) continue;
+    RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
+    rtcFilterIntersection(args, &fargs);
+    for (unsigned i = 0; i < N; ++i) {
+      if (!lanes.had_candidate[i]) continue;
+      if (lanes.filter_valid[i] == -1) copy_hit_lane(hits, candidate.get(), N, i);
+      else RTCRayN_tfar(rays, N, i) = lanes.old_tfar[i];  // a filter rejected it
+    }
   }
+  if (self->counting_) self->add_counts(calls);
 }
 
+// As intersect, and a lane once occluded is done.
 void TubeletGeometry::occluded(const RTCOccludedFunctionNArguments* args) {
   const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
   const unsigned N = args->N;
   RTCRayN* rays = args->ray;
-  HitPacket candidate;
-  Lanes lanes;
-  if (!self->test_lanes(args, rays, nullptr, candidate, lanes)) return;
-  RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
-  rtcFilterOcclusion(args, &fargs);
-  for (unsigned i = 0; i < N; ++i) {
-    if (!lanes.had_candidate[i]) continue;
-    // Embree's convention for an occluded ray: tfar = −∞.
-    RTCRayN_tfar(rays, N, i) = lanes.filter_valid[i] == -1 ? -std::numeric_limits<float>::infinity() : lanes.old_tfar[i];
+  const Leaf& leaf = self->leaves_[args->primID];
+  int valid[kMaxPacket];
+  unsigned open = 0;
+  for (unsigned i = 0; i < N; ++i) open += (valid[i] = args->valid[i]) == -1;
+  KernelCalls calls;
+  calls.callbacks = open;
+  for (std::uint32_t j = leaf.first; j < leaf.first + leaf.count && open > 0; ++j) {
+    HitPacket candidate;
+    Lanes lanes;
+    if (!self->test_lanes(args, j, valid, rays, nullptr, candidate, lanes, calls)) continue;
+    RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
+    rtcFilterOcclusion(args, &fargs);
+    for (unsigned i = 0; i < N; ++i) {
+      if (!lanes.had_candidate[i]) continue;
+      const bool accepted = lanes.filter_valid[i] == -1;
+      // Embree's convention for an occluded ray: tfar = −∞.
+      RTCRayN_tfar(rays, N, i) = accepted ? -std::numeric_limits<float>::infinity() : lanes.old_tfar[i];
+      if (accepted) {
+        valid[i] = 0;
+        --open;
+      }
+    }
   }
+  if (self->counting_) self->add_counts(calls);
 }
 
 }  // namespace de

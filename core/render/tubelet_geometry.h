@@ -6,9 +6,14 @@
 // valid mask is not −1 untouched, and pass every candidate hit through the geometry's and the
 // context's filter functions before committing it.
 //
+// Embree's primitives are leaves: runs of up to `leaf_tubelets` consecutive tubelets of one
+// element (a chain along its centre line), each leaf's box the union of its tubelets' boxes and
+// its callback testing them all, so that a ray pays one callback and one box per leaf where it
+// paid one per tubelet. A leaf of 1 is one primitive per tubelet.
+//
 // Hit attributes: Ng is the outward normal, u the position along the tubelet's sample pair (0
 // at the first sample, 1 at the next; Tubelet::pair_position), v is 1 on a cap and 0 on the
-// wall; primID indexes tubelets(), one Embree primitive each.
+// wall; primID indexes tubelets() (the tubelet hit, not the leaf).
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -22,24 +27,34 @@
 
 namespace de {
 
+inline constexpr unsigned kMaxLeafTubelets = 16;
+inline constexpr unsigned kDefaultLeafTubelets = 1;
+
 class TubeletGeometry {
  public:
   // Creates and commits the geometry. The tubelets are kept here: Embree calls back into them.
-  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets);
+  // leaf_tubelets ∈ [1, kMaxLeafTubelets].
+  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, unsigned leaf_tubelets = 1);
   ~TubeletGeometry();
   TubeletGeometry(const TubeletGeometry&) = delete;
   TubeletGeometry& operator=(const TubeletGeometry&) = delete;
 
   RTCGeometry handle() const { return geometry_; }
   const std::vector<Tubelet>& tubelets() const { return tubelets_; }
-  // Whether tubelet `primID` holds point p (the scene's local frame, on the surface included);
-  // if so, the position along its sample pair there.
-  bool contains(unsigned primID, const Vec3d& p, float& u) const;
+  // Embree's primitives: leaf l holds tubelets [first, first + count).
+  struct Leaf {
+    std::uint32_t first = 0, count = 0;
+  };
+  const std::vector<Leaf>& leaves() const { return leaves_; }
+  // The lowest tubelet of leaf `leaf` that holds point p (the scene's local frame, on the
+  // surface included), and the position along its sample pair there.
+  bool contains(unsigned leaf, const Vec3d& p, unsigned& tubelet, float& u) const;
 
-  // Counting kernel calls (ray–tubelet tests) for the benchmark; off unless switched on. `exact`
-  // counts the calls that the float step 0 could not decide and left to the double kernel.
+  // Counting for the benchmark; off unless switched on. `callbacks`: lanes Embree handed to a
+  // leaf's callback; `tested`: ray–tubelet tests (kernel calls); `exact`: the tests that the
+  // float step 0 could not decide and left to the double kernel.
   struct KernelCalls {
-    std::uint64_t tested = 0, exact = 0;
+    std::uint64_t callbacks = 0, tested = 0, exact = 0;
   };
   void count_kernel_calls(bool on) { counting_ = on; }
   KernelCalls kernel_calls() const;
@@ -58,15 +73,19 @@ class TubeletGeometry {
     float old_tfar[kMaxPacket];
     bool had_candidate[kMaxPacket];
   };
-  // hits: the ray's current hits (intersection), null for occlusion.
+  // Tests tubelet `index` against the lanes whose `valid` is −1; hits: the rays' current hits
+  // (intersection), null for occlusion.
   template <class Args>
-  bool test_lanes(const Args* args, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate, Lanes& lanes) const;
+  bool test_lanes(const Args* args, unsigned index, const int* valid, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate,
+                  Lanes& lanes, KernelCalls& calls) const;
 
+  void add_counts(const KernelCalls& c) const;
   static void bounds(const RTCBoundsFunctionArguments* args);
   static void intersect(const RTCIntersectFunctionNArguments* args);
   static void occluded(const RTCOccludedFunctionNArguments* args);
 
-  std::vector<Tubelet> tubelets_;  // Embree's primitives
+  std::vector<Tubelet> tubelets_;
+  std::vector<Leaf> leaves_;  // Embree's primitives
   bool counting_ = false;
   mutable tbb::enumerable_thread_specific<KernelCalls> calls_;
   RTCGeometry geometry_ = nullptr;

@@ -10,6 +10,7 @@
 #include <tbb/info.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -39,6 +40,7 @@ struct Options {
   bool shadows = false, open_ends = false, bench = false, json = false, no_packets = false;
   int ao = 0, accumulate = 1, quality = 90, warmup = 100, frames = 100, repeats = 10;
   std::string build_quality = "high";
+  std::vector<unsigned> leaf_tubelets{kDefaultLeafTubelets};
   std::uint64_t seed = 0, demo_seed = 1;
 };
 
@@ -122,6 +124,7 @@ SceneBuild scene_build(const Options& o) {
   b.quality = o.build_quality == "low"      ? RTC_BUILD_QUALITY_LOW
               : o.build_quality == "medium" ? RTC_BUILD_QUALITY_MEDIUM
                                             : RTC_BUILD_QUALITY_HIGH;
+  b.leaf_tubelets = o.leaf_tubelets.front();
   return b;
 }
 
@@ -174,6 +177,7 @@ int render(const Options& o) {
   EmbreeDevice device;
   const std::vector<JointMode> modes = joint_modes(o);
   if (modes.size() != 1) usage_error("--joints all is for --bench; name one of " + std::string(kJointModeNames));
+  if (o.leaf_tubelets.size() != 1) usage_error("several --leaf-tubelets are for --bench; name one");
   const RenderScene scene(device, pointers(elements), tubelet_settings(o, modes.front()),
                           o.geometry == "curves" ? GeometryKind::round_curves : GeometryKind::tubelets, RTC_SCENE_FLAG_NONE,
                           scene_build(o));
@@ -239,22 +243,32 @@ int bench(const Options& o) {
     std::int64_t bytes = 0;  // Embree's (BVH, buffers) and ours (tubelets)
     std::vector<double> ms;
     RayCounts rays;
+    unsigned leaf_tubelets = 0;
     double kernel_calls_per_hit = 0;
     double exact_share = 0;  // of the kernel calls, those step 0's float test left to the double kernel
+    // Per ray of each kind: leaf callbacks and kernel calls.
+    std::array<double, 3> callbacks_per_ray{}, kernel_calls_per_ray{};
   };
   std::vector<Contender> all;
-  const SceneBuild build = scene_build(o);
-  auto add = [&](std::string name, JointMode m, GeometryKind kind) {
+  auto add = [&](std::string name, JointMode m, GeometryKind kind, unsigned leaf_tubelets) {
+    SceneBuild build = scene_build(o);
+    build.leaf_tubelets = leaf_tubelets;
     const std::int64_t before = device.bytes_in_use();
     const auto t0 = std::chrono::steady_clock::now();
     auto scene =
         std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), kind, RTC_SCENE_FLAG_NONE, build);
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const std::int64_t bytes = device.bytes_in_use() - before + std::int64_t(scene->tubelets().size() * sizeof(Tubelet));
-    all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, 0, 0});
+    const std::int64_t bytes = device.bytes_in_use() - before + std::int64_t(scene->tubelets().size() * sizeof(Tubelet)) +
+                               std::int64_t(scene->leaf_count() * sizeof(TubeletGeometry::Leaf));
+    all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, leaf_tubelets, 0, 0, {}, {}});
   };
-  for (const JointMode m : modes) add(std::string(joint_mode_name(m)), m, GeometryKind::tubelets);
-  add("round_curves", modes.front(), GeometryKind::round_curves);
+  // One tubelet scene per joint mode and leaf size (named "miter", or "miter/leaf8" when several
+  // leaf sizes are compared), then the native curves.
+  for (const JointMode m : modes)
+    for (const unsigned leaf : o.leaf_tubelets)
+      add(std::string(joint_mode_name(m)) + (o.leaf_tubelets.size() > 1 ? "/leaf" + std::to_string(leaf) : ""), m,
+          GeometryKind::tubelets, leaf);
+  add("round_curves", modes.front(), GeometryKind::round_curves, o.leaf_tubelets.front());
   const double aspect = double(settings.width) / double(settings.height);
   // Every scene is seen by the same camera (fitted to the first tubelet scene's bounds) and the same rays.
   const Camera start = fit_to_bounds(all.front().scene->bounds(), aspect);
@@ -265,17 +279,33 @@ int bench(const Options& o) {
   for (int r = 0; r < o.repeats; ++r)  // interleaved, so all see the same machine state
     for (Contender& c : all) c.ms.push_back(orbit_ms_per_frame(*c.scene, start, settings, o.frames, fb, c.rays));
   // Kernel calls per primary hit, counted in one more orbit outside the timed ones (all rays:
-  // primary, shadow and AO).
+  // primary, shadow and AO); then per ray kind, from orbits with primary rays only, with
+  // shadows and with AO (the primary rays are the same in each, so the differences are the
+  // shadow and AO rays' own).
   for (Contender& c : all) {
     if (c.scene->kind() != GeometryKind::tubelets) continue;
-    c.scene->reset_kernel_calls();
-    c.scene->count_kernel_calls(true);
+    auto counted_orbit = [&](const RenderSettings& rs, RayCounts& counted) {
+      c.scene->reset_kernel_calls();
+      c.scene->count_kernel_calls(true);
+      orbit_ms_per_frame(*c.scene, start, rs, o.frames, fb, counted);
+      c.scene->count_kernel_calls(false);
+      return c.scene->kernel_calls();
+    };
     RayCounts counted;
-    orbit_ms_per_frame(*c.scene, start, settings, o.frames, fb, counted);
-    c.scene->count_kernel_calls(false);
-    const TubeletGeometry::KernelCalls calls = c.scene->kernel_calls();
+    const TubeletGeometry::KernelCalls calls = counted_orbit(settings, counted);
     c.kernel_calls_per_hit = counted.hits ? double(calls.tested) / double(counted.hits) : 0;
     c.exact_share = calls.tested ? double(calls.exact) / double(calls.tested) : 0;
+    RenderSettings primary_only = settings, with_shadows = settings, with_ao = settings;
+    primary_only.shadows = with_ao.shadows = false;
+    primary_only.ao_samples = with_shadows.ao_samples = 0;
+    RayCounts rp, rs, ra;
+    const TubeletGeometry::KernelCalls p0 = counted_orbit(primary_only, rp), s0 = counted_orbit(with_shadows, rs),
+                                       a0 = counted_orbit(with_ao, ra);
+    auto per = [](double calls, std::uint64_t rays) { return rays ? calls / double(rays) : 0.0; };
+    c.callbacks_per_ray = {per(double(p0.callbacks), rp.primary), per(double(s0.callbacks) - double(p0.callbacks), rs.shadow),
+                           per(double(a0.callbacks) - double(p0.callbacks), ra.ao)};
+    c.kernel_calls_per_ray = {per(double(p0.tested), rp.primary), per(double(s0.tested) - double(p0.tested), rs.shadow),
+                              per(double(a0.tested) - double(p0.tested), ra.ao)};
   }
   const int cores = tbb::info::default_concurrency();
   const std::string scene_name = o.demo.empty() ? o.file : o.demo;
@@ -297,6 +327,13 @@ int bench(const Options& o) {
     if (c.scene->kind() == GeometryKind::tubelets) {
       j["kernel_calls_per_hit_pixel"] = c.kernel_calls_per_hit;
       j["float_fallback_share"] = c.exact_share;
+      j["leaf_tubelets"] = c.leaf_tubelets;
+      j["leaves"] = c.scene->leaf_count();
+      const auto kinds = [](const std::array<double, 3>& v) {
+        return nlohmann::json{{"primary", v[0]}, {"shadow", v[1]}, {"ao", v[2]}};
+      };
+      j["callbacks_per_ray"] = kinds(c.callbacks_per_ray);
+      j["kernel_calls_per_ray"] = kinds(c.kernel_calls_per_ray);
     }
     return j;
   };
@@ -312,21 +349,24 @@ int bench(const Options& o) {
                      {"repeats", o.repeats},
                      {"cores", cores},
                      {"build_quality", o.build_quality},
-                     {"joints", tubes.name},
+                     {"joints", joint_mode_name(modes.front())},
+                     {"leaf_tubelets", o.leaf_tubelets.front()},
                      {"tubelets", entry(tubes)},
                      {"round_curves", entry(all.back())},
                      {"ratio_tubelets_to_curves", median(tubes.ms) / cm}};
-  if (modes.size() > 1) {
-    // Each joint mode beside the others (first entry: gap, the paper's), same run, same rays.
-    nlohmann::json by_mode = nlohmann::json::object();
+  if (all.size() > 2) {
+    // Each tubelet scene (joint mode, leaf size) beside the others, same run, same rays; the
+    // first is the one "tubelets" gives (gap, the paper's, with --joints all).
+    nlohmann::json variants = nlohmann::json::object();
     const double first_ms = median(all.front().ms);
     for (std::size_t i = 0; i + 1 < all.size(); ++i) {
       nlohmann::json e = entry(all[i]);
-      e["ratio_to_" + all.front().name] = median(all[i].ms) / first_ms;
+      e["ratio_to_first"] = median(all[i].ms) / first_ms;
       e["ratio_to_curves"] = median(all[i].ms) / cm;
-      by_mode[all[i].name] = e;
+      variants[all[i].name] = e;
     }
-    out["joint_modes"] = by_mode;
+    out["first_variant"] = all.front().name;
+    out["variants"] = variants;
   }
   if (o.json) {
     std::cout << out.dump(2) << "\n";
@@ -340,8 +380,11 @@ int bench(const Options& o) {
                   label.c_str(), c.scene->primitive_count(), m, m * cores, m / cm, c.build_ms,
                   double(c.bytes) / double(std::max<std::size_t>(1, c.scene->primitive_count())));
       if (c.scene->kind() == GeometryKind::tubelets)
-        std::printf(", %.2f kernel calls per hit pixel (%.0f%% past the float test)", c.kernel_calls_per_hit,
-                    100 * c.exact_share);
+        std::printf(
+            ", %.2f kernel calls per hit pixel (%.0f%% past the float test); per primary / shadow / AO ray: "
+            "%.2f / %.2f / %.2f callbacks, %.2f / %.2f / %.2f kernel calls",
+            c.kernel_calls_per_hit, 100 * c.exact_share, c.callbacks_per_ray[0], c.callbacks_per_ray[1], c.callbacks_per_ray[2],
+            c.kernel_calls_per_ray[0], c.kernel_calls_per_ray[1], c.kernel_calls_per_ray[2]);
       std::printf("\n");
     }
   }
@@ -376,6 +419,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-packets", o.no_packets, "trace primary rays one by one");
   app.add_option("--build-quality", o.build_quality, "BVH build: high (better tree), medium or low (faster build)")
       ->check(CLI::IsMember({"low", "medium", "high"}));
+  app.add_option("--leaf-tubelets", o.leaf_tubelets,
+                 "consecutive tubelets of an element per Embree primitive (bench: several, comma separated)")
+      ->delimiter(',')
+      ->check(CLI::Range(1u, kMaxLeafTubelets));
   app.add_flag("--bench", o.bench, "benchmark with the paper's protocol against Embree's round curves");
   app.add_option("--warmup", o.warmup, "bench: warm-up frames");
   app.add_option("--frames", o.frames, "bench: frames per orbit");

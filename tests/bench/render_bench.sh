@@ -13,7 +13,11 @@
 # in an extra orbit outside the timed ones, and the share of them that the float test (step 0)
 # could not decide and left to the double kernel (the float path's fall-back share).
 #
+# Each report also gives, per primary, shadow and AO ray, the leaf callbacks Embree makes and the
+# kernel calls they make; `--leaf-tubelets 1,4,8` sets leaves of several tubelets side by side.
+#
 # Usage: tests/bench/render_bench.sh [--warmup N --frames N --repeats N] [--build-quality low|medium|high]
+#                                    [--leaf-tubelets N,N,...]
 #                                    (BUILD_DIR=build)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -45,10 +49,12 @@ c = r["round_curves"]
 print(f"{r['scene']}: round curves {c['ms_per_frame_median']:.2f} ms/frame ({c['core_ms_per_frame']:.1f} core-ms, "
       f"{c['primitives']} prims, build {c['build_ms']:.1f} ms, {c['bytes_per_primitive']:.0f} B/prim), {r['cores']} cores, "
       f"BVH {r['build_quality']}")
-for mode, t in r["joint_modes"].items():
+for mode, t in r["variants"].items():
     print(f"  tubelets {mode:>5}: {t['ms_per_frame_median']:.2f} ms/frame ({t['core_ms_per_frame']:.1f} core-ms, "
           f"{t['primitives']} prims, build {t['build_ms']:.1f} ms, {t['bytes_per_primitive']:.0f} B/tubelet, "
-          f"{t['kernel_calls_per_hit_pixel']:.2f} kernel calls per hit pixel, {100 * t['float_fallback_share']:.0f}% past the float test), ratio to gap {t['ratio_to_gap']:.2f}, "
-          f"to curves {t['ratio_to_curves']:.2f}")
+          f"{t['kernel_calls_per_hit_pixel']:.2f} kernel calls per hit pixel, {100 * t['float_fallback_share']:.0f}% past the float test), ratio to {r['first_variant']} {t['ratio_to_first']:.2f}, "
+          f"to curves {t['ratio_to_curves']:.2f}; per primary / shadow / AO ray: "
+          + " / ".join(f"{t['callbacks_per_ray'][k]:.1f}" for k in ("primary", "shadow", "ao")) + " callbacks, "
+          + " / ".join(f"{t['kernel_calls_per_ray'][k]:.1f}" for k in ("primary", "shadow", "ao")) + " kernel calls")
 PY
 done

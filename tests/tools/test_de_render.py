@@ -80,13 +80,34 @@ def test_bench_json_compares_the_joint_modes(run):
               "--repeats", 1, "--json", "--joints", "all")
     assert res.returncode == 0, res.stderr
     out = json.loads(res.stdout)
-    assert out["joints"] == "gap" and set(out["joint_modes"]) == {"gap", "miter", "round"}
-    for mode in out["joint_modes"].values():
+    assert out["joints"] == "gap" and set(out["variants"]) == {"gap", "miter", "round"}
+    for mode in out["variants"].values():
         assert mode["ms_per_frame_median"] > 0 and mode["rays_per_frame"]["primary"] == 32 * 24
-    assert out["joint_modes"]["gap"]["ratio_to_gap"] == pytest.approx(1)
+    assert out["first_variant"] == "gap" and out["variants"]["gap"]["ratio_to_first"] == pytest.approx(1)
     one = json.loads(run("de-render", "--bench", "--demo", "helix", "--size", "32x24", "--warmup", 1, "--frames", 2,
                          "--repeats", 1, "--json", "--joints", "round").stdout)
-    assert one["joints"] == "round" and "joint_modes" not in one
+    assert one["joints"] == "round" and "variants" not in one
+
+
+def test_bench_json_compares_leaf_sizes_per_ray_kind(run, tmp_path):
+    """Leaves of 1 and 8 tubelets side by side: the same tubelets and rays, fewer Embree
+    primitives, and callbacks and kernel calls counted per primary, shadow and AO ray."""
+    res = run("de-render", "--bench", "--demo", "population", "--size", "48x36", "--warmup", 1, "--frames", 2,
+              "--repeats", 1, "--json", "--joints", "miter", "--leaf-tubelets", "1,8")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["leaf_tubelets"] == 1 and set(out["variants"]) == {"miter/leaf1", "miter/leaf8"}
+    one, eight = out["variants"]["miter/leaf1"], out["variants"]["miter/leaf8"]
+    assert one["primitives"] == eight["primitives"] and one["leaves"] == one["primitives"]
+    assert eight["leaves"] < one["leaves"] / 2
+    assert one["rays_per_frame"] == eight["rays_per_frame"]
+    for kind in ("primary", "shadow", "ao"):
+        # A leaf of one tubelet: one kernel call per callback; a leaf of eight: more calls a callback.
+        assert one["callbacks_per_ray"][kind] == pytest.approx(one["kernel_calls_per_ray"][kind])
+        assert eight["callbacks_per_ray"][kind] < one["callbacks_per_ray"][kind]
+        assert eight["kernel_calls_per_ray"][kind] >= eight["callbacks_per_ray"][kind] > 0
+    render = run("de-render", "--demo", "helix", "-o", tmp_path / "x.png", "--leaf-tubelets", "1,8")
+    assert render.returncode != 0 and "--leaf-tubelets" in render.stderr
 
 
 @pytest.mark.parametrize("args, message", [
@@ -98,6 +119,8 @@ def test_bench_json_compares_the_joint_modes(run):
     (["--demo", "helix", "-o", "x.png", "--size", "100000x100000"], "--size"),
     (["--demo", "helix", "-o", "x.png", "--size", "axb"], "--size"),
     (["--demo", "helix", "-o", "x.png", "--ao", "-1"], "ao samples"),
+    (["--demo", "helix", "-o", "x.png", "--leaf-tubelets", "0"], "--leaf-tubelets"),
+    (["--demo", "helix", "-o", "x.png", "--leaf-tubelets", "17"], "--leaf-tubelets"),
     (["--demo", "helix", "-o", "x.png", "--ao", "9999"], "ao samples"),
     (["--demo", "helix", "-o", "x.png", "--camera", "1,2,3"], "--camera"),
     (["--demo", "helix", "-o", "x.png", "--camera", "0,0,0,0,0,0,0,0,1,45"], "--camera"),

@@ -6,8 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "core/demo/demo_scenes.h"
 #include "core/geometry/tubelet_intersect.h"
@@ -244,6 +247,139 @@ TEST(TubeletGeometry, FilterFunctionsSeeCandidatesAndCanRejectThem) {
   r.tfar = kInf;
   rtcOccluded1(single_tube.handle(), &ctx.base, &r);
   EXPECT_EQ(r.tfar, kInf);
+}
+
+// Leaves of several tubelets answer every query as leaves of one do: the same hit (tubelet,
+// distance, normal, attributes), the same occlusion and the same solid at a point, for single
+// rays and packets, with the tubelets of the population demo in every joint mode.
+TEST(TubeletGeometry, LeavesOfSeveralTubeletsGiveTheSameAnswers) {
+  const DataSet d = demo_scene("population");
+  for (const JointMode m : {JointMode::gap, JointMode::miter, JointMode::round}) {
+    TubeletSettings ts;
+    ts.joints = m;
+    const RenderScene one(test_device(), pointers(d.elements), ts, GeometryKind::tubelets, RTC_SCENE_FLAG_NONE, {});
+    ASSERT_EQ(one.leaf_count(), one.primitive_count());
+    const auto probes = random_probes(one.local_bounds(), 3000, test_seed() + 7);
+    for (const unsigned leaf : {2u, 5u, 8u, kMaxLeafTubelets}) {
+      SceneBuild build;
+      build.leaf_tubelets = leaf;
+      const RenderScene chained(test_device(), pointers(d.elements), ts, GeometryKind::tubelets, RTC_SCENE_FLAG_NONE, build);
+      ASSERT_EQ(chained.primitive_count(), one.primitive_count());
+      EXPECT_LT(chained.leaf_count() * 3 / 2, one.leaf_count()) << "leaves of " << leaf << " hardly chain";
+      const std::string what = std::string(joint_mode_name(m)) + ", leaves of " + std::to_string(leaf);
+      std::size_t hits = 0, differ = 0, occlusion_differs = 0, solid_differs = 0, inside = 0;
+      for (const Probe& p : probes) {
+        const RTCRayHit a = single(one, p), b = single(chained, p);
+        const bool hit = a.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        hits += hit;
+        differ += a.hit.geomID != b.hit.geomID ||
+                  (hit && (a.hit.primID != b.hit.primID || a.ray.tfar != b.ray.tfar || a.hit.Ng_x != b.hit.Ng_x ||
+                           a.hit.Ng_y != b.hit.Ng_y || a.hit.Ng_z != b.hit.Ng_z || a.hit.u != b.hit.u || a.hit.v != b.hit.v));
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRay ra = a.ray, rb = a.ray;
+        ra.tfar = rb.tfar = kInf;
+        rtcOccluded1(one.handle(), &ctx, &ra);
+        rtcOccluded1(chained.handle(), &ctx, &rb);
+        occlusion_differs += (ra.tfar < 0) != (rb.tfar < 0);
+        if (!hit) continue;
+        // A point just inside the surface hit, and one just outside.
+        for (const float into : {1e-3f, -1e-3f}) {
+          const Vec3f q = p.org + (a.ray.tfar + into * length(one.local_bounds().hi - one.local_bounds().lo)) * p.dir;
+          const auto sa = one.solid_at(Vec3d(q)), sb = chained.solid_at(Vec3d(q));
+          inside += sa.has_value();
+          solid_differs += sa.has_value() != sb.has_value() || (sa && (sa->prim != sb->prim || sa->u != sb->u));
+        }
+      }
+      EXPECT_EQ(differ, 0u) << what;
+      EXPECT_EQ(occlusion_differs, 0u) << what;
+      EXPECT_EQ(solid_differs, 0u) << what;
+      EXPECT_GT(hits, probes.size() / 20) << what;
+      EXPECT_GT(inside, hits / 4) << what;
+      std::mt19937_64 rng(test_seed());
+      check_packets<8, RTCRayHit8>(chained, probes, rtcIntersect8, rng);  // packets agree with single rays here too
+    }
+  }
+}
+
+// A context filter that rejects every hit on one sample pair of one element.
+struct RejectSegment {
+  RTCIntersectContext base;  // first member: Embree passes &base back to the filter
+  const RenderScene* scene;
+  HitSource rejected;
+  int calls = 0;
+};
+
+void reject_segment_filter(const RTCFilterFunctionNArguments* args) {
+  auto* self = reinterpret_cast<RejectSegment*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    ++self->calls;
+    const HitSource s = self->scene->source(RTCHitN_primID(args->hit, args->N, i));
+    if (s.element == self->rejected.element && s.segment == self->rejected.segment) args->valid[i] = 0;
+  }
+}
+
+TEST(TubeletGeometry, FiltersSeeEveryCandidateOfALeaf) {
+  // A U-shaped tube, all its tubelets in one leaf: a ray along +y crosses the near arm
+  // (segment 0) and then the far one (segment 4). Rejecting the near arm's hit leaves the far
+  // arm's, for intersection and occlusion alike.
+  Element u;
+  u.id = 3;
+  const Vec3d centres[] = {{0, 0, 0}, {10, 0, 0}, {20, 0, 0}, {20, 10, 0}, {10, 10, 0}, {0, 10, 0}};
+  for (int k = 0; k < 6; ++k) {
+    Sample s;
+    s.c = centres[k];
+    const Vec3d tangent = normalize(centres[std::min(k + 1, 5)] - centres[std::max(k - 1, 0)]);
+    s.q1 = {0, 0, 1};  // ⊥ the plane of the U, so ⊥ every tangent
+    s.q2 = cross(s.q1, tangent);
+    s.r1 = s.r2 = 1;
+    s.sigma = k / 5.0;
+    u.samples.push_back(s);
+  }
+  std::vector<Element> elements = {u};
+  SceneBuild build;
+  build.leaf_tubelets = kMaxLeafTubelets;
+  TubeletSettings ts;
+  ts.subdivide = false;
+  const RenderScene scene(test_device(), pointers(elements), ts, GeometryKind::tubelets, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION,
+                          build);
+  ASSERT_EQ(scene.leaf_count(), 1u);
+  const Probe ray = local(scene, {5, -20, 0}, {0, 1, 0});
+  const RTCRayHit plain = single(scene, ray);
+  ASSERT_NE(plain.hit.geomID, RTC_INVALID_GEOMETRY_ID);
+  ASSERT_EQ(scene.source(plain.hit.primID).segment, 0u);
+  EXPECT_NEAR(plain.ray.tfar, 19.0f, 1e-4f);
+
+  RejectSegment ctx{};
+  rtcInitIntersectContext(&ctx.base);
+  ctx.base.filter = reject_segment_filter;
+  ctx.scene = &scene;
+  ctx.rejected = {0, 0};
+  RTCRayHit rh{};
+  rh.ray = {ray.org.x, ray.org.y, ray.org.z, 0, ray.dir.x, ray.dir.y, ray.dir.z, 0, kInf, 0xFFFFFFFFu, 0, 0};
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene.handle(), &ctx.base, &rh);
+  ASSERT_NE(rh.hit.geomID, RTC_INVALID_GEOMETRY_ID);
+  EXPECT_EQ(scene.source(rh.hit.primID).segment, 4u) << "the filter rejected the near arm";
+  EXPECT_NEAR(rh.ray.tfar, 29.0f, 1e-4f);
+  EXPECT_GE(ctx.calls, 2);
+
+  RTCRay r = rh.ray;
+  r.tfar = kInf;
+  rtcOccluded1(scene.handle(), &ctx.base, &r);
+  EXPECT_LT(r.tfar, 0) << "the far arm still occludes";
+  r.tfar = 25;  // the far arm beyond reach
+  rtcOccluded1(scene.handle(), &ctx.base, &r);
+  EXPECT_EQ(r.tfar, 25.0f) << "only the rejected near arm lies within reach";
+}
+
+TEST(TubeletGeometry, ALeafSizeOutOfRangeIsRefused) {
+  const Element e = straight_tube(1, 10, 1, 1, 3);
+  std::vector<Tubelet> tube;
+  append_tubelets(e, 0, {}, tube);
+  EXPECT_THROW(TubeletGeometry(test_device(), tube, 0), std::invalid_argument);
+  EXPECT_THROW(TubeletGeometry(test_device(), tube, kMaxLeafTubelets + 1), std::invalid_argument);
 }
 
 TEST(TubeletGeometry, HitAttributesLocateTheHit) {
