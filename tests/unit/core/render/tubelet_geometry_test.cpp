@@ -296,8 +296,11 @@ TEST(TubeletGeometry, LeavesOfSeveralTubeletsGiveTheSameAnswers) {
       EXPECT_EQ(solid_differs, 0u) << what;
       EXPECT_GT(hits, probes.size() / 20) << what;
       EXPECT_GT(inside, hits / 4) << what;
-      std::mt19937_64 rng(test_seed());
-      check_packets<8, RTCRayHit8>(chained, probes, rtcIntersect8, rng);  // packets agree with single rays here too
+      // Packets agree with single rays here too (where 8 is a native width: see above).
+      if (rtcGetDeviceProperty(test_device().get(), RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) != 0) {
+        std::mt19937_64 rng(test_seed());
+        check_packets<8, RTCRayHit8>(chained, probes, rtcIntersect8, rng);
+      }
     }
   }
 }
