@@ -51,6 +51,26 @@ def test_view_links_to_the_page_through_the_portal():
     assert 'action="/rnode/node17/43210/"' in view and 'name="token" value="abc123"' in view
 
 
+def test_before_script_never_gives_both_listeners_one_port(tmp_path):
+    """OnDemand's find_port may hand out the same free port twice in a row: before.sh asks again."""
+    before = tmp_path / "before.sh"
+    before.write_text(render("template/before.sh.erb", data_folder="/d", de_server="/s", de_web="/w", de_vendor="/v",
+                             ondemand_host="h", num_cores="2"))
+    probe = tmp_path / "probe.sh"
+    # A find_port that answers 5000 three times, then 5001.
+    probe.write_text(f"""set -euo pipefail
+export host=127.0.0.1
+find_port() {{ n=$(cat {tmp_path}/calls 2>/dev/null || echo 0); echo $((n + 1)) > {tmp_path}/calls;
+  if [ "$n" -lt 3 ]; then echo 5000; else echo 5001; fi; }}
+create_passwd() {{ printf '%0*d' "$1" 0; }}
+source {before}
+echo "$port $ws_port"
+""")
+    out = subprocess.run(["bash", str(probe)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["5000", "5001"]
+
+
 def test_scripts_start_the_server_behind_the_portal(build_dir, data_dir, tmp_path):
     values = {"data_folder": str(data_dir), "de_server": str(build_dir / "bin" / "de-server"), "de_web": str(REPO / "web"),
               "de_vendor": str(build_dir / "web-vendor"),
@@ -79,12 +99,15 @@ exec bash {script}
         port, ws_port, token = int(m.group(1)), int(m.group(2)), m.group(3)
         headers = {"Authorization": "Bearer " + token}
         deadline = time.monotonic() + 30
-        while time.monotonic() < deadline:
+        config = None
+        while time.monotonic() < deadline and proc.poll() is None:
             try:
                 config = requests.get(f"http://127.0.0.1:{port}/api/v1/config", headers=headers, timeout=2)
                 break
             except requests.ConnectionError:
                 time.sleep(0.1)
+        assert config is not None, f"de-server did not answer on {port} (ws {ws_port}): " + (
+            proc.stdout.read() if proc.poll() is not None else "still running")
         assert config.status_code == 200
         assert config.json()["public_url"] == f"https://ood.example.org/rnode/127.0.0.1/{port}/"
         assert config.json()["websocket_port"] == ws_port
