@@ -92,16 +92,13 @@ struct AxialBounds {
 // Across the axis (for the few tubelets the axial bound leaves): the boundary lies within
 // `reach` of the axis, and wᵀM(v)w ≥ |w|²/reach².
 struct RadialBound {
-  Vec3d c0, t, u1, u2;
-  double vmin, vmax;
   double reach;  // ≥ every semi-axis of every section, so ≥ |b| for every boundary point b
   // surface_distance's in-plane offset (r0 − v_c·t)·u differs from r0·u by v_c·(t·u).
   double skew;
-  bool joint;
 
   explicit RadialBound(const Tubelet& tb)
-      : c0(tb.c0), t(tb.t), u1(tb.u1), u2(tb.u2), vmin(tb.vmin), vmax(tb.vmax), reach(double(tb.radius_bound) * (1 + 1e-9)),
-        skew(std::hypot(dot(t, u1), dot(t, u2))), joint(tb.joint.present()) {}
+      : reach(double(tb.radius_bound) * (1 + 1e-9)),
+        skew(std::hypot(dot(Vec3d(tb.t), Vec3d(tb.u1)), dot(Vec3d(tb.t), Vec3d(tb.u2)))) {}
 };
 
 }  // namespace
@@ -145,19 +142,20 @@ ElementMetrics measure_element(const std::vector<Trajectory>& trajectories, cons
         if (gap > d) continue;  // beyond the slab and farther from it than the nearest surface yet
         const RadialBound& b = radial[j];
         const Tubelet& tb = tube[j];
-        const Vec3d r0 = p.position - b.c0;
-        const double v = dot(r0, b.t), vc = std::clamp(v, b.vmin, b.vmax);
-        const double wx = dot(r0, b.u1), wy = dot(r0, b.u2), across = std::sqrt(wx * wx + wy * wy);
+        const double vmin = tb.vmin, vmax = tb.vmax;
+        const Vec3d r0 = p.position - Vec3d(tb.c0);
+        const double v = dot(r0, Vec3d(tb.t)), vc = std::clamp(v, vmin, vmax);
+        const double wx = dot(r0, Vec3d(tb.u1)), wy = dot(r0, Vec3d(tb.u2)), across = std::sqrt(wx * wx + wy * wy);
         const double slack = 1e-12 * (std::fabs(v) + std::fabs(vc) + b.reach + across);
         // Within rounding of the slab counts as in it: scale_to_contain and tubelet_contains
         // round their own v.
-        const bool in_slab = v >= b.vmin - slack && v <= b.vmax + slack;
+        const bool in_slab = v >= vmin - slack && v <= vmax + slack;
         const double off_axis = std::max(0.0, across - std::fabs(vc) * b.skew - b.reach - slack);
         const double along = std::max(0.0, gap);
         const double d_low = std::sqrt(along * along + off_axis * off_axis) * (1 - 1e-12);
         const bool may_lower_d = d_low <= d;
         const bool may_lower_k = in_slab && across / b.reach * (1 - 1e-12) <= k;
-        const bool may_contain = !in && (b.joint || (in_slab && across <= b.reach * (1 + 1e-9)));
+        const bool may_contain = !in && (tb.joint.present() || (in_slab && across <= b.reach * (1 + 1e-9)));
         if (!may_lower_d && !may_lower_k && !may_contain) continue;
         // The tubelet may change a result: measure it.
         in = in || tubelet_contains(tb, p.position);

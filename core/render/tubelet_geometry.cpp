@@ -88,9 +88,8 @@ void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
 // Tests every valid lane and fills `candidate` (lanes that hit get filter_valid = −1 and their
 // tfar set to the hit, as filters expect); returns whether any lane hit.
 template <class Args>
-bool TubeletGeometry::test_lanes(const Args* args, unsigned index, const int* valid, RTCRayN* rays, RTCHitN* hits,
+bool TubeletGeometry::test_lanes(const Args* args, unsigned primID, const int* valid, RTCRayN* rays, RTCHitN* hits,
                                  HitPacket& candidate, Lanes& lanes, KernelCalls& calls) const {
-  const unsigned primID = index;
   const Tubelet& tb = tubelets_[primID];
   const unsigned N = args->N;
   bool any = false;
@@ -169,7 +168,8 @@ void TubeletGeometry::intersect(const RTCIntersectFunctionNArguments* args) {
   RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, N);
   const Leaf& leaf = self->leaves_[args->primID];
   KernelCalls calls;
-  for (unsigned i = 0; i < N; ++i) calls.callbacks += args->valid[i] == -1;
+  if (self->counting_)
+    for (unsigned i = 0; i < N; ++i) calls.callbacks += args->valid[i] == -1;
   for (std::uint32_t j = leaf.first; j < leaf.first + leaf.count; ++j) {
     HitPacket candidate;
     Lanes lanes;

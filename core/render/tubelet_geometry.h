@@ -73,10 +73,10 @@ class TubeletGeometry {
     float old_tfar[kMaxPacket];
     bool had_candidate[kMaxPacket];
   };
-  // Tests tubelet `index` against the lanes whose `valid` is −1; hits: the rays' current hits
+  // Tests tubelet `primID` against the lanes whose `valid` is −1; hits: the rays' current hits
   // (intersection), null for occlusion.
   template <class Args>
-  bool test_lanes(const Args* args, unsigned index, const int* valid, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate,
+  bool test_lanes(const Args* args, unsigned primID, const int* valid, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate,
                   Lanes& lanes, KernelCalls& calls) const;
 
   void add_counts(const KernelCalls& c) const;

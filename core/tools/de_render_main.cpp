@@ -301,7 +301,7 @@ int bench(const Options& o) {
     RayCounts rp, rs, ra;
     const TubeletGeometry::KernelCalls p0 = counted_orbit(primary_only, rp), s0 = counted_orbit(with_shadows, rs),
                                        a0 = counted_orbit(with_ao, ra);
-    auto per = [](double calls, std::uint64_t rays) { return rays ? calls / double(rays) : 0.0; };
+    auto per = [](double count, std::uint64_t rays) { return rays ? count / double(rays) : 0.0; };
     c.callbacks_per_ray = {per(double(p0.callbacks), rp.primary), per(double(s0.callbacks) - double(p0.callbacks), rs.shadow),
                            per(double(a0.callbacks) - double(p0.callbacks), ra.ao)};
     c.kernel_calls_per_ray = {per(double(p0.tested), rp.primary), per(double(s0.tested) - double(p0.tested), rs.shadow),

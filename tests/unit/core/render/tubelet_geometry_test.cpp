@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -192,11 +193,13 @@ TEST(TubeletGeometry, OccludedPacketsAgreeWithSingleRays) {
   }
 }
 
-// A context filter that rejects every hit on one scene element, and counts what it saw.
+// A context filter that rejects every hit on one scene element (or on one of its sample pairs),
+// and counts what it saw.
 struct RejectElement {
   RTCIntersectContext base;  // first member: Embree passes &base back to the filter
   const RenderScene* scene;
   std::uint32_t rejected_element;
+  std::optional<std::uint32_t> rejected_segment;  // none: every segment
   int calls = 0;
 };
 
@@ -205,8 +208,9 @@ void reject_filter(const RTCFilterFunctionNArguments* args) {
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     ++self->calls;
-    const unsigned prim = RTCHitN_primID(args->hit, args->N, i);
-    if (self->scene->source(prim).element == self->rejected_element) args->valid[i] = 0;
+    const HitSource s = self->scene->source(RTCHitN_primID(args->hit, args->N, i));
+    if (s.element == self->rejected_element && (!self->rejected_segment || s.segment == *self->rejected_segment))
+      args->valid[i] = 0;
   }
 }
 
@@ -305,24 +309,6 @@ TEST(TubeletGeometry, LeavesOfSeveralTubeletsGiveTheSameAnswers) {
   }
 }
 
-// A context filter that rejects every hit on one sample pair of one element.
-struct RejectSegment {
-  RTCIntersectContext base;  // first member: Embree passes &base back to the filter
-  const RenderScene* scene;
-  HitSource rejected;
-  int calls = 0;
-};
-
-void reject_segment_filter(const RTCFilterFunctionNArguments* args) {
-  auto* self = reinterpret_cast<RejectSegment*>(args->context);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] != -1) continue;
-    ++self->calls;
-    const HitSource s = self->scene->source(RTCHitN_primID(args->hit, args->N, i));
-    if (s.element == self->rejected.element && s.segment == self->rejected.segment) args->valid[i] = 0;
-  }
-}
-
 TEST(TubeletGeometry, FiltersSeeEveryCandidateOfALeaf) {
   // A U-shaped tube, all its tubelets in one leaf: a ray along +y crosses the near arm
   // (segment 0) and then the far one (segment 4). Rejecting the near arm's hit leaves the far
@@ -354,11 +340,12 @@ TEST(TubeletGeometry, FiltersSeeEveryCandidateOfALeaf) {
   ASSERT_EQ(scene.source(plain.hit.primID).segment, 0u);
   EXPECT_NEAR(plain.ray.tfar, 19.0f, 1e-4f);
 
-  RejectSegment ctx{};
+  RejectElement ctx{};
   rtcInitIntersectContext(&ctx.base);
-  ctx.base.filter = reject_segment_filter;
+  ctx.base.filter = reject_filter;
   ctx.scene = &scene;
-  ctx.rejected = {0, 0};
+  ctx.rejected_element = 0;
+  ctx.rejected_segment = 0;
   RTCRayHit rh{};
   rh.ray = {ray.org.x, ray.org.y, ray.org.z, 0, ray.dir.x, ray.dir.y, ray.dir.z, 0, kInf, 0xFFFFFFFFu, 0, 0};
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
