@@ -14,6 +14,7 @@ debian_packages=(
   zlib1g-dev                                         # CRC-32 of the .dee file
   nlohmann-json3-dev                                 # JSON (protocol, benchmark reports)
   libembree-dev libtbb-dev                           # ray tracing kernels, parallel tiles
+  libhwy-dev                                         # Highway: SIMD across a chain of tubelets
   libturbojpeg0-dev libopenimageio-dev               # JPEG frames; PNG, EXR, TIFF images
   libcli11-dev                                       # command-line parsing
   libhdf5-openmpi-dev libfftw3-dev                   # scalar fields and trajectory files (parallel HDF5); synthetic turbulence

@@ -32,6 +32,7 @@
 // otherwise fall between the two roundings and see through the tube.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <numbers>
 #include <optional>
@@ -109,6 +110,14 @@ inline constexpr double kJoinOverlap = 1e-6;
 struct Box3f {
   Vec3f lo, hi;
 };
+inline Box3f box_union(const Box3f& a, const Box3f& b) {
+  return {{std::min(a.lo.x, b.lo.x), std::min(a.lo.y, b.lo.y), std::min(a.lo.z, b.lo.z)},
+          {std::max(a.hi.x, b.hi.x), std::max(a.hi.y, b.hi.y), std::max(a.hi.z, b.hi.z)}};
+}
+inline float surface_area(const Box3f& b) {
+  const float x = b.hi.x - b.lo.x, y = b.hi.y - b.lo.y, z = b.hi.z - b.lo.z;
+  return 2 * (x * y + y * z + z * x);
+}
 
 struct TubeletSettings {
   JointMode joints = kDefaultJoints;

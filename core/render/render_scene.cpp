@@ -75,7 +75,7 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
   if (kind == GeometryKind::tubelets) {
     std::vector<Tubelet> tubelets = build_tubelets(elements, settings, origin_);
     if (!tubelets.empty()) {
-      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets), build.leaf_tubelets);
+      tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets), build.leaf_tubelets, build.chain_area_ratio);
       rtcAttachGeometry(scene_, tubelets_->handle());
     }
   } else if (!elements.empty()) {
@@ -168,6 +168,8 @@ TubeletGeometry::KernelCalls RenderScene::kernel_calls() const {
 void RenderScene::reset_kernel_calls() const {
   if (tubelets_) tubelets_->reset_kernel_calls();
 }
+
+std::size_t RenderScene::tubelet_bytes() const { return tubelets_ ? tubelets_->bytes() : 0; }
 
 const std::vector<Tubelet>& RenderScene::tubelets() const {
   static const std::vector<Tubelet> none;

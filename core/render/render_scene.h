@@ -54,6 +54,7 @@ struct SolidPoint {
 struct SceneBuild {
   RTCBuildQuality quality = RTC_BUILD_QUALITY_HIGH;
   unsigned leaf_tubelets = kDefaultLeafTubelets;  // consecutive tubelets of an element per Embree primitive
+  float chain_area_ratio = kChainAreaRatio;       // ... where their boxes overlap this much (TubeletGeometry)
 };
 
 class RenderScene {
@@ -86,6 +87,9 @@ class RenderScene {
   float ray_epsilon() const { return epsilon_; }
   // The tubelets, when kind() is tubelets (empty otherwise).
   const std::vector<Tubelet>& tubelets() const;
+  // Bytes the tubelet geometry holds for Embree's callbacks (tubelets, leaves, chain rejects);
+  // Embree's own (BVH, buffers) are EmbreeDevice::bytes_in_use.
+  std::size_t tubelet_bytes() const;
   // Kernel calls of the tubelets (the benchmark's counter; 0 for curves or unless switched on).
   void count_kernel_calls(bool on) const;
   TubeletGeometry::KernelCalls kernel_calls() const;

@@ -1,5 +1,6 @@
 #include "core/render/renderer.h"
 
+#include "core/render/denormal_mode.h"
 #include "core/render/primary_ray.h"
 #include "core/util/random.h"
 
@@ -258,6 +259,7 @@ RayCounts render_frame(const RenderScene& scene, const Camera& camera, const Ren
       control.part_rays > 0 ? int(std::clamp<std::uint64_t>(control.part_rays / tile_rays, 1, std::uint64_t(tiles))) : tiles;
 
   const auto render_tiles = [&](const tbb::blocked_range<int>& range) {
+    const FlushDenormals ftz_daz;
     RayCounts counts;
     RTCIntersectContext ctx;
     for (int tile = range.begin(); tile != range.end(); ++tile) {

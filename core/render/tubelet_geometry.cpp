@@ -1,6 +1,7 @@
 #include "core/render/tubelet_geometry.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -36,6 +37,12 @@ void write_hit(RTCHitN* hits, unsigned N, unsigned i, const TubeletHit& h, const
   for (unsigned l = 0; l < RTC_MAX_INSTANCE_LEVEL_COUNT; ++l) RTCHitN_instID(hits, N, i, l) = context->instID[l];
 }
 
+// std::nextafter(x, +∞), inline for the positive distances of rays (libm's is a call).
+float next_float_up(float x) {
+  if (!(x > 0.0f && x < std::numeric_limits<float>::infinity())) return std::nextafter(x, std::numeric_limits<float>::infinity());
+  return std::bit_cast<float>(std::bit_cast<std::uint32_t>(x) + 1u);
+}
+
 void copy_hit_lane(RTCHitN* to, RTCHitN* from, unsigned N, unsigned i) {
   RTCHitN_Ng_x(to, N, i) = RTCHitN_Ng_x(from, N, i);
   RTCHitN_Ng_y(to, N, i) = RTCHitN_Ng_y(from, N, i);
@@ -49,16 +56,39 @@ void copy_hit_lane(RTCHitN* to, RTCHitN* from, unsigned N, unsigned i) {
 
 }  // namespace
 
-TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, unsigned leaf_tubelets)
+TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, unsigned leaf_tubelets,
+                                 float chain_area_ratio)
     : tubelets_(std::move(tubelets)) {
   if (leaf_tubelets < 1 || leaf_tubelets > kMaxLeafTubelets)
     throw std::invalid_argument("tubelets per leaf must be in [1, " + std::to_string(kMaxLeafTubelets) + "], not " +
                                 std::to_string(leaf_tubelets));
+  if (!(chain_area_ratio >= 0)) throw std::invalid_argument("the chain area ratio must be a number >= 0");
+  // A tubelet joins the leaf before it (of its element, with room left) only where the union
+  // box's surface area (which a ray's chance of entering a box goes with) is at most
+  // chain_area_ratio of the leaf's box and its own together: a tubelet whose box lies mostly
+  // within the leaf's chains; one that would enlarge it, so that rays missing both would enter
+  // it and pay the leaf's test for nothing, starts a leaf of its own. Thick, overlapping
+  // tubelets chain; thin ones crossing space diagonally stay apart.
+  Box3f leaf_box{};
   for (std::uint32_t i = 0; i < tubelets_.size(); ++i) {
+    const Box3f box = tubelet_bounds(tubelets_[i]);
+    const Box3f joined = box_union(leaf_box, box);
     const bool continues = !leaves_.empty() && leaves_.back().count < leaf_tubelets &&
-                           tubelets_[leaves_.back().first].element == tubelets_[i].element;
-    if (continues) ++leaves_.back().count;
-    else leaves_.push_back({i, 1});
+                           tubelets_[leaves_.back().first].element == tubelets_[i].element &&
+                           surface_area(joined) <= chain_area_ratio * (surface_area(leaf_box) + surface_area(box));
+    if (continues) {
+      ++leaves_.back().count;
+      leaf_box = joined;
+    } else {
+      leaves_.push_back({i, 1});
+      leaf_box = box;
+    }
+  }
+  for (Leaf& leaf : leaves_) {
+    if (leaf.count == 1) continue;
+    leaf.chain = std::uint32_t(chains_.size());
+    chains_.emplace_back();
+    for (std::uint32_t j = leaf.first; j < leaf.first + leaf.count; ++j) chains_.back().append(tubelets_[j]);
   }
   geometry_ = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
   device.check("creating the tubelet geometry");
@@ -77,19 +107,15 @@ void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
   const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
   const Leaf& leaf = self->leaves_[args->primID];
   Box3f b = tubelet_bounds(self->tubelets_[leaf.first]);
-  for (std::uint32_t j = leaf.first + 1; j < leaf.first + leaf.count; ++j) {
-    const Box3f t = tubelet_bounds(self->tubelets_[j]);
-    b.lo = {std::min(b.lo.x, t.lo.x), std::min(b.lo.y, t.lo.y), std::min(b.lo.z, t.lo.z)};
-    b.hi = {std::max(b.hi.x, t.hi.x), std::max(b.hi.y, t.hi.y), std::max(b.hi.z, t.hi.z)};
-  }
+  for (std::uint32_t j = leaf.first + 1; j < leaf.first + leaf.count; ++j) b = box_union(b, tubelet_bounds(self->tubelets_[j]));
   *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0.0f, b.hi.x, b.hi.y, b.hi.z, 0.0f};
 }
 
 // Tests every valid lane and fills `candidate` (lanes that hit get filter_valid = −1 and their
 // tfar set to the hit, as filters expect); returns whether any lane hit.
 template <class Args>
-bool TubeletGeometry::test_lanes(const Args* args, unsigned primID, const int* valid, RTCRayN* rays, RTCHitN* hits,
-                                 HitPacket& candidate, Lanes& lanes, KernelCalls& calls) const {
+bool TubeletGeometry::test_lanes(const Args* args, unsigned primID, const int* valid, const ChainStep0* step0, unsigned k,
+                                 RTCRayN* rays, RTCHitN* hits, HitPacket& candidate, Lanes& lanes, KernelCalls& calls) const {
   const Tubelet& tb = tubelets_[primID];
   const unsigned N = args->N;
   bool any = false;
@@ -97,7 +123,6 @@ bool TubeletGeometry::test_lanes(const Args* args, unsigned primID, const int* v
     lanes.filter_valid[i] = 0;
     lanes.had_candidate[i] = false;
     if (valid[i] != -1) continue;
-    ++calls.tested;
     RayLane r = read_lane(rays, N, i);
     // Ties: a hit at the ray's tfar replaces the hit there when it comes from a lower tubelet
     // index, so that which of two tubelets meeting at one point wins does not depend on the
@@ -106,9 +131,14 @@ bool TubeletGeometry::test_lanes(const Args* args, unsigned primID, const int* v
     const bool ties_win = hits && RTCHitN_geomID(hits, N, i) == unsigned(args->geomID) && primID < RTCHitN_primID(hits, N, i) &&
                           r.tfar < std::numeric_limits<float>::infinity();
     const float tfar = r.tfar;
-    if (ties_win) r.tfar = std::nextafter(r.tfar, std::numeric_limits<float>::infinity());
+    if (ties_win) r.tfar = next_float_up(r.tfar);
     // Step 0 (float) first; the double kernel only for the rays it cannot reject.
-    if (tubelet_detail::surely_missed(tb, r.org, r.dir, r.tnear, r.tfar)) continue;
+    if (!step0) {
+      ++calls.tested;
+      if (tubelet_detail::surely_missed(tb, r.org, r.dir, r.tnear, r.tfar)) continue;
+    } else if (step0->entry[i][k] > r.tfar) {
+      continue;  // shortened by a hit on an earlier tubelet of the leaf
+    }
     ++calls.exact;
     TubeletHit h;
     if (!intersect_tubelet_exact(tb, r.org, r.dir, r.tnear, r.tfar, h)) continue;
@@ -120,6 +150,31 @@ bool TubeletGeometry::test_lanes(const Args* args, unsigned primID, const int* v
     lanes.filter_valid[i] = -1;
     lanes.had_candidate[i] = true;
     any = true;
+  }
+  return any;
+}
+
+// The chain's float reject for every valid lane, with tfar one step up (as test_lanes widens it
+// for ties), so that it drops no tubelet the exact kernel would be asked about.
+template <class Args>
+void TubeletGeometry::chain_step0(const Args* args, const int* valid, RTCRayN* rays, ChainStep0& step0,
+                                  KernelCalls& calls) const {
+  const ChainReject& chain = chains_[leaves_[args->primID].chain];
+  const unsigned N = args->N;
+  for (unsigned i = 0; i < N; ++i) {
+    step0.maybe[i] = 0;
+    if (valid[i] != -1) continue;
+    const RayLane r = read_lane(rays, N, i);
+    step0.maybe[i] = chain_maybe_hit(chain, r.org, r.dir, r.tnear, next_float_up(r.tfar), step0.entry[i]);
+    calls.tested += chain.count;
+  }
+}
+
+bool TubeletGeometry::lanes_for(const std::uint32_t* maybe, unsigned k, unsigned N, int* valid) {
+  bool any = false;
+  for (unsigned i = 0; i < N; ++i) {
+    valid[i] = (maybe[i] >> k) & 1u ? -1 : 0;
+    any |= valid[i] == -1;
   }
   return any;
 }
@@ -170,10 +225,17 @@ void TubeletGeometry::intersect(const RTCIntersectFunctionNArguments* args) {
   KernelCalls calls;
   if (self->counting_)
     for (unsigned i = 0; i < N; ++i) calls.callbacks += args->valid[i] == -1;
+  const bool chain = leaf.count > 1;
+  ChainStep0 step0;
+  if (chain) self->chain_step0(args, args->valid, rays, step0, calls);
   for (std::uint32_t j = leaf.first; j < leaf.first + leaf.count; ++j) {
+    int valid[kMaxPacket];
+    if (chain && !lanes_for(step0.maybe, j - leaf.first, N, valid)) continue;
     HitPacket candidate;
     Lanes lanes;
-    if (!self->test_lanes(args, j, args->valid, rays, hits, candidate, lanes, calls)) continue;
+    if (!self->test_lanes(args, j, chain ? valid : args->valid, chain ? &step0 : nullptr, j - leaf.first, rays, hits, candidate,
+                          lanes, calls))
+      continue;
     RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
     rtcFilterIntersection(args, &fargs);
     for (unsigned i = 0; i < N; ++i) {
@@ -196,10 +258,17 @@ void TubeletGeometry::occluded(const RTCOccludedFunctionNArguments* args) {
   for (unsigned i = 0; i < N; ++i) open += (valid[i] = args->valid[i]) == -1;
   KernelCalls calls;
   calls.callbacks = open;
+  const bool chain = leaf.count > 1;
+  ChainStep0 step0;
+  if (chain) self->chain_step0(args, valid, rays, step0, calls);
   for (std::uint32_t j = leaf.first; j < leaf.first + leaf.count && open > 0; ++j) {
+    int chain_valid[kMaxPacket];
+    if (chain && !lanes_for(step0.maybe, j - leaf.first, N, chain_valid)) continue;
     HitPacket candidate;
     Lanes lanes;
-    if (!self->test_lanes(args, j, valid, rays, nullptr, candidate, lanes, calls)) continue;
+    if (!self->test_lanes(args, j, chain ? chain_valid : valid, chain ? &step0 : nullptr, j - leaf.first, rays, nullptr,
+                          candidate, lanes, calls))
+      continue;
     RTCFilterFunctionNArguments fargs{lanes.filter_valid, args->geometryUserPtr, args->context, rays, candidate.get(), N};
     rtcFilterOcclusion(args, &fargs);
     for (unsigned i = 0; i < N; ++i) {
@@ -209,6 +278,7 @@ void TubeletGeometry::occluded(const RTCOccludedFunctionNArguments* args) {
       RTCRayN_tfar(rays, N, i) = accepted ? -std::numeric_limits<float>::infinity() : lanes.old_tfar[i];
       if (accepted) {
         valid[i] = 0;
+        if (chain) step0.maybe[i] = 0;
         --open;
       }
     }

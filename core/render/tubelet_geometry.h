@@ -9,7 +9,9 @@
 // Embree's primitives are leaves: runs of up to `leaf_tubelets` consecutive tubelets of one
 // element (a chain along its centre line), each leaf's box the union of its tubelets' boxes and
 // its callback testing them all, so that a ray pays one callback and one box per leaf where it
-// paid one per tubelet. A leaf of 1 is one primitive per tubelet.
+// paid one per tubelet. A leaf of 1 is one primitive per tubelet, its float reject scalar; a
+// leaf of several rejects for all its tubelets at once (chain_reject.h) and runs the exact
+// kernel on the ones left.
 //
 // Hit attributes: Ng is the outward normal, u the position along the tubelet's sample pair (0
 // at the first sample, 1 at the next; Tubelet::pair_position), v is 1 on a cap and 0 on the
@@ -22,30 +24,44 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/geometry/chain_reject.h"
 #include "core/geometry/tubelet.h"
 #include "core/render/embree_device.h"
 
 namespace de {
 
-inline constexpr unsigned kMaxLeafTubelets = 16;
-inline constexpr unsigned kDefaultLeafTubelets = 1;
+inline constexpr unsigned kMaxLeafTubelets = kChainLanes;
+inline constexpr unsigned kDefaultLeafTubelets = kChainLanes;
+// Tubelets chain into a leaf where its box, by surface area, is at most this share of their
+// boxes apart. A chain's test costs more than a single tubelet's (its vectors, ten cache lines
+// of frames): measured on the DNS and 20,000-DE populations and the helix (docs/decisions.md),
+// chaining only where the union saves a quarter of the area halves the DNS frame and leaves the
+// others as they were, where chaining at any saving (a ratio of 1) made them 8–16% slower.
+// Infinity chains every run of leaf_tubelets.
+inline constexpr float kChainAreaRatio = 0.75f;
 
 class TubeletGeometry {
  public:
   // Creates and commits the geometry. The tubelets are kept here: Embree calls back into them.
-  // leaf_tubelets ∈ [1, kMaxLeafTubelets].
-  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, unsigned leaf_tubelets = 1);
+  // leaf_tubelets ∈ [1, kMaxLeafTubelets], chain_area_ratio ≥ 0.
+  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, unsigned leaf_tubelets = kDefaultLeafTubelets,
+                  float chain_area_ratio = kChainAreaRatio);
   ~TubeletGeometry();
   TubeletGeometry(const TubeletGeometry&) = delete;
   TubeletGeometry& operator=(const TubeletGeometry&) = delete;
 
   RTCGeometry handle() const { return geometry_; }
   const std::vector<Tubelet>& tubelets() const { return tubelets_; }
-  // Embree's primitives: leaf l holds tubelets [first, first + count).
+  // Embree's primitives: leaf l holds tubelets [first, first + count); a leaf of several has
+  // its chain reject at chains_[chain].
   struct Leaf {
-    std::uint32_t first = 0, count = 0;
+    std::uint32_t first = 0, count = 0, chain = 0;
   };
   const std::vector<Leaf>& leaves() const { return leaves_; }
+  // What the callbacks read: tubelets, leaves and chain rejects.
+  std::size_t bytes() const {
+    return tubelets_.size() * sizeof(Tubelet) + leaves_.size() * sizeof(Leaf) + chains_.size() * sizeof(ChainReject);
+  }
   // The lowest tubelet of leaf `leaf` that holds point p (the scene's local frame, on the
   // surface included), and the position along its sample pair there.
   bool contains(unsigned leaf, const Vec3d& p, unsigned& tubelet, float& u) const;
@@ -73,11 +89,23 @@ class TubeletGeometry {
     float old_tfar[kMaxPacket];
     bool had_candidate[kMaxPacket];
   };
+  // The float reject for all tubelets of a leaf at once: per lane, maybe has bit k set if the
+  // ray may hit the leaf's k-th tubelet, and entry[k] a distance it does not hit it before.
+  struct ChainStep0 {
+    std::uint32_t maybe[kMaxPacket];
+    float entry[kMaxPacket][kChainLanes];
+  };
   // Tests tubelet `primID` against the lanes whose `valid` is −1; hits: the rays' current hits
-  // (intersection), null for occlusion.
+  // (intersection), null for occlusion. step0: null, or the chain's float reject done for the
+  // lanes already, primID its k-th tubelet; the exact kernel runs where the ray still reaches
+  // the entry.
   template <class Args>
-  bool test_lanes(const Args* args, unsigned primID, const int* valid, RTCRayN* rays, RTCHitN* hits, HitPacket& candidate,
-                  Lanes& lanes, KernelCalls& calls) const;
+  bool test_lanes(const Args* args, unsigned primID, const int* valid, const ChainStep0* step0, unsigned k, RTCRayN* rays,
+                  RTCHitN* hits, HitPacket& candidate, Lanes& lanes, KernelCalls& calls) const;
+  template <class Args>
+  void chain_step0(const Args* args, const int* valid, RTCRayN* rays, ChainStep0& step0, KernelCalls& calls) const;
+  // The lanes whose bit k of `maybe` is set; false if none.
+  static bool lanes_for(const std::uint32_t* maybe, unsigned k, unsigned N, int* valid);
 
   void add_counts(const KernelCalls& c) const;
   static void bounds(const RTCBoundsFunctionArguments* args);
@@ -85,7 +113,8 @@ class TubeletGeometry {
   static void occluded(const RTCOccludedFunctionNArguments* args);
 
   std::vector<Tubelet> tubelets_;
-  std::vector<Leaf> leaves_;  // Embree's primitives
+  std::vector<Leaf> leaves_;         // Embree's primitives
+  std::vector<ChainReject> chains_;  // one per leaf of several tubelets
   bool counting_ = false;
   mutable tbb::enumerable_thread_specific<KernelCalls> calls_;
   RTCGeometry geometry_ = nullptr;

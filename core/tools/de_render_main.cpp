@@ -240,7 +240,7 @@ int bench(const Options& o) {
     std::string name;
     std::unique_ptr<RenderScene> scene;
     double build_ms = 0;
-    std::int64_t bytes = 0;  // Embree's (BVH, buffers) and ours (tubelets)
+    std::int64_t bytes = 0;  // Embree's (BVH, buffers) and ours (tubelets, leaves, chain rejects)
     std::vector<double> ms;
     RayCounts rays;
     unsigned leaf_tubelets = 0;
@@ -258,8 +258,7 @@ int bench(const Options& o) {
     auto scene =
         std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), kind, RTC_SCENE_FLAG_NONE, build);
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const std::int64_t bytes = device.bytes_in_use() - before + std::int64_t(scene->tubelets().size() * sizeof(Tubelet)) +
-                               std::int64_t(scene->leaf_count() * sizeof(TubeletGeometry::Leaf));
+    const std::int64_t bytes = device.bytes_in_use() - before + std::int64_t(scene->tubelet_bytes());
     all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, leaf_tubelets, 0, 0, {}, {}});
   };
   // One tubelet scene per joint mode and leaf size (named "miter", or "miter/leaf8" when several

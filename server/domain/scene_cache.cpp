@@ -51,10 +51,10 @@ std::shared_ptr<const CachedScene> SceneCache::build(const std::shared_ptr<const
   settings.joints = options.joints;
   settings.closed_ends = options.closed_ends;
   out->scene = std::make_unique<RenderScene>(device_, ptrs, settings);
-  // Tubelets are stored once in our array; Embree's BVH takes about 80 bytes a primitive (its
+  // The tubelet geometry's arrays; Embree's BVH takes about 80 bytes a primitive (a leaf; its
   // memory monitor); each sample has three quantities for colouring.
   constexpr std::size_t kBvhBytesPerPrimitive = 80;
-  out->bytes = out->scene->primitive_count() * (sizeof(Tubelet) + kBvhBytesPerPrimitive) +
+  out->bytes = out->scene->tubelet_bytes() + out->scene->leaf_count() * kBvhBytesPerPrimitive +
                sizeof(SceneElement) * elements.size() +
                3 * sizeof(float) * out->scene->sample_values(SampleQuantity::sigma).size();
   out->build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -99,7 +99,7 @@ def test_bench_json_compares_leaf_sizes_per_ray_kind(run, tmp_path):
     assert out["leaf_tubelets"] == 1 and set(out["variants"]) == {"miter/leaf1", "miter/leaf8"}
     one, eight = out["variants"]["miter/leaf1"], out["variants"]["miter/leaf8"]
     assert one["primitives"] == eight["primitives"] and one["leaves"] == one["primitives"]
-    assert eight["leaves"] < one["leaves"] / 2
+    assert eight["leaves"] < one["leaves"] * 0.8  # chained where the boxes overlap
     assert one["rays_per_frame"] == eight["rays_per_frame"]
     for kind in ("primary", "shadow", "ao"):
         # A leaf of one tubelet: one kernel call per callback; a leaf of eight: more calls a callback.
@@ -120,7 +120,7 @@ def test_bench_json_compares_leaf_sizes_per_ray_kind(run, tmp_path):
     (["--demo", "helix", "-o", "x.png", "--size", "axb"], "--size"),
     (["--demo", "helix", "-o", "x.png", "--ao", "-1"], "ao samples"),
     (["--demo", "helix", "-o", "x.png", "--leaf-tubelets", "0"], "--leaf-tubelets"),
-    (["--demo", "helix", "-o", "x.png", "--leaf-tubelets", "17"], "--leaf-tubelets"),
+    (["--demo", "helix", "-o", "x.png", "--leaf-tubelets", "9"], "--leaf-tubelets"),
     (["--demo", "helix", "-o", "x.png", "--ao", "9999"], "ao samples"),
     (["--demo", "helix", "-o", "x.png", "--camera", "1,2,3"], "--camera"),
     (["--demo", "helix", "-o", "x.png", "--camera", "0,0,0,0,0,0,0,0,1,45"], "--camera"),

@@ -9,6 +9,7 @@ target_sources(de_unit_tests PRIVATE
   geometry/dee_file_test.cpp
   geometry/tubelet_test.cpp
   geometry/tubelet_intersect_test.cpp
+  geometry/chain_reject_test.cpp
   geometry/stability_test.cpp
   geometry/spatial_region_test.cpp
   demo/demo_scenes_test.cpp
@@ -20,6 +21,7 @@ target_sources(de_unit_tests PRIVATE
   render/pick_test.cpp
   render/image_io_test.cpp
   render/renderer_test.cpp
+  render/denormal_mode_test.cpp
   render/tubelet_geometry_test.cpp
   render/far_origin_test.cpp
   render/joints_test.cpp

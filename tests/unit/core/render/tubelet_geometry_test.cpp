@@ -261,12 +261,15 @@ TEST(TubeletGeometry, LeavesOfSeveralTubeletsGiveTheSameAnswers) {
   for (const JointMode m : {JointMode::gap, JointMode::miter, JointMode::round}) {
     TubeletSettings ts;
     ts.joints = m;
-    const RenderScene one(test_device(), pointers(d.elements), ts, GeometryKind::tubelets, RTC_SCENE_FLAG_NONE, {});
+    SceneBuild single_tubelets;
+    single_tubelets.leaf_tubelets = 1;
+    const RenderScene one(test_device(), pointers(d.elements), ts, GeometryKind::tubelets, RTC_SCENE_FLAG_NONE, single_tubelets);
     ASSERT_EQ(one.leaf_count(), one.primitive_count());
     const auto probes = random_probes(one.local_bounds(), 3000, test_seed() + 7);
-    for (const unsigned leaf : {2u, 5u, 8u, kMaxLeafTubelets}) {
+    for (const unsigned leaf : {2u, 5u, kMaxLeafTubelets}) {
       SceneBuild build;
       build.leaf_tubelets = leaf;
+      build.chain_area_ratio = kInf;  // every run of `leaf` tubelets, whatever their boxes
       const RenderScene chained(test_device(), pointers(d.elements), ts, GeometryKind::tubelets, RTC_SCENE_FLAG_NONE, build);
       ASSERT_EQ(chained.primitive_count(), one.primitive_count());
       EXPECT_LT(chained.leaf_count() * 3 / 2, one.leaf_count()) << "leaves of " << leaf << " hardly chain";
@@ -329,6 +332,7 @@ TEST(TubeletGeometry, FiltersSeeEveryCandidateOfALeaf) {
   std::vector<Element> elements = {u};
   SceneBuild build;
   build.leaf_tubelets = kMaxLeafTubelets;
+  build.chain_area_ratio = kInf;
   TubeletSettings ts;
   ts.subdivide = false;
   const RenderScene scene(test_device(), pointers(elements), ts, GeometryKind::tubelets, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION,
@@ -370,6 +374,36 @@ TEST(TubeletGeometry, ALeafSizeOutOfRangeIsRefused) {
   append_tubelets(e, 0, {}, tube);
   EXPECT_THROW(TubeletGeometry(test_device(), tube, 0), std::invalid_argument);
   EXPECT_THROW(TubeletGeometry(test_device(), tube, kMaxLeafTubelets + 1), std::invalid_argument);
+}
+
+// A tubelet joins its neighbour's leaf only where the union box is smaller (by surface area)
+// than the two apart by kChainAreaRatio: the pieces of a thick tube along an axis chain (four
+// to a leaf, when the leaf's box is three times a piece's); those of a thin tube along the
+// diagonal, whose union boxes would hold mostly empty space, do not; and no leaf spans two
+// elements. Without the rule, every run of eight chains.
+TEST(TubeletGeometry, LeavesChainOnlyWhereTheirBoxesOverlap) {
+  TubeletSettings ts;
+  ts.subdivide = false;
+  std::vector<Tubelet> along_axis, diagonal, two;
+  append_tubelets(straight_tube(1, 16, 2, 2, 17), 0, ts, along_axis);
+  std::vector<Vec3d> centres;
+  for (int k = 0; k < 17; ++k) centres.push_back(Vec3d{1, 1, 1} * (2.0 * k));
+  append_tubelets(
+      element_along(2, centres, std::vector<double>(17, 0.0), std::vector<double>(17, 0.2), std::vector<double>(17, 0.2)), 0, ts,
+      diagonal);
+  append_tubelets(straight_tube(3, 4, 2, 2, 5), 0, ts, two);
+  append_tubelets(straight_tube(4, 4, 2, 2, 5), 1, ts, two);
+  ASSERT_EQ(along_axis.size(), 16u);
+  ASSERT_EQ(diagonal.size(), 16u);
+  ASSERT_EQ(two.size(), 8u);
+  const TubeletGeometry thick(test_device(), along_axis), thin(test_device(), diagonal), pair(test_device(), two);
+  EXPECT_EQ(thick.leaves().size(), 4u);
+  EXPECT_EQ(thin.leaves().size(), 16u);
+  ASSERT_EQ(pair.leaves().size(), 2u);
+  EXPECT_EQ(pair.leaves()[1].first, 4u);
+  const TubeletGeometry every_run(test_device(), diagonal, kMaxLeafTubelets, kInf);
+  EXPECT_EQ(every_run.leaves().size(), 2u);
+  EXPECT_THROW(TubeletGeometry(test_device(), diagonal, kMaxLeafTubelets, std::nanf("")), std::invalid_argument);
 }
 
 TEST(TubeletGeometry, HitAttributesLocateTheHit) {

@@ -1,0 +1,115 @@
+#include "core/geometry/chain_reject.h"
+
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace de {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+namespace {
+
+float sum_of_magnitudes(const Vec3f& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); }
+
+void set_lane(ChainReject& c, unsigned k, const Tubelet& tb) {
+  const Vec3f* frame[4] = {&tb.c0, &tb.u1, &tb.u2, &tb.t};
+  float(*to[4])[kChainLanes] = {c.c0, c.u1, c.u2, c.t};
+  for (int f = 0; f < 4; ++f) {
+    to[f][0][k] = frame[f]->x;
+    to[f][1][k] = frame[f]->y;
+    to[f][2][k] = frame[f]->z;
+  }
+  c.length[k] = tb.length;
+  c.vmin[k] = tb.vmin;
+  c.vmax[k] = tb.vmax;
+  c.radius_bound[k] = tb.radius_bound;
+  c.joint_radius[k] = tb.joint.present() ? std::max(tb.joint.a, tb.joint.c) : 0.0f;
+  c.magnitude[k] =
+      sum_of_magnitudes(tb.c0) + tb.length + std::fabs(tb.vmin) + std::fabs(tb.vmax) + tb.radius_bound + tb.joint.a + tb.joint.c;
+}
+
+}  // namespace
+
+void ChainReject::append(const Tubelet& tb) {
+  if (count == 0)
+    for (unsigned k = 0; k < kChainLanes; ++k) set_lane(*this, k, tb);
+  else set_lane(*this, count, tb);
+  any_joint = any_joint || tb.joint.present();
+  ++count;
+}
+
+unsigned chain_vector_lanes() { return unsigned(hn::Lanes(hn::CappedTag<float, kChainLanes>())); }
+
+namespace {
+
+// surely_missed (tubelet_intersect.h), step by step, for the lanes [k, k + Lanes(d)), in
+// vectors of at most kWidth lanes.
+template <std::size_t kWidth>
+std::uint32_t maybe_hit(const ChainReject& c, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
+                        float entry[kChainLanes]) {
+  const hn::CappedTag<float, kWidth> d;
+  using V = hn::Vec<decltype(d)>;
+  const unsigned width = unsigned(hn::Lanes(d));
+  const V ox = hn::Set(d, org.x), oy = hn::Set(d, org.y), oz = hn::Set(d, org.z);
+  const V dx = hn::Set(d, dir.x), dy = hn::Set(d, dir.y), dz = hn::Set(d, dir.z);
+  const V org_magnitude = hn::Set(d, sum_of_magnitudes(org)), ray_tnear = hn::Set(d, tnear), ray_tfar = hn::Set(d, tfar);
+  std::uint32_t keep = 0;
+  for (unsigned k = 0; k < kChainLanes; k += width) {
+    auto load = [&](const float* lanes) { return hn::Load(d, lanes + k); };
+    auto dot = [&](const float(*axis)[kChainLanes], V x, V y, V z) {
+      return hn::MulAdd(x, load(axis[0]), hn::MulAdd(y, load(axis[1]), z * load(axis[2])));
+    };
+    // The ray in the tubelet's frame.
+    const V rx = ox - load(c.c0[0]), ry = oy - load(c.c0[1]), rz = oz - load(c.c0[2]);
+    const V hx = dot(c.u1, rx, ry, rz), hy = dot(c.u2, rx, ry, rz), f = dot(c.t, rx, ry, rz);
+    const V gx = dot(c.u1, dx, dy, dz), gy = dot(c.u2, dx, dy, dz), e = dot(c.t, dx, dy, dz);
+    const V gg = hn::MulAdd(gx, gx, gy * gy), dd = hn::MulAdd(e, e, gg);
+    const V m = hn::Set(d, 1e-5f) * (org_magnitude + load(c.magnitude) + hn::Abs(rx) + hn::Abs(ry) + hn::Abs(rz));
+    // A ray nearly along the axis is kept.
+    auto kept = hn::Not(gg > hn::Set(d, 1e-4f) * dd);
+    // So is a ray through a round joint's bounding sphere.
+    if (c.any_joint) {
+      const V hz = f - load(c.length), tj = hn::Neg(hn::MulAdd(hx, gx, hn::MulAdd(hy, gy, hz * e))) / dd;
+      const V qx = hn::MulAdd(tj, gx, hx), qy = hn::MulAdd(tj, gy, hy), qz = hn::MulAdd(tj, e, hz);
+      const V joint = load(c.joint_radius), rs = joint + m;
+      kept = hn::Or(kept, hn::And(joint > hn::Zero(d), hn::Not(hn::MulAdd(qx, qx, hn::MulAdd(qy, qy, qz * qz)) > rs * rs)));
+    }
+    // The others: the bounding cylinder's interval, padded, against the slab.
+    const V R = load(c.radius_bound) + m;
+    const V tc = hn::Neg(hn::MulAdd(hx, gx, hy * gy)) / gg;
+    const V px = hn::MulAdd(tc, gx, hx), py = hn::MulAdd(tc, gy, hy);
+    const V miss2 = R * R - hn::MulAdd(px, px, py * py);
+    const V half = hn::Sqrt(hn::ZeroIfNegative(miss2) / gg), pad = m / hn::Sqrt(dd);
+    const V t0 = hn::Max(tc - half - pad, ray_tnear - pad), t1 = hn::Min(tc + half + pad, ray_tfar + pad);
+    const V va = hn::MulAdd(t0, e, f), vb = hn::MulAdd(t1, e, f);
+    const auto missed = hn::Or(hn::Or(miss2 < hn::Zero(d), hn::Not(t0 <= t1)),
+                               hn::Or(hn::Max(va, vb) < load(c.vmin) - m, hn::Min(va, vb) > load(c.vmax) + m));
+    // surely_missed with tfar lowered to t rejects when t0 > t + pad.
+    hn::StoreU(hn::IfThenElse(kept, hn::Set(d, -std::numeric_limits<float>::infinity()), t0 - pad), d, entry + k);
+    std::uint8_t bits[8] = {};
+    hn::StoreMaskBits(d, hn::Or(kept, hn::Not(missed)), bits);
+    keep |= std::uint32_t(bits[0]) << k;
+  }
+  return keep & ((1u << c.count) - 1u);
+}
+
+}  // namespace
+
+std::uint32_t chain_maybe_hit(const ChainReject& c, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
+                              float entry[kChainLanes]) {
+  return maybe_hit<kChainLanes>(c, org, dir, tnear, tfar, entry);
+}
+
+std::uint32_t chain_maybe_hit_at_width(unsigned width, const ChainReject& c, const Vec3f& org, const Vec3f& dir, float tnear,
+                                       float tfar, float entry[kChainLanes]) {
+  switch (width) {
+    case 1: return maybe_hit<1>(c, org, dir, tnear, tfar, entry);
+    case 4: return maybe_hit<4>(c, org, dir, tnear, tfar, entry);
+    default: return maybe_hit<kChainLanes>(c, org, dir, tnear, tfar, entry);
+  }
+}
+
+}  // namespace de

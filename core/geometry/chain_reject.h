@@ -1,0 +1,48 @@
+// Step 0 of the ray–tubelet test (tubelet_intersect.h, surely_missed) for a chain of up to
+// kChainLanes tubelets at once: the float reject, lane by lane the same arithmetic and the same
+// margins, on the tubelets' frames stored side by side (one array per quantity) so that one
+// vector instruction serves every tubelet of the chain. Where the CPU has AVX2 or AVX-512 a
+// chain is one 8-lane vector; with SSE two of 4; Highway picks the widest the build targets.
+//
+// It decides nothing on its own: a lane it keeps goes to the exact double kernel, as a ray that
+// survives surely_missed does. It only has to keep every lane the exact kernel would hit
+// (tests/unit: ChainReject.*).
+#pragma once
+
+#include <cstdint>
+
+#include "core/geometry/tubelet.h"
+#include "core/util/vec3.h"
+
+namespace de {
+
+inline constexpr unsigned kChainLanes = 8;
+
+struct alignas(64) ChainReject {
+  // The frame and extent of each lane's tubelet (Tubelet's fields), the bounding cylinder's
+  // radius, the round joint's bounding sphere (0: none) and the tubelet's share of the margin.
+  float c0[3][kChainLanes], u1[3][kChainLanes], u2[3][kChainLanes], t[3][kChainLanes];
+  float length[kChainLanes], vmin[kChainLanes], vmax[kChainLanes], radius_bound[kChainLanes];
+  float joint_radius[kChainLanes], magnitude[kChainLanes];
+  std::uint32_t count = 0;  // lanes [0, count) hold tubelets; the rest copy lane 0 and are never kept
+  bool any_joint = false;   // some lane has a round joint (most chains have none: its test is skipped)
+
+  // Lane `count` becomes tubelet tb. count < kChainLanes.
+  void append(const Tubelet& tb);
+};
+
+// Bit k set: the ray may hit lane k's tubelet in (tnear, tfar); clear: it surely misses it.
+// entry[k]: for a kept lane, a distance before which the ray does not hit lane k's tubelet, so
+// that a ray shortened below it (by a hit on another tubelet) surely misses it too; −∞ where
+// the lane was kept without one (rays along the axis, through a joint's sphere).
+std::uint32_t chain_maybe_hit(const ChainReject& chain, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
+                              float entry[kChainLanes]);
+
+// The vector width the build uses for a chain (8 with AVX2 or AVX-512, 4 with SSE, 1 scalar).
+unsigned chain_vector_lanes();
+// chain_maybe_hit in vectors of at most `width` lanes (1, 4 or 8): the steps an SSE or a scalar
+// build takes, for the tests to run on any machine.
+std::uint32_t chain_maybe_hit_at_width(unsigned width, const ChainReject& chain, const Vec3f& org, const Vec3f& dir, float tnear,
+                                       float tfar, float entry[kChainLanes]);
+
+}  // namespace de
