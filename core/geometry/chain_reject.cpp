@@ -15,9 +15,9 @@ namespace {
 float sum_of_magnitudes(const Vec3f& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); }
 
 void set_lane(ChainReject& c, unsigned k, const Tubelet& tb) {
-  const Vec3f* frame[4] = {&tb.c0, &tb.u1, &tb.u2, &tb.t};
-  float(*to[4])[kChainLanes] = {c.c0, c.u1, c.u2, c.t};
-  for (int f = 0; f < 4; ++f) {
+  const Vec3f* frame[3] = {&tb.c0, &tb.u1, &tb.t};
+  float(*to[3])[kChainLanes] = {c.c0, c.u1, c.t};
+  for (int f = 0; f < 3; ++f) {
     to[f][0][k] = frame[f]->x;
     to[f][1][k] = frame[f]->y;
     to[f][2][k] = frame[f]->z;
@@ -27,8 +27,6 @@ void set_lane(ChainReject& c, unsigned k, const Tubelet& tb) {
   c.vmax[k] = tb.vmax;
   c.radius_bound[k] = tb.radius_bound;
   c.joint_radius[k] = tb.joint.present() ? std::max(tb.joint.a, tb.joint.c) : 0.0f;
-  c.magnitude[k] =
-      sum_of_magnitudes(tb.c0) + tb.length + std::fabs(tb.vmin) + std::fabs(tb.vmax) + tb.radius_bound + tb.joint.a + tb.joint.c;
 }
 
 }  // namespace
@@ -59,34 +57,39 @@ std::uint32_t maybe_hit(const ChainReject& c, const Vec3f& org, const Vec3f& dir
   std::uint32_t keep = 0;
   for (unsigned k = 0; k < kChainLanes; k += width) {
     auto load = [&](const float* lanes) { return hn::Load(d, lanes + k); };
-    auto dot = [&](const float(*axis)[kChainLanes], V x, V y, V z) {
-      return hn::MulAdd(x, load(axis[0]), hn::MulAdd(y, load(axis[1]), z * load(axis[2])));
-    };
+    auto dot = [](V x, V y, V z, V vx, V vy, V vz) { return hn::MulAdd(x, vx, hn::MulAdd(y, vy, z * vz)); };
+    // The frame, u2 = t × u1.
+    const V cx = load(c.c0[0]), cy = load(c.c0[1]), cz = load(c.c0[2]);
+    const V ax = load(c.u1[0]), ay = load(c.u1[1]), az = load(c.u1[2]);
+    const V tx = load(c.t[0]), ty = load(c.t[1]), tz = load(c.t[2]);
+    const V bx = hn::MulSub(ty, az, tz * ay), by = hn::MulSub(tz, ax, tx * az), bz = hn::MulSub(tx, ay, ty * ax);
     // The ray in the tubelet's frame.
-    const V rx = ox - load(c.c0[0]), ry = oy - load(c.c0[1]), rz = oz - load(c.c0[2]);
-    const V hx = dot(c.u1, rx, ry, rz), hy = dot(c.u2, rx, ry, rz), f = dot(c.t, rx, ry, rz);
-    const V gx = dot(c.u1, dx, dy, dz), gy = dot(c.u2, dx, dy, dz), e = dot(c.t, dx, dy, dz);
+    const V rx = ox - cx, ry = oy - cy, rz = oz - cz;
+    const V hx = dot(rx, ry, rz, ax, ay, az), hy = dot(rx, ry, rz, bx, by, bz), f = dot(rx, ry, rz, tx, ty, tz);
+    const V gx = dot(dx, dy, dz, ax, ay, az), gy = dot(dx, dy, dz, bx, by, bz), e = dot(dx, dy, dz, tx, ty, tz);
     const V gg = hn::MulAdd(gx, gx, gy * gy), dd = hn::MulAdd(e, e, gg);
-    const V m = hn::Set(d, 1e-5f) * (org_magnitude + load(c.magnitude) + hn::Abs(rx) + hn::Abs(ry) + hn::Abs(rz));
+    const V L = load(c.length), vlo = load(c.vmin), vhi = load(c.vmax), R0 = load(c.radius_bound), joint = load(c.joint_radius);
+    const V magnitude = hn::Abs(cx) + hn::Abs(cy) + hn::Abs(cz) + L + hn::Abs(vlo) + hn::Abs(vhi) + R0 + hn::Set(d, 2.0f) * joint;
+    const V m = hn::Set(d, 1e-5f) * (org_magnitude + magnitude + hn::Abs(rx) + hn::Abs(ry) + hn::Abs(rz));
     // A ray nearly along the axis is kept.
     auto kept = hn::Not(gg > hn::Set(d, 1e-4f) * dd);
     // So is a ray through a round joint's bounding sphere.
     if (c.any_joint) {
-      const V hz = f - load(c.length), tj = hn::Neg(hn::MulAdd(hx, gx, hn::MulAdd(hy, gy, hz * e))) / dd;
+      const V hz = f - L, tj = hn::Neg(hn::MulAdd(hx, gx, hn::MulAdd(hy, gy, hz * e))) / dd;
       const V qx = hn::MulAdd(tj, gx, hx), qy = hn::MulAdd(tj, gy, hy), qz = hn::MulAdd(tj, e, hz);
-      const V joint = load(c.joint_radius), rs = joint + m;
+      const V rs = joint + m;
       kept = hn::Or(kept, hn::And(joint > hn::Zero(d), hn::Not(hn::MulAdd(qx, qx, hn::MulAdd(qy, qy, qz * qz)) > rs * rs)));
     }
     // The others: the bounding cylinder's interval, padded, against the slab.
-    const V R = load(c.radius_bound) + m;
+    const V R = R0 + m;
     const V tc = hn::Neg(hn::MulAdd(hx, gx, hy * gy)) / gg;
     const V px = hn::MulAdd(tc, gx, hx), py = hn::MulAdd(tc, gy, hy);
     const V miss2 = R * R - hn::MulAdd(px, px, py * py);
     const V half = hn::Sqrt(hn::ZeroIfNegative(miss2) / gg), pad = m / hn::Sqrt(dd);
     const V t0 = hn::Max(tc - half - pad, ray_tnear - pad), t1 = hn::Min(tc + half + pad, ray_tfar + pad);
     const V va = hn::MulAdd(t0, e, f), vb = hn::MulAdd(t1, e, f);
-    const auto missed = hn::Or(hn::Or(miss2 < hn::Zero(d), hn::Not(t0 <= t1)),
-                               hn::Or(hn::Max(va, vb) < load(c.vmin) - m, hn::Min(va, vb) > load(c.vmax) + m));
+    const auto missed =
+        hn::Or(hn::Or(miss2 < hn::Zero(d), hn::Not(t0 <= t1)), hn::Or(hn::Max(va, vb) < vlo - m, hn::Min(va, vb) > vhi + m));
     // surely_missed with tfar lowered to t rejects when t0 > t + pad.
     hn::StoreU(hn::IfThenElse(kept, hn::Set(d, -std::numeric_limits<float>::infinity()), t0 - pad), d, entry + k);
     std::uint8_t bits[8] = {};

@@ -1,7 +1,8 @@
 // Step 0 of the ray–tubelet test (tubelet_intersect.h, surely_missed) for a chain of up to
-// kChainLanes tubelets at once: the float reject, lane by lane the same arithmetic and the same
-// margins, on the tubelets' frames stored side by side (one array per quantity) so that one
-// vector instruction serves every tubelet of the chain. Where the CPU has AVX2 or AVX-512 a
+// kChainLanes tubelets at once: the float reject, lane by lane the same arithmetic and margins
+// no smaller (the joint's share of the margin is 2·max(a, c) where it is a + c), on the
+// tubelets' frames stored side by side (one array per quantity) so that one vector instruction
+// serves every tubelet of the chain. Where the CPU has AVX2 or AVX-512 a
 // chain is one 8-lane vector; with SSE two of 4; Highway picks the widest the build targets.
 //
 // It decides nothing on its own: a lane it keeps goes to the exact double kernel, as a ray that
@@ -19,11 +20,12 @@ namespace de {
 inline constexpr unsigned kChainLanes = 8;
 
 struct alignas(64) ChainReject {
-  // The frame and extent of each lane's tubelet (Tubelet's fields), the bounding cylinder's
-  // radius, the round joint's bounding sphere (0: none) and the tubelet's share of the margin.
-  float c0[3][kChainLanes], u1[3][kChainLanes], u2[3][kChainLanes], t[3][kChainLanes];
+  // The frame and extent of each lane's tubelet (Tubelet's fields; u2 = t × u1 is recomputed,
+  // within a few float ulps of the stored one, far inside the margin), the bounding cylinder's
+  // radius and the round joint's bounding sphere (0: none). 7 cache lines for 8 tubelets.
+  float c0[3][kChainLanes], u1[3][kChainLanes], t[3][kChainLanes];
   float length[kChainLanes], vmin[kChainLanes], vmax[kChainLanes], radius_bound[kChainLanes];
-  float joint_radius[kChainLanes], magnitude[kChainLanes];
+  float joint_radius[kChainLanes];
   std::uint32_t count = 0;  // lanes [0, count) hold tubelets; the rest copy lane 0 and are never kept
   bool any_joint = false;   // some lane has a round joint (most chains have none: its test is skipped)
 

@@ -33,7 +33,7 @@ namespace de {
 inline constexpr unsigned kMaxLeafTubelets = kChainLanes;
 inline constexpr unsigned kDefaultLeafTubelets = kChainLanes;
 // Tubelets chain into a leaf where its box, by surface area, is at most this share of their
-// boxes apart. A chain's test costs more than a single tubelet's (its vectors, ten cache lines
+// boxes apart. A chain's test costs more than a single tubelet's (its vectors, seven cache lines
 // of frames): measured on the DNS and 20,000-DE populations and the helix (docs/decisions.md),
 // chaining only where the union saves a quarter of the area halves the DNS frame and leaves the
 // others as they were, where chaining at any saving (a ratio of 1) made them 8–16% slower.

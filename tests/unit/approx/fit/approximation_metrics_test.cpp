@@ -159,7 +159,10 @@ TEST(ApproximationMetrics, DenseCentreIsSharedAcrossApproximations) {
   const Element coarse = approximate_element(t, 1, -3, 7, a).element;
   const std::vector<Vec3d> centre = dense_centre(t, fine);
   expect_same_metrics(measure_element(t, coarse, centre), every_tubelet(t, coarse, unshortened_tubes()), "coarse");
-  EXPECT_LT(measure_element(t, fine, centre).centre_error_max, measure_element(t, coarse, centre).centre_error_max);
+  // The finer tolerance strays no farther; where the bundle is straight enough for the coarser
+  // one's samples to meet it too (some seeds), both stray alike.
+  EXPECT_LE(measure_element(t, fine, centre).centre_error_max, measure_element(t, coarse, centre).centre_error_max);
+  EXPECT_GE(fine.samples.size(), coarse.samples.size());
 }
 
 }  // namespace
