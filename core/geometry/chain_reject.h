@@ -2,8 +2,8 @@
 // kChainLanes tubelets at once: the float reject, lane by lane the same arithmetic and margins
 // no smaller (the joint's share of the margin is 2·max(a, c) where it is a + c), on the
 // tubelets' frames stored side by side (one array per quantity) so that one vector instruction
-// serves every tubelet of the chain. Where the CPU has AVX2 or AVX-512 a
-// chain is one 8-lane vector; with SSE two of 4; Highway picks the widest the build targets.
+// serves every tubelet of the chain. Where the CPU has AVX2 or AVX-512 a chain is one 8-lane
+// vector, with SSE two of 4: Highway picks the widest the build targets.
 //
 // It decides nothing on its own: a lane it keeps goes to the exact double kernel, as a ray that
 // survives surely_missed does. It only has to keep every lane the exact kernel would hit
