@@ -1,5 +1,8 @@
 #include "core/render/tubelet_geometry.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -69,9 +72,18 @@ TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet
   // within the leaf's chains; one that would enlarge it, so that rays missing both would enter
   // it and pay the leaf's test for nothing, starts a leaf of its own. Thick, overlapping
   // tubelets chain; thin ones crossing space diagonally stay apart.
+  // The boxes are computed in parallel up front: the merge below runs on one thread.
+  std::vector<Box3f> boxes(leaf_tubelets > 1 ? tubelets_.size() : 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, boxes.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) boxes[i] = tubelet_bounds(tubelets_[i]);
+  });
   Box3f leaf_box{};
   for (std::uint32_t i = 0; i < tubelets_.size(); ++i) {
-    const Box3f box = tubelet_bounds(tubelets_[i]);
+    if (boxes.empty()) {  // leaves of one: nothing to compare
+      leaves_.push_back({i, 1});
+      continue;
+    }
+    const Box3f& box = boxes[i];
     const Box3f joined = box_union(leaf_box, box);
     const bool continues = !leaves_.empty() && leaves_.back().count < leaf_tubelets &&
                            tubelets_[leaves_.back().first].element == tubelets_[i].element &&
