@@ -6,7 +6,9 @@
 //             [--joints gap|miter|round] [--open-ends] [--color-by id|length|scalar|sigma|eccentricity|curvature]
 //             [--depth out.exr] [--ids out.exr]
 //   de-render --demo helix|torus|straight|population -o out.png ...
-//   de-render --bench [FILE.dee | --demo NAME] [--joints MODE|all] [--warmup N] [--frames N] [--repeats N] [--json]
+//   de-render --bench [FILE.dee | --demo NAME] [--joints MODE|all] [--leaf-tubelets N,N] [--warmup N] [--frames N]
+//             [--repeats N] [--plain] [--json]
+#include <sys/resource.h>
 #include <tbb/info.h>
 
 #include <algorithm>
@@ -37,7 +39,7 @@ using namespace de;
 struct Options {
   std::string file, demo, output, depth, ids, elements = "all", size = "1024x768", camera = "fit";
   std::string color_by = "id", geometry = "tubelets", subsampling = "420", joints{joint_mode_name(kDefaultJoints)};
-  bool shadows = false, open_ends = false, bench = false, json = false, no_packets = false;
+  bool shadows = false, open_ends = false, bench = false, json = false, no_packets = false, plain = false;
   int ao = 0, accumulate = 1, quality = 90, warmup = 100, frames = 100, repeats = 10;
   std::string build_quality = "high";
   std::vector<unsigned> leaf_tubelets{kDefaultLeafTubelets};
@@ -165,6 +167,7 @@ RenderSettings render_settings(const Options& o) {
 }
 
 int render(const Options& o) {
+  if (o.plain || o.json) usage_error(std::string(o.plain ? "--plain" : "--json") + " is for --bench");
   if (o.output.empty()) usage_error("-o OUT is required (the format follows the extension)");
   if (const std::string bad = check_image_path(o.output); !bad.empty()) usage_error("-o: " + bad);
   // Every output is checked before any is written, so a bad one leaves no other behind.
@@ -214,6 +217,13 @@ int render(const Options& o) {
   return 0;
 }
 
+// The process's peak resident memory so far (every scene of the benchmark at once).
+std::int64_t peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return std::int64_t(u.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
 // One timed run of the paper's protocol on a scene: the mean ms per frame of a full orbit.
 double orbit_ms_per_frame(const RenderScene& scene, const Camera& start, const RenderSettings& s, int frames, Framebuffer& fb,
                           RayCounts& counts) {
@@ -240,8 +250,8 @@ int bench(const Options& o) {
     std::string name;
     std::unique_ptr<RenderScene> scene;
     double build_ms = 0;
-    std::int64_t bytes = 0;  // Embree's (BVH, buffers) and ours (tubelets, leaves, chain rejects)
-    std::vector<double> ms;
+    std::int64_t bytes = 0;            // Embree's (BVH, buffers) and ours (tubelets, leaves, chain rejects)
+    std::vector<double> ms, plain_ms;  // per orbit: the paper's protocol, and without shadows and AO
     RayCounts rays;
     unsigned leaf_tubelets = 0;
     double kernel_calls_per_hit = 0;
@@ -259,7 +269,7 @@ int bench(const Options& o) {
         std::make_unique<RenderScene>(device, pointers(elements), tubelet_settings(o, m), kind, RTC_SCENE_FLAG_NONE, build);
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t bytes = device.bytes_in_use() - before + std::int64_t(scene->tubelet_bytes());
-    all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, leaf_tubelets, 0, 0, {}, {}});
+    all.push_back({std::move(name), std::move(scene), build_ms, bytes, {}, {}, {}, leaf_tubelets, 0, 0, {}, {}});
   };
   // One tubelet scene per joint mode and leaf size (named "miter", or "miter/leaf8" when several
   // leaf sizes are compared), then the native curves.
@@ -275,8 +285,14 @@ int bench(const Options& o) {
   RayCounts scratch;
   for (int i = 0; i < o.warmup; ++i)
     for (Contender& c : all) orbit_ms_per_frame(*c.scene, orbit(start, double(i)), settings, 1, fb, scratch);
+  RenderSettings plain = settings;  // primary rays only
+  plain.shadows = false;
+  plain.ao_samples = 0;
   for (int r = 0; r < o.repeats; ++r)  // interleaved, so all see the same machine state
-    for (Contender& c : all) c.ms.push_back(orbit_ms_per_frame(*c.scene, start, settings, o.frames, fb, c.rays));
+    for (Contender& c : all) {
+      c.ms.push_back(orbit_ms_per_frame(*c.scene, start, settings, o.frames, fb, c.rays));
+      if (o.plain) c.plain_ms.push_back(orbit_ms_per_frame(*c.scene, start, plain, o.frames, fb, scratch));
+    }
   // Kernel calls per primary hit, counted in one more orbit outside the timed ones (all rays:
   // primary, shadow and AO); then per ray kind, from orbits with primary rays only, with
   // shadows and with AO (the primary rays are the same in each, so the differences are the
@@ -294,11 +310,11 @@ int bench(const Options& o) {
     const TubeletGeometry::KernelCalls calls = counted_orbit(settings, counted);
     c.kernel_calls_per_hit = counted.hits ? double(calls.tested) / double(counted.hits) : 0;
     c.exact_share = calls.tested ? double(calls.exact) / double(calls.tested) : 0;
-    RenderSettings primary_only = settings, with_shadows = settings, with_ao = settings;
-    primary_only.shadows = with_ao.shadows = false;
-    primary_only.ao_samples = with_shadows.ao_samples = 0;
+    RenderSettings with_shadows = settings, with_ao = settings;
+    with_ao.shadows = false;
+    with_shadows.ao_samples = 0;
     RayCounts rp, rs, ra;
-    const TubeletGeometry::KernelCalls p0 = counted_orbit(primary_only, rp), s0 = counted_orbit(with_shadows, rs),
+    const TubeletGeometry::KernelCalls p0 = counted_orbit(plain, rp), s0 = counted_orbit(with_shadows, rs),
                                        a0 = counted_orbit(with_ao, ra);
     auto per = [](double count, std::uint64_t rays) { return rays ? count / double(rays) : 0.0; };
     c.callbacks_per_ray = {per(double(p0.callbacks), rp.primary), per(double(s0.callbacks) - double(p0.callbacks), rs.shadow),
@@ -323,6 +339,10 @@ int bench(const Options& o) {
           {"primary_hits", c.rays.hits / o.frames},
           {"shadow", c.rays.shadow / o.frames},
           {"ao", c.rays.ao / o.frames}}}};
+    if (o.plain) {
+      j["plain_ms_per_frame_median"] = median(c.plain_ms);
+      j["plain_ms_per_frame_repeats"] = c.plain_ms;
+    }
     if (c.scene->kind() == GeometryKind::tubelets) {
       j["kernel_calls_per_hit_pixel"] = c.kernel_calls_per_hit;
       j["float_fallback_share"] = c.exact_share;
@@ -352,7 +372,11 @@ int bench(const Options& o) {
                      {"leaf_tubelets", o.leaf_tubelets.front()},
                      {"tubelets", entry(tubes)},
                      {"round_curves", entry(all.back())},
-                     {"ratio_tubelets_to_curves", median(tubes.ms) / cm}};
+                     {"ratio_tubelets_to_curves", median(tubes.ms) / cm},
+                     {"plain", o.plain},
+                     {"peak_rss_bytes", peak_rss_bytes()}};
+  const double plain_cm = o.plain ? median(all.back().plain_ms) : 0;
+  if (o.plain) out["plain_ratio_tubelets_to_curves"] = median(tubes.plain_ms) / plain_cm;
   if (all.size() > 2) {
     // Each tubelet scene (joint mode, leaf size) beside the others, same run, same rays; the
     // first is the one "tubelets" gives (gap, the paper's, with --joints all).
@@ -362,6 +386,7 @@ int bench(const Options& o) {
       nlohmann::json e = entry(all[i]);
       e["ratio_to_first"] = median(all[i].ms) / first_ms;
       e["ratio_to_curves"] = median(all[i].ms) / cm;
+      if (o.plain) e["plain_ratio_to_curves"] = median(all[i].plain_ms) / plain_cm;
       variants[all[i].name] = e;
     }
     out["first_variant"] = all.front().name;
@@ -384,6 +409,9 @@ int bench(const Options& o) {
             "%.2f / %.2f / %.2f callbacks, %.2f / %.2f / %.2f kernel calls",
             c.kernel_calls_per_hit, 100 * c.exact_share, c.callbacks_per_ray[0], c.callbacks_per_ray[1], c.callbacks_per_ray[2],
             c.kernel_calls_per_ray[0], c.kernel_calls_per_ray[1], c.kernel_calls_per_ray[2]);
+      if (o.plain)
+        std::printf("; without shadows and AO: median %.2f ms/frame, ratio to curves %.2f", median(c.plain_ms),
+                    median(c.plain_ms) / plain_cm);
       std::printf("\n");
     }
   }
@@ -427,6 +455,7 @@ int main(int argc, char** argv) {
   app.add_option("--frames", o.frames, "bench: frames per orbit");
   app.add_option("--repeats", o.repeats, "bench: orbits");
   app.add_flag("--json", o.json, "bench: one JSON object");
+  app.add_flag("--plain", o.plain, "bench: also time each orbit without shadows and AO (primary rays only)");
   return run_cli(app, argc, argv, "de-render FILE.dee|--demo NAME -o OUT [options]", [&] {
     if (o.file.empty() == o.demo.empty()) usage_error("give either a .dee FILE or --demo NAME");
     check_distinct_files({{"the .dee file", o.file}, {"-o", o.output}, {"--depth", o.depth}, {"--ids", o.ids}});

@@ -110,10 +110,27 @@ def test_bench_json_compares_leaf_sizes_per_ray_kind(run, tmp_path):
     assert render.returncode != 0 and "--leaf-tubelets" in render.stderr
 
 
+def test_bench_times_orbits_without_shadows_and_ao_on_request(run):
+    """--plain times each orbit again with primary rays only, beside the paper's protocol."""
+    res = run("de-render", "--bench", "--demo", "population", "--size", "48x36", "--warmup", 0, "--frames", 2,
+              "--repeats", 2, "--json", "--plain")
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["plain"] and out["peak_rss_bytes"] > 0
+    for kind in ("tubelets", "round_curves"):
+        assert len(out[kind]["plain_ms_per_frame_repeats"]) == 2 and out[kind]["plain_ms_per_frame_median"] > 0
+    assert out["plain_ratio_tubelets_to_curves"] == pytest.approx(
+        out["tubelets"]["plain_ms_per_frame_median"] / out["round_curves"]["plain_ms_per_frame_median"])
+    without = json.loads(run("de-render", "--bench", "--demo", "helix", "--size", "32x24", "--warmup", 0, "--frames", 1,
+                             "--repeats", 1, "--json").stdout)
+    assert not without["plain"] and "plain_ms_per_frame_median" not in without["tubelets"]
+
+
 @pytest.mark.parametrize("args, message", [
     ([], "either a .dee FILE or --demo"),
     (["--demo", "nope", "-o", "x.png"], "nope"),
     (["--demo", "helix"], "-o OUT is required"),
+    (["--demo", "helix", "-o", "x.png", "--plain"], "--plain is for --bench"),
     (["--demo", "helix", "-o", "x.bmp"], "extension"),
     (["--demo", "helix", "-o", "x.png", "--size", "0x10"], "--size"),
     (["--demo", "helix", "-o", "x.png", "--size", "100000x100000"], "--size"),
