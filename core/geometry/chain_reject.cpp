@@ -14,9 +14,10 @@ namespace {
 
 float sum_of_magnitudes(const Vec3f& v) { return std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z); }
 
-void set_lane(ChainReject& c, unsigned k, const Tubelet& tb) {
+template <unsigned kLanes>
+void set_lane(ChainReject<kLanes>& c, unsigned k, const Tubelet& tb) {
   const Vec3f* frame[3] = {&tb.c0, &tb.u1, &tb.t};
-  float(*to[3])[kChainLanes] = {c.c0, c.u1, c.t};
+  float(*to[3])[kLanes] = {c.c0, c.u1, c.t};
   for (int f = 0; f < 3; ++f) {
     to[f][0][k] = frame[f]->x;
     to[f][1][k] = frame[f]->y;
@@ -31,31 +32,30 @@ void set_lane(ChainReject& c, unsigned k, const Tubelet& tb) {
 
 }  // namespace
 
-void ChainReject::append(const Tubelet& tb) {
-  if (count == 0)
-    for (unsigned k = 0; k < kChainLanes; ++k) set_lane(*this, k, tb);
-  else set_lane(*this, count, tb);
-  any_joint = any_joint || tb.joint.present();
-  ++count;
+template <unsigned kLanes>
+void ChainReject<kLanes>::set(unsigned k, const Tubelet& tb) {
+  if (k == 0)
+    for (unsigned j = 0; j < kLanes; ++j) set_lane(*this, j, tb);
+  else set_lane(*this, k, tb);
 }
 
 unsigned chain_vector_lanes() { return unsigned(hn::Lanes(hn::CappedTag<float, kChainLanes>())); }
 
 namespace {
 
-// surely_missed (tubelet_intersect.h), step by step, for the lanes [k, k + Lanes(d)), in
-// vectors of at most kWidth lanes.
-template <std::size_t kWidth>
-std::uint32_t maybe_hit(const ChainReject& c, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                        float entry[kChainLanes]) {
-  const hn::CappedTag<float, kWidth> d;
+// surely_missed (tubelet_intersect.h), step by step, for the chain's lanes in vectors of at
+// most kWidth lanes.
+template <std::size_t kWidth, unsigned kLanes>
+std::uint32_t maybe_hit(const ChainReject<kLanes>& c, unsigned count, bool any_joint, const Vec3f& org, const Vec3f& dir,
+                        float tnear, float tfar, float entry[kChainLanes]) {
+  const hn::CappedTag<float, std::min<std::size_t>(kWidth, kLanes)> d;
   using V = hn::Vec<decltype(d)>;
   const unsigned width = unsigned(hn::Lanes(d));
   const V ox = hn::Set(d, org.x), oy = hn::Set(d, org.y), oz = hn::Set(d, org.z);
   const V dx = hn::Set(d, dir.x), dy = hn::Set(d, dir.y), dz = hn::Set(d, dir.z);
   const V org_magnitude = hn::Set(d, sum_of_magnitudes(org)), ray_tnear = hn::Set(d, tnear), ray_tfar = hn::Set(d, tfar);
   std::uint32_t keep = 0;
-  for (unsigned k = 0; k < kChainLanes; k += width) {
+  for (unsigned k = 0; k < kLanes; k += width) {
     auto load = [&](const float* lanes) { return hn::Load(d, lanes + k); };
     auto dot = [](V x, V y, V z, V vx, V vy, V vz) { return hn::MulAdd(x, vx, hn::MulAdd(y, vy, z * vz)); };
     // The frame, u2 = t × u1.
@@ -74,7 +74,7 @@ std::uint32_t maybe_hit(const ChainReject& c, const Vec3f& org, const Vec3f& dir
     // A ray nearly along the axis is kept.
     auto kept = hn::Not(gg > hn::Set(d, 1e-4f) * dd);
     // So is a ray through a round joint's bounding sphere.
-    if (c.any_joint) {
+    if (any_joint) {
       const V hz = f - L, tj = hn::Neg(hn::MulAdd(hx, gx, hn::MulAdd(hy, gy, hz * e))) / dd;
       const V qx = hn::MulAdd(tj, gx, hx), qy = hn::MulAdd(tj, gy, hy), qz = hn::MulAdd(tj, e, hz);
       const V rs = joint + m;
@@ -96,23 +96,36 @@ std::uint32_t maybe_hit(const ChainReject& c, const Vec3f& org, const Vec3f& dir
     hn::StoreMaskBits(d, hn::Or(kept, hn::Not(missed)), bits);
     keep |= std::uint32_t(bits[0]) << k;
   }
-  return keep & ((1u << c.count) - 1u);
+  return keep & ((1u << count) - 1u);
 }
 
 }  // namespace
 
-std::uint32_t chain_maybe_hit(const ChainReject& c, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                              float entry[kChainLanes]) {
-  return maybe_hit<kChainLanes>(c, org, dir, tnear, tfar, entry);
+template <unsigned kLanes>
+std::uint32_t chain_maybe_hit(const ChainReject<kLanes>& c, unsigned count, bool any_joint, const Vec3f& org, const Vec3f& dir,
+                              float tnear, float tfar, float entry[kChainLanes]) {
+  return maybe_hit<kLanes>(c, count, any_joint, org, dir, tnear, tfar, entry);
 }
 
-std::uint32_t chain_maybe_hit_at_width(unsigned width, const ChainReject& c, const Vec3f& org, const Vec3f& dir, float tnear,
-                                       float tfar, float entry[kChainLanes]) {
+template <unsigned kLanes>
+std::uint32_t chain_maybe_hit_at_width(unsigned width, const ChainReject<kLanes>& c, unsigned count, bool any_joint,
+                                       const Vec3f& org, const Vec3f& dir, float tnear, float tfar, float entry[kChainLanes]) {
   switch (width) {
-    case 1: return maybe_hit<1>(c, org, dir, tnear, tfar, entry);
-    case 4: return maybe_hit<4>(c, org, dir, tnear, tfar, entry);
-    default: return maybe_hit<kChainLanes>(c, org, dir, tnear, tfar, entry);
+    case 1: return maybe_hit<1>(c, count, any_joint, org, dir, tnear, tfar, entry);
+    case 4: return maybe_hit<4>(c, count, any_joint, org, dir, tnear, tfar, entry);
+    default: return maybe_hit<kChainLanes>(c, count, any_joint, org, dir, tnear, tfar, entry);
   }
 }
+
+template struct ChainReject<kChainLanes>;
+template struct ChainReject<kShortChainLanes>;
+template std::uint32_t chain_maybe_hit(const ChainReject<kChainLanes>&, unsigned, bool, const Vec3f&, const Vec3f&, float, float,
+                                       float*);
+template std::uint32_t chain_maybe_hit(const ChainReject<kShortChainLanes>&, unsigned, bool, const Vec3f&, const Vec3f&, float,
+                                       float, float*);
+template std::uint32_t chain_maybe_hit_at_width(unsigned, const ChainReject<kChainLanes>&, unsigned, bool, const Vec3f&,
+                                                const Vec3f&, float, float, float*);
+template std::uint32_t chain_maybe_hit_at_width(unsigned, const ChainReject<kShortChainLanes>&, unsigned, bool, const Vec3f&,
+                                                const Vec3f&, float, float, float*);
 
 }  // namespace de

@@ -17,34 +17,48 @@
 
 namespace de {
 
-inline constexpr unsigned kChainLanes = 8;
+inline constexpr unsigned kChainLanes = 8;  // the longest chain: one vector with AVX2 or AVX-512
+// Chains of up to this many are held in blocks of this many lanes, half the bytes: most chains
+// of a population of thin elements are that short.
+inline constexpr unsigned kShortChainLanes = 4;
 
-struct alignas(64) ChainReject {
+template <unsigned kLanes>
+struct alignas(8 * kLanes) ChainReject {
+  static_assert(kLanes == kChainLanes || kLanes == kShortChainLanes);
   // The frame and extent of each lane's tubelet (Tubelet's fields; u2 = t × u1 is recomputed,
   // within a few float ulps of the stored one, far inside the margin), the bounding cylinder's
-  // radius and the round joint's bounding sphere (0: none). 7 cache lines for 8 tubelets.
-  float c0[3][kChainLanes], u1[3][kChainLanes], t[3][kChainLanes];
-  float length[kChainLanes], vmin[kChainLanes], vmax[kChainLanes], radius_bound[kChainLanes];
-  float joint_radius[kChainLanes];
-  std::uint32_t count = 0;  // lanes [0, count) hold tubelets; the rest copy lane 0 and are never kept
-  bool any_joint = false;   // some lane has a round joint (most chains have none: its test is skipped)
+  // radius and the round joint's bounding sphere (0: none). 14 floats a lane: 448 bytes (7
+  // cache lines) for 8 lanes, 224 for 4. How many lanes hold tubelets, and whether any has a
+  // round joint, the caller keeps (a leaf knows).
+  float c0[3][kLanes], u1[3][kLanes], t[3][kLanes];
+  float length[kLanes], vmin[kLanes], vmax[kLanes], radius_bound[kLanes];
+  float joint_radius[kLanes];
 
-  // Lane `count` becomes tubelet tb. count < kChainLanes.
-  void append(const Tubelet& tb);
+  // Lane k becomes tubelet tb; lane 0 also fills the lanes past the chain's (so that they hold
+  // numbers; they are never kept).
+  void set(unsigned k, const Tubelet& tb);
 };
 
-// Bit k set: the ray may hit lane k's tubelet in (tnear, tfar); clear: it surely misses it.
+// For the chain of `count` tubelets in lanes [0, count) (any_joint: some has a round joint; most
+// chains have none, and their joint test is skipped):
+// bit k set: the ray may hit lane k's tubelet in (tnear, tfar); clear: it surely misses it.
 // entry[k]: for a kept lane, a distance before which the ray does not hit lane k's tubelet, so
 // that a ray shortened below it (by a hit on another tubelet) surely misses it too; −∞ where
-// the lane was kept without one (rays along the axis, through a joint's sphere).
-std::uint32_t chain_maybe_hit(const ChainReject& chain, const Vec3f& org, const Vec3f& dir, float tnear, float tfar,
-                              float entry[kChainLanes]);
+// the lane was kept without one (rays along the axis, through a joint's sphere). Lanes past
+// the block's are left alone.
+template <unsigned kLanes>
+std::uint32_t chain_maybe_hit(const ChainReject<kLanes>& chain, unsigned count, bool any_joint, const Vec3f& org,
+                              const Vec3f& dir, float tnear, float tfar, float entry[kChainLanes]);
 
-// The vector width the build uses for a chain (8 with AVX2 or AVX-512, 4 with SSE, 1 scalar).
+// The vector width the build uses for a chain of 8 (8 with AVX2 or AVX-512, 4 with SSE, 1 scalar).
 unsigned chain_vector_lanes();
 // chain_maybe_hit in vectors of at most `width` lanes (1, 4 or 8): the steps an SSE or a scalar
 // build takes, for the tests to run on any machine.
-std::uint32_t chain_maybe_hit_at_width(unsigned width, const ChainReject& chain, const Vec3f& org, const Vec3f& dir, float tnear,
-                                       float tfar, float entry[kChainLanes]);
+template <unsigned kLanes>
+std::uint32_t chain_maybe_hit_at_width(unsigned width, const ChainReject<kLanes>& chain, unsigned count, bool any_joint,
+                                       const Vec3f& org, const Vec3f& dir, float tnear, float tfar, float entry[kChainLanes]);
+
+extern template struct ChainReject<kChainLanes>;
+extern template struct ChainReject<kShortChainLanes>;
 
 }  // namespace de

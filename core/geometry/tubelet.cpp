@@ -383,18 +383,30 @@ void append_tubelets(const Element& e, std::uint32_t element_index, const Tubele
 
 namespace {
 
-// max {c·w : wᵀ M w ≤ 1, side·(k·w) ≥ 0}: a linear function over half an ellipse cut through its
-// centre. At the ellipse's own maximiser if that lies in the half, else at an end of the chord.
-double half_ellipse_max(const Sym2<double>& m, double cx, double cy, double kx, double ky, double side) {
-  const Sym2<double> inv = m.inverse();
-  const double norm = std::sqrt(std::max(0.0, inv.quad(cx, cy)));
-  if (norm > 0) {
-    const double wx = (inv.a * cx + inv.b * cy) / norm, wy = (inv.b * cx + inv.c * cy) / norm;
-    if (side * (kx * wx + ky * wy) >= 0) return norm;
+// max {c·w : wᵀ M w ≤ 1, side·(k·w) ≥ 0} over one end section M: a linear function over half
+// an ellipse cut through its centre, for the twelve directions c a wedge's box asks about. What
+// depends on M and k alone (the dual form, the chord's end) is set up once.
+class HalfEllipse {
+ public:
+  HalfEllipse(const Sym2<double>& m, double kx, double ky, double side) : inv_(m.inverse()), kx_(side * kx), ky_(side * ky) {
+    // The chord the cut leaves: ±p, p along (−k_y, k_x) on the ellipse.
+    const double dx = -ky, dy = kx, len = std::sqrt(m.quad(dx, dy));
+    px_ = dx / len;
+    py_ = dy / len;
   }
-  const double dx = -ky, dy = kx, len = std::sqrt(m.quad(dx, dy));
-  return std::fabs(cx * dx + cy * dy) / len;
-}
+  // At the ellipse's own maximiser M⁻¹c / |c|_{M⁻¹} if that lies in the half, else at an end of
+  // the chord.
+  double max(double cx, double cy) const {
+    const double norm = std::sqrt(std::max(0.0, inv_.quad(cx, cy)));
+    const double ax = inv_.a * cx + inv_.b * cy, ay = inv_.b * cx + inv_.c * cy;  // norm · the maximiser
+    if (norm > 0 && kx_ * ax + ky_ * ay >= 0) return norm;
+    return std::fabs(cx * px_ + cy * py_);
+  }
+
+ private:
+  Sym2<double> inv_;
+  double kx_, ky_, px_ = 0, py_ = 0;
+};
 
 // The box of a wedge: the part of a tubelet beyond v = 0 (at_start) or v = L, where its end
 // section is held constant up to a tilted plane through the axis there. It lies on the side of
@@ -402,9 +414,9 @@ double half_ellipse_max(const Sym2<double>& m, double cx, double cy, double kx, 
 // v = 0 (or L) and the same half projected along the axis onto the tilted plane.
 void wedge_box(const Tubelet& tb, bool at_start, Vec3d& lo, Vec3d& hi) {
   const ClipPlane& p = at_start ? tb.start : tb.end;
-  const Sym2<double> m = sym2_cast<double>(at_start ? tb.m0 : tb.m1);
   const double face = at_start ? 0.0 : double(tb.length);
   const double side = at_start ? -1 : 1;  // the half where the plane lies beyond the face
+  const HalfEllipse half(sym2_cast<double>(at_start ? tb.m0 : tb.m1), p.tilt_x, p.tilt_y, side);
   const Vec3d c0(tb.c0), u1(tb.u1), u2(tb.u2), t(tb.t);
   for (int j = 0; j < 3; ++j) {
     double l = HUGE_VAL, h = -HUGE_VAL;
@@ -413,8 +425,8 @@ void wedge_box(const Tubelet& tb, bool at_start, Vec3d& lo, Vec3d& hi) {
     const double tilt_x = u1[j] + t[j] * p.tilt_x, tilt_y = u2[j] + t[j] * p.tilt_y;
     for (const auto& [cx, cy, base] :
          {std::tuple{flat_x, flat_y, face * t[j]}, std::tuple{tilt_x, tilt_y, double(p.offset) * t[j]}}) {
-      h = std::max(h, base + half_ellipse_max(m, cx, cy, p.tilt_x, p.tilt_y, side));
-      l = std::min(l, base - half_ellipse_max(m, -cx, -cy, p.tilt_x, p.tilt_y, side));
+      h = std::max(h, base + half.max(cx, cy));
+      l = std::min(l, base - half.max(-cx, -cy));
     }
     lo = {j == 0 ? c0.x + l : lo.x, j == 1 ? c0.y + l : lo.y, j == 2 ? c0.z + l : lo.z};
     hi = {j == 0 ? c0.x + h : hi.x, j == 1 ? c0.y + h : hi.y, j == 2 ? c0.z + h : hi.z};

@@ -8,7 +8,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 find_package(libjpeg-turbo REQUIRED)
 de_library(de_render
-  SOURCES embree_device.cpp tubelet_geometry.cpp round_curve_geometry.cpp render_scene.cpp image_format.cpp
+  SOURCES embree_device.cpp tubelet_array.cpp tubelet_geometry.cpp round_curve_geometry.cpp render_scene.cpp image_format.cpp
           camera.cpp framebuffer.cpp element_colors.cpp renderer.cpp pick.cpp image_io.cpp
   USES de_geometry
   PUBLIC embree TBB::tbb

@@ -26,9 +26,8 @@ Vec3d frame_origin(const std::vector<const Element*>& elements) {
 }
 
 // Every element's tubelets, in element order (the same array as one element after another on
-// one thread), built in parallel over blocks of elements.
-std::vector<Tubelet> build_tubelets(const std::vector<const Element*>& elements, const TubeletSettings& settings,
-                                    const Vec3d& origin) {
+// one thread), built in parallel over blocks of elements and gathered in parallel.
+TubeletArray build_tubelets(const std::vector<const Element*>& elements, const TubeletSettings& settings, const Vec3d& origin) {
   constexpr std::size_t kBlock = 64;
   const std::size_t blocks = (elements.size() + kBlock - 1) / kBlock;
   std::vector<std::vector<Tubelet>> parts(blocks);
@@ -36,15 +35,7 @@ std::vector<Tubelet> build_tubelets(const std::vector<const Element*>& elements,
     for (std::size_t i = b * kBlock; i < std::min(elements.size(), (b + 1) * kBlock); ++i)
       append_tubelets(*elements[i], std::uint32_t(i), settings, parts[b], origin);
   });
-  std::size_t total = 0;
-  for (const auto& p : parts) total += p.size();
-  std::vector<Tubelet> out;
-  out.reserve(total);
-  for (auto& p : parts) {
-    out.insert(out.end(), p.begin(), p.end());
-    std::vector<Tubelet>().swap(p);
-  }
-  return out;
+  return TubeletArray::gather(parts);
 }
 
 }  // namespace
@@ -73,7 +64,7 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
   rtcSetSceneFlags(scene_, flags);
   rtcSetSceneBuildQuality(scene_, build.quality);
   if (kind == GeometryKind::tubelets) {
-    std::vector<Tubelet> tubelets = build_tubelets(elements, settings, origin_);
+    TubeletArray tubelets = build_tubelets(elements, settings, origin_);
     if (!tubelets.empty()) {
       tubelets_ = std::make_unique<TubeletGeometry>(device, std::move(tubelets), build.leaf_tubelets, build.chain_area_ratio);
       rtcAttachGeometry(scene_, tubelets_->handle());
@@ -84,6 +75,7 @@ RenderScene::RenderScene(const EmbreeDevice& device, const std::vector<const Ele
   }
   rtcCommitScene(scene_);
   device.check("building the scene's BVH");
+  if (tubelets_) tubelets_->scene_built();
 
   RTCBounds b;
   rtcGetSceneBounds(scene_, &b);
@@ -171,9 +163,6 @@ void RenderScene::reset_kernel_calls() const {
 
 std::size_t RenderScene::tubelet_bytes() const { return tubelets_ ? tubelets_->bytes() : 0; }
 
-const std::vector<Tubelet>& RenderScene::tubelets() const {
-  static const std::vector<Tubelet> none;
-  return tubelets_ ? tubelets_->tubelets() : none;
-}
+std::span<const Tubelet> RenderScene::tubelets() const { return tubelets_ ? tubelets_->tubelets() : std::span<const Tubelet>(); }
 
 }  // namespace de

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "core/geometry/tubelet.h"
@@ -86,7 +87,7 @@ class RenderScene {
   // Offset for rays leaving a surface (shadow and AO rays): relative to the scene's size.
   float ray_epsilon() const { return epsilon_; }
   // The tubelets, when kind() is tubelets (empty otherwise).
-  const std::vector<Tubelet>& tubelets() const;
+  std::span<const Tubelet> tubelets() const;
   // Bytes the tubelet geometry holds for Embree's callbacks (tubelets, leaves, chain rejects);
   // Embree's own (BVH, buffers) are EmbreeDevice::bytes_in_use.
   std::size_t tubelet_bytes() const;

@@ -59,7 +59,7 @@ void copy_hit_lane(RTCHitN* to, RTCHitN* from, unsigned N, unsigned i) {
 
 }  // namespace
 
-TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, unsigned leaf_tubelets,
+TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, TubeletArray tubelets, unsigned leaf_tubelets,
                                  float chain_area_ratio)
     : tubelets_(std::move(tubelets)) {
   if (leaf_tubelets < 1 || leaf_tubelets > kMaxLeafTubelets)
@@ -72,36 +72,50 @@ TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet
   // within the leaf's chains; one that would enlarge it, so that rays missing both would enter
   // it and pay the leaf's test for nothing, starts a leaf of its own. Thick, overlapping
   // tubelets chain; thin ones crossing space diagonally stay apart.
-  // The boxes are computed in parallel up front: the merge below runs on one thread.
-  std::vector<Box3f> boxes(leaf_tubelets > 1 ? tubelets_.size() : 0);
+  // Every tubelet's box is computed once, in parallel up front (the merge below runs on one
+  // thread); the leaves' boxes are held for Embree's bounds callback until the scene is built.
+  std::vector<Box3f> boxes(tubelets_.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, boxes.size()), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) boxes[i] = tubelet_bounds(tubelets_[i]);
   });
-  Box3f leaf_box{};
-  for (std::uint32_t i = 0; i < tubelets_.size(); ++i) {
-    if (boxes.empty()) {  // leaves of one: nothing to compare
-      leaves_.push_back({i, 1});
-      continue;
+  if (leaf_tubelets == 1) {  // leaves of one: nothing to compare
+    leaves_.resize(tubelets_.size());
+    for (std::uint32_t i = 0; i < tubelets_.size(); ++i) leaves_[i] = {i, 1};
+    leaf_boxes_ = std::move(boxes);
+  } else {
+    for (std::uint32_t i = 0; i < tubelets_.size(); ++i) {
+      const Box3f& box = boxes[i];
+      const bool continues = !leaves_.empty() && leaves_.back().count < leaf_tubelets &&
+                             tubelets_[leaves_.back().first].element == tubelets_[i].element &&
+                             surface_area(box_union(leaf_boxes_.back(), box)) <=
+                                 chain_area_ratio * (surface_area(leaf_boxes_.back()) + surface_area(box));
+      if (continues) {
+        ++leaves_.back().count;
+        leaf_boxes_.back() = box_union(leaf_boxes_.back(), box);
+      } else {
+        leaves_.push_back({i, 1});
+        leaf_boxes_.push_back(box);
+      }
     }
-    const Box3f& box = boxes[i];
-    const Box3f joined = box_union(leaf_box, box);
-    const bool continues = !leaves_.empty() && leaves_.back().count < leaf_tubelets &&
-                           tubelets_[leaves_.back().first].element == tubelets_[i].element &&
-                           surface_area(joined) <= chain_area_ratio * (surface_area(leaf_box) + surface_area(box));
-    if (continues) {
-      ++leaves_.back().count;
-      leaf_box = joined;
-    } else {
-      leaves_.push_back({i, 1});
-      leaf_box = box;
+    leaves_.shrink_to_fit();
+  }
+  std::uint32_t chains = 0, short_chains = 0;
+  for (Leaf& leaf : leaves_)
+    if (leaf.count > kShortChainLanes) leaf.chain = chains++;
+    else if (leaf.count > 1) leaf.chain = short_chains++;
+  chains_.resize(chains);
+  short_chains_.resize(short_chains);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t l = r.begin(); l != r.end(); ++l) {
+      Leaf& leaf = leaves_[l];
+      for (unsigned k = 0; k < leaf.count && leaf.count > 1; ++k) {
+        const Tubelet& tb = tubelets_[leaf.first + k];
+        if (leaf.count > kShortChainLanes) chains_[leaf.chain].set(k, tb);
+        else short_chains_[leaf.chain].set(k, tb);
+        leaf.any_joint = leaf.any_joint || tb.joint.present();
+      }
     }
-  }
-  for (Leaf& leaf : leaves_) {
-    if (leaf.count == 1) continue;
-    leaf.chain = std::uint32_t(chains_.size());
-    chains_.emplace_back();
-    for (std::uint32_t j = leaf.first; j < leaf.first + leaf.count; ++j) chains_.back().append(tubelets_[j]);
-  }
+  });
   geometry_ = rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_USER);
   device.check("creating the tubelet geometry");
   rtcSetGeometryUserPrimitiveCount(geometry_, unsigned(leaves_.size()));
@@ -115,13 +129,20 @@ TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet
 
 TubeletGeometry::~TubeletGeometry() { rtcReleaseGeometry(geometry_); }
 
+Box3f TubeletGeometry::leaf_bounds(unsigned l) const {
+  if (!leaf_boxes_.empty()) return leaf_boxes_[l];
+  const Leaf& leaf = leaves_[l];
+  Box3f b = tubelet_bounds(tubelets_[leaf.first]);
+  for (std::uint32_t j = leaf.first + 1; j < leaf.first + leaf.count; ++j) b = box_union(b, tubelet_bounds(tubelets_[j]));
+  return b;
+}
+
 void TubeletGeometry::bounds(const RTCBoundsFunctionArguments* args) {
-  const auto* self = static_cast<const TubeletGeometry*>(args->geometryUserPtr);
-  const Leaf& leaf = self->leaves_[args->primID];
-  Box3f b = tubelet_bounds(self->tubelets_[leaf.first]);
-  for (std::uint32_t j = leaf.first + 1; j < leaf.first + leaf.count; ++j) b = box_union(b, tubelet_bounds(self->tubelets_[j]));
+  const Box3f b = static_cast<const TubeletGeometry*>(args->geometryUserPtr)->leaf_bounds(args->primID);
   *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0.0f, b.hi.x, b.hi.y, b.hi.z, 0.0f};
 }
+
+void TubeletGeometry::scene_built() { std::vector<Box3f>().swap(leaf_boxes_); }
 
 // Tests every valid lane and fills `candidate` (lanes that hit get filter_valid = −1 and their
 // tfar set to the hit, as filters expect); returns whether any lane hit.
@@ -171,15 +192,20 @@ bool TubeletGeometry::test_lanes(const Args* args, unsigned primID, const int* v
 template <class Args>
 void TubeletGeometry::chain_step0(const Args* args, const int* valid, RTCRayN* rays, ChainStep0& step0,
                                   KernelCalls& calls) const {
-  const ChainReject& chain = chains_[leaves_[args->primID].chain];
+  const Leaf& leaf = leaves_[args->primID];
   const unsigned N = args->N;
-  for (unsigned i = 0; i < N; ++i) {
-    step0.maybe[i] = 0;
-    if (valid[i] != -1) continue;
-    const RayLane r = read_lane(rays, N, i);
-    step0.maybe[i] = chain_maybe_hit(chain, r.org, r.dir, r.tnear, next_float_up(r.tfar), step0.entry[i]);
-    calls.tested += chain.count;
-  }
+  auto reject = [&](const auto& chain) {
+    for (unsigned i = 0; i < N; ++i) {
+      step0.maybe[i] = 0;
+      if (valid[i] != -1) continue;
+      const RayLane r = read_lane(rays, N, i);
+      step0.maybe[i] =
+          chain_maybe_hit(chain, leaf.count, leaf.any_joint, r.org, r.dir, r.tnear, next_float_up(r.tfar), step0.entry[i]);
+      calls.tested += leaf.count;
+    }
+  };
+  if (leaf.count <= kShortChainLanes) reject(short_chains_[leaf.chain]);
+  else reject(chains_[leaf.chain]);
 }
 
 bool TubeletGeometry::lanes_for(const std::uint32_t* maybe, unsigned k, unsigned N, int* valid) {

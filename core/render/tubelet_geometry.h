@@ -22,11 +22,13 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/geometry/chain_reject.h"
 #include "core/geometry/tubelet.h"
 #include "core/render/embree_device.h"
+#include "core/render/tubelet_array.h"
 
 namespace de {
 
@@ -44,24 +46,35 @@ class TubeletGeometry {
  public:
   // Creates and commits the geometry. The tubelets are kept here: Embree calls back into them.
   // leaf_tubelets ∈ [1, kMaxLeafTubelets], chain_area_ratio ≥ 0.
-  TubeletGeometry(const EmbreeDevice& device, std::vector<Tubelet> tubelets, unsigned leaf_tubelets = kDefaultLeafTubelets,
+  TubeletGeometry(const EmbreeDevice& device, TubeletArray tubelets, unsigned leaf_tubelets = kDefaultLeafTubelets,
                   float chain_area_ratio = kChainAreaRatio);
   ~TubeletGeometry();
   TubeletGeometry(const TubeletGeometry&) = delete;
   TubeletGeometry& operator=(const TubeletGeometry&) = delete;
 
   RTCGeometry handle() const { return geometry_; }
-  const std::vector<Tubelet>& tubelets() const { return tubelets_; }
+  std::span<const Tubelet> tubelets() const { return tubelets_.span(); }
   // Embree's primitives: leaf l holds tubelets [first, first + count); a leaf of several has
-  // its chain reject at chains_[chain].
+  // its chain reject at `chain` of the chains of its length (up to kShortChainLanes, or more).
   struct Leaf {
-    std::uint32_t first = 0, count = 0, chain = 0;
+    std::uint32_t first = 0;
+    std::uint8_t count = 0;   // ≤ kMaxLeafTubelets
+    bool any_joint = false;   // a tubelet of a chain has a round joint
+    std::uint32_t chain = 0;  // 12 bytes
   };
   const std::vector<Leaf>& leaves() const { return leaves_; }
-  // What the callbacks read: tubelets, leaves and chain rejects.
+  // What the callbacks read: tubelets, leaves and chain rejects (and the leaves' boxes, until
+  // the scene is built).
   std::size_t bytes() const {
-    return tubelets_.size() * sizeof(Tubelet) + leaves_.size() * sizeof(Leaf) + chains_.size() * sizeof(ChainReject);
+    return tubelets_.size() * sizeof(Tubelet) + leaves_.size() * sizeof(Leaf) +
+           chains_.size() * sizeof(ChainReject<kChainLanes>) + short_chains_.size() * sizeof(ChainReject<kShortChainLanes>) +
+           leaf_boxes_.size() * sizeof(Box3f);
   }
+  // Leaf l's box, the union of its tubelets' (tubelet_bounds): what Embree's bounds callback
+  // gives. Held since the constructor computed it, until scene_built(); computed anew after.
+  Box3f leaf_bounds(unsigned leaf) const;
+  // The scene holding this geometry has built its BVH: the leaves' boxes are let go.
+  void scene_built();
   // The lowest tubelet of leaf `leaf` that holds point p (the scene's local frame, on the
   // surface included), and the position along its sample pair there.
   bool contains(unsigned leaf, const Vec3d& p, unsigned& tubelet, float& u) const;
@@ -112,9 +125,11 @@ class TubeletGeometry {
   static void intersect(const RTCIntersectFunctionNArguments* args);
   static void occluded(const RTCOccludedFunctionNArguments* args);
 
-  std::vector<Tubelet> tubelets_;
-  std::vector<Leaf> leaves_;         // Embree's primitives
-  std::vector<ChainReject> chains_;  // one per leaf of several tubelets
+  TubeletArray tubelets_;
+  std::vector<Leaf> leaves_;                                 // Embree's primitives
+  std::vector<ChainReject<kChainLanes>> chains_;             // one per leaf of more than kShortChainLanes
+  std::vector<ChainReject<kShortChainLanes>> short_chains_;  // one per leaf of 2 to kShortChainLanes
+  std::vector<Box3f> leaf_boxes_;                            // per leaf, until scene_built()
   bool counting_ = false;
   mutable tbb::enumerable_thread_specific<KernelCalls> calls_;
   RTCGeometry geometry_ = nullptr;

@@ -22,6 +22,7 @@ target_sources(de_unit_tests PRIVATE
   render/image_io_test.cpp
   render/renderer_test.cpp
   render/denormal_mode_test.cpp
+  render/tubelet_array_test.cpp
   render/tubelet_geometry_test.cpp
   render/far_origin_test.cpp
   render/joints_test.cpp

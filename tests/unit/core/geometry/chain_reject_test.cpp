@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -25,18 +26,37 @@ struct Tally {
 };
 
 // Every ray against every lane of the chain, in vectors of 8 lanes (or what the build has) and
-// of 4 and 1 (the steps an SSE or a scalar build takes).
+// of 4 and 1 (the steps an SSE or a scalar build takes). A chain short enough for a block of 4
+// lanes gives the same bits there as in a block of 8.
 void check_chain(const std::vector<Tubelet>& tubes, const std::vector<stability::RayCase>& rays, Tally& tally) {
-  ChainReject chain;
-  for (const Tubelet& tb : tubes) chain.append(tb);
+  ChainReject<kChainLanes> chain;
+  ChainReject<kShortChainLanes> short_chain;
+  const unsigned n = unsigned(tubes.size());
+  const bool is_short = n <= kShortChainLanes;
+  bool any_joint = false;
+  for (unsigned k = 0; k < n; ++k) {
+    chain.set(k, tubes[k]);
+    if (is_short) short_chain.set(k, tubes[k]);
+    any_joint = any_joint || tubes[k].joint.present();
+  }
   for (const auto& r : rays) {
     std::uint32_t kept[3];
     float entry[3][kChainLanes];
     const unsigned widths[3] = {kChainLanes, 4, 1};
     for (int w = 0; w < 3; ++w) {
-      kept[w] = w == 0 ? chain_maybe_hit(chain, r.org, r.dir, r.tnear, r.tfar, entry[w])
-                       : chain_maybe_hit_at_width(widths[w], chain, r.org, r.dir, r.tnear, r.tfar, entry[w]);
-      ASSERT_EQ(kept[w] >> tubes.size(), 0u) << "a lane past the chain kept, width " << widths[w];
+      kept[w] = w == 0 ? chain_maybe_hit(chain, n, any_joint, r.org, r.dir, r.tnear, r.tfar, entry[w])
+                       : chain_maybe_hit_at_width(widths[w], chain, n, any_joint, r.org, r.dir, r.tnear, r.tfar, entry[w]);
+      ASSERT_EQ(kept[w] >> n, 0u) << "a lane past the chain kept, width " << widths[w];
+    }
+    // A block of 4 lanes: the same bits as a block of 8 in vectors of the same width.
+    for (const int w : {1, 2}) {
+      if (!is_short) break;
+      float entry4[kChainLanes];
+      const std::uint32_t kept4 =
+          w == 1 ? chain_maybe_hit(short_chain, n, any_joint, r.org, r.dir, r.tnear, r.tfar, entry4)
+                 : chain_maybe_hit_at_width(widths[w], short_chain, n, any_joint, r.org, r.dir, r.tnear, r.tfar, entry4);
+      ASSERT_EQ(kept4, kept[w]) << "a block of 4 lanes, width " << widths[w];
+      ASSERT_EQ(std::memcmp(entry4, entry[w], n * sizeof(float)), 0) << "a block of 4 lanes, width " << widths[w];
     }
     for (std::size_t k = 0; k < tubes.size(); ++k) {
       TubeletHit h;
@@ -130,16 +150,19 @@ TEST(ChainReject, KeepsExactlyTheLanesOfTheChain) {
   std::vector<Tubelet> tubes;
   for (int k = 0; k < int(kChainLanes); ++k)
     tubes.push_back(make_tubelet({double(k), 0, 0}, {1, 0, 0}, {0, 1, 0}, 1, 0.5, 0.4, ellipse_form(0, 0.5, 0.4), 0, 1, 0));
-  for (unsigned n = 1; n <= kChainLanes; ++n) {
-    ChainReject chain;
-    for (unsigned k = 0; k < n; ++k) chain.append(tubes[k]);
+  auto check = [&](auto chain, unsigned n) {
+    for (unsigned k = 0; k < n; ++k) chain.set(k, tubes[k]);
     float entry[kChainLanes];
-    EXPECT_EQ(chain_maybe_hit(chain, {-5, 0.1f, 0.05f}, {1, 0, 0}, 0, kInf, entry), (1u << n) - 1u) << n;
+    EXPECT_EQ(chain_maybe_hit(chain, n, false, {-5, 0.1f, 0.05f}, {1, 0, 0}, 0, kInf, entry), (1u << n) - 1u) << n;
     // Across the tube at x = 2.5: only the tubelet there.
-    EXPECT_EQ(chain_maybe_hit(chain, {2.5f, -5, 0}, {0, 1, 0}, 0, kInf, entry), n > 2 ? 4u : 0u) << n;
+    EXPECT_EQ(chain_maybe_hit(chain, n, false, {2.5f, -5, 0}, {0, 1, 0}, 0, kInf, entry), n > 2 ? 4u : 0u) << n;
     // Short of the tube: none.
-    EXPECT_EQ(chain_maybe_hit(chain, {2.5f, -5, 0}, {0, 1, 0}, 0, 1, entry), 0u) << n;
-  }
+    EXPECT_EQ(chain_maybe_hit(chain, n, false, {2.5f, -5, 0}, {0, 1, 0}, 0, 1, entry), 0u) << n;
+  };
+  for (unsigned n = 1; n <= kChainLanes; ++n) check(ChainReject<kChainLanes>(), n);
+  for (unsigned n = 1; n <= kShortChainLanes; ++n) check(ChainReject<kShortChainLanes>(), n);
+  EXPECT_EQ(sizeof(ChainReject<kShortChainLanes>), 224u);
+  EXPECT_EQ(sizeof(ChainReject<kChainLanes>), 448u);
   const unsigned width = chain_vector_lanes();
   EXPECT_TRUE(width == 1 || width == 4 || width == 8) << width;
   RecordProperty("vector_lanes", std::to_string(width));

@@ -56,7 +56,7 @@ struct ReferenceHit {
   std::uint32_t segment = 0;
 };
 
-ReferenceHit first_hit(const std::vector<Tubelet>& tubelets, const Vec3f& org, const Vec3f& dir) {
+ReferenceHit first_hit(std::span<const Tubelet> tubelets, const Vec3f& org, const Vec3f& dir) {
   ReferenceHit r;
   float best = kInf;
   TubeletHit first;
@@ -78,7 +78,7 @@ ReferenceHit first_hit(const std::vector<Tubelet>& tubelets, const Vec3f& org, c
 
 // The reference at every pixel centre of a width × height image, with the rays pick() traces
 // (pick.cpp): CameraRays in the frame of `origin`.
-std::vector<ReferenceHit> reference_image(const std::vector<Tubelet>& tubelets, const Camera& camera, int width, int height,
+std::vector<ReferenceHit> reference_image(std::span<const Tubelet> tubelets, const Camera& camera, int width, int height,
                                           const Vec3d& origin) {
   const CameraRays rays(camera, width, height, origin);
   std::vector<ReferenceHit> out;

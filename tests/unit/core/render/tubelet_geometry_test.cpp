@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <random>
@@ -129,7 +130,7 @@ TEST(TubeletGeometry, EmbreeLosesNoHitOfTheKernelInAnyStabilityFamily) {
     for (const stability::RayCase& c : stability::make_family(f, 1500, test_seed())) {
       TubeletHit direct;
       const bool kernel = intersect_tubelet(c.tubelet, c.org, c.dir, c.tnear, c.tfar, direct);
-      const TubeletGeometry geometry(test_device(), {c.tubelet});
+      const TubeletGeometry geometry(test_device(), std::vector<Tubelet>{c.tubelet});
       RTCScene scene = rtcNewScene(test_device().get());
       rtcAttachGeometry(scene, geometry.handle());
       rtcCommitScene(scene);
@@ -404,6 +405,41 @@ TEST(TubeletGeometry, LeavesChainOnlyWhereTheirBoxesOverlap) {
   const TubeletGeometry every_run(test_device(), diagonal, kMaxLeafTubelets, kInf);
   EXPECT_EQ(every_run.leaves().size(), 2u);
   EXPECT_THROW(TubeletGeometry(test_device(), diagonal, kMaxLeafTubelets, std::nanf("")), std::invalid_argument);
+}
+
+// The leaves' boxes are computed once with the leaves and held for Embree's bounds callback:
+// the same, bit for bit, as the union of their tubelets' boxes computed anew once they are let
+// go, at every leaf size; and a scene built from them holds every tubelet's box.
+TEST(TubeletGeometry, LeafBoxesHeldForEmbreeAreTheUnionOfTheirTubelets) {
+  const DataSet population = demo_scene("population", 1);
+  std::vector<Tubelet> tubelets;
+  for (std::uint32_t i = 0; i < population.elements.size(); ++i)
+    append_tubelets(population.elements[i], i, TubeletSettings{}, tubelets);
+  for (const unsigned leaf_size : {1u, 3u, kMaxLeafTubelets}) {
+    TubeletGeometry geometry(test_device(), tubelets, leaf_size);
+    if (leaf_size == 1) ASSERT_EQ(geometry.leaves().size(), tubelets.size());
+    else ASSERT_LT(geometry.leaves().size(), tubelets.size());
+    std::vector<Box3f> held;
+    for (unsigned l = 0; l < geometry.leaves().size(); ++l) held.push_back(geometry.leaf_bounds(l));
+    RTCScene scene = rtcNewScene(test_device().get());
+    rtcAttachGeometry(scene, geometry.handle());
+    rtcCommitScene(scene);
+    RTCBounds b;
+    rtcGetSceneBounds(scene, &b);
+    rtcReleaseScene(scene);
+    const std::size_t bytes = geometry.bytes();
+    geometry.scene_built();
+    EXPECT_EQ(bytes - geometry.bytes(), geometry.leaves().size() * sizeof(Box3f));
+    for (unsigned l = 0; l < geometry.leaves().size(); ++l) {
+      const Box3f again = geometry.leaf_bounds(l);
+      ASSERT_EQ(std::memcmp(&again, &held[l], sizeof(Box3f)), 0) << "leaf " << l << " of leaves of " << leaf_size;
+    }
+    for (const Tubelet& tb : tubelets) {
+      const Box3f box = tubelet_bounds(tb);
+      ASSERT_TRUE(box.lo.x >= b.lower_x && box.lo.y >= b.lower_y && box.lo.z >= b.lower_z && box.hi.x <= b.upper_x &&
+                  box.hi.y <= b.upper_y && box.hi.z <= b.upper_z);
+    }
+  }
 }
 
 TEST(TubeletGeometry, HitAttributesLocateTheHit) {
