@@ -2,13 +2,12 @@
 
 #include <tbb/parallel_for.h>
 
-#include <algorithm>
-
 namespace de {
 
-TubeletArray::TubeletArray(const std::vector<Tubelet>& tubelets) {
-  std::vector<std::vector<Tubelet>> one{tubelets};
-  *this = gather(one);
+TubeletArray::TubeletArray(const std::vector<Tubelet>& tubelets) : size_(tubelets.size()) {
+  if (size_ == 0) return;
+  data_ = {std::allocator<Tubelet>().allocate(size_), Free{size_}};
+  std::uninitialized_copy(tubelets.begin(), tubelets.end(), data_.get());
 }
 
 TubeletArray TubeletArray::gather(std::vector<std::vector<Tubelet>>& blocks) {

@@ -108,7 +108,8 @@ TubeletGeometry::TubeletGeometry(const EmbreeDevice& device, TubeletArray tubele
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
     for (std::size_t l = r.begin(); l != r.end(); ++l) {
       Leaf& leaf = leaves_[l];
-      for (unsigned k = 0; k < leaf.count && leaf.count > 1; ++k) {
+      if (leaf.count == 1) continue;  // leaves of one keep the scalar reject
+      for (unsigned k = 0; k < leaf.count; ++k) {
         const Tubelet& tb = tubelets_[leaf.first + k];
         if (leaf.count > kShortChainLanes) chains_[leaf.chain].set(k, tb);
         else short_chains_[leaf.chain].set(k, tb);

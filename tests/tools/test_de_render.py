@@ -131,6 +131,7 @@ def test_bench_times_orbits_without_shadows_and_ao_on_request(run):
     (["--demo", "nope", "-o", "x.png"], "nope"),
     (["--demo", "helix"], "-o OUT is required"),
     (["--demo", "helix", "-o", "x.png", "--plain"], "--plain is for --bench"),
+    (["--demo", "helix", "-o", "x.png", "--json"], "--json is for --bench"),
     (["--demo", "helix", "-o", "x.bmp"], "extension"),
     (["--demo", "helix", "-o", "x.png", "--size", "0x10"], "--size"),
     (["--demo", "helix", "-o", "x.png", "--size", "100000x100000"], "--size"),
